@@ -1,0 +1,128 @@
+cmake_minimum_required(VERSION 3.18)
+project(nullspace VERSION 0.1.0 LANGUAGES CXX)
+
+# nullspace: learning null-space policies from constrained demonstrations.
+# One library (`nullspace::nullspace`), one command-line app (`nullspace`),
+# one test binary (`nullspace_tests`) and benchmarks.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NULLSPACE_BUILD_TESTS "Build the tests" ON)
+option(NULLSPACE_BUILD_BENCH "Build the benchmarks" ON)
+option(NULLSPACE_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
+set(NULLSPACE_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+
+if(NULLSPACE_SANITIZE)
+  add_compile_options(-fsanitize=${NULLSPACE_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${NULLSPACE_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(Threads REQUIRED)
+
+# The library: every .cc under the layer folders (tests and fuzzers excluded).
+set(NULLSPACE_LAYERS base datasets models problems solvers)
+set(NULLSPACE_SOURCES)
+set(NULLSPACE_HEADERS)
+foreach(layer ${NULLSPACE_LAYERS})
+  file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${layer}/*.cc)
+  list(FILTER layer_sources EXCLUDE REGEX "_(test|fuzzer)\\.cc$")
+  file(GLOB_RECURSE layer_headers CONFIGURE_DEPENDS ${layer}/*.h)
+  list(APPEND NULLSPACE_SOURCES ${layer_sources})
+  list(APPEND NULLSPACE_HEADERS ${layer_headers})
+endforeach()
+
+add_library(nullspace ${NULLSPACE_SOURCES})
+add_library(nullspace::nullspace ALIAS nullspace)
+target_include_directories(nullspace PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/nullspace>)
+target_link_libraries(nullspace
+  PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp glog::glog nanoflann::nanoflann Threads::Threads)
+target_compile_options(nullspace PRIVATE -Wall -Wextra)
+set_target_properties(nullspace PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The command-line app.
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cc)
+add_executable(nullspace_app ${APP_SOURCES})
+set_target_properties(nullspace_app PROPERTIES OUTPUT_NAME nullspace)
+target_link_libraries(nullspace_app PRIVATE nullspace gflags glog::glog)
+target_compile_options(nullspace_app PRIVATE -Wall -Wextra)
+
+if(NULLSPACE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
+  list(APPEND TEST_SOURCES tests/test_util.cc)
+  add_executable(nullspace_tests ${TEST_SOURCES})
+  target_link_libraries(nullspace_tests PRIVATE nullspace glog::glog GTest::gtest
+                        GTest::gtest_main)
+  target_compile_definitions(nullspace_tests PRIVATE
+    NULLSPACE_APP="$<TARGET_FILE:nullspace_app>"
+    NULLSPACE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_dependencies(nullspace_tests nullspace_app)
+  include(GoogleTest)
+  gtest_discover_tests(nullspace_tests DISCOVERY_TIMEOUT 120
+                       PROPERTIES TIMEOUT 900)
+endif()
+
+if(NULLSPACE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*_benchmark.cc)
+  foreach(src ${BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE nullspace benchmark::benchmark
+                          glog::glog)
+  endforeach()
+endif()
+
+if(NULLSPACE_BUILD_FUZZERS)
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/*_fuzzer.cc)
+  foreach(src ${FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${name} PRIVATE nullspace)
+  endforeach()
+endif()
+
+# Installation: headers, library, app and a CMake package so that an outside
+# project can `find_package(nullspace)` and link `nullspace::nullspace`.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+foreach(header ${NULLSPACE_HEADERS})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${header})
+  get_filename_component(dir ${rel} DIRECTORY)
+  install(FILES ${header}
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nullspace/${dir})
+endforeach()
+install(TARGETS nullspace EXPORT nullspaceTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS nullspace_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT nullspaceTargets NAMESPACE nullspace::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nullspace)
+configure_package_config_file(cmake/nullspaceConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nullspace)
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nullspace)

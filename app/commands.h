@@ -1,0 +1,34 @@
+// The subcommands of the `nullspace` app. Each returns the process exit
+// status and throws InputError for bad input (printed by main as
+// "error: ..."). Flags are gflags, defined in the command's own file (or in
+// main.cc when shared).
+#ifndef NULLSPACE_APP_COMMANDS_H_
+#define NULLSPACE_APP_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+namespace nullspace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  const char* usage;  // full --help text
+  // Source files whose gflags belong to this command (besides main.cc).
+  std::vector<std::string> flag_files;
+  int (*run)(const std::vector<std::string>& positional);
+};
+
+int RunSolve(const std::vector<std::string>& positional);
+int RunPredict(const std::vector<std::string>& positional);
+int RunEvaluate(const std::vector<std::string>& positional);
+int RunGenerate(const std::vector<std::string>& positional);
+
+extern const char kSolveUsage[];
+extern const char kPredictUsage[];
+extern const char kEvaluateUsage[];
+extern const char kGenerateUsage[];
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_APP_COMMANDS_H_

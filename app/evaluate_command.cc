@@ -1,0 +1,76 @@
+// nullspace evaluate --model MODEL.json --data TEST.csv
+#include <cstdio>
+
+#include <gflags/gflags.h>
+
+#include "app/commands.h"
+#include "base/error.h"
+#include "datasets/dataset.h"
+#include "datasets/metrics.h"
+#include "models/model_file.h"
+
+DECLARE_string(model);
+DECLARE_string(data);
+
+namespace nullspace {
+
+const char kEvaluateUsage[] =
+    "usage: nullspace evaluate --model MODEL.json --data TEST.csv\n"
+    "\n"
+    "Prints, one per line as `name value`, the metrics that TEST.csv's\n"
+    "columns allow (docs/metrics.md):\n"
+    "  nUPE             needs a1…aD\n"
+    "  nCPE             needs a1…aD and N1_1…ND_D\n"
+    "  potential_error  needs phi and a potential model\n";
+
+int RunEvaluate(const std::vector<std::string>& positional) {
+  if (!positional.empty()) {
+    throw InputError("evaluate takes no positional arguments, got '" +
+                     positional[0] + "'");
+  }
+  if (FLAGS_model.empty() || FLAGS_data.empty()) {
+    throw InputError("evaluate needs --model and --data");
+  }
+  const ModelFile model = ReadModelFile(FLAGS_model);
+  const Dataset data = ReadDataset(FLAGS_data);
+  if (data.dim != model.dim()) {
+    ThrowInputError(FLAGS_data, "has states of dimension " +
+                                    std::to_string(data.dim) + " but the model " +
+                                    FLAGS_model + " has dimension " +
+                                    std::to_string(model.dim()));
+  }
+  const bool potential = model.model->has_potential();
+  if (!data.has_a() && !(data.has_phi() && potential)) {
+    ThrowInputError(FLAGS_data, "has no ground truth to evaluate against (needs "
+                                "a1…aD, or phi for a potential model)");
+  }
+  RowMatrix predicted(data.size(), data.dim);
+  VectorXd phi(data.size());
+  for (int64_t n = 0; n < data.size(); ++n) {
+    model.model->Evaluate(data.x.row(n).data(), predicted.row(n).data());
+    if (potential) phi(n) = model.model->Potential(data.x.row(n).data());
+  }
+  if (!predicted.allFinite() || !phi.allFinite()) {
+    ThrowInputError(FLAGS_model, "the model's predictions are not finite");
+  }
+  auto metric = [&](const char* name, auto compute) {
+    try {
+      std::printf("%s %.6e\n", name, compute());
+    } catch (const InputError& e) {
+      ThrowInputError(FLAGS_data, e.what());
+    }
+  };
+  std::printf("samples %lld\n", static_cast<long long>(data.size()));
+  if (data.has_a()) {
+    metric("nUPE", [&] { return Nupe(data.a, predicted); });
+    if (data.has_projection()) {
+      metric("nCPE", [&] { return Ncpe(data.a, predicted, data.projection); });
+    }
+  }
+  if (data.has_phi() && potential) {
+    metric("potential_error", [&] { return PotentialError(data.phi, phi); });
+  }
+  return 0;
+}
+
+}  // namespace nullspace

@@ -1,0 +1,108 @@
+#include "base/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <sstream>
+
+#include "base/error.h"
+
+namespace nullspace {
+namespace {
+
+std::string TemporaryPathFor(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  const std::string dir =
+      slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+  const std::string name =
+      slash == std::string::npos ? path : path.substr(slash + 1);
+  std::random_device device;
+  return dir + "." + name + ".tmp." + std::to_string(getpid()) + "." +
+         std::to_string(device() % 1000000);
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(const std::string& path)
+    : path_(path), temporary_path_(TemporaryPathFor(path)) {
+  struct stat info;
+  if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+    ThrowInputError(path, "is a directory, cannot write the output there");
+  }
+  stream_.open(temporary_path_, std::ios::binary | std::ios::trunc);
+  if (!stream_) {
+    ThrowInputError(path, std::string("cannot create output file: ") +
+                              std::strerror(errno));
+  }
+  stream_.precision(17);
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    stream_.close();
+    std::remove(temporary_path_.c_str());
+  }
+}
+
+void AtomicFile::Commit() {
+  stream_.flush();
+  const bool ok = static_cast<bool>(stream_);
+  stream_.close();
+  if (!ok) {
+    std::remove(temporary_path_.c_str());
+    ThrowInputError(path_, "write failed (disk full?)");
+  }
+  const int fd = open(temporary_path_.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    fsync(fd);
+    close(fd);
+  }
+  if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary_path_.c_str());
+    ThrowInputError(path_, "cannot write output file: " + reason);
+  }
+  committed_ = true;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& contents) {
+  AtomicFile file(path);
+  file.stream() << contents;
+  file.Commit();
+}
+
+std::string ReadWholeFile(const std::string& path, size_t max_bytes) {
+  struct stat info;
+  if (stat(path.c_str(), &info) != 0) {
+    ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
+  }
+  if (S_ISDIR(info.st_mode)) ThrowInputError(path, "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
+  }
+  if (static_cast<size_t>(info.st_size) > max_bytes) {
+    ThrowInputError(path, "file is larger than " + std::to_string(max_bytes) +
+                              " bytes");
+  }
+  std::string contents;
+  contents.resize(static_cast<size_t>(info.st_size));
+  in.read(contents.data(), static_cast<std::streamsize>(contents.size()));
+  contents.resize(static_cast<size_t>(in.gcount()));
+  // Files that grow while being read (pipes, /proc) are read to the end.
+  std::ostringstream rest;
+  rest << in.rdbuf();
+  contents += rest.str();
+  if (contents.size() > max_bytes) {
+    ThrowInputError(path, "file is larger than " + std::to_string(max_bytes) +
+                              " bytes");
+  }
+  return contents;
+}
+
+}  // namespace nullspace

@@ -1,0 +1,87 @@
+// Strict CSV files of named numeric columns (see docs/interface.md).
+//
+// Lines starting with '#' before the header are comments. The first other
+// line is the header; every later line is one sample with exactly as many
+// comma-separated fields as the header. Fields are finite decimal or
+// scientific numbers (surrounding spaces are allowed); `nan`, `inf`, empty
+// fields and text are errors. Line ends are "\n" or "\r\n"; one trailing
+// empty line is allowed. Every error names "file:line:column".
+//
+// `CsvReader` reads in chunks of rows, so large files need not fit in memory;
+// `ReadCsv` reads a whole file. `WriteCsv` writes numbers in the shortest form
+// that reads back to the same double, atomically (see base/atomic_file.h).
+#ifndef NULLSPACE_DATASETS_CSV_H_
+#define NULLSPACE_DATASETS_CSV_H_
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "base/matrix.h"
+
+namespace nullspace {
+
+struct CsvTable {
+  std::string path;                  // for error messages
+  std::vector<std::string> columns;  // header names, in file order
+  RowMatrix values;                  // rows × columns
+  std::vector<int64_t> lines;        // 1-based file line of each row
+  int64_t header_line = 1;           // 1-based file line of the header
+
+  int ColumnIndex(const std::string& name) const;  // -1 when absent
+};
+
+class CsvReader {
+ public:
+  // Opens `path` and reads its header. Throws InputError.
+  explicit CsvReader(const std::string& path);
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+
+  const std::string& path() const { return path_; }
+  const std::vector<std::string>& columns() const { return columns_; }
+  int64_t header_line() const { return header_line_; }
+
+  // Reads up to `max_rows` further rows into `values` (resized to
+  // rows × columns) and their line numbers into `lines`. Returns the number
+  // of rows read; 0 at the end of the file. Throws InputError.
+  int64_t Read(int64_t max_rows, RowMatrix* values,
+               std::vector<int64_t>* lines);
+
+  // Longest line accepted (bytes); longer lines are an error, so a file
+  // without line breaks cannot exhaust memory.
+  static constexpr size_t kMaxLineBytes = size_t{64} << 20;
+
+ private:
+  bool NextLine(std::string_view* line);  // false at end of file
+
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  char* buffer_ = nullptr;
+  size_t capacity_ = 0;
+  int64_t line_number_ = 0;
+  int64_t header_line_ = 0;
+  bool saw_empty_line_ = false;  // only allowed as the very last line
+  std::vector<std::string> columns_;
+};
+
+// Reads a whole CSV file. Throws InputError.
+CsvTable ReadCsv(const std::string& path);
+
+// Parses one field as a finite double; returns false when it is not one and
+// sets `*why` to the reason.
+bool ParseCsvNumber(std::string_view field, double* value, std::string* why);
+
+// Appends the shortest decimal form of `value` that parses back exactly.
+void AppendCsvNumber(double value, std::string* out);
+
+// Writes a table atomically; `values` must have `columns.size()` columns.
+void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
+              const RowMatrix& values);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_DATASETS_CSV_H_

@@ -1,0 +1,300 @@
+#include "datasets/dataset.h"
+
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include "base/error.h"
+
+namespace nullspace {
+namespace {
+
+// Parses a positive decimal index without leading zeros ("12"); nullopt
+// otherwise.
+std::optional<int> ParseIndex(const std::string& text) {
+  if (text.empty() || text.size() > 7 || text[0] == '0') return std::nullopt;
+  int value = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = value * 10 + (c - '0');
+  }
+  return value;
+}
+
+// Column indices of one vector quantity ("x", "u", "a") by 1-based index.
+using VectorColumns = std::map<int, int>;
+
+struct ColumnMap {
+  VectorColumns x, u, a;
+  std::map<std::pair<int, int>, int> projection;
+  int traj = -1, t = -1, phi = -1;
+};
+
+ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
+  ColumnMap map;
+  for (size_t c = 0; c < table.columns.size(); ++c) {
+    const std::string& name = table.columns[c];
+    const int column = static_cast<int>(c);
+    if (name == "traj") {
+      map.traj = column;
+    } else if (name == "t") {
+      map.t = column;
+    } else if (name == "phi") {
+      map.phi = column;
+    } else if (name.size() >= 2 &&
+               (name[0] == 'x' || name[0] == 'u' || name[0] == 'a') &&
+               name[1] >= '0' && name[1] <= '9') {
+      const auto index = ParseIndex(name.substr(1));
+      if (!index) {
+        ThrowInputError(table.path, header_line, column + 1,
+                        "column '" + name +
+                            "': indices start at 1 and have no leading zeros");
+      }
+      VectorColumns& target =
+          name[0] == 'x' ? map.x : (name[0] == 'u' ? map.u : map.a);
+      target[*index] = column;
+    } else if (name.size() >= 4 && name[0] == 'N' && name[1] >= '0' &&
+               name[1] <= '9') {
+      const size_t underscore = name.find('_');
+      const auto row = underscore == std::string::npos
+                           ? std::nullopt
+                           : ParseIndex(name.substr(1, underscore - 1));
+      const auto col = underscore == std::string::npos
+                           ? std::nullopt
+                           : ParseIndex(name.substr(underscore + 1));
+      if (!row || !col) {
+        ThrowInputError(table.path, header_line, column + 1,
+                        "column '" + name +
+                            "' is not of the form N{row}_{col} with indices "
+                            "from 1");
+      }
+      map.projection[{*row, *col}] = column;
+    }
+  }
+  return map;
+}
+
+// Checks that a vector quantity has exactly the columns 1…dim.
+void CheckVectorColumns(const CsvTable& table, const VectorColumns& columns,
+                        const char* prefix, int dim) {
+  for (int i = 1; i <= dim; ++i) {
+    if (columns.count(i) == 0) {
+      ThrowInputError(table.path, std::string("column '") + prefix +
+                                      std::to_string(i) + "' is missing (" +
+                                      prefix + "1…" + prefix +
+                                      std::to_string(dim) + " are needed)");
+    }
+  }
+  if (!columns.empty() && columns.rbegin()->first > dim) {
+    ThrowInputError(table.path,
+                    std::string("column '") + prefix +
+                        std::to_string(columns.rbegin()->first) +
+                        "' exceeds the state dimension D = " +
+                        std::to_string(dim) + " of the x columns");
+  }
+}
+
+RowMatrix GatherVector(const CsvTable& table, const VectorColumns& columns,
+                       int dim) {
+  RowMatrix out(table.values.rows(), dim);
+  for (int i = 1; i <= dim; ++i) out.col(i - 1) = table.values.col(columns.at(i));
+  return out;
+}
+
+}  // namespace
+
+Dataset DatasetFromCsv(const CsvTable& table,
+                       const DatasetRequirements& required) {
+  const int64_t header_line = table.header_line;
+  const ColumnMap map = MapColumns(table, header_line);
+  if (map.x.empty()) {
+    ThrowInputError(table.path, "no state columns x1…xD in the header");
+  }
+  const int dim = map.x.rbegin()->first;
+  if (dim > 100000) {
+    ThrowInputError(table.path, "state dimension D = " + std::to_string(dim) +
+                                    " is larger than the supported 100000");
+  }
+  CheckVectorColumns(table, map.x, "x", dim);
+  Dataset data;
+  data.path = table.path;
+  data.dim = dim;
+  data.lines = table.lines;
+  data.x = GatherVector(table, map.x, dim);
+  if (!map.u.empty()) {
+    CheckVectorColumns(table, map.u, "u", dim);
+    data.u = GatherVector(table, map.u, dim);
+  } else if (required.u) {
+    ThrowInputError(table.path, "no action columns u1…u" + std::to_string(dim) +
+                                    " (needed for training)");
+  }
+  if (!map.a.empty()) {
+    CheckVectorColumns(table, map.a, "a", dim);
+    data.a = GatherVector(table, map.a, dim);
+  } else if (required.a) {
+    ThrowInputError(table.path, "no true-policy columns a1…a" +
+                                    std::to_string(dim) +
+                                    " (needed to evaluate)");
+  }
+  if (!map.projection.empty()) {
+    data.projection.resize(table.values.rows(),
+                           static_cast<int64_t>(dim) * dim);
+    for (int r = 1; r <= dim; ++r) {
+      for (int c = 1; c <= dim; ++c) {
+        const auto it = map.projection.find({r, c});
+        if (it == map.projection.end()) {
+          ThrowInputError(table.path,
+                          "column 'N" + std::to_string(r) + "_" +
+                              std::to_string(c) +
+                              "' is missing (all of N1_1…N" +
+                              std::to_string(dim) + "_" + std::to_string(dim) +
+                              " are needed)");
+        }
+        data.projection.col((r - 1) * dim + (c - 1)) =
+            table.values.col(it->second);
+      }
+    }
+    if (map.projection.size() != static_cast<size_t>(dim) * dim) {
+      ThrowInputError(table.path,
+                      "projection columns N{row}_{col} exceed the state "
+                      "dimension D = " +
+                          std::to_string(dim));
+    }
+  } else if (required.projection) {
+    ThrowInputError(table.path, "no projection columns N1_1…N" +
+                                    std::to_string(dim) + "_" +
+                                    std::to_string(dim) +
+                                    " (needed for 'projection: known')");
+  }
+  if (map.traj >= 0) {
+    data.traj.resize(static_cast<size_t>(table.values.rows()));
+    for (int64_t n = 0; n < table.values.rows(); ++n) {
+      const double id = table.values(n, map.traj);
+      if (id != std::floor(id) || std::fabs(id) > 9e15) {
+        ThrowInputError(table.path, table.lines[static_cast<size_t>(n)],
+                        map.traj + 1,
+                        "trajectory id must be an integer (column 'traj')");
+      }
+      data.traj[static_cast<size_t>(n)] = static_cast<int64_t>(id);
+    }
+  } else if (required.traj) {
+    ThrowInputError(table.path, "no 'traj' column (needed for 'integrate')");
+  }
+  if (map.t >= 0) data.t = table.values.col(map.t);
+  if (map.phi >= 0) data.phi = table.values.col(map.phi);
+  return data;
+}
+
+Dataset ReadDataset(const std::string& path,
+                    const DatasetRequirements& required) {
+  const CsvTable table = ReadCsv(path);
+  Dataset data = DatasetFromCsv(table, required);
+  if (data.size() == 0) {
+    ThrowInputError(path, "no samples: the file has a header but no data rows");
+  }
+  return data;
+}
+
+Dataset Dataset::Subset(const std::vector<int64_t>& rows) const {
+  Dataset out;
+  out.path = path;
+  out.dim = dim;
+  const int64_t n = static_cast<int64_t>(rows.size());
+  auto pick = [&](const RowMatrix& from, RowMatrix* to) {
+    if (from.rows() == 0) return;
+    to->resize(n, from.cols());
+    for (int64_t i = 0; i < n; ++i) to->row(i) = from.row(rows[i]);
+  };
+  pick(x, &out.x);
+  pick(u, &out.u);
+  pick(projection, &out.projection);
+  pick(a, &out.a);
+  if (has_t()) {
+    out.t.resize(n);
+    for (int64_t i = 0; i < n; ++i) out.t(i) = t(rows[i]);
+  }
+  if (has_phi()) {
+    out.phi.resize(n);
+    for (int64_t i = 0; i < n; ++i) out.phi(i) = phi(rows[i]);
+  }
+  for (const int64_t r : rows) {
+    if (has_traj()) out.traj.push_back(traj[static_cast<size_t>(r)]);
+    if (!lines.empty()) out.lines.push_back(lines[static_cast<size_t>(r)]);
+  }
+  return out;
+}
+
+void Dataset::Validate() const {
+  const int64_t n = size();
+  auto check = [&](bool ok, const std::string& what) {
+    if (!ok) ThrowInputError(path, "inconsistent data set: " + what);
+  };
+  check(dim > 0 && x.cols() == dim, "x must have D > 0 columns");
+  check(!has_u() || (u.rows() == n && u.cols() == dim), "u must be N×D");
+  check(!has_a() || (a.rows() == n && a.cols() == dim), "a must be N×D");
+  check(!has_projection() || (projection.rows() == n &&
+                              projection.cols() == int64_t{dim} * dim),
+        "N must be N×D²");
+  check(!has_traj() || static_cast<int64_t>(traj.size()) == n,
+        "traj must have N entries");
+  check(!has_t() || t.size() == n, "t must have N entries");
+  check(!has_phi() || phi.size() == n, "phi must have N entries");
+  check(x.allFinite() && (!has_u() || u.allFinite()) &&
+            (!has_projection() || projection.allFinite()) &&
+            (!has_a() || a.allFinite()) && (!has_t() || t.allFinite()) &&
+            (!has_phi() || phi.allFinite()),
+        "values must be finite");
+}
+
+std::vector<std::string> DatasetColumns(const Dataset& data) {
+  std::vector<std::string> columns;
+  if (data.has_traj()) columns.push_back("traj");
+  if (data.has_t()) columns.push_back("t");
+  auto add = [&](const char* prefix) {
+    for (int i = 1; i <= data.dim; ++i) {
+      columns.push_back(prefix + std::to_string(i));
+    }
+  };
+  add("x");
+  if (data.has_u()) add("u");
+  if (data.has_projection()) {
+    for (int r = 1; r <= data.dim; ++r) {
+      for (int c = 1; c <= data.dim; ++c) {
+        columns.push_back("N" + std::to_string(r) + "_" + std::to_string(c));
+      }
+    }
+  }
+  if (data.has_a()) add("a");
+  if (data.has_phi()) columns.push_back("phi");
+  return columns;
+}
+
+RowMatrix DatasetValues(const Dataset& data) {
+  const int64_t n = data.size();
+  const int64_t width = static_cast<int64_t>(DatasetColumns(data).size());
+  RowMatrix values(n, width);
+  int64_t c = 0;
+  if (data.has_traj()) {
+    for (int64_t i = 0; i < n; ++i) {
+      values(i, c) = static_cast<double>(data.traj[static_cast<size_t>(i)]);
+    }
+    ++c;
+  }
+  if (data.has_t()) values.col(c++) = data.t;
+  auto put = [&](const RowMatrix& m) {
+    values.middleCols(c, m.cols()) = m;
+    c += m.cols();
+  };
+  put(data.x);
+  if (data.has_u()) put(data.u);
+  if (data.has_projection()) put(data.projection);
+  if (data.has_a()) put(data.a);
+  if (data.has_phi()) values.col(c++) = data.phi;
+  return values;
+}
+
+void WriteDataset(const std::string& path, const Dataset& data) {
+  WriteCsv(path, DatasetColumns(data), DatasetValues(data));
+}
+
+}  // namespace nullspace

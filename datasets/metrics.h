@@ -1,0 +1,32 @@
+// Accuracy metrics, one definition used everywhere (docs/metrics.md).
+//
+// With n = 1…N test samples and population variances:
+//   nUPE = Σ‖a_n − â_n‖² / (N · Σ_d var_d(a))
+//   nCPE = Σ‖N_n (a_n − â_n)‖² / (N · Σ_d var_d(N a))
+//   potential error = RMS of φ − φ̂ after removing the best constant offset
+// A zero normaliser (constant ground truth) is reported as an InputError,
+// never as NaN or infinity.
+#ifndef NULLSPACE_DATASETS_METRICS_H_
+#define NULLSPACE_DATASETS_METRICS_H_
+
+#include <string>
+
+#include "base/matrix.h"
+#include "datasets/dataset.h"
+
+namespace nullspace {
+
+// Normalised unconstrained policy error. `truth` and `estimate` are N×D.
+double Nupe(const RowMatrix& truth, const RowMatrix& estimate);
+
+// Normalised constrained policy error; `projection` is N×D² as in Dataset.
+double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
+            const RowMatrix& projection);
+
+// RMS difference of two potentials after removing the best constant offset
+// (their mean difference).
+double PotentialError(const VectorXd& truth, const VectorXd& estimate);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_DATASETS_METRICS_H_

@@ -1,0 +1,49 @@
+#include "models/gaussian_rbf.h"
+
+#include <cmath>
+
+#include <glog/logging.h>
+
+namespace nullspace {
+
+GaussianRbf::GaussianRbf(RowMatrix centres, double width)
+    : centres_(std::move(centres)),
+      width_(width),
+      inverse_variance_(1.0 / (width * width)) {
+  CHECK_GE(centres_.rows(), 1);
+  CHECK(width > 0.0 && std::isfinite(inverse_variance_));
+}
+
+void GaussianRbf::Values(const double* x, double* values) const {
+  const int d_count = dim();
+  for (int k = 0; k < size(); ++k) {
+    const double* c = centres_.row(k).data();
+    double squared = 0.0;
+    for (int d = 0; d < d_count; ++d) {
+      const double diff = x[d] - c[d];
+      squared += diff * diff;
+    }
+    values[k] = std::exp(-0.5 * inverse_variance_ * squared);
+  }
+}
+
+void GaussianRbf::ValuesAndGradients(const double* x, double* values,
+                                     double* gradients) const {
+  const int d_count = dim();
+  for (int k = 0; k < size(); ++k) {
+    const double* c = centres_.row(k).data();
+    double squared = 0.0;
+    for (int d = 0; d < d_count; ++d) {
+      const double diff = x[d] - c[d];
+      squared += diff * diff;
+    }
+    const double value = std::exp(-0.5 * inverse_variance_ * squared);
+    values[k] = value;
+    double* g = gradients + static_cast<ptrdiff_t>(k) * d_count;
+    for (int d = 0; d < d_count; ++d) {
+      g[d] = -value * (x[d] - c[d]) * inverse_variance_;
+    }
+  }
+}
+
+}  // namespace nullspace

@@ -1,0 +1,36 @@
+// Checked reading of model-file fields: every accessor throws InputError
+// naming the file and the field when it is missing, of the wrong type, of the
+// wrong shape or not finite.
+#ifndef NULLSPACE_MODELS_JSON_FIELDS_H_
+#define NULLSPACE_MODELS_JSON_FIELDS_H_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "base/matrix.h"
+
+namespace nullspace {
+
+const nlohmann::json& JsonField(const nlohmann::json& object,
+                                const std::string& key,
+                                const std::string& path);
+double JsonNumber(const nlohmann::json& object, const std::string& key,
+                  const std::string& path);
+int64_t JsonInteger(const nlohmann::json& object, const std::string& key,
+                    const std::string& path);
+std::string JsonString(const nlohmann::json& object, const std::string& key,
+                       const std::string& path);
+// A matrix stored as an array of rows; `rows` / `cols` of -1 accept any.
+RowMatrix JsonMatrix(const nlohmann::json& object, const std::string& key,
+                     int64_t rows, int64_t cols, const std::string& path);
+// A vector stored as an array of numbers; `size` -1 accepts any.
+VectorXd JsonVector(const nlohmann::json& object, const std::string& key,
+                    int64_t size, const std::string& path);
+
+nlohmann::json MatrixToJson(const RowMatrix& m);
+nlohmann::json VectorToJson(const VectorXd& v);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_MODELS_JSON_FIELDS_H_

@@ -1,0 +1,48 @@
+// Model files: a self-describing JSON object written by `solve` and read by
+// `predict`, `evaluate` and the C++ library:
+//
+//   { "format": "nullspace-model", "version": 1, "method": "potential",
+//     "dim": 3, "projection": "known",
+//     "hyperparameters": { "centres": 120, "width": 0.4, ... },
+//     "training": { ... what solve reported ... },
+//     "model": { "type": "rbf_potential", ... } }
+//
+// `ReadModelFile` checks every field and throws InputError naming the file.
+#ifndef NULLSPACE_MODELS_MODEL_FILE_H_
+#define NULLSPACE_MODELS_MODEL_FILE_H_
+
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "models/policy_model.h"
+
+namespace nullspace {
+
+inline constexpr const char* kModelFormat = "nullspace-model";
+inline constexpr int kModelVersion = 1;
+
+struct ModelFile {
+  std::string method;      // potential | integrate | policy | euclid
+  std::string projection;  // known | unknown (as used in training)
+  std::shared_ptr<const PolicyModel> model;
+  nlohmann::json hyperparameters = nlohmann::json::object();
+  nlohmann::json training = nlohmann::json::object();
+
+  int dim() const { return model ? model->dim() : 0; }
+};
+
+nlohmann::json ModelFileToJson(const ModelFile& file);
+ModelFile ModelFileFromJson(const nlohmann::json& json,
+                            const std::string& path);
+
+// Writes atomically (temporary file, fsync, rename).
+void WriteModelFile(const std::string& path, const ModelFile& file);
+ModelFile ReadModelFile(const std::string& path);
+// Parses model-file text; `path` names it in errors.
+ModelFile ParseModelFile(const std::string& text, const std::string& path);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_MODELS_MODEL_FILE_H_

@@ -1,0 +1,350 @@
+#include "problems/problem_file.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "base/atomic_file.h"
+#include "base/error.h"
+
+namespace nullspace {
+namespace {
+
+template <typename Enum>
+struct EnumName {
+  Enum value;
+  const char* name;
+};
+
+const EnumName<Method> kMethods[] = {{Method::kPotential, "potential"},
+                                     {Method::kIntegrate, "integrate"},
+                                     {Method::kPolicy, "policy"},
+                                     {Method::kEuclid, "euclid"}};
+const EnumName<ProjectionMode> kProjections[] = {
+    {ProjectionMode::kAuto, "auto"},
+    {ProjectionMode::kKnown, "known"},
+    {ProjectionMode::kUnknown, "unknown"}};
+const EnumName<IntegrationRule> kRules[] = {
+    {IntegrationRule::kEuler, "euler"},
+    {IntegrationRule::kTrapezoid, "trapezoid"}};
+const EnumName<LossKind> kLosses[] = {{LossKind::kNone, "none"},
+                                      {LossKind::kHuber, "huber"},
+                                      {LossKind::kCauchy, "cauchy"}};
+const EnumName<ModelType> kModelTypes[] = {
+    {ModelType::kRbf, "rbf"}, {ModelType::kLocalLinear, "local_linear"}};
+const EnumName<LinearSolverKind> kLinearSolvers[] = {
+    {LinearSolverKind::kAuto, "auto"},
+    {LinearSolverKind::kDenseQr, "dense_qr"},
+    {LinearSolverKind::kDenseNormalCholesky, "dense_normal_cholesky"},
+    {LinearSolverKind::kSparseNormalCholesky, "sparse_normal_cholesky"},
+    {LinearSolverKind::kNormalEquations, "normal_equations"}};
+
+template <typename Enum, size_t N>
+const char* NameOf(const EnumName<Enum> (&table)[N], Enum value) {
+  for (const auto& entry : table) {
+    if (entry.value == value) return entry.name;
+  }
+  return "?";
+}
+
+template <typename Enum, size_t N>
+bool ValueOf(const EnumName<Enum> (&table)[N], const std::string& name,
+             Enum* value) {
+  for (const auto& entry : table) {
+    if (name == entry.name) {
+      *value = entry.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+template <typename Enum, size_t N>
+std::string Choices(const EnumName<Enum> (&table)[N]) {
+  std::string out;
+  for (size_t i = 0; i < N; ++i) {
+    if (i > 0) out += i + 1 == N ? " or " : ", ";
+    out += std::string("'") + table[i].name + "'";
+  }
+  return out;
+}
+
+// Reads one YAML node with error messages that name the key and place.
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& message) const {
+    const YAML::Mark mark = node.Mark();
+    ThrowInputError(path_, mark.line >= 0 ? mark.line + 1 : 0,
+                    mark.column >= 0 ? mark.column + 1 : 0,
+                    "'" + key + "' " + message);
+  }
+
+  std::string Scalar(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key, "must be a single value");
+    return node.Scalar();
+  }
+
+  bool IsAuto(const YAML::Node& node) const {
+    return node.IsScalar() && node.Scalar() == "auto";
+  }
+
+  double Number(const YAML::Node& node, const std::string& key,
+                double minimum, bool exclusive,
+                const std::string& what) const {
+    const std::string text = Scalar(node, key);
+    double value = 0.0;
+    size_t used = 0;
+    bool ok = !text.empty();
+    if (ok) {
+      try {
+        value = std::stod(text, &used);
+      } catch (...) {
+        ok = false;
+      }
+    }
+    if (!ok || used != text.size() || !std::isfinite(value) ||
+        (exclusive ? value <= minimum : value < minimum)) {
+      Fail(node, key, "must be " + what + ", not '" + text + "'");
+    }
+    return value;
+  }
+
+  int Integer(const YAML::Node& node, const std::string& key, int minimum,
+              const std::string& what) const {
+    const std::string text = Scalar(node, key);
+    long long value = 0;
+    size_t used = 0;
+    bool ok = !text.empty();
+    if (ok) {
+      try {
+        value = std::stoll(text, &used);
+      } catch (...) {
+        ok = false;
+      }
+    }
+    if (!ok || used != text.size() || value < minimum || value > 1000000000) {
+      Fail(node, key, "must be " + what + ", not '" + text + "'");
+    }
+    return static_cast<int>(value);
+  }
+
+  template <typename Enum, size_t N>
+  Enum Choice(const YAML::Node& node, const std::string& key,
+              const EnumName<Enum> (&table)[N]) const {
+    const std::string text = Scalar(node, key);
+    Enum value;
+    if (!ValueOf(table, text, &value)) {
+      Fail(node, key, "must be " + Choices(table) + ", not '" + text + "'");
+    }
+    return value;
+  }
+
+  // Calls `handlers[key]` for every key of the mapping `node`; unknown keys
+  // are errors.
+  void ForEachKey(
+      const YAML::Node& node, const std::string& section,
+      const std::map<std::string, std::function<void(const YAML::Node&)>>&
+          handlers) const {
+    if (!node.IsMap()) {
+      if (section.empty()) {
+        ThrowInputError(path_, "a problem file must be a mapping of keys "
+                               "(data:, method:, …)");
+      }
+      Fail(node, section, "must be a mapping of keys");
+    }
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) {
+        Fail(entry.first, section.empty() ? "<key>" : section,
+             "has a key that is not a plain name");
+      }
+      const std::string key = entry.first.Scalar();
+      const std::string full = section.empty() ? key : section + "." + key;
+      const auto handler = handlers.find(key);
+      if (handler == handlers.end()) {
+        std::string known;
+        for (const auto& h : handlers) known += (known.empty() ? "" : ", ") + h.first;
+        Fail(entry.first, full, "is not a known key (known here: " + known + ")");
+      }
+      if (!seen.insert(key).second) Fail(entry.first, full, "appears twice");
+      if (entry.second.IsNull()) Fail(entry.first, full, "has no value");
+      handler->second(entry.second);
+    }
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+std::string Resolve(const std::string& problem_path, const std::string& path) {
+  if (path.empty() || path.front() == '/') return path;
+  const size_t slash = problem_path.rfind('/');
+  if (slash == std::string::npos) return path;
+  return problem_path.substr(0, slash + 1) + path;
+}
+
+}  // namespace
+
+const char* ToString(Method v) { return NameOf(kMethods, v); }
+const char* ToString(ProjectionMode v) { return NameOf(kProjections, v); }
+const char* ToString(IntegrationRule v) { return NameOf(kRules, v); }
+const char* ToString(LossKind v) { return NameOf(kLosses, v); }
+const char* ToString(ModelType v) { return NameOf(kModelTypes, v); }
+const char* ToString(LinearSolverKind v) { return NameOf(kLinearSolvers, v); }
+bool FromString(const std::string& s, Method* v) { return ValueOf(kMethods, s, v); }
+bool FromString(const std::string& s, ProjectionMode* v) {
+  return ValueOf(kProjections, s, v);
+}
+bool FromString(const std::string& s, IntegrationRule* v) {
+  return ValueOf(kRules, s, v);
+}
+bool FromString(const std::string& s, LossKind* v) { return ValueOf(kLosses, s, v); }
+bool FromString(const std::string& s, ModelType* v) {
+  return ValueOf(kModelTypes, s, v);
+}
+bool FromString(const std::string& s, LinearSolverKind* v) {
+  return ValueOf(kLinearSolvers, s, v);
+}
+
+ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    ThrowInputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
+                    e.mark.column >= 0 ? e.mark.column + 1 : 0,
+                    "not valid YAML: " + e.msg);
+  }
+  const Reader in(path);
+  ProblemSpec spec;
+  spec.path = path;
+  bool has_data = false, has_method = false;
+  std::string output = "model.json";
+  try {
+    in.ForEachKey(
+        root, "",
+        {{"data",
+          [&](const YAML::Node& n) {
+            spec.data = in.Scalar(n, "data");
+            if (spec.data.empty()) in.Fail(n, "data", "must name a file");
+            has_data = true;
+          }},
+         {"method",
+          [&](const YAML::Node& n) {
+            spec.method = in.Choice(n, "method", kMethods);
+            has_method = true;
+          }},
+         {"projection",
+          [&](const YAML::Node& n) {
+            spec.projection = in.Choice(n, "projection", kProjections);
+          }},
+         {"integration",
+          [&](const YAML::Node& n) {
+            spec.integration = in.Choice(n, "integration", kRules);
+          }},
+         {"tolerance",
+          [&](const YAML::Node& n) {
+            spec.tolerance =
+                in.Number(n, "tolerance", 0.0, false, "a number >= 0");
+          }},
+         {"reconstructed",
+          [&](const YAML::Node& n) {
+            spec.reconstructed = in.Scalar(n, "reconstructed");
+            if (spec.reconstructed.empty()) {
+              in.Fail(n, "reconstructed", "must name a file");
+            }
+          }},
+         {"output",
+          [&](const YAML::Node& n) {
+            output = in.Scalar(n, "output");
+            if (output.empty()) in.Fail(n, "output", "must name a file");
+          }},
+         {"seed",
+          [&](const YAML::Node& n) {
+            spec.seed = static_cast<unsigned>(
+                in.Integer(n, "seed", 0, "an integer >= 0"));
+          }},
+         {"model",
+          [&](const YAML::Node& model) {
+            in.ForEachKey(
+                model, "model",
+                {{"type",
+                  [&](const YAML::Node& n) {
+                    spec.model.type = in.Choice(n, "model.type", kModelTypes);
+                  }},
+                 {"centres",
+                  [&](const YAML::Node& n) {
+                    if (!in.IsAuto(n)) {
+                      spec.model.centres = in.Integer(
+                          n, "model.centres", 1, "a count >= 1 or auto");
+                    }
+                  }},
+                 {"width",
+                  [&](const YAML::Node& n) {
+                    if (!in.IsAuto(n)) {
+                      spec.model.width = in.Number(
+                          n, "model.width", 0.0, true, "a length > 0 or auto");
+                    }
+                  }},
+                 {"regularization", [&](const YAML::Node& n) {
+                    if (!in.IsAuto(n)) {
+                      spec.model.regularization =
+                          in.Number(n, "model.regularization", 0.0, false,
+                                    "a weight >= 0 or auto");
+                    }
+                  }}});
+          }},
+         {"solver", [&](const YAML::Node& solver) {
+            in.ForEachKey(
+                solver, "solver",
+                {{"loss",
+                  [&](const YAML::Node& n) {
+                    spec.solver.loss = in.Choice(n, "solver.loss", kLosses);
+                  }},
+                 {"loss_scale",
+                  [&](const YAML::Node& n) {
+                    spec.solver.loss_scale = in.Number(
+                        n, "solver.loss_scale", 0.0, true, "a number > 0");
+                  }},
+                 {"max_iterations",
+                  [&](const YAML::Node& n) {
+                    spec.solver.max_iterations = in.Integer(
+                        n, "solver.max_iterations", 1, "an integer >= 1");
+                  }},
+                 {"threads",
+                  [&](const YAML::Node& n) {
+                    spec.solver.threads =
+                        in.Integer(n, "solver.threads", 0, "an integer >= 0");
+                  }},
+                 {"linear_solver", [&](const YAML::Node& n) {
+                    spec.solver.linear_solver =
+                        in.Choice(n, "solver.linear_solver", kLinearSolvers);
+                  }}});
+          }}});
+  } catch (const YAML::Exception& e) {
+    ThrowInputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
+                    e.mark.column >= 0 ? e.mark.column + 1 : 0,
+                    "not a valid problem file: " + e.msg);
+  }
+  if (!has_data) ThrowInputError(path, "the required key 'data' is missing");
+  if (!has_method) ThrowInputError(path, "the required key 'method' is missing");
+  spec.data = Resolve(path, spec.data);
+  spec.reconstructed = Resolve(path, spec.reconstructed);
+  spec.output = Resolve(path, output);
+  return spec;
+}
+
+ProblemSpec ReadProblemFile(const std::string& path) {
+  return ParseProblem(ReadWholeFile(path, size_t{16} << 20), path);
+}
+
+}  // namespace nullspace

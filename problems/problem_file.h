@@ -1,0 +1,83 @@
+// Problem files: one YAML file describes one learning problem
+// (docs/interface.md). `ReadProblemFile` validates every key: unknown keys,
+// wrong types and bad values are InputErrors that name the file, line, column
+// and key. Paths inside a problem file are relative to its folder and are
+// returned resolved.
+#ifndef NULLSPACE_PROBLEMS_PROBLEM_FILE_H_
+#define NULLSPACE_PROBLEMS_PROBLEM_FILE_H_
+
+#include <optional>
+#include <string>
+
+namespace nullspace {
+
+enum class Method { kPotential, kIntegrate, kPolicy, kEuclid };
+enum class ProjectionMode { kAuto, kKnown, kUnknown };
+enum class IntegrationRule { kEuler, kTrapezoid };
+enum class LossKind { kNone, kHuber, kCauchy };
+enum class ModelType { kRbf, kLocalLinear };
+// How the linear least-squares system is solved; kAuto picks by problem
+// shape and the choice is reported.
+enum class LinearSolverKind {
+  kAuto,
+  kDenseQr,               // Ceres DENSE_QR
+  kDenseNormalCholesky,   // Ceres DENSE_NORMAL_CHOLESKY
+  kSparseNormalCholesky,  // Ceres SPARSE_NORMAL_CHOLESKY (SuiteSparse)
+  kNormalEquations,       // accumulated normal equations, no Jacobian
+};
+
+const char* ToString(Method method);
+const char* ToString(ProjectionMode mode);
+const char* ToString(IntegrationRule rule);
+const char* ToString(LossKind loss);
+const char* ToString(ModelType type);
+const char* ToString(LinearSolverKind kind);
+// Each returns false for an unknown name.
+bool FromString(const std::string& name, Method* method);
+bool FromString(const std::string& name, ProjectionMode* mode);
+bool FromString(const std::string& name, IntegrationRule* rule);
+bool FromString(const std::string& name, LossKind* loss);
+bool FromString(const std::string& name, ModelType* type);
+bool FromString(const std::string& name, LinearSolverKind* kind);
+
+// The `model:` section. An empty optional means `auto`.
+struct ModelSpec {
+  ModelType type = ModelType::kRbf;
+  std::optional<int> centres;            // number of basis functions
+  std::optional<double> width;           // Gaussian σ, > 0
+  std::optional<double> regularization;  // ridge weight, >= 0
+};
+
+// The `solver:` section.
+struct SolverSpec {
+  LossKind loss = LossKind::kNone;
+  double loss_scale = 1.0;  // > 0, in units of the residual
+  int max_iterations = 100;
+  int threads = 0;  // 0: all cores
+  LinearSolverKind linear_solver = LinearSolverKind::kAuto;
+};
+
+struct ProblemSpec {
+  std::string path;  // the problem file itself
+  std::string data;  // resolved data path
+  Method method = Method::kPotential;
+  ProjectionMode projection = ProjectionMode::kAuto;
+  IntegrationRule integration = IntegrationRule::kTrapezoid;
+  double tolerance = 0.0;    // euclid: states this close are one point
+  std::string reconstructed;  // euclid: resolved path, empty for none
+  ModelSpec model;
+  SolverSpec solver;
+  std::string output;  // resolved path of the model file
+  unsigned seed = 1;   // k-means and validation splits
+};
+
+// Reads and validates a problem file. Throws InputError.
+ProblemSpec ReadProblemFile(const std::string& path);
+
+// Parses problem-file text; `path` is used for messages and to resolve
+// relative paths. Throws InputError.
+ProblemSpec ParseProblem(const std::string& text, const std::string& path);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_PROBLEMS_PROBLEM_FILE_H_

@@ -1,0 +1,44 @@
+#include "solvers/solve.h"
+
+#include "base/error.h"
+#include "solvers/method_solvers.h"
+
+namespace nullspace {
+
+DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
+  DatasetRequirements required;
+  required.u = true;
+  required.projection = spec.projection == ProjectionMode::kKnown;
+  required.traj = spec.method == Method::kIntegrate;
+  return required;
+}
+
+ProjectionMode ResolveProjection(const ProblemSpec& spec, const Dataset& data) {
+  if (spec.projection != ProjectionMode::kAuto) return spec.projection;
+  return data.has_projection() ? ProjectionMode::kKnown
+                               : ProjectionMode::kUnknown;
+}
+
+SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
+  data.Validate();
+  if (!data.has_u()) {
+    ThrowInputError(data.path, "no action columns u1…uD (needed for training)");
+  }
+  const ProjectionMode projection = ResolveProjection(spec, data);
+  if (projection == ProjectionMode::kKnown && !data.has_projection()) {
+    ThrowInputError(data.path, "'projection: known' needs the N columns");
+  }
+  switch (spec.method) {
+    case Method::kPotential:
+      return SolvePotential(spec, data, projection);
+    case Method::kIntegrate:
+      return SolveIntegrate(spec, data);
+    case Method::kPolicy:
+      return SolvePolicy(spec, data, projection);
+    case Method::kEuclid:
+      return SolveEuclid(spec, data);
+  }
+  ThrowInputError(spec.path, "unknown method");
+}
+
+}  // namespace nullspace

@@ -1,0 +1,40 @@
+// The entry point that turns a problem and its data into a model file: picks
+// the method's solver, runs it and returns the model with a readable report.
+//
+// Each method has its own solver file (potential_solver.h, …); this file only
+// dispatches, so the command-line app and embedding code share one path.
+#ifndef NULLSPACE_SOLVERS_SOLVE_H_
+#define NULLSPACE_SOLVERS_SOLVE_H_
+
+#include <string>
+
+#include "datasets/dataset.h"
+#include "models/model_file.h"
+#include "problems/problem_file.h"
+
+namespace nullspace {
+
+struct SolveResult {
+  ModelFile model;
+  std::string report;      // multi-line, human readable, printed by `solve`
+  bool converged = false;  // false: the solver stopped early (reported)
+  // euclid only: the per-point reconstruction, written to
+  // `ProblemSpec::reconstructed` when set (columns x…, a…, rank, count).
+  std::vector<std::string> reconstruction_columns;
+  RowMatrix reconstruction;
+};
+
+// What the data must contain for this problem (u; N when the projection is
+// known; traj for integrate).
+DatasetRequirements RequirementsFor(const ProblemSpec& spec);
+
+// Resolves `projection: auto` against the data: known when N is present.
+ProjectionMode ResolveProjection(const ProblemSpec& spec, const Dataset& data);
+
+// Runs the problem. Throws InputError when the data cannot determine the
+// model (named with the data file).
+SolveResult Solve(const ProblemSpec& spec, const Dataset& data);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_SOLVE_H_

@@ -1,0 +1,73 @@
+#include "tests/test_util.h"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace nullspace::testing {
+
+std::string TempDir() {
+  static const std::string dir = [] {
+    std::string pattern = "/tmp/nullspace_test.XXXXXX";
+    char* made = mkdtemp(pattern.data());
+    std::string path = made ? made : "/tmp";
+    static std::string to_remove;
+    to_remove = path;
+    std::atexit([] {
+      if (std::getenv("NULLSPACE_KEEP_TEST_FILES") == nullptr) {
+        std::system(("rm -rf '" + to_remove + "'").c_str());
+      }
+    });
+    return path;
+  }();
+  return dir;
+}
+
+std::string WriteTempFile(const std::string& name, const std::string& contents) {
+  const std::string path = TempDir() + "/" + name;
+  std::ofstream out(path, std::ios::binary);
+  out << contents;
+  return path;
+}
+
+bool FileExists(const std::string& path) {
+  struct stat info;
+  return stat(path.c_str(), &info) == 0;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+AppResult RunApp(const std::string& arguments) {
+  static int counter = 0;
+  const std::string stem = TempDir() + "/app." + std::to_string(getpid()) +
+                           "." + std::to_string(counter++);
+  const std::string command = std::string(NULLSPACE_APP) + " " + arguments +
+                              " > " + stem + ".out 2> " + stem + ".err";
+  const int raw = std::system(command.c_str());
+  AppResult result;
+  if (raw != -1 && WIFEXITED(raw)) {
+    result.status = WEXITSTATUS(raw);
+    // The shell reports a child killed by a signal as 128 + signal.
+    if (result.status > 128) {
+      result.signal = result.status - 128;
+      result.status = -1;
+    }
+  } else if (raw != -1 && WIFSIGNALED(raw)) {
+    result.signal = WTERMSIG(raw);
+  }
+  result.out = ReadFile(stem + ".out");
+  result.err = ReadFile(stem + ".err");
+  return result;
+}
+
+}  // namespace nullspace::testing
