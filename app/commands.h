@@ -14,7 +14,9 @@ struct Command {
   const char* name;
   const char* summary;
   const char* usage;  // full --help text
-  // Source files whose gflags belong to this command (besides main.cc).
+  // Shared flags (defined in main.cc) that this command takes.
+  std::vector<std::string> shared_flags;
+  // Source files all of whose gflags belong to this command.
   std::vector<std::string> flag_files;
   int (*run)(const std::vector<std::string>& positional);
 };

@@ -40,13 +40,14 @@ const char kMainUsage[] =
 
 std::vector<Command> Commands() {
   return {
-      {"solve", "learn a model from a problem file", kSolveUsage, {}, RunSolve},
+      {"solve", "learn a model from a problem file", kSolveUsage,
+       {"output", "threads"}, {}, RunSolve},
       {"predict", "evaluate a model at the states of a CSV file", kPredictUsage,
-       {}, RunPredict},
+       {"model", "input", "output"}, {}, RunPredict},
       {"evaluate", "print nUPE, nCPE and the potential error on test data",
-       kEvaluateUsage, {}, RunEvaluate},
+       kEvaluateUsage, {"model", "data"}, {}, RunEvaluate},
       {"generate", "simulate constrained demonstrations (arms, toy data)",
-       kGenerateUsage, {"app/generate_command.cc"}, RunGenerate},
+       kGenerateUsage, {"output"}, {"app/generate_command.cc"}, RunGenerate},
   };
 }
 
@@ -86,7 +87,11 @@ std::vector<std::string> CheckArguments(const Command& command, int argc,
       known = gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) &&
               info.type == "bool";
     }
-    bool ours = known && EndsWith(info.filename, "app/main.cc");
+    bool ours = false;
+    for (const std::string& shared : command.shared_flags) {
+      ours = ours || (known && info.name == shared &&
+                      EndsWith(info.filename, "app/main.cc"));
+    }
     for (const std::string& file : command.flag_files) {
       ours = ours || (known && EndsWith(info.filename, file));
     }
