@@ -62,6 +62,15 @@ set_target_properties(nullspace_app PROPERTIES OUTPUT_NAME nullspace)
 target_link_libraries(nullspace_app PRIVATE nullspace gflags glog::glog)
 target_compile_options(nullspace_app PRIVATE -Wall -Wextra)
 
+# Examples of embedding the library: each examples/*.cc is one program
+# (examples/consumer/ is a separate outside project, not built here).
+file(GLOB EXAMPLE_SOURCES CONFIGURE_DEPENDS examples/*.cc)
+foreach(src ${EXAMPLE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE nullspace)
+endforeach()
+
 if(NULLSPACE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
