@@ -25,11 +25,13 @@ int RunSolve(const std::vector<std::string>& positional);
 int RunPredict(const std::vector<std::string>& positional);
 int RunEvaluate(const std::vector<std::string>& positional);
 int RunGenerate(const std::vector<std::string>& positional);
+int RunSimulate(const std::vector<std::string>& positional);
 
 extern const char kSolveUsage[];
 extern const char kPredictUsage[];
 extern const char kEvaluateUsage[];
 extern const char kGenerateUsage[];
+extern const char kSimulateUsage[];
 
 }  // namespace nullspace
 

@@ -34,6 +34,7 @@ const char kMainUsage[] =
     "  nullspace predict --model MODEL.json --input POINTS.csv --output OUT.csv\n"
     "  nullspace evaluate --model MODEL.json --data TEST.csv\n"
     "  nullspace generate [PRESET] --output DATA.csv [flags]\n"
+    "  nullspace simulate --model MODEL.json --output DIR [flags]\n"
     "  nullspace --help | nullspace COMMAND --help\n"
     "\n"
     "commands:\n";
@@ -48,6 +49,9 @@ std::vector<Command> Commands() {
        kEvaluateUsage, {"model", "data"}, {}, RunEvaluate},
       {"generate", "simulate constrained demonstrations (arms, toy data)",
        kGenerateUsage, {"output"}, {"app/generate_command.cc"}, RunGenerate},
+      {"simulate", "replay a learnt policy on the arm and compare it with the "
+       "true one", kSimulateUsage, {"model", "output"},
+       {"app/simulate_command.cc"}, RunSimulate},
   };
 }
 
