@@ -1,0 +1,77 @@
+#include "datasets/null_space_projection.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+namespace nullspace {
+
+void NullSpaceProjection::Compute(const Eigen::MatrixXd& jacobian,
+                                  double tolerance) {
+  Finish(jacobian, nullptr, nullptr, tolerance);
+}
+
+void NullSpaceProjection::ComputeWeighted(const Eigen::MatrixXd& jacobian,
+                                          const Eigen::MatrixXd& weight,
+                                          double tolerance) {
+  const int n = static_cast<int>(jacobian.cols());
+  CHECK_EQ(weight.rows(), n);
+  CHECK_EQ(weight.cols(), n);
+  // W = L Lᵀ, so W⁻¹ = L⁻ᵀ L⁻¹: G = L⁻ᵀ, G⁻¹ = Lᵀ.
+  const Eigen::LLT<Eigen::MatrixXd> llt(weight);
+  CHECK(llt.info() == Eigen::Success) << "W is not positive definite";
+  const Eigen::MatrixXd factor_inverse = llt.matrixU();  // Lᵀ
+  const Eigen::MatrixXd factor =
+      llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));  // L⁻ᵀ
+  ComputeWithFactor(jacobian, factor, factor_inverse, tolerance);
+}
+
+void NullSpaceProjection::ComputeWithFactor(
+    const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& factor,
+    const Eigen::MatrixXd& factor_inverse, double tolerance) {
+  const int n = static_cast<int>(jacobian.cols());
+  CHECK_EQ(factor.rows(), n);
+  CHECK_EQ(factor.cols(), n);
+  CHECK_EQ(factor_inverse.rows(), n);
+  CHECK_EQ(factor_inverse.cols(), n);
+  Finish(jacobian * factor, &factor, &factor_inverse, tolerance);
+}
+
+void NullSpaceProjection::Finish(const Eigen::MatrixXd& scaled,
+                                 const Eigen::MatrixXd* factor,
+                                 const Eigen::MatrixXd* factor_inverse,
+                                 double tolerance) {
+  const int k = static_cast<int>(scaled.rows());
+  const int n = static_cast<int>(scaled.cols());
+  rank_ = 0;
+  pseudo_inverse_.setZero(n, k);
+  if (k == 0) {
+    projection_.setIdentity(n, n);
+    return;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
+      scaled, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& sigma = svd.singularValues();
+  const double threshold = tolerance * (sigma.size() > 0 ? sigma[0] : 0.0);
+  while (rank_ < sigma.size() && sigma[rank_] > threshold && sigma[rank_] > 0) {
+    ++rank_;
+  }
+  const auto v = svd.matrixV().leftCols(rank_);
+  const auto u = svd.matrixU().leftCols(rank_);
+  // Row-space projector of J̃, symmetric by construction.
+  Eigen::MatrixXd row_space = v * v.transpose();
+  row_space = 0.5 * (row_space + row_space.transpose()).eval();
+  Eigen::MatrixXd scaled_pinv =
+      v * sigma.head(rank_).cwiseInverse().asDiagonal() * u.transpose();
+  if (factor == nullptr) {
+    projection_ = Eigen::MatrixXd::Identity(n, n) - row_space;
+    pseudo_inverse_ = scaled_pinv;
+  } else {
+    projection_ = Eigen::MatrixXd::Identity(n, n) -
+                  (*factor) * row_space * (*factor_inverse);
+    pseudo_inverse_ = (*factor) * scaled_pinv;
+  }
+}
+
+}  // namespace nullspace

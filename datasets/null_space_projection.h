@@ -1,0 +1,65 @@
+// The W-weighted pseudo-inverse J⁺ = W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹ and the null-space
+// projection N = I − J⁺J (seed eq. 3), computed rank-revealingly.
+//
+// A task Jacobian may be rank deficient (the elbow of a three-link arm,
+// every arm at a singularity, a constraint with redundant rows), where
+// (JW⁻¹Jᵀ)⁻¹ does not exist. With W⁻¹ = G Gᵀ and J̃ = J G the weighted
+// pseudo-inverse is J⁺ = G J̃⁺ and N = I − G V_r V_rᵀ G⁻¹, where J̃ = U Σ Vᵀ
+// and V_r holds the right singular vectors of the r singular values above
+// `tolerance`·σ_max. This equals the formula above whenever JW⁻¹Jᵀ is
+// invertible, and otherwise is still the projection onto the null space
+// along the W⁻¹-range of Jᵀ: J N = 0 (up to the discarded σ) and N² = N.
+// With W = I, N is the orthogonal (symmetric) projection; with W ≠ I it is
+// oblique and not symmetric (results that assume NᵀN = N, such as Euclid
+// reconstruction, need W = I).
+//
+//   NullSpaceProjection p;
+//   p.Compute(J);            // W = I
+//   p.ComputeWeighted(J, W); // any symmetric positive definite W
+//   Eigen::VectorXd u_null = p.projection() * a;
+//   Eigen::VectorXd u_task = p.pseudo_inverse() * rdot;
+//
+// Invariant after Compute*: projection() is n×n, pseudo_inverse() is n×k,
+// rank() ≤ min(k, n); a J with no rows gives N = I and rank 0.
+#ifndef NULLSPACE_DATASETS_NULL_SPACE_PROJECTION_H_
+#define NULLSPACE_DATASETS_NULL_SPACE_PROJECTION_H_
+
+#include <Eigen/Core>
+
+namespace nullspace {
+
+class NullSpaceProjection {
+ public:
+  // Relative singular-value threshold below which J's directions count as
+  // absent.
+  static constexpr double kDefaultTolerance = 1e-10;
+
+  // W = I.
+  void Compute(const Eigen::MatrixXd& jacobian,
+               double tolerance = kDefaultTolerance);
+  // W symmetric positive definite (CHECK-fails otherwise: programmer error).
+  void ComputeWeighted(const Eigen::MatrixXd& jacobian,
+                       const Eigen::MatrixXd& weight,
+                       double tolerance = kDefaultTolerance);
+  // W⁻¹ = G Gᵀ given by G and G⁻¹ (e.g. G = M for RAC's W = M⁻²).
+  void ComputeWithFactor(const Eigen::MatrixXd& jacobian,
+                         const Eigen::MatrixXd& factor,
+                         const Eigen::MatrixXd& factor_inverse,
+                         double tolerance = kDefaultTolerance);
+
+  const Eigen::MatrixXd& projection() const { return projection_; }
+  const Eigen::MatrixXd& pseudo_inverse() const { return pseudo_inverse_; }
+  int rank() const { return rank_; }
+
+ private:
+  void Finish(const Eigen::MatrixXd& scaled, const Eigen::MatrixXd* factor,
+              const Eigen::MatrixXd* factor_inverse, double tolerance);
+
+  Eigen::MatrixXd projection_;
+  Eigen::MatrixXd pseudo_inverse_;
+  int rank_ = 0;
+};
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_DATASETS_NULL_SPACE_PROJECTION_H_
