@@ -5,6 +5,7 @@
 // prints how far the joint trajectories differ and whether the task was
 // met, and writes the trajectories and a grid of φ and a for the plots
 // (scripts/plot.py).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,9 +68,12 @@ const char kSimulateUsage[] =
     "  TASK_final_joint_difference  at the end of the motion\n"
     "  TASK_max_task_error_true     largest hand error, true policy (m)\n"
     "  TASK_max_task_error_learnt   largest hand error, learnt policy (m)\n"
+    "  TASK_policy_effect_rms/_max  the same for q_true vs no null-space\n"
+    "                               policy (a = 0): what the policy changes\n"
     "  TASK_task_met                1 when both are below --task_tolerance\n"
     "and writes into DIR (created when missing):\n"
-    "  rmrc.csv, force.csv  both replays (column policy: 0 true, 1 learnt):\n"
+    "  rmrc.csv, force.csv  the replays (column policy: 0 true, 1 learnt,\n"
+    "                       2 no null-space policy):\n"
     "                       t, q, qdot, joint points px0,py0..px3,py3,\n"
     "                       target_x, target_y, task_error, na1..na3 (N a)\n"
     "  grid.csv             a q1-q2 grid (q3 fixed at the middle of the\n"
@@ -238,6 +242,13 @@ int RunSimulate(const std::vector<std::string>& positional) {
       },
       learnt_potential, "learnt " + learnt_model->type());
 
+  // The reference: the same task with no null-space motion (a = 0), which
+  // shows how much the policy changes the motion at all.
+  const int dim = arm.links();
+  const FunctionPolicy no_policy(
+      dim, [dim](const double*, double* a) { std::fill(a, a + dim, 0.0); },
+      {}, "no null-space policy");
+
   ReplayOptions options;
   const std::vector<double> start = ParseList("start", FLAGS_start, 3);
   options.start = Eigen::Map<const Eigen::VectorXd>(start.data(), 3);
@@ -249,7 +260,7 @@ int RunSimulate(const std::vector<std::string>& positional) {
 
   // Everything is computed before any file is written (no partial output).
   Progress progress("simulate",
-                    static_cast<int64_t>(tasks.size()) * 2 *
+                    static_cast<int64_t>(tasks.size()) * 3 *
                         (FLAGS_time_step > 0 && FLAGS_duration > 0
                              ? ReplaySteps(options)
                              : 0),
@@ -257,8 +268,8 @@ int RunSimulate(const std::vector<std::string>& positional) {
   options.on_step = [&progress] { progress.Advance(); };
   struct Run {
     std::string task;
-    ReplayTrajectory truth, learnt;
-    ReplayComparison comparison;
+    ReplayTrajectory truth, learnt, none;
+    ReplayComparison comparison, effect;
   };
   std::vector<Run> runs;
   for (const std::string& task : tasks) {
@@ -271,7 +282,9 @@ int RunSimulate(const std::vector<std::string>& positional) {
     } catch (const InputError& e) {
       ThrowInputError(FLAGS_model, std::string("the learnt policy: ") + e.what());
     }
+    run.none = replay(arm, no_policy, options);
     run.comparison = CompareReplays(run.truth, run.learnt);
+    run.effect = CompareReplays(run.truth, run.none);
     runs.push_back(std::move(run));
   }
   progress.Finish();
@@ -284,10 +297,11 @@ int RunSimulate(const std::vector<std::string>& positional) {
   const std::string dir = FLAGS_output + "/";
   const std::vector<std::string> columns = ReplayColumns(arm.links());
   for (const Run& run : runs) {
-    RowMatrix rows(run.truth.t.size() + run.learnt.t.size(),
-                   static_cast<Eigen::Index>(columns.size()));
-    rows.topRows(run.truth.t.size()) = ReplayRows(run.truth, 0);
-    rows.bottomRows(run.learnt.t.size()) = ReplayRows(run.learnt, 1);
+    const Eigen::Index length = run.truth.t.size();
+    RowMatrix rows(3 * length, static_cast<Eigen::Index>(columns.size()));
+    rows.middleRows(0, length) = ReplayRows(run.truth, 0);
+    rows.middleRows(length, length) = ReplayRows(run.learnt, 1);
+    rows.middleRows(2 * length, length) = ReplayRows(run.none, 2);
     WriteCsv(dir + run.task + ".csv", columns, rows);
   }
   if (FLAGS_grid_points > 0) {
@@ -308,6 +322,10 @@ int RunSimulate(const std::vector<std::string>& positional) {
                 c.final_joint_difference);
     std::printf("%s_max_task_error_true %.6e\n", t, c.max_task_error_truth);
     std::printf("%s_max_task_error_learnt %.6e\n", t, c.max_task_error_learnt);
+    std::printf("%s_policy_effect_rms %.6e\n", t,
+                run.effect.rms_joint_difference);
+    std::printf("%s_policy_effect_max %.6e\n", t,
+                run.effect.max_joint_difference);
     std::printf("%s_task_met %d\n", t,
                 c.max_task_error_truth <= FLAGS_task_tolerance &&
                     c.max_task_error_learnt <= FLAGS_task_tolerance);
