@@ -401,7 +401,8 @@ def save(fig, path, dpi):
     try:  # a 256-colour palette keeps the files small (docs/images/)
         from PIL import Image
         with Image.open(path) as image:
-            small = image.convert("RGB").quantize(colors=256)
+            small = image.convert("RGB").quantize(
+                colors=256, method=Image.Quantize.FASTOCTREE)
         small.save(path, optimize=True)
     except ImportError:
         pass
