@@ -5,10 +5,6 @@
 
 namespace nullspace {
 
-SolveResult SolvePotential(const ProblemSpec& spec, const Dataset&,
-                           ProjectionMode) {
-  ThrowInputError(spec.path, "method 'potential' is not available yet");
-}
 SolveResult SolveIntegrate(const ProblemSpec& spec, const Dataset&) {
   ThrowInputError(spec.path, "method 'integrate' is not available yet");
 }

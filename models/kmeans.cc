@@ -1,0 +1,152 @@
+#include "models/kmeans.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <vector>
+
+namespace nullspace {
+namespace {
+
+double SquaredDistance(const double* a, const double* b, int dim) {
+  double s = 0.0;
+  for (int d = 0; d < dim; ++d) {
+    const double diff = a[d] - b[d];
+    s += diff * diff;
+  }
+  return s;
+}
+
+}  // namespace
+
+RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
+                        const KMeansOptions& options) {
+  CHECK_GE(all_points.rows(), 1);
+  CHECK_GE(count, 1);
+  std::mt19937_64 rng(options.seed);
+  const int dim = static_cast<int>(all_points.cols());
+
+  // A fixed random subset bounds the cost.
+  RowMatrix subset;
+  const RowMatrix* points_ptr = &all_points;
+  if (options.max_points > 0 && all_points.rows() > options.max_points) {
+    std::vector<int64_t> order(all_points.rows());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    order.resize(options.max_points);
+    std::sort(order.begin(), order.end());
+    subset.resize(options.max_points, dim);
+    for (int64_t i = 0; i < options.max_points; ++i) {
+      subset.row(i) = all_points.row(order[i]);
+    }
+    points_ptr = &subset;
+  }
+  const RowMatrix& points = *points_ptr;
+  const int64_t n = points.rows();
+
+  // k-means++ seeding.
+  std::vector<int64_t> chosen;
+  chosen.reserve(count);
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  std::uniform_int_distribution<int64_t> first(0, n - 1);
+  chosen.push_back(first(rng));
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  while (static_cast<int>(chosen.size()) < count) {
+    const double* c = points.row(chosen.back()).data();
+    double total = 0.0;
+    for (int64_t i = 0; i < n; ++i) {
+      nearest[i] =
+          std::min(nearest[i], SquaredDistance(points.row(i).data(), c, dim));
+      total += nearest[i];
+    }
+    if (!(total > 0.0)) break;  // every point coincides with a centre
+    double target = uniform(rng) * total;
+    int64_t pick = -1;
+    for (int64_t i = 0; i < n; ++i) {
+      if (nearest[i] <= 0.0) continue;
+      pick = i;
+      target -= nearest[i];
+      if (target <= 0.0) break;
+    }
+    CHECK_GE(pick, 0);
+    chosen.push_back(pick);
+  }
+  const int k = static_cast<int>(chosen.size());
+  RowMatrix centres(k, dim);
+  for (int j = 0; j < k; ++j) centres.row(j) = points.row(chosen[j]);
+
+  // Lloyd iterations.
+  std::vector<int> assignment(n, -1);
+  RowMatrix sums(k, dim);
+  std::vector<int64_t> sizes(k);
+  for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    bool changed = false;
+    for (int64_t i = 0; i < n; ++i) {
+      const double* p = points.row(i).data();
+      int best = 0;
+      double best_distance = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < k; ++j) {
+        const double s = SquaredDistance(p, centres.row(j).data(), dim);
+        if (s < best_distance) {
+          best_distance = s;
+          best = j;
+        }
+      }
+      if (assignment[i] != best) {
+        assignment[i] = best;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+    sums.setZero();
+    std::fill(sizes.begin(), sizes.end(), 0);
+    for (int64_t i = 0; i < n; ++i) {
+      sums.row(assignment[i]) += points.row(i);
+      ++sizes[assignment[i]];
+    }
+    for (int j = 0; j < k; ++j) {
+      // An empty cluster keeps its centre (a data point, distinct).
+      if (sizes[j] > 0)
+        centres.row(j) = sums.row(j) / static_cast<double>(sizes[j]);
+    }
+  }
+  return centres;
+}
+
+int AutoCentreCount(int64_t equations, int dim) {
+  const int64_t cap = std::min<int64_t>(60 * static_cast<int64_t>(dim), 500);
+  const int64_t by_data = equations / 8;
+  return static_cast<int>(std::max<int64_t>(1, std::min(cap, by_data)));
+}
+
+double MeanNearestCentreDistance(const RowMatrix& centres,
+                                 const RowMatrix& points) {
+  const int k = static_cast<int>(centres.rows());
+  const int dim = static_cast<int>(centres.cols());
+  if (k == 1) {
+    double s = 0.0;
+    for (int64_t i = 0; i < points.rows(); ++i) {
+      s += SquaredDistance(points.row(i).data(), centres.row(0).data(), dim);
+    }
+    const double rms = points.rows() > 0 ? std::sqrt(s / points.rows()) : 0.0;
+    return rms > 0.0 ? rms : 1.0;
+  }
+  double total = 0.0;
+  for (int j = 0; j < k; ++j) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < k; ++i) {
+      if (i == j) continue;
+      best = std::min(best, SquaredDistance(centres.row(i).data(),
+                                            centres.row(j).data(), dim));
+    }
+    total += std::sqrt(best);
+  }
+  const double mean = total / k;
+  return mean > 0.0 ? mean : 1.0;
+}
+
+}  // namespace nullspace

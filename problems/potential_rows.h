@@ -1,0 +1,79 @@
+// The projected-gradient residuals of a Gaussian RBF potential
+// φ(x) = Σ_k w_k ψ_k(x), as LinearRows (problems/linear_rows.h) over the
+// weights w. With G(x) the K×D matrix of basis gradients, ∇φ(x) = G(x)ᵀ w.
+//
+// - KnownProjectionRows: the projection N_n of every sample is known;
+//   residual N_n ∇φ(x_n) − u_n, D rows per sample. Holds for any
+//   projection, orthogonal or not.
+// - UnknownProjectionRows: N_n unknown; residual û_nᵀ ∇φ(x_n) − ‖u_n‖ with
+//   û_n = u_n/‖u_n‖, one row per sample. This assumes orthogonal
+//   projections (N symmetric): then û_nᵀa = aᵀN_n a/‖N_n a‖ = ‖u_n‖ for
+//   the true a. Samples with u_n = 0 carry no direction and are left out
+//   (see SamplesWithAction).
+//
+// As Ceres cost functions: LinearRowsCost (problems/linear_rows_cost.h) over
+// these rows, with the analytic Jacobian B_n.
+//
+// The data set and basis are held by pointer and must outlive the rows.
+#ifndef NULLSPACE_PROBLEMS_POTENTIAL_ROWS_H_
+#define NULLSPACE_PROBLEMS_POTENTIAL_ROWS_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "datasets/dataset.h"
+#include "models/gaussian_rbf.h"
+#include "problems/linear_rows.h"
+
+namespace nullspace {
+
+class KnownProjectionRows : public LinearRows {
+ public:
+  // Requires data->has_u(), data->has_projection() and matching dimensions
+  // (CHECKed). `samples` selects rows of `data`; empty means all.
+  KnownProjectionRows(const GaussianRbf* basis, const Dataset* data,
+                      std::vector<int64_t> samples = {});
+
+  int num_parameters() const override { return basis_->size(); }
+  int64_t num_samples() const override;
+  int max_rows() const override { return data_->dim; }
+  int NumRows(int64_t) const override { return data_->dim; }
+  void Rows(int64_t n, double* jacobian, double* target) const override;
+
+ private:
+  int64_t Sample(int64_t n) const { return samples_.empty() ? n : samples_[n]; }
+  const GaussianRbf* basis_;
+  const Dataset* data_;
+  std::vector<int64_t> samples_;
+};
+
+class UnknownProjectionRows : public LinearRows {
+ public:
+  // `samples`: rows of `data` with u_n ≠ 0 (SamplesWithAction). Requires
+  // data->has_u() and matching dimensions (CHECKed).
+  UnknownProjectionRows(const GaussianRbf* basis, const Dataset* data,
+                        std::vector<int64_t> samples);
+
+  int num_parameters() const override { return basis_->size(); }
+  int64_t num_samples() const override {
+    return static_cast<int64_t>(samples_.size());
+  }
+  int max_rows() const override { return 1; }
+  int NumRows(int64_t) const override { return 1; }
+  void Rows(int64_t n, double* jacobian, double* target) const override;
+
+ private:
+  const GaussianRbf* basis_;
+  const Dataset* data_;
+  std::vector<int64_t> samples_;
+};
+
+// The samples whose action carries a direction: ‖u_n‖ > 10⁻¹²·max_m ‖u_m‖.
+// `*left_out` (optional) receives the number of the others. Throws
+// InputError naming data.path when every u_n is zero.
+std::vector<int64_t> SamplesWithAction(const Dataset& data,
+                                       int64_t* left_out = nullptr);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_PROBLEMS_POTENTIAL_ROWS_H_

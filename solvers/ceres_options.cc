@@ -1,0 +1,100 @@
+#include "solvers/ceres_options.h"
+
+#include <cstdio>
+
+#include "solvers/linear_least_squares.h"
+
+namespace nullspace {
+
+ceres::LinearSolverType ChooseLinearSolver(LinearSolverKind kind,
+                                           const ProblemShape& shape) {
+  switch (kind) {
+    case LinearSolverKind::kDenseQr:
+      return ceres::DENSE_QR;
+    case LinearSolverKind::kDenseNormalCholesky:
+      return ceres::DENSE_NORMAL_CHOLESKY;
+    case LinearSolverKind::kSparseNormalCholesky:
+      return ceres::SPARSE_NORMAL_CHOLESKY;
+    case LinearSolverKind::kNormalEquations:
+      return shape.block_sparse ? ceres::SPARSE_NORMAL_CHOLESKY
+                                : ceres::DENSE_NORMAL_CHOLESKY;
+    case LinearSolverKind::kAuto:
+      break;
+  }
+  if (shape.block_sparse) return ceres::SPARSE_NORMAL_CHOLESKY;
+  const double flops = static_cast<double>(shape.residuals) *
+                       static_cast<double>(shape.parameters) *
+                       static_cast<double>(shape.parameters);
+  return flops < 2e9 ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+}
+
+ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
+                                         const ProblemShape& shape) {
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ChooseLinearSolver(spec.linear_solver, shape);
+  options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  // A huge trust region makes the first LM step the Gauss–Newton step: a
+  // linear problem is solved in one iteration.
+  options.initial_trust_region_radius = 1e16;
+  options.max_trust_region_radius = 1e32;
+  options.max_num_iterations = spec.max_iterations;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-16;
+  options.parameter_tolerance = 1e-14;
+  options.num_threads = ResolveThreadCount(spec.threads);
+  options.minimizer_progress_to_stdout = false;
+  options.logging_type = ceres::SILENT;
+  return options;
+}
+
+ceres::LossFunction* MakeLoss(const SolverSpec& spec) {
+  switch (spec.loss) {
+    case LossKind::kNone:
+      return nullptr;
+    case LossKind::kHuber:
+      return new ceres::HuberLoss(spec.loss_scale);
+    case LossKind::kCauchy:
+      return new ceres::CauchyLoss(spec.loss_scale);
+  }
+  return nullptr;
+}
+
+bool Converged(const ceres::Solver::Summary& summary) {
+  return summary.termination_type == ceres::CONVERGENCE &&
+         summary.IsSolutionUsable();
+}
+
+std::string DescribeSummary(const ceres::Solver::Summary& summary) {
+  char line[512];
+  std::string out;
+  std::snprintf(line, sizeof(line), "ceres: %s after %d iterations (%s)\n",
+                ceres::TerminationTypeToString(summary.termination_type),
+                static_cast<int>(summary.iterations.size()) > 0
+                    ? static_cast<int>(summary.iterations.size()) - 1
+                    : 0,
+                summary.message.c_str());
+  out += line;
+  std::snprintf(line, sizeof(line),
+                "ceres: cost %.6e -> %.6e, %d residual blocks, %d residuals, "
+                "%d parameters\n",
+                summary.initial_cost, summary.final_cost,
+                summary.num_residual_blocks, summary.num_residuals,
+                summary.num_parameters);
+  out += line;
+  std::snprintf(
+      line, sizeof(line), "ceres: linear solver %s, %d threads, %.3f s\n",
+      ceres::LinearSolverTypeToString(summary.linear_solver_type_used),
+      summary.num_threads_used, summary.total_time_in_seconds);
+  out += line;
+  if (!Converged(summary)) {
+    out +=
+        "WARNING: the solver did not converge (" +
+        std::string(ceres::TerminationTypeToString(summary.termination_type)) +
+        "): the model is the last iterate and may be inaccurate\n";
+  }
+  return out;
+}
+
+}  // namespace nullspace

@@ -1,0 +1,66 @@
+// The one place that turns a problem file's `solver:` section (SolverSpec,
+// problems/problem_file.h) into Ceres settings, and Ceres' summary back into
+// the toolkit's report.
+//
+//   ProblemShape shape{residuals, parameters, /*block_sparse=*/false};
+//   ceres::Solver::Options options = MakeSolverOptions(spec.solver, shape);
+//   std::unique_ptr<ceres::LossFunction> loss = MakeLoss(spec.solver);
+//   ceres::Solve(options, &problem, &summary);
+//   bool converged = Converged(summary);
+//   report += DescribeSummary(summary);
+//
+// Linear solver for `linear_solver: auto`: dense problems (one weight block)
+// use DENSE_QR while the Jacobian is small (rows·P² below ~2·10⁹ flops) and
+// DENSE_NORMAL_CHOLESKY above; block-sparse problems (integrate: one offset
+// per trajectory) use SPARSE_NORMAL_CHOLESKY (SuiteSparse). The settings are
+// tuned for problems that are linear in the parameters: Levenberg–Marquardt
+// with a huge initial trust region, so the first step is the Gauss–Newton
+// step and plain least squares converges in one or two iterations; a robust
+// loss makes the iterations a reweighted least squares.
+#ifndef NULLSPACE_SOLVERS_CERES_OPTIONS_H_
+#define NULLSPACE_SOLVERS_CERES_OPTIONS_H_
+
+#include <ceres/loss_function.h>
+#include <ceres/solver.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "problems/problem_file.h"
+
+namespace nullspace {
+
+// What the linear-solver choice depends on.
+struct ProblemShape {
+  int64_t residuals = 0;      // scalar residuals
+  int64_t parameters = 0;     // total parameters
+  bool block_sparse = false;  // many small parameter blocks (integrate)
+};
+
+// The Ceres linear solver that `kind` (or, for kAuto, `shape`) selects.
+// kNormalEquations has no Ceres counterpart and maps to
+// DENSE_NORMAL_CHOLESKY (or SPARSE_NORMAL_CHOLESKY when block sparse).
+ceres::LinearSolverType ChooseLinearSolver(LinearSolverKind kind,
+                                           const ProblemShape& shape);
+
+// Solver options: linear solver as above, iterations = max_iterations,
+// threads resolved (0: all cores), tight tolerances, no console output.
+ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
+                                         const ProblemShape& shape);
+
+// The loss: null for `none`, HuberLoss / CauchyLoss with `loss_scale`
+// otherwise. Ownership goes to the caller (or to a ceres::Problem).
+ceres::LossFunction* MakeLoss(const SolverSpec& spec);
+
+// True when Ceres reports CONVERGENCE (a usable solution that met a
+// tolerance). NO_CONVERGENCE (iteration limit) and FAILURE are not.
+bool Converged(const ceres::Solver::Summary& summary);
+
+// A few readable lines: termination, iterations, cost before/after, time,
+// linear solver and threads; a "WARNING: ..." line when not converged.
+std::string DescribeSummary(const ceres::Solver::Summary& summary);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_CERES_OPTIONS_H_

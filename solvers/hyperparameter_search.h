@@ -1,0 +1,97 @@
+// Held-out validation of the Gaussian width σ and the ridge weight λ of a
+// linear-in-the-weights radial-basis fit, on the fast normal-equations path
+// (solvers/linear_least_squares.h).
+//
+// The caller supplies the problem as a function of the width (the basis
+// changes with σ, the samples and residual do not) and a length scale of the
+// data, normally the mean nearest-centre distance (models/kmeans.h). Widths
+// are tried at `width_factors` × length scale; for each, the training and
+// held-out normal equations are accumulated in one pass and every ridge
+// candidate — `ridge_factors` × the mean diagonal of the training normal
+// matrix per row, tr(BᵀB)/(P·R), so the grid follows the data's scale — is
+// solved by Cholesky and scored on the held-out samples with the same
+// residual as training: relative error Σ‖B w − y‖² / Σ‖y‖². The lowest
+// wins; on ties the larger ridge. The split is a fixed-seed random subset of
+// the samples (for trajectory problems the samples are trajectories).
+//
+//   HyperparameterChoice choice = SearchHyperparameters(
+//       rows_for_width, length_scale, spec.model.width,
+//       spec.model.regularization, options);
+//   report += choice.Describe();
+//
+// Values fixed by the problem file (non-empty optionals) are not searched.
+#ifndef NULLSPACE_SOLVERS_HYPERPARAMETER_SEARCH_H_
+#define NULLSPACE_SOLVERS_HYPERPARAMETER_SEARCH_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "problems/linear_rows.h"
+
+namespace nullspace {
+
+struct HyperparameterSearchOptions {
+  // Candidate widths, as multiples of the length scale.
+  std::vector<double> width_factors = {0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0};
+  // Candidate ridge weights, as multiples of tr(BᵀB)/(P·R) of the training
+  // part.
+  std::vector<double> ridge_factors = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
+  // Fraction of the samples held out for validation.
+  double validation_fraction = 0.2;
+  // Seed of the held-out split.
+  unsigned seed = 1;
+  // Threads for the accumulation, 0: all cores.
+  int threads = 0;
+};
+
+// The problem for one width. Must return the same samples and residual for
+// every width.
+using RowsForWidth = std::function<std::unique_ptr<LinearRows>(double width)>;
+
+struct HyperparameterCandidate {
+  double width = 0.0;
+  double ridge = 0.0;
+  double validation_error = 0.0;  // relative held-out error, see above
+  bool ok = false;                // false: the system could not be solved
+};
+
+struct HyperparameterChoice {
+  double width = 0.0;             // chosen σ
+  double ridge = 0.0;             // chosen λ
+  double length_scale = 0.0;      // what the width factors multiplied
+  bool width_searched = false;    // false: fixed by the caller
+  bool ridge_searched = false;    // false: fixed by the caller
+  bool validated = false;         // a held-out error was computed
+  double validation_error = 0.0;  // of the choice, when validated
+  int64_t train_samples = 0;
+  int64_t validation_samples = 0;
+  std::vector<HyperparameterCandidate> candidates;  // all tried
+
+  // Lines for the solve report: the choice, its held-out error and the
+  // search it came from.
+  std::string Describe() const;
+  // {"width", "regularization", "width_auto", "regularization_auto",
+  //  "length_scale", "validation_error", "validation_samples"} for the model
+  // file's "hyperparameters".
+  nlohmann::json ToJson() const;
+};
+
+// held_out[n] = 1 for a fixed-seed random round(fraction·samples) of the
+// samples (at least 1 and at most samples − 1 when samples >= 2).
+std::vector<char> HeldOutMask(int64_t samples, double fraction, unsigned seed);
+
+// Throws InputError (with `path`) when no candidate can be solved.
+// Requires length_scale > 0 and a non-empty grid (CHECKed).
+HyperparameterChoice SearchHyperparameters(
+    const RowsForWidth& rows_for_width, double length_scale,
+    std::optional<double> fixed_width, std::optional<double> fixed_ridge,
+    const HyperparameterSearchOptions& options, const std::string& path);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_HYPERPARAMETER_SEARCH_H_

@@ -1,0 +1,94 @@
+#include "solvers/linear_fit_report.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "base/error.h"
+#include "solvers/ceres_linear_fit.h"
+#include "solvers/ceres_options.h"
+#include "solvers/linear_least_squares.h"
+
+namespace nullspace {
+
+FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
+                                  const SolverSpec& solver,
+                                  const std::string& path) {
+  FinalLinearFit fit;
+  char line[512];
+  const NormalEquations all = AccumulateNormalEquations(rows, solver.threads);
+  if (all.rows == 0) ThrowInputError(path, "no equations to fit");
+  const RidgeSolution least_squares = SolveRidge(all, ridge);
+  const bool use_normal_equations =
+      solver.linear_solver == LinearSolverKind::kNormalEquations;
+  if (use_normal_equations) {
+    if (solver.loss != LossKind::kNone) {
+      ThrowInputError(path,
+                      "linear_solver: normal_equations has no robust loss; "
+                      "use loss: none or another linear solver");
+    }
+    if (!least_squares.ok) ThrowInputError(path, least_squares.message);
+    fit.w = least_squares.w;
+    fit.converged = true;
+    fit.report += "solver: normal equations (Cholesky), " +
+                  std::to_string(all.rows) + " rows, " +
+                  std::to_string(rows.num_parameters()) + " weights\n";
+    fit.training["solver"] = "normal_equations";
+  } else {
+    // Plain least squares starts from zero so that Ceres solves it on its
+    // own; a robust loss starts from the least-squares solution.
+    VectorXd initial;
+    if (solver.loss != LossKind::kNone && least_squares.ok) {
+      initial = least_squares.w;
+    }
+    const CeresLinearFit ceres_fit =
+        FitLinearRowsWithCeres(rows, ridge, solver, initial);
+    fit.w = ceres_fit.w;
+    fit.converged = ceres_fit.converged;
+    fit.report += ceres_fit.report;
+    fit.training["solver"] = "ceres";
+    fit.training["linear_solver"] = ceres::LinearSolverTypeToString(
+        ceres_fit.summary.linear_solver_type_used);
+    fit.training["termination"] =
+        ceres::TerminationTypeToString(ceres_fit.summary.termination_type);
+    fit.training["iterations"] =
+        static_cast<int>(ceres_fit.summary.iterations.size()) - 1;
+    fit.training["initial_cost"] = ceres_fit.summary.initial_cost;
+    fit.training["final_cost"] = ceres_fit.summary.final_cost;
+    fit.training["seconds"] = ceres_fit.summary.total_time_in_seconds;
+    if (solver.loss == LossKind::kNone && least_squares.ok &&
+        fit.w.allFinite()) {
+      const double difference = (fit.w - least_squares.w).cwiseAbs().maxCoeff();
+      const double scale =
+          std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
+      std::snprintf(line, sizeof(line),
+                    "check: Ceres vs normal equations, largest weight "
+                    "difference %.3e (relative %.3e)\n",
+                    difference, difference / scale);
+      fit.report += line;
+      fit.training["normal_equations_difference"] = difference / scale;
+    }
+  }
+  if (!fit.w.allFinite()) {
+    ThrowInputError(path,
+                    "the fit produced non-finite weights: the data do "
+                    "not determine the model");
+  }
+  const double squared = SquaredResidual(rows, fit.w, solver.threads);
+  const double rms = std::sqrt(squared / static_cast<double>(all.rows));
+  const double relative = all.yy > 0.0 ? squared / all.yy : 0.0;
+  std::snprintf(line, sizeof(line),
+                "training fit: RMS residual %.6e, relative squared residual "
+                "%.6e over %lld rows\n",
+                rms, relative, static_cast<long long>(all.rows));
+  fit.report += line;
+  if (!fit.converged) {
+    fit.report += "WARNING: not converged; the model may be inaccurate\n";
+  }
+  fit.training["converged"] = fit.converged;
+  fit.training["rows"] = all.rows;
+  fit.training["rms_residual"] = rms;
+  fit.training["relative_residual"] = relative;
+  return fit;
+}
+
+}  // namespace nullspace

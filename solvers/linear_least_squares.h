@@ -1,0 +1,79 @@
+// The normal-equations path for linear least-squares problems given as
+// `LinearRows` (problems/linear_rows.h):
+//
+//     minimise (1/R) Σ_n ‖B_n w − y_n‖² + λ‖w‖²     (R: total rows)
+//
+// `AccumulateNormalEquations` forms BᵀB, Bᵀy and yᵀy in one pass over the
+// samples, in parallel (each thread its own partial sums, blocks of rows
+// folded in with a rank update), optionally split into a training and a
+// held-out part by a per-sample mask. `SolveRidge` solves the ridge system
+// by Cholesky (LDLT when λ = 0 and the system is only semi-definite);
+// `SquaredResidual` gives Σ‖B w − y‖² of a part from its normal equations in
+// O(P²), which makes held-out validation of many candidates cheap.
+//
+// This path has no robust loss; robust fits go through Ceres
+// (solvers/ceres_linear_fit.h), which must agree with it on plain least
+// squares.
+#ifndef NULLSPACE_SOLVERS_LINEAR_LEAST_SQUARES_H_
+#define NULLSPACE_SOLVERS_LINEAR_LEAST_SQUARES_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/matrix.h"
+#include "problems/linear_rows.h"
+
+namespace nullspace {
+
+// Sums over a set of samples. Invariant: lhs is P×P symmetric (both
+// triangles filled), rhs has P entries.
+struct NormalEquations {
+  MatrixXd lhs;         // Σ B_nᵀ B_n
+  VectorXd rhs;         // Σ B_nᵀ y_n
+  double yy = 0.0;      // Σ ‖y_n‖²
+  int64_t samples = 0;  // samples summed
+  int64_t rows = 0;     // scalar rows summed (R)
+
+  explicit NormalEquations(int p = 0)
+      : lhs(MatrixXd::Zero(p, p)), rhs(VectorXd::Zero(p)) {}
+  // Adds another part's sums.
+  void Add(const NormalEquations& other);
+};
+
+// Resolves a thread count: 0 means all hardware threads; at least 1.
+int ResolveThreadCount(int threads);
+
+// One pass over all samples of `rows`. With an empty `held_out`, everything
+// goes to `*train`; otherwise held_out[n] != 0 sends sample n to
+// `*validation` (which may then not be null). `threads` as in
+// ResolveThreadCount.
+void AccumulateNormalEquations(const LinearRows& rows,
+                               const std::vector<char>& held_out, int threads,
+                               NormalEquations* train,
+                               NormalEquations* validation);
+// Convenience: all samples.
+NormalEquations AccumulateNormalEquations(const LinearRows& rows,
+                                          int threads = 0);
+
+struct RidgeSolution {
+  VectorXd w;
+  bool ok = false;      // false: the system was singular or not finite
+  std::string message;  // why not ok
+};
+
+// Solves (lhs + λ·R·I) w = rhs, i.e. minimises the objective above with
+// R = equations.rows. λ >= 0.
+RidgeSolution SolveRidge(const NormalEquations& equations, double ridge);
+
+// Σ‖B_n w − y_n‖² over the samples of `equations`, from its sums (clamped at
+// 0 against rounding).
+double SquaredResidual(const NormalEquations& equations, const VectorXd& w);
+
+// Σ‖B_n w − y_n‖² over all samples, evaluated row by row (exact, slower).
+double SquaredResidual(const LinearRows& rows, const VectorXd& w,
+                       int threads = 0);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_LINEAR_LEAST_SQUARES_H_

@@ -1,0 +1,123 @@
+#include "solvers/potential_solver.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "base/error.h"
+#include "models/rbf_potential.h"
+#include "problems/potential_rows.h"
+#include "solvers/linear_fit_report.h"
+#include "solvers/method_solvers.h"
+
+namespace nullspace {
+
+SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
+                         ProjectionMode projection,
+                         const PotentialFitOptions& options) {
+  CHECK(projection != ProjectionMode::kAuto);
+  const bool known = projection == ProjectionMode::kKnown;
+  if (!data.has_u()) ThrowInputError(data.path, "no action columns u1…uD");
+  if (known && !data.has_projection()) {
+    ThrowInputError(data.path, "'projection: known' needs the N columns");
+  }
+  if (spec.model.type != ModelType::kRbf) {
+    ThrowInputError(spec.path,
+                    "method 'potential' supports model type 'rbf' only");
+  }
+  std::string report;
+  char line[512];
+  std::snprintf(line, sizeof(line),
+                "method: potential, projection %s, %lld samples, D = %d\n",
+                known ? "known" : "unknown",
+                static_cast<long long>(data.size()), data.dim);
+  report += line;
+
+  // Which samples take part, and how many equations they give.
+  int64_t left_out = 0;
+  std::vector<int64_t> samples = SamplesWithAction(data, &left_out);
+  int64_t equations = 0;
+  if (known) {
+    // Every sample counts in the known residual (u = 0 still says N∇φ = 0);
+    // rank(N_n) = trace(N_n) for a projection.
+    samples.clear();
+    double traces = 0.0;
+    for (int64_t n = 0; n < data.size(); ++n)
+      traces += data.Projection(n).trace();
+    equations = std::max<int64_t>(1, std::llround(traces));
+    left_out = 0;
+  } else {
+    equations = static_cast<int64_t>(samples.size());
+    std::snprintf(line, sizeof(line),
+                  "samples with u = 0 left out: %lld (no direction)\n",
+                  static_cast<long long>(left_out));
+    report += line;
+  }
+
+  // Centres over the states that take part.
+  RowMatrix points;
+  if (known) {
+    points = data.x;
+  } else {
+    points.resize(static_cast<int64_t>(samples.size()), data.dim);
+    for (size_t i = 0; i < samples.size(); ++i)
+      points.row(i) = data.x.row(samples[i]);
+  }
+  const RbfCentres centres =
+      PlaceRbfCentres(spec, points, equations, options.centres);
+  report += centres.Describe();
+
+  auto make_rows =
+      [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
+    if (known) return std::make_unique<KnownProjectionRows>(basis, &data);
+    return std::make_unique<UnknownProjectionRows>(basis, &data, samples);
+  };
+  // The search builds one basis per width; it must outlive the rows.
+  std::vector<std::unique_ptr<GaussianRbf>> bases;
+  HyperparameterSearchOptions search = options.search;
+  search.seed = spec.seed;
+  search.threads = spec.solver.threads;
+  const HyperparameterChoice choice = SearchHyperparameters(
+      [&](double width) {
+        bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
+        return make_rows(bases.back().get());
+      },
+      centres.length_scale, spec.model.width, spec.model.regularization, search,
+      data.path);
+  bases.clear();
+  report += choice.Describe();
+
+  const GaussianRbf basis(centres.centres, choice.width);
+  const std::unique_ptr<LinearRows> rows = make_rows(&basis);
+  const FinalLinearFit fit =
+      FitLinearRowsFinal(*rows, choice.ridge, spec.solver, data.path);
+  report += fit.report;
+
+  SolveResult result;
+  result.converged = fit.converged;
+  result.report = report;
+  result.model.method = "potential";
+  result.model.projection = known ? "known" : "unknown";
+  result.model.model = std::make_shared<RbfPotential>(basis, fit.w);
+  nlohmann::json hyper = choice.ToJson();
+  hyper["centres"] = centres.centres.rows();
+  hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
+  hyper["centres_source"] = centres.source;
+  hyper["loss"] = ToString(spec.solver.loss);
+  hyper["loss_scale"] = spec.solver.loss_scale;
+  hyper["seed"] = spec.seed;
+  result.model.hyperparameters = hyper;
+  result.model.training = fit.training;
+  result.model.training["samples"] = data.size();
+  result.model.training["samples_left_out"] = left_out;
+  return result;
+}
+
+SolveResult SolvePotential(const ProblemSpec& spec, const Dataset& data,
+                           ProjectionMode projection) {
+  return FitPotential(spec, data, projection, PotentialFitOptions());
+}
+
+}  // namespace nullspace

@@ -1,0 +1,44 @@
+// method: potential — fits a Gaussian RBF potential φ(x) = Σ_k w_k ψ_k(x)
+// so that its projected gradient explains the observations:
+//
+//   projection known:   N_n ∇φ(x_n) − u_n                (D rows / sample)
+//   projection unknown: û_nᵀ ∇φ(x_n) − ‖u_n‖             (1 row / sample;
+//                       samples with u_n = 0 left out and counted)
+//
+// minimising (1/R) Σ ρ(‖r_n‖²) + λ‖w‖² (R scalar rows, ρ the loss).
+// Steps: centres by k-means++ (solvers/rbf_centres.h); width and ridge by
+// held-out validation on the normal equations (solvers/
+// hyperparameter_search.h) when `auto`; the final fit on all samples through
+// Ceres with the analytic cost functions (solvers/ceres_linear_fit.h), or on
+// the normal equations when `linear_solver: normal_equations`.
+//
+// `FitPotential` is the C++ entry with extra options (fixed centres, search
+// grid); `SolvePotential` (solvers/method_solvers.h) calls it with defaults.
+#ifndef NULLSPACE_SOLVERS_POTENTIAL_SOLVER_H_
+#define NULLSPACE_SOLVERS_POTENTIAL_SOLVER_H_
+
+#include "datasets/dataset.h"
+#include "problems/problem_file.h"
+#include "solvers/hyperparameter_search.h"
+#include "solvers/rbf_centres.h"
+#include "solvers/solve.h"
+
+namespace nullspace {
+
+struct PotentialFitOptions {
+  // Centre placement (fixed centres, k-means settings).
+  RbfCentresOptions centres;
+  // Width / ridge grid and split; seed and threads are taken from the
+  // problem.
+  HyperparameterSearchOptions search;
+};
+
+// `projection` must be resolved (known or unknown). Throws InputError when
+// the data cannot determine the model.
+SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
+                         ProjectionMode projection,
+                         const PotentialFitOptions& options);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_POTENTIAL_SOLVER_H_

@@ -1,0 +1,50 @@
+#include "solvers/rbf_centres.h"
+
+#include <cstdio>
+
+#include "base/error.h"
+
+namespace nullspace {
+
+RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
+                           int64_t equations,
+                           const RbfCentresOptions& options) {
+  RbfCentres placed;
+  if (options.centres) {
+    if (options.centres->cols() != points.cols() ||
+        options.centres->rows() < 1) {
+      ThrowInputError(spec.path, "the given centres must be K×" +
+                                     std::to_string(points.cols()));
+    }
+    placed.centres = *options.centres;
+    placed.source = "given";
+  } else {
+    KMeansOptions kmeans = options.kmeans;
+    kmeans.seed = spec.seed;
+    placed.requested =
+        spec.model.centres
+            ? *spec.model.centres
+            : AutoCentreCount(equations, static_cast<int>(points.cols()));
+    if (placed.requested < 1) {
+      ThrowInputError(spec.path, "model.centres must be at least 1");
+    }
+    placed.centres = KMeansCentres(points, placed.requested, kmeans);
+    placed.source = spec.model.centres ? "k-means++" : "k-means++ (auto count)";
+  }
+  placed.length_scale = MeanNearestCentreDistance(placed.centres, points);
+  return placed;
+}
+
+std::string RbfCentres::Describe() const {
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "centres: %lld from %s%s, mean nearest-centre distance %.6g\n",
+                static_cast<long long>(centres.rows()), source.c_str(),
+                (requested > 0 && requested != centres.rows())
+                    ? " (fewer distinct states than requested)"
+                    : "",
+                length_scale);
+  return line;
+}
+
+}  // namespace nullspace

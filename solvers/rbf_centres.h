@@ -1,0 +1,47 @@
+// Where the centres of a radial-basis model come from: given explicitly
+// (C++ API, e.g. to recover a known generating model), or k-means++ over the
+// training states with the problem file's `centres` count, or — for
+// `centres: auto` — AutoCentreCount(equations, D) (models/kmeans.h).
+//
+//   RbfCentresOptions options;            // options.centres for fixed ones
+//   RbfCentres placed = PlaceRbfCentres(spec, data.x, equations, options);
+#ifndef NULLSPACE_SOLVERS_RBF_CENTRES_H_
+#define NULLSPACE_SOLVERS_RBF_CENTRES_H_
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "base/matrix.h"
+#include "models/kmeans.h"
+#include "problems/problem_file.h"
+
+namespace nullspace {
+
+struct RbfCentresOptions {
+  // Fixed centres (K×D); when set, the problem's `centres` is ignored.
+  std::optional<RowMatrix> centres;
+  // k-means settings; the seed is replaced by the problem's `seed`.
+  KMeansOptions kmeans;
+};
+
+struct RbfCentres {
+  RowMatrix centres;   // K×D
+  int requested = 0;   // the count asked of k-means (0: given)
+  std::string source;  // "given", "k-means++" or "k-means++ (auto count)"
+  double length_scale = 1.0;  // MeanNearestCentreDistance
+
+  // One report line.
+  std::string Describe() const;
+};
+
+// `points`: the training states (N×D, N >= 1); `equations`: the number of
+// scalar equations the fit will have (for the auto count). Throws
+// InputError naming spec.path when given centres have the wrong dimension.
+RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
+                           int64_t equations, const RbfCentresOptions& options);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_RBF_CENTRES_H_

@@ -1,0 +1,88 @@
+#include "models/kmeans.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace nullspace {
+namespace {
+
+TEST(KMeansTest, FindsWellSeparatedClusters) {
+  // Three tight clusters: k-means++ puts one centre in each.
+  RowMatrix points(300, 2);
+  const double means[3][2] = {{0, 0}, {5, 5}, {-5, 5}};
+  Eigen::MatrixXd noise = Eigen::MatrixXd::Random(300, 2) * 0.1;
+  for (int i = 0; i < 300; ++i) {
+    points(i, 0) = means[i % 3][0] + noise(i, 0);
+    points(i, 1) = means[i % 3][1] + noise(i, 1);
+  }
+  const RowMatrix centres = KMeansCentres(points, 3);
+  ASSERT_EQ(centres.rows(), 3);
+  std::set<int> found;
+  for (int j = 0; j < 3; ++j) {
+    for (int m = 0; m < 3; ++m) {
+      if (std::hypot(centres(j, 0) - means[m][0], centres(j, 1) - means[m][1]) <
+          0.1) {
+        found.insert(m);
+      }
+    }
+  }
+  EXPECT_EQ(found.size(), 3u);
+}
+
+TEST(KMeansTest, IsDeterministicForASeed) {
+  const RowMatrix points = RowMatrix::Random(200, 3);
+  KMeansOptions a;
+  a.seed = 5;
+  EXPECT_EQ(KMeansCentres(points, 10, a), KMeansCentres(points, 10, a));
+  KMeansOptions b;
+  b.seed = 6;
+  EXPECT_NE(KMeansCentres(points, 10, a), KMeansCentres(points, 10, b));
+}
+
+TEST(KMeansTest, NeverReturnsDuplicateCentres) {
+  RowMatrix points(50, 2);
+  for (int i = 0; i < 50; ++i) {
+    points(i, 0) = i % 4;  // four distinct points, repeated
+    points(i, 1) = 0.0;
+  }
+  const RowMatrix centres = KMeansCentres(points, 10);
+  EXPECT_EQ(centres.rows(), 4);
+  for (int i = 0; i < centres.rows(); ++i)
+    for (int j = i + 1; j < centres.rows(); ++j)
+      EXPECT_GT((centres.row(i) - centres.row(j)).norm(), 0.5);
+  EXPECT_EQ(KMeansCentres(RowMatrix::Zero(5, 3), 3).rows(), 1);
+}
+
+TEST(KMeansTest, SubsamplesLargeInputs) {
+  const RowMatrix points = RowMatrix::Random(3000, 2);
+  KMeansOptions options;
+  options.max_points = 500;
+  const RowMatrix centres = KMeansCentres(points, 20, options);
+  EXPECT_EQ(centres.rows(), 20);
+  EXPECT_LE(centres.cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST(KMeansTest, AutoCountGrowsWithDataAndIsCapped) {
+  EXPECT_EQ(AutoCentreCount(0, 3), 1);
+  EXPECT_EQ(AutoCentreCount(800, 3), 100);
+  EXPECT_LT(AutoCentreCount(800, 3), AutoCentreCount(1400, 3));
+  EXPECT_EQ(AutoCentreCount(1000000, 3), 180);
+  EXPECT_EQ(AutoCentreCount(1000000, 20), 500);
+  EXPECT_LE(AutoCentreCount(1000000, 2), AutoCentreCount(1000000, 3));
+}
+
+TEST(KMeansTest, MeanNearestCentreDistance) {
+  RowMatrix centres(3, 1);
+  centres << 0, 1, 3;
+  // nearest distances 1, 1, 2
+  EXPECT_DOUBLE_EQ(MeanNearestCentreDistance(centres, centres), 4.0 / 3.0);
+  RowMatrix one(1, 1);
+  one << 0;
+  RowMatrix points(2, 1);
+  points << 2, -2;
+  EXPECT_DOUBLE_EQ(MeanNearestCentreDistance(one, points), 2.0);
+}
+
+}  // namespace
+}  // namespace nullspace

@@ -1,0 +1,216 @@
+// The linear least-squares layer: normal equations vs Ceres on the same
+// problem, ridge semantics, the held-out search and the cost functions'
+// analytic Jacobians.
+#include "solvers/linear_least_squares.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "models/kmeans.h"
+#include "problems/linear_rows_cost.h"
+#include "problems/potential_rows.h"
+#include "problems/ridge_cost.h"
+#include "solvers/ceres_linear_fit.h"
+#include "solvers/hyperparameter_search.h"
+#include "tests/potential/synthetic_data.h"
+
+namespace nullspace {
+namespace {
+
+using testing::MakeSyntheticData;
+using testing::SyntheticOptions;
+
+struct Fixture {
+  Dataset data;
+  GaussianRbf basis;
+};
+
+Fixture MakeFixture(int64_t samples, int centres, double width, unsigned seed) {
+  SyntheticOptions options;
+  options.samples = samples;
+  options.seed = seed;
+  Fixture f;
+  f.data = MakeSyntheticData(testing::SinusoidalPotential, options);
+  f.basis = GaussianRbf(KMeansCentres(f.data.x, centres), width);
+  return f;
+}
+
+TEST(LinearLeastSquaresTest, NormalEquationsMatchDirectSums) {
+  Fixture f = MakeFixture(300, 12, 0.6, 3);
+  KnownProjectionRows rows(&f.basis, &f.data);
+  // Dense B and y.
+  const int p = rows.num_parameters();
+  RowMatrix b(rows.num_samples() * 3, p);
+  VectorXd y(rows.num_samples() * 3);
+  for (int64_t n = 0; n < rows.num_samples(); ++n) {
+    rows.Rows(n, b.row(3 * n).data(), y.data() + 3 * n);
+  }
+  for (int threads : {1, 2, 3}) {
+    const NormalEquations eq = AccumulateNormalEquations(rows, threads);
+    EXPECT_EQ(eq.rows, 900);
+    EXPECT_EQ(eq.samples, 300);
+    EXPECT_LT((eq.lhs - MatrixXd(b.transpose() * b)).norm(),
+              1e-10 * eq.lhs.norm());
+    EXPECT_LT((eq.rhs - b.transpose() * y).norm(), 1e-10 * eq.rhs.norm());
+    EXPECT_NEAR(eq.yy, y.squaredNorm(), 1e-10 * eq.yy);
+  }
+  // Split: the parts add up to the whole.
+  const std::vector<char> mask = HeldOutMask(300, 0.2, 7);
+  NormalEquations train, validation;
+  AccumulateNormalEquations(rows, mask, 2, &train, &validation);
+  EXPECT_EQ(validation.samples, 60);
+  EXPECT_EQ(train.samples, 240);
+  const NormalEquations all = AccumulateNormalEquations(rows, 1);
+  EXPECT_LT((train.lhs + validation.lhs - all.lhs).norm(),
+            1e-10 * all.lhs.norm());
+  // SquaredResidual from sums equals the direct one.
+  const VectorXd w = VectorXd::Random(p);
+  EXPECT_NEAR(SquaredResidual(all, w), (b * w - y).squaredNorm(),
+              1e-8 * (b * w - y).squaredNorm());
+  EXPECT_NEAR(SquaredResidual(rows, w, 2), (b * w - y).squaredNorm(),
+              1e-10 * (b * w - y).squaredNorm());
+}
+
+TEST(LinearLeastSquaresTest, RidgeSolutionMinimisesTheObjective) {
+  Fixture f = MakeFixture(200, 10, 0.7, 5);
+  UnknownProjectionRows rows(&f.basis, &f.data, SamplesWithAction(f.data));
+  const NormalEquations eq = AccumulateNormalEquations(rows);
+  const double ridge = 1e-3;
+  const RidgeSolution s = SolveRidge(eq, ridge);
+  ASSERT_TRUE(s.ok) << s.message;
+  // Gradient of (1/R)‖Bw − y‖² + λ‖w‖² vanishes.
+  const VectorXd gradient =
+      (eq.lhs * s.w - eq.rhs) / static_cast<double>(eq.rows) + ridge * s.w;
+  EXPECT_LT(gradient.norm(), 1e-10 * eq.rhs.norm());
+}
+
+TEST(LinearLeastSquaresTest, SingularSystemIsReportedNotSolved) {
+  Fixture f = MakeFixture(50, 5, 0.5, 2);
+  KnownProjectionRows rows(&f.basis, &f.data);
+  NormalEquations eq = AccumulateNormalEquations(rows);
+  eq.lhs.row(0).setZero();
+  eq.lhs.col(0).setZero();
+  EXPECT_FALSE(SolveRidge(eq, 0.0).ok);
+  EXPECT_TRUE(SolveRidge(eq, 1e-6).ok);
+}
+
+// Both paths solve the same linear problem: they must agree to 1e-8.
+TEST(LinearLeastSquaresTest, CeresAgreesWithNormalEquations) {
+  Fixture f = MakeFixture(500, 20, 0.8, 11);
+  for (bool known : {true, false}) {
+    std::unique_ptr<LinearRows> rows;
+    if (known) {
+      rows = std::make_unique<KnownProjectionRows>(&f.basis, &f.data);
+    } else {
+      rows = std::make_unique<UnknownProjectionRows>(&f.basis, &f.data,
+                                                     SamplesWithAction(f.data));
+    }
+    for (double ridge : {0.0, 1e-4}) {
+      const RidgeSolution direct =
+          SolveRidge(AccumulateNormalEquations(*rows), ridge);
+      ASSERT_TRUE(direct.ok);
+      for (LinearSolverKind kind :
+           {LinearSolverKind::kAuto, LinearSolverKind::kDenseNormalCholesky}) {
+        SolverSpec solver;
+        solver.linear_solver = kind;
+        const CeresLinearFit fit = FitLinearRowsWithCeres(*rows, ridge, solver);
+        EXPECT_TRUE(fit.converged) << fit.report;
+        const double scale = direct.w.cwiseAbs().maxCoeff();
+        EXPECT_LT((fit.w - direct.w).cwiseAbs().maxCoeff(), 1e-8 * scale)
+            << "known=" << known << " ridge=" << ridge << "\n"
+            << fit.report;
+      }
+    }
+  }
+}
+
+void CheckGradient(ceres::CostFunction* cost, std::vector<double*> parameters) {
+  ceres::NumericDiffOptions numeric;
+  const std::vector<const ceres::Manifold*>* manifolds = nullptr;
+  ceres::GradientChecker checker(cost, manifolds, numeric);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(parameters.data(), 1e-7, &results))
+      << results.error_log;
+}
+
+TEST(CostFunctionTest, KnownProjectionJacobianIsCorrect) {
+  Fixture f = MakeFixture(20, 6, 0.7, 4);
+  KnownProjectionRows rows(&f.basis, &f.data);
+  VectorXd w = VectorXd::Random(rows.num_parameters());
+  LinearRowsCost cost(&rows, 3, 11);
+  EXPECT_EQ(cost.num_residuals(), 8 * 3);
+  CheckGradient(&cost, {w.data()});
+}
+
+TEST(CostFunctionTest, UnknownProjectionJacobianIsCorrect) {
+  Fixture f = MakeFixture(20, 6, 0.7, 4);
+  UnknownProjectionRows rows(&f.basis, &f.data, SamplesWithAction(f.data));
+  VectorXd w = VectorXd::Random(rows.num_parameters());
+  LinearRowsCost cost(&rows, 0, rows.num_samples());
+  CheckGradient(&cost, {w.data()});
+}
+
+TEST(CostFunctionTest, RidgeJacobianIsCorrect) {
+  VectorXd w = VectorXd::Random(5);
+  RidgeCost cost(5, 0.3);
+  CheckGradient(&cost, {w.data()});
+}
+
+// The residual itself: N∇φ − u vanishes at the generating weights.
+TEST(CostFunctionTest, ResidualsVanishAtTheTruePotential) {
+  const RowMatrix centres = RowMatrix::Random(8, 3);
+  VectorXd weights = VectorXd::Random(8);
+  const RbfPotential truth(GaussianRbf(centres, 0.6), weights);
+  SyntheticOptions options;
+  options.samples = 30;
+  const Dataset data =
+      MakeSyntheticData(testing::RbfPotentialFunction(truth), options);
+  const GaussianRbf basis(centres, 0.6);
+  KnownProjectionRows known(&basis, &data);
+  UnknownProjectionRows unknown(&basis, &data, SamplesWithAction(data));
+  EXPECT_LT(SquaredResidual(known, weights), 1e-24);
+  EXPECT_LT(SquaredResidual(unknown, weights), 1e-24);
+  EXPECT_GT(SquaredResidual(known, VectorXd::Zero(8)), 1e-3);
+}
+
+TEST(HyperparameterSearchTest, HeldOutMaskIsFixedAndSized) {
+  const std::vector<char> a = HeldOutMask(100, 0.2, 3);
+  EXPECT_EQ(std::count(a.begin(), a.end(), 1), 20);
+  EXPECT_EQ(a, HeldOutMask(100, 0.2, 3));
+  EXPECT_NE(a, HeldOutMask(100, 0.2, 4));
+  const std::vector<char> b = HeldOutMask(2, 0.01, 3);
+  EXPECT_EQ(std::count(b.begin(), b.end(), 1), 1);
+  EXPECT_TRUE(HeldOutMask(1, 0.5, 3) == std::vector<char>(1, 0));
+}
+
+TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
+  Fixture f = MakeFixture(600, 30, 1.0, 9);
+  std::vector<std::unique_ptr<GaussianRbf>> bases;
+  auto rows_for_width = [&](double width) -> std::unique_ptr<LinearRows> {
+    bases.push_back(std::make_unique<GaussianRbf>(f.basis.centres(), width));
+    return std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data);
+  };
+  HyperparameterSearchOptions options;
+  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
+  const HyperparameterChoice choice = SearchHyperparameters(
+      rows_for_width, scale, std::nullopt, std::nullopt, options, "test");
+  EXPECT_TRUE(choice.validated);
+  EXPECT_EQ(choice.candidates.size(),
+            options.width_factors.size() * options.ridge_factors.size());
+  for (const HyperparameterCandidate& c : choice.candidates) {
+    if (c.ok) EXPECT_GE(c.validation_error, choice.validation_error);
+  }
+  EXPECT_LT(choice.validation_error, 1e-2);
+  // Fixed values are not searched.
+  const HyperparameterChoice fixed =
+      SearchHyperparameters(rows_for_width, scale, 0.5, 1e-3, options, "test");
+  EXPECT_EQ(fixed.width, 0.5);
+  EXPECT_EQ(fixed.ridge, 1e-3);
+  EXPECT_EQ(fixed.candidates.size(), 1u);
+  EXPECT_FALSE(fixed.width_searched);
+}
+
+}  // namespace
+}  // namespace nullspace

@@ -1,0 +1,100 @@
+// Test-only synthetic data for the potential tests: states uniform in a box,
+// one random orthogonal projection N = I − A⁺A per sample (A a random k×D
+// constraint, k = 0 … D−1), a known potential φ with a = ∇φ, u = N a.
+#ifndef NULLSPACE_TESTS_POTENTIAL_SYNTHETIC_DATA_H_
+#define NULLSPACE_TESTS_POTENTIAL_SYNTHETIC_DATA_H_
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "datasets/dataset.h"
+#include "models/rbf_potential.h"
+
+namespace nullspace::testing {
+
+// φ(x) and ∇φ(x) (into grad).
+using PotentialFunction =
+    std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* grad)>;
+
+inline double QuadraticPotential(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+  // φ = −½ Σ_d (d+1)(x_d − 0.2)²
+  double phi = 0.0;
+  for (int d = 0; d < x.size(); ++d) {
+    const double c = d + 1.0, e = x(d) - 0.2;
+    phi -= 0.5 * c * e * e;
+    (*g)(d) = -c * e;
+  }
+  return phi;
+}
+
+inline double SinusoidalPotential(const Eigen::VectorXd& x,
+                                  Eigen::VectorXd* g) {
+  // φ = Σ_d sin(2 x_d + d)
+  double phi = 0.0;
+  for (int d = 0; d < x.size(); ++d) {
+    phi += std::sin(2.0 * x(d) + d);
+    (*g)(d) = 2.0 * std::cos(2.0 * x(d) + d);
+  }
+  return phi;
+}
+
+inline PotentialFunction RbfPotentialFunction(const RbfPotential& model) {
+  return [model](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    model.Evaluate(x.data(), g->data());
+    return model.Potential(x.data());
+  };
+}
+
+struct SyntheticOptions {
+  int64_t samples = 400;
+  int dim = 3;
+  double box = 1.0;  // x uniform in [−box, box]^D
+  unsigned seed = 1;
+  int max_constraints = -1;  // k in 0…max (default D−1)
+};
+
+inline Dataset MakeSyntheticData(const PotentialFunction& potential,
+                                 const SyntheticOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(-options.box, options.box);
+  std::normal_distribution<double> normal;
+  const int dim = options.dim;
+  const int max_k =
+      options.max_constraints >= 0 ? options.max_constraints : dim - 1;
+  std::uniform_int_distribution<int> constraints(0, max_k);
+  Dataset data;
+  data.path = "synthetic.csv";
+  data.dim = dim;
+  const int64_t n = options.samples;
+  data.x.resize(n, dim);
+  data.u.resize(n, dim);
+  data.a.resize(n, dim);
+  data.projection.resize(n, dim * dim);
+  data.phi.resize(n);
+  Eigen::VectorXd x(dim), g(dim);
+  for (int64_t i = 0; i < n; ++i) {
+    for (int d = 0; d < dim; ++d) x(d) = uniform(rng);
+    data.phi(i) = potential(x, &g);
+    const int k = constraints(rng);
+    Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(dim, dim);
+    if (k > 0) {
+      Eigen::MatrixXd a(k, dim);
+      for (int r = 0; r < k; ++r)
+        for (int c = 0; c < dim; ++c) a(r, c) = normal(rng);
+      projection -= a.completeOrthogonalDecomposition().pseudoInverse() * a;
+    }
+    data.x.row(i) = x.transpose();
+    data.a.row(i) = g.transpose();
+    data.u.row(i) = (projection * g).transpose();
+    for (int r = 0; r < dim; ++r)
+      for (int c = 0; c < dim; ++c)
+        data.projection(i, r * dim + c) = projection(r, c);
+  }
+  return data;
+}
+
+}  // namespace nullspace::testing
+
+#endif  // NULLSPACE_TESTS_POTENTIAL_SYNTHETIC_DATA_H_
