@@ -74,6 +74,10 @@ HyperparameterChoice SearchHyperparameters(
     std::vector<double> ridges;
     if (fixed_ridge) {
       ridges.push_back(*fixed_ridge);
+    } else if (!can_validate) {
+      // Nothing to validate on: the middle of the grid.
+      ridges.push_back(options.ridge_factors[options.ridge_factors.size() / 2] *
+                       scale);
     } else {
       for (double f : options.ridge_factors) ridges.push_back(f * scale);
     }

@@ -5,9 +5,6 @@
 
 namespace nullspace {
 
-SolveResult SolveIntegrate(const ProblemSpec& spec, const Dataset&) {
-  ThrowInputError(spec.path, "method 'integrate' is not available yet");
-}
 SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset&,
                         ProjectionMode) {
   ThrowInputError(spec.path, "method 'policy' is not available yet");

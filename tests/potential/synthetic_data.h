@@ -95,6 +95,64 @@ inline Dataset MakeSyntheticData(const PotentialFunction& potential,
   return data;
 }
 
+struct TrajectoryOptions {
+  int trajectories = 20;
+  int steps = 30;            // samples per trajectory
+  int dim = 3;
+  double box = 1.0;          // starts uniform in [−box, box]^D
+  double dt = 0.05;          // x_{t+1} = x_t + dt·N∇φ(x_t)
+  unsigned seed = 1;
+};
+
+// Trajectories x_{t+1} = x_t + dt·u_t, u_t = N_j ∇φ(x_t), with one random
+// constant orthogonal projection N_j per trajectory (k = 0 … D−1
+// constraints). `u` holds the step per unit time (u_t), so that
+// (x_{t+1} − x_t)ᵀ u_t = dt‖u_t‖².
+inline Dataset MakeTrajectoryData(const PotentialFunction& potential,
+                                  const TrajectoryOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(-options.box, options.box);
+  std::normal_distribution<double> normal;
+  const int dim = options.dim;
+  std::uniform_int_distribution<int> constraints(0, dim - 1);
+  const int64_t n = static_cast<int64_t>(options.trajectories) * options.steps;
+  Dataset data;
+  data.path = "trajectories.csv";
+  data.dim = dim;
+  data.x.resize(n, dim);
+  data.u.resize(n, dim);
+  data.a.resize(n, dim);
+  data.projection.resize(n, dim * dim);
+  data.phi.resize(n);
+  data.traj.resize(n);
+  Eigen::VectorXd x(dim), g(dim);
+  int64_t i = 0;
+  for (int j = 0; j < options.trajectories; ++j) {
+    for (int d = 0; d < dim; ++d) x(d) = uniform(rng);
+    const int k = constraints(rng);
+    Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(dim, dim);
+    if (k > 0) {
+      Eigen::MatrixXd a(k, dim);
+      for (int r = 0; r < k; ++r)
+        for (int c = 0; c < dim; ++c) a(r, c) = normal(rng);
+      projection -= a.completeOrthogonalDecomposition().pseudoInverse() * a;
+    }
+    for (int t = 0; t < options.steps; ++t, ++i) {
+      data.phi(i) = potential(x, &g);
+      const Eigen::VectorXd u = projection * g;
+      data.x.row(i) = x.transpose();
+      data.a.row(i) = g.transpose();
+      data.u.row(i) = u.transpose();
+      data.traj[i] = j;
+      for (int r = 0; r < dim; ++r)
+        for (int c = 0; c < dim; ++c)
+          data.projection(i, r * dim + c) = projection(r, c);
+      x += options.dt * u;
+    }
+  }
+  return data;
+}
+
 }  // namespace nullspace::testing
 
 #endif  // NULLSPACE_TESTS_POTENTIAL_SYNTHETIC_DATA_H_

@@ -1,0 +1,216 @@
+#include "solvers/integrate_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include "base/error.h"
+#include "models/rbf_potential.h"
+#include "problems/ridge_cost.h"
+#include "problems/trajectory_potential.h"
+#include "solvers/ceres_linear_fit.h"
+#include "solvers/ceres_options.h"
+#include "solvers/linear_least_squares.h"
+#include "solvers/method_solvers.h"
+
+namespace nullspace {
+
+SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
+                         const IntegrateFitOptions& options) {
+  if (!data.has_u()) ThrowInputError(data.path, "no action columns u1…uD");
+  if (spec.model.type != ModelType::kRbf) {
+    ThrowInputError(spec.path, "method 'integrate' supports model type 'rbf' only");
+  }
+  std::string report;
+  char line[512];
+  const std::vector<TrajectoryRange> all_trajs = SplitTrajectories(data);
+  std::vector<TrajectoryRange> trajs;
+  int64_t rows_total = 0;
+  for (const TrajectoryRange& traj : all_trajs) {
+    if (traj.size() >= 2) {
+      trajs.push_back(traj);
+      rows_total += traj.size();
+    }
+  }
+  const int64_t single = static_cast<int64_t>(all_trajs.size() - trajs.size());
+  std::snprintf(line, sizeof(line),
+                "method: integrate (%s rule), %lld samples in %zu "
+                "trajectories, D = %d\n",
+                ToString(spec.integration), static_cast<long long>(data.size()),
+                all_trajs.size(), data.dim);
+  report += line;
+  if (single > 0) {
+    std::snprintf(line, sizeof(line),
+                  "trajectories with a single sample left out: %lld\n",
+                  static_cast<long long>(single));
+    report += line;
+  }
+  if (trajs.empty()) {
+    ThrowInputError(data.path,
+                    "no trajectory has two or more samples: nothing to "
+                    "integrate");
+  }
+  const VectorXd values =
+      IntegrateAlongTrajectories(data, trajs, spec.integration);
+  if (!values.allFinite() || values.cwiseAbs().maxCoeff() == 0.0) {
+    ThrowInputError(data.path,
+                    "the integrated potential is zero along every trajectory "
+                    "(no motion along u): the data carry no information");
+  }
+
+  RowMatrix points(rows_total, data.dim);
+  {
+    int64_t i = 0;
+    for (const TrajectoryRange& traj : trajs)
+      for (int64_t t = traj.begin; t < traj.end; ++t) points.row(i++) = data.x.row(t);
+  }
+  const int64_t equations = rows_total - static_cast<int64_t>(trajs.size());
+  const RbfCentres centres =
+      PlaceRbfCentres(spec, points, equations, options.centres);
+  report += centres.Describe();
+
+  std::vector<std::unique_ptr<GaussianRbf>> bases;
+  HyperparameterSearchOptions search = options.search;
+  search.seed = spec.seed;
+  search.threads = spec.solver.threads;
+  const HyperparameterChoice choice = SearchHyperparameters(
+      [&](double width) -> std::unique_ptr<LinearRows> {
+        bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
+        return std::make_unique<CentredTrajectoryRows>(bases.back().get(), &data,
+                                                       &values, trajs);
+      },
+      centres.length_scale, spec.model.width, spec.model.regularization, search,
+      data.path);
+  bases.clear();
+  report += choice.Describe();
+
+  const GaussianRbf basis(centres.centres, choice.width);
+  const int k_count = basis.size();
+  const CentredTrajectoryRows centred(&basis, &data, &values, trajs);
+  const NormalEquations all = AccumulateNormalEquations(centred, spec.solver.threads);
+  const RidgeSolution least_squares = SolveRidge(all, choice.ridge);
+
+  SolveResult result;
+  VectorXd w;
+  nlohmann::json training;
+  if (spec.solver.linear_solver == LinearSolverKind::kNormalEquations) {
+    if (spec.solver.loss != LossKind::kNone) {
+      ThrowInputError(spec.path,
+                      "linear_solver: normal_equations has no robust loss; "
+                      "use loss: none or another linear solver");
+    }
+    if (!least_squares.ok) ThrowInputError(data.path, least_squares.message);
+    w = least_squares.w;
+    result.converged = true;
+    report += "solver: normal equations (Cholesky, offsets eliminated)\n";
+    training["solver"] = "normal_equations";
+  } else {
+    // Ceres: w shared, one offset per trajectory.
+    w = (spec.solver.loss != LossKind::kNone && least_squares.ok)
+            ? least_squares.w
+            : VectorXd::Zero(k_count);
+    std::vector<double> offsets(trajs.size(), 0.0);
+    if (spec.solver.loss != LossKind::kNone) {
+      // Start each offset at its least-squares value for the starting w.
+      std::vector<double> psi(k_count);
+      for (size_t j = 0; j < trajs.size(); ++j) {
+        double sum = 0.0;
+        for (int64_t t = trajs[j].begin; t < trajs[j].end; ++t) {
+          basis.Values(data.x.row(t).data(), psi.data());
+          sum += Eigen::Map<const VectorXd>(psi.data(), k_count).dot(w) - values(t);
+        }
+        offsets[j] = sum / trajs[j].size();
+      }
+    }
+    ceres::Problem problem;
+    ceres::LossFunction* loss = MakeLoss(spec.solver);
+    const int64_t batch = loss != nullptr ? 1 : kSamplesPerResidualBlock;
+    for (size_t j = 0; j < trajs.size(); ++j) {
+      for (int64_t begin = trajs[j].begin; begin < trajs[j].end; begin += batch) {
+        const int64_t end = std::min(begin + batch, trajs[j].end);
+        problem.AddResidualBlock(
+            new TrajectoryPotentialCost(&basis, &data, &values, begin, end), loss,
+            w.data(), &offsets[j]);
+      }
+    }
+    if (choice.ridge > 0.0) {
+      problem.AddResidualBlock(
+          new RidgeCost(k_count, std::sqrt(choice.ridge * static_cast<double>(rows_total))),
+          nullptr, w.data());
+    }
+    const ProblemShape shape{rows_total, k_count + static_cast<int64_t>(trajs.size()),
+                             true};
+    const ceres::Solver::Options ceres_options = MakeSolverOptions(spec.solver, shape);
+    ceres::Solver::Summary summary;
+    ceres::Solve(ceres_options, &problem, &summary);
+    result.converged = Converged(summary) && w.allFinite();
+    report += DescribeSummary(summary);
+    training["solver"] = "ceres";
+    training["linear_solver"] =
+        ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
+    training["termination"] = ceres::TerminationTypeToString(summary.termination_type);
+    training["iterations"] = static_cast<int>(summary.iterations.size()) - 1;
+    training["initial_cost"] = summary.initial_cost;
+    training["final_cost"] = summary.final_cost;
+    training["seconds"] = summary.total_time_in_seconds;
+    if (spec.solver.loss == LossKind::kNone && least_squares.ok && w.allFinite()) {
+      const double difference = (w - least_squares.w).cwiseAbs().maxCoeff();
+      const double scale = std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
+      std::snprintf(line, sizeof(line),
+                    "check: Ceres vs normal equations (offsets eliminated), "
+                    "largest weight difference %.3e (relative %.3e)\n",
+                    difference, difference / scale);
+      report += line;
+      training["normal_equations_difference"] = difference / scale;
+    }
+  }
+  if (!w.allFinite()) {
+    ThrowInputError(data.path, "the fit produced non-finite weights: the data "
+                               "do not determine the model");
+  }
+  // Training fit with the optimal offsets (the centred residual).
+  const double squared = SquaredResidual(centred, w, spec.solver.threads);
+  const double rms = std::sqrt(squared / static_cast<double>(rows_total));
+  const double relative = all.yy > 0.0 ? squared / all.yy : 0.0;
+  std::snprintf(line, sizeof(line),
+                "training fit: RMS potential residual %.6e, relative squared "
+                "residual %.6e over %lld samples\n",
+                rms, relative, static_cast<long long>(rows_total));
+  report += line;
+  if (!result.converged) {
+    report += "WARNING: not converged; the model may be inaccurate\n";
+  }
+  training["converged"] = result.converged;
+  training["rows"] = rows_total;
+  training["rms_residual"] = rms;
+  training["relative_residual"] = relative;
+  training["samples"] = data.size();
+  training["trajectories"] = static_cast<int64_t>(all_trajs.size());
+  training["trajectories_left_out"] = single;
+
+  result.report = report;
+  result.model.method = "integrate";
+  result.model.projection = "unknown";
+  result.model.model = std::make_shared<RbfPotential>(basis, w);
+  nlohmann::json hyper = choice.ToJson();
+  hyper["centres"] = centres.centres.rows();
+  hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
+  hyper["centres_source"] = centres.source;
+  hyper["integration"] = ToString(spec.integration);
+  hyper["loss"] = ToString(spec.solver.loss);
+  hyper["loss_scale"] = spec.solver.loss_scale;
+  hyper["seed"] = spec.seed;
+  result.model.hyperparameters = hyper;
+  result.model.training = training;
+  return result;
+}
+
+SolveResult SolveIntegrate(const ProblemSpec& spec, const Dataset& data) {
+  return FitIntegrate(spec, data, IntegrateFitOptions());
+}
+
+}  // namespace nullspace

@@ -1,0 +1,43 @@
+// method: integrate — the paper's Proposition 3.1. The potential is
+// integrated along each trajectory (problems/trajectory_potential.h: Euler
+// or the modified Euler rule) and a Gaussian RBF potential is fitted to those
+// values, each trajectory carrying its own unknown offset:
+//
+//   minimise (1/R) Σ_t ρ(r_t²) + λ‖w‖²,  r_t = ψ(x_t)ᵀw − (φ̃_t + c_j)
+//
+// Centres by k-means++; width and ridge by held-out validation over whole
+// trajectories on the normal equations with the offsets eliminated; the final
+// fit through Ceres with one weight block and one offset block per
+// trajectory (SPARSE_NORMAL_CHOLESKY by default), or on the normal equations
+// for `linear_solver: normal_equations`. Assumes orthogonal projections and
+// motion only in the null space (u_task = 0), as the proposition does.
+//
+// `FitIntegrate` is the C++ entry with extra options; `SolveIntegrate`
+// (solvers/method_solvers.h) calls it with defaults.
+#ifndef NULLSPACE_SOLVERS_INTEGRATE_SOLVER_H_
+#define NULLSPACE_SOLVERS_INTEGRATE_SOLVER_H_
+
+#include "datasets/dataset.h"
+#include "problems/problem_file.h"
+#include "solvers/hyperparameter_search.h"
+#include "solvers/rbf_centres.h"
+#include "solvers/solve.h"
+
+namespace nullspace {
+
+struct IntegrateFitOptions {
+  // Centre placement (fixed centres, k-means settings).
+  RbfCentresOptions centres;
+  // Width / ridge grid and split; seed and threads are taken from the
+  // problem.
+  HyperparameterSearchOptions search;
+};
+
+// Throws InputError when the data cannot determine the model (no traj
+// column, no trajectory with two samples, singular system).
+SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
+                         const IntegrateFitOptions& options);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_INTEGRATE_SOLVER_H_

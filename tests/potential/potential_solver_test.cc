@@ -1,0 +1,194 @@
+// method: potential and method: integrate on synthetic data with known
+// answers: exact recovery of a generating RBF potential, accuracy on smooth
+// potentials, robust losses, degenerate data.
+#include "solvers/potential_solver.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "base/error.h"
+#include "datasets/metrics.h"
+#include "models/rbf_potential.h"
+#include "problems/trajectory_potential.h"
+#include "solvers/integrate_solver.h"
+#include "tests/potential/synthetic_data.h"
+
+namespace nullspace {
+namespace {
+
+using testing::MakeSyntheticData;
+using testing::MakeTrajectoryData;
+using testing::SyntheticOptions;
+using testing::TrajectoryOptions;
+
+ProblemSpec Spec(Method method, ProjectionMode projection) {
+  ProblemSpec spec;
+  spec.path = "problem.yaml";
+  spec.method = method;
+  spec.projection = projection;
+  return spec;
+}
+
+RowMatrix Predict(const PolicyModel& model, const RowMatrix& x) {
+  RowMatrix a(x.rows(), x.cols());
+  for (int64_t n = 0; n < x.rows(); ++n) model.Evaluate(x.row(n).data(), a.row(n).data());
+  return a;
+}
+
+double TestNupe(const SolveResult& result, const Dataset& test) {
+  return Nupe(test.a, Predict(*result.model.model, test.x));
+}
+
+RbfPotential GeneratingPotential(int centres, int dim, double width,
+                                 unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  RowMatrix c(centres, dim);
+  VectorXd w(centres);
+  for (int k = 0; k < centres; ++k) {
+    for (int d = 0; d < dim; ++d) c(k, d) = uniform(rng);
+    w(k) = uniform(rng);
+  }
+  return RbfPotential(GaussianRbf(c, width), w);
+}
+
+// Noise-free data from an RBF potential, the generating centres and width
+// given, no regularisation: the weights are recovered.
+TEST(PotentialSolverTest, RecoversGeneratingWeightsExactly) {
+  const RbfPotential truth = GeneratingPotential(12, 3, 0.7, 21);
+  SyntheticOptions options;
+  options.samples = 400;
+  const Dataset data = MakeSyntheticData(testing::RbfPotentialFunction(truth), options);
+  for (ProjectionMode projection : {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
+    ProblemSpec spec = Spec(Method::kPotential, projection);
+    spec.model.width = 0.7;
+    spec.model.regularization = 0.0;
+    PotentialFitOptions fit;
+    fit.centres.centres = truth.basis().centres();
+    const SolveResult result = FitPotential(spec, data, projection, fit);
+    EXPECT_TRUE(result.converged) << result.report;
+    const auto& model = dynamic_cast<const RbfPotential&>(*result.model.model);
+    EXPECT_LT((model.weights() - truth.weights()).cwiseAbs().maxCoeff(), 1e-8)
+        << ToString(projection) << "\n" << result.report;
+    EXPECT_EQ(result.model.hyperparameters["width_auto"], false);
+    EXPECT_EQ(result.model.hyperparameters["centres"], 12);
+  }
+}
+
+TEST(PotentialSolverTest, UnknownProjectionLeavesOutZeroActions) {
+  SyntheticOptions options;
+  options.samples = 200;
+  Dataset data = MakeSyntheticData(testing::QuadraticPotential, options);
+  for (int n = 0; n < 7; ++n) data.u.row(n * 10).setZero();
+  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kUnknown);
+  const SolveResult result =
+      FitPotential(spec, data, ProjectionMode::kUnknown, PotentialFitOptions());
+  EXPECT_EQ(result.model.training["samples_left_out"], 7);
+  EXPECT_NE(result.report.find("left out: 7"), std::string::npos) << result.report;
+  data.u.setZero();
+  EXPECT_THROW(FitPotential(spec, data, ProjectionMode::kUnknown, PotentialFitOptions()),
+               InputError);
+}
+
+struct AccuracyCase {
+  const char* name;
+  testing::PotentialFunction potential;
+  ProjectionMode projection;
+  double threshold;
+};
+
+// Default `auto` settings on data the defaults were not tuned on: D = 2 and
+// 4, a box of scale 3.
+TEST(PotentialSolverTest, AutoSettingsAreAccurateOnSmoothPotentials) {
+  const AccuracyCase cases[] = {
+      {"quadratic known", testing::QuadraticPotential, ProjectionMode::kKnown, 2e-3},
+      {"quadratic unknown", testing::QuadraticPotential, ProjectionMode::kUnknown, 5e-3},
+      {"sinusoid known", testing::SinusoidalPotential, ProjectionMode::kKnown, 5e-3},
+      {"sinusoid unknown", testing::SinusoidalPotential, ProjectionMode::kUnknown, 2e-2},
+  };
+  for (int dim : {2, 4}) {
+    for (const AccuracyCase& c : cases) {
+      SyntheticOptions train_options;
+      train_options.samples = dim == 2 ? 400 : 1200;
+      train_options.dim = dim;
+      train_options.seed = 3;
+      SyntheticOptions test_options = train_options;
+      test_options.samples = 500;
+      test_options.seed = 99;
+      const Dataset train = MakeSyntheticData(c.potential, train_options);
+      const Dataset test = MakeSyntheticData(c.potential, test_options);
+      const SolveResult result = FitPotential(Spec(Method::kPotential, c.projection),
+                                              train, c.projection,
+                                              PotentialFitOptions());
+      const double nupe = TestNupe(result, test);
+      EXPECT_LT(nupe, c.threshold) << c.name << " D=" << dim << "\n" << result.report;
+      std::printf("[ accuracy ] %s D=%d nUPE %.3e\n", c.name, dim, nupe);
+    }
+  }
+}
+
+TEST(IntegrateTest, TrapezoidIsExactForQuadraticsUnderConstantConstraints) {
+  TrajectoryOptions options;
+  options.trajectories = 5;
+  const Dataset data = MakeTrajectoryData(testing::QuadraticPotential, options);
+  const std::vector<TrajectoryRange> trajs = SplitTrajectories(data);
+  ASSERT_EQ(trajs.size(), 5u);
+  const VectorXd trapezoid =
+      IntegrateAlongTrajectories(data, trajs, IntegrationRule::kTrapezoid);
+  const VectorXd euler = IntegrateAlongTrajectories(data, trajs, IntegrationRule::kEuler);
+  double euler_error = 0.0;
+  for (const TrajectoryRange& t : trajs) {
+    for (int64_t i = t.begin; i < t.end; ++i) {
+      const double truth = data.phi(i) - data.phi(t.begin);
+      EXPECT_NEAR(trapezoid(i), truth, 1e-12);
+      euler_error = std::max(euler_error, std::abs(euler(i) - truth));
+    }
+  }
+  EXPECT_GT(euler_error, 1e-4);  // Euler is only first order
+}
+
+TEST(IntegrateTest, TrajectoriesMustBeConsecutive) {
+  TrajectoryOptions options;
+  options.trajectories = 3;
+  options.steps = 4;
+  Dataset data = MakeTrajectoryData(testing::QuadraticPotential, options);
+  data.traj[11] = 0;
+  EXPECT_THROW(SplitTrajectories(data), InputError);
+  data.traj.clear();
+  EXPECT_THROW(SplitTrajectories(data), InputError);
+}
+
+TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
+  TrajectoryOptions options;
+  options.trajectories = 40;
+  options.steps = 30;
+  const Dataset train = MakeTrajectoryData(testing::QuadraticPotential, options);
+  SyntheticOptions test_options;
+  test_options.samples = 400;
+  test_options.seed = 77;
+  test_options.box = 0.8;
+  const Dataset test = MakeSyntheticData(testing::QuadraticPotential, test_options);
+  for (IntegrationRule rule : {IntegrationRule::kTrapezoid, IntegrationRule::kEuler}) {
+    ProblemSpec spec = Spec(Method::kIntegrate, ProjectionMode::kAuto);
+    spec.integration = rule;
+    const SolveResult result = FitIntegrate(spec, train, IntegrateFitOptions());
+    EXPECT_TRUE(result.converged) << result.report;
+    const double nupe = TestNupe(result, test);
+    std::printf("[ accuracy ] integrate %s nUPE %.3e\n", ToString(rule), nupe);
+    EXPECT_LT(nupe, rule == IntegrationRule::kTrapezoid ? 2e-2 : 5e-2) << result.report;
+  }
+  // Ceres (offset blocks) and the normal equations (offsets eliminated)
+  // solve the same problem.
+  ProblemSpec spec = Spec(Method::kIntegrate, ProjectionMode::kAuto);
+  spec.model.centres = 40;
+  spec.model.width = 0.5;
+  spec.model.regularization = 1e-6;
+  const SolveResult result = FitIntegrate(spec, train, IntegrateFitOptions());
+  EXPECT_TRUE(result.converged) << result.report;
+  EXPECT_LT(result.model.training["normal_equations_difference"].get<double>(), 1e-8)
+      << result.report;
+}
+
+}  // namespace
+}  // namespace nullspace
