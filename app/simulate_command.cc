@@ -5,6 +5,8 @@
 // prints how far the joint trajectories differ and whether the task was
 // met, and writes the trajectories and a grid of φ and a for the plots
 // (scripts/plot.py).
+#include <gflags/gflags.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,8 +15,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gflags/gflags.h>
 
 #include "app/commands.h"
 #include "base/error.h"
@@ -41,8 +41,7 @@ DEFINE_string(start, "0.2,0.9,0.2",
 DEFINE_string(hand_move, "-0.6,-0.5",
               "simulate: the hand's straight-line displacement dx,dy.");
 DEFINE_double(duration, 2.0, "simulate: duration of the motion (s).");
-DEFINE_double(time_step, 0.01,
-              "simulate: RK4 step and sample interval (s).");
+DEFINE_double(time_step, 0.01, "simulate: RK4 step and sample interval (s).");
 DEFINE_string(force_weighting, "rac",
               "simulate: force-control paradigm: rac (W = M^-2) or osf "
               "(W = M^-1).");
@@ -63,7 +62,8 @@ const char kSimulateUsage[] =
     "control (rmrc) and in force control (force) while the null-space\n"
     "policy moves the redundant joint, once with the true potential\n"
     "(--true_policy) and once with MODEL.json. Prints, as `name value`:\n"
-    "  TASK_rms_joint_difference    RMS over time of |q_true(t) - q_learnt(t)|\n"
+    "  TASK_rms_joint_difference    RMS over time of |q_true(t) - "
+    "q_learnt(t)|\n"
     "  TASK_max_joint_difference    its maximum (rad)\n"
     "  TASK_final_joint_difference  at the end of the motion\n"
     "  TASK_max_task_error_true     largest hand error, true policy (m)\n"
@@ -178,8 +178,9 @@ void WriteGrid(const std::string& path, const PlanarArm& arm,
     }
   }
   if (!values.allFinite()) {
-    ThrowInputError(FLAGS_model, "the model's predictions on the grid are "
-                                 "not finite");
+    ThrowInputError(FLAGS_model,
+                    "the model's predictions on the grid are "
+                    "not finite");
   }
   WriteCsv(path, columns, values);
 }
@@ -246,8 +247,8 @@ int RunSimulate(const std::vector<std::string>& positional) {
   // shows how much the policy changes the motion at all.
   const int dim = arm.links();
   const FunctionPolicy no_policy(
-      dim, [dim](const double*, double* a) { std::fill(a, a + dim, 0.0); },
-      {}, "no null-space policy");
+      dim, [dim](const double*, double* a) { std::fill(a, a + dim, 0.0); }, {},
+      "no null-space policy");
 
   ReplayOptions options;
   const std::vector<double> start = ParseList("start", FLAGS_start, 3);
@@ -259,12 +260,12 @@ int RunSimulate(const std::vector<std::string>& positional) {
   options.force.weighting = ParseForceWeighting(FLAGS_force_weighting);
 
   // Everything is computed before any file is written (no partial output).
-  Progress progress("simulate",
-                    static_cast<int64_t>(tasks.size()) * 3 *
-                        (FLAGS_time_step > 0 && FLAGS_duration > 0
-                             ? ReplaySteps(options)
-                             : 0),
-                    "steps");
+  Progress progress(
+      "simulate",
+      static_cast<int64_t>(tasks.size()) * 3 *
+          (FLAGS_time_step > 0 && FLAGS_duration > 0 ? ReplaySteps(options)
+                                                     : 0),
+      "steps");
   options.on_step = [&progress] { progress.Advance(); };
   struct Run {
     std::string task;
@@ -280,7 +281,8 @@ int RunSimulate(const std::vector<std::string>& positional) {
     try {
       run.learnt = replay(arm, learnt, options);
     } catch (const InputError& e) {
-      ThrowInputError(FLAGS_model, std::string("the learnt policy: ") + e.what());
+      ThrowInputError(FLAGS_model,
+                      std::string("the learnt policy: ") + e.what());
     }
     run.none = replay(arm, no_policy, options);
     run.comparison = CompareReplays(run.truth, run.learnt);

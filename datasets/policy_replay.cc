@@ -1,10 +1,10 @@
 #include "datasets/policy_replay.h"
 
-#include <cmath>
-#include <utility>
+#include <glog/logging.h>
 
 #include <Eigen/Cholesky>
-#include <glog/logging.h>
+#include <cmath>
+#include <utility>
 
 #include "base/error.h"
 #include "datasets/null_space_projection.h"
@@ -93,11 +93,29 @@ void CheckReplayOptions(const PlanarArm& arm, const Policy& policy,
   }
 }
 
+// The straight line must stay inside the arm's reach (at most 99.9% of the
+// summed link lengths from the base), or no joint motion can track it.
+void CheckReach(const PlanarArm& arm, const Eigen::Vector2d& start,
+                const Eigen::Vector2d& displacement, const char* what) {
+  double reach = 0;
+  for (double length : arm.lengths()) reach += length;
+  for (int i = 0; i <= 100; ++i) {
+    const Eigen::Vector2d p = start + (i / 100.0) * displacement;
+    if (p.norm() > 0.999 * reach) {
+      throw InputError(std::string("simulate (") + what +
+                       "): the hand's line leaves the arm's reach (|p| = " +
+                       std::to_string(p.norm()) + " of " +
+                       std::to_string(reach) +
+                       "); choose another start or displacement");
+    }
+  }
+}
+
 }  // namespace
 
 int ReplaySteps(const ReplayOptions& options) {
-  return std::max(1, static_cast<int>(std::lround(options.duration /
-                                                  options.time_step)));
+  return std::max(
+      1, static_cast<int>(std::lround(options.duration / options.time_step)));
 }
 
 namespace {
@@ -138,11 +156,11 @@ void Record(const PlanarArm& arm, int k, double t, const Eigen::VectorXd& q,
 }
 
 [[noreturn]] void ThrowSingular(const char* what, double t) {
-  throw InputError(std::string("simulate (") + what +
-                   "): the hand Jacobian is singular at t = " +
-                   std::to_string(t) +
-                   " s (the line leaves the arm's dexterous reach; choose "
-                   "another start or displacement)");
+  throw InputError(
+      std::string("simulate (") + what +
+      "): the hand Jacobian is singular at t = " + std::to_string(t) +
+      " s (the line leaves the arm's dexterous reach; choose "
+      "another start or displacement)");
 }
 
 }  // namespace
@@ -156,6 +174,7 @@ ReplayTrajectory ReplayRmrcTracking(const PlanarArm& arm, const Policy& policy,
   const double h = options.duration / steps;
   const Eigen::Vector2d start =
       arm.Position(arm.Compute(options.start), arm.Hand());
+  CheckReach(arm, start, options.hand_displacement, what);
   const LineTarget line(start, options.hand_displacement, options.duration);
 
   Eigen::MatrixXd jacobian(2, n);
@@ -199,8 +218,7 @@ ReplayTrajectory ReplayRmrcTracking(const PlanarArm& arm, const Policy& policy,
   return replay;
 }
 
-ReplayTrajectory ReplayForceTracking(const PlanarArm& arm,
-                                     const Policy& policy,
+ReplayTrajectory ReplayForceTracking(const PlanarArm& arm, const Policy& policy,
                                      const ReplayOptions& options) {
   const char* what = "force";
   CheckReplayOptions(arm, policy, options, what);
@@ -210,6 +228,7 @@ ReplayTrajectory ReplayForceTracking(const PlanarArm& arm,
   const ArmDynamics dynamics(arm, options.force.mass_model);
   const Eigen::Vector2d start =
       arm.Position(arm.Compute(options.start), arm.Hand());
+  CheckReach(arm, start, options.hand_displacement, what);
   const LineTarget line(start, options.hand_displacement, options.duration);
 
   Eigen::MatrixXd jacobian(2, n);
@@ -224,9 +243,9 @@ ReplayTrajectory ReplayForceTracking(const PlanarArm& arm,
     const Eigen::Vector2d error = p - arm.Position(pose, arm.Hand());
     const Eigen::Vector2d rate_error = v - jacobian * qdot;
     const Eigen::Vector2d bias = arm.PositionBias(pose, arm.Hand(), qdot);
-    const Eigen::VectorXd target =
-        acc + options.force.stiffness * error +
-        options.force.task_damping * rate_error - bias;
+    const Eigen::VectorXd target = acc + options.force.stiffness * error +
+                                   options.force.task_damping * rate_error -
+                                   bias;
     const Eigen::MatrixXd mass = dynamics.MassMatrix(pose);
     const Eigen::VectorXd forces = -dynamics.PassiveForces(pose, qdot);
     const ForceCommand command =
@@ -272,8 +291,8 @@ ReplayComparison CompareReplays(const ReplayTrajectory& truth,
   ReplayComparison c;
   c.joint_difference = (truth.q - learnt.q).rowwise().norm();
   const Eigen::Index samples = c.joint_difference.size();
-  c.rms_joint_difference =
-      std::sqrt(c.joint_difference.squaredNorm() / static_cast<double>(samples));
+  c.rms_joint_difference = std::sqrt(c.joint_difference.squaredNorm() /
+                                     static_cast<double>(samples));
   c.max_joint_difference = c.joint_difference.maxCoeff();
   c.final_joint_difference = c.joint_difference(samples - 1);
   c.max_task_error_truth = truth.task_error.maxCoeff();

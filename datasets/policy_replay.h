@@ -32,11 +32,10 @@
 #ifndef NULLSPACE_DATASETS_POLICY_REPLAY_H_
 #define NULLSPACE_DATASETS_POLICY_REPLAY_H_
 
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "base/matrix.h"
 #include "datasets/arm_dynamics.h"
@@ -114,8 +113,7 @@ int ReplaySteps(const ReplayOptions& options);
 // (the line leaves the arm's reach).
 ReplayTrajectory ReplayRmrcTracking(const PlanarArm& arm, const Policy& policy,
                                     const ReplayOptions& options);
-ReplayTrajectory ReplayForceTracking(const PlanarArm& arm,
-                                     const Policy& policy,
+ReplayTrajectory ReplayForceTracking(const PlanarArm& arm, const Policy& policy,
                                      const ReplayOptions& options);
 
 struct ReplayComparison {
