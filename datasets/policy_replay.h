@@ -133,9 +133,9 @@ struct ReplayComparison {
 ReplayComparison CompareReplays(const ReplayTrajectory& truth,
                                 const ReplayTrajectory& learnt);
 
-// The CSV columns of `ReplayTrajectory` rows, with a leading `policy`
-// column (0: truth, 1: learnt) when written by `ReplayColumns`/`ReplayRows`:
-// policy, t, q1…qn, qdot1…qdotn, px0, py0 … pxn, pyn, target_x, target_y,
+// The CSV columns of replay rows: a leading `policy` column holding the
+// caller's id (simulate: 0 true, 1 learnt, 2 no null-space policy), then
+// t, q1…qn, qdot1…qdotn, px0, py0 … pxn, pyn, target_x, target_y,
 // task_error, na1…nan.
 std::vector<std::string> ReplayColumns(int links);
 RowMatrix ReplayRows(const ReplayTrajectory& replay, int policy_id);
