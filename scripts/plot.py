@@ -124,8 +124,10 @@ def draw_potential_contours(ax, grid, train, title):
     filled = ax.contourf(q1, q2, phi_true, levels=levels, cmap="Blues", alpha=0.35)
     ax.contour(q1, q2, phi_true, levels=levels, colors=PHI_TRUE_COLOUR,
                linewidths=0.8)
-    ax.contour(q1, q2, phi_learnt, levels=levels, colors=PHI_LEARNT_COLOUR,
-               linewidths=1.2, linestyles="dashed")
+    if np.ptp(phi_learnt) > 0:  # policy models have no potential (all 0)
+        ax.contour(q1, q2, phi_learnt, levels=levels,
+                   colors=PHI_LEARNT_COLOUR, linewidths=1.2,
+                   linestyles="dashed")
     seen = set()
     if train is not None:
         for rows in trajectories(train):
@@ -152,8 +154,9 @@ def draw_phi_along_trajectories(ax, train, predicted, count=8):
     """True (blue) and learnt (cyan) φ along the first trajectories, the
     learnt one shifted by one constant (the best offset over all samples)."""
     if train is None or predicted is None or "phi" not in train or \
-            "phi" not in predicted:
-        ax.text(0.5, 0.5, "no φ columns", ha="center", transform=ax.transAxes)
+            "phi" not in predicted or np.ptp(predicted["phi"]) == 0:
+        ax.text(0.5, 0.5, "no potential (true or learnt) to compare",
+                ha="center", transform=ax.transAxes)
         return
     offset = np.mean(train["phi"] - predicted["phi"])
     x = 0
