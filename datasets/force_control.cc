@@ -30,7 +30,8 @@ ForceCommand ComputeForceCommand(const Eigen::MatrixXd& mass,
                                  const Eigen::MatrixXd& constraint,
                                  const Eigen::VectorXd& target,
                                  ForceWeighting weighting,
-                                 double rank_tolerance) {
+                                 double rank_tolerance,
+                                 double singularity_damping) {
   const int n = static_cast<int>(mass.rows());
   CHECK_EQ(mass.cols(), n);
   CHECK_EQ(forces.size(), n);
@@ -52,8 +53,8 @@ ForceCommand ComputeForceCommand(const Eigen::MatrixXd& mass,
     projector.ComputeWithFactor(jacobian, lower, lower_inverse, rank_tolerance);
   }
   ForceCommand command;
-  command.task_torque =
-      projector.pseudo_inverse() * (target - jacobian * forces);
+  command.task_torque = projector.DampedPseudoInverse(singularity_damping) *
+                        (target - jacobian * forces);
   command.projection = projector.projection();
   command.rank = projector.rank();
   return command;
@@ -66,12 +67,14 @@ class ForceLoop {
  public:
   ForceLoop(const ArmDynamics& dynamics, const Policy& policy,
             const ConstraintSchedule& schedule,
-            const ForceControlOptions& options, double rank_tolerance)
+            const ForceControlOptions& options, double rank_tolerance,
+            double singularity_damping)
       : dynamics_(dynamics),
         policy_(policy),
         schedule_(schedule),
         options_(options),
-        rank_tolerance_(rank_tolerance) {}
+        rank_tolerance_(rank_tolerance),
+        singularity_damping_(singularity_damping) {}
 
   // Starts a target at the current task position, moving with `velocity`.
   void StartTarget(double t, const Eigen::VectorXd& q,
@@ -114,7 +117,8 @@ class ForceLoop {
     const Eigen::MatrixXd mass = dynamics_.MassMatrix(pose);
     const Eigen::VectorXd forces = -dynamics_.PassiveForces(pose, qdot);
     state.command = ComputeForceCommand(mass, forces, constraint, target,
-                                        options_.weighting, rank_tolerance_);
+                                        options_.weighting, rank_tolerance_,
+                                        singularity_damping_);
     state.action = policy_.Action(q);
     const Eigen::VectorXd tau =
         state.command.task_torque + state.command.projection * state.action;
@@ -131,6 +135,7 @@ class ForceLoop {
   const ConstraintSchedule& schedule_;
   const ForceControlOptions& options_;
   double rank_tolerance_;
+  double singularity_damping_;
   Eigen::VectorXd origin_, velocity_;
   double start_ = 0;
 };
@@ -164,7 +169,8 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
     trace->task_error.setZero(total);
     trace->constraint_residual.setZero(total);
   }
-  ForceLoop loop(dynamics, policy, schedule, options, shared.rank_tolerance);
+  ForceLoop loop(dynamics, policy, schedule, options, shared.rank_tolerance,
+                 shared.singularity_damping);
   const ArmDynamics::AccelerationFunction closed_loop =
       [&loop](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
         return loop.Evaluate(t, q, qd).acceleration;

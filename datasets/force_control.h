@@ -8,7 +8,9 @@
 // (RAC, W = M⁻², N = M⁻¹(I − A⁺A)M) or the operational space formulation
 // (W = M⁻¹). N is computed rank-revealingly (null_space_projection.h) with
 // J = A M⁻¹, so A M⁻¹ N = 0: the null-space torque N a never disturbs the
-// task. N is not symmetric.
+// task. N is not symmetric. The task torque may use a damped inverse
+// (λ = singularity_damping) so that it stays bounded at singularities; then
+// A q̈ = b holds only approximately near them.
 //
 // `SimulateForceControl` integrates the closed loop with RK4 from random
 // starts at rest, with the constraint schedule, tracking and noise options
@@ -49,7 +51,8 @@ ForceCommand ComputeForceCommand(const Eigen::MatrixXd& mass,
                                  const Eigen::MatrixXd& constraint,
                                  const Eigen::VectorXd& target,
                                  ForceWeighting weighting,
-                                 double rank_tolerance = 1e-10);
+                                 double rank_tolerance = 1e-10,
+                                 double singularity_damping = 0);
 
 struct ForceControlOptions {
   // RAC (W = M⁻²) or operational space (W = M⁻¹).
@@ -71,8 +74,9 @@ struct ForceTrace {
 };
 
 // `shared` gives trajectories, steps, dt, start box, schedule, tracking,
-// target speed, noise, rank tolerance and seed (its weight, max_speed and
-// tracking_gain are not used). Throws InputError for invalid options.
+// target speed, noise, rank tolerance, singularity damping and seed (its
+// weight, max_speed and tracking_gain are not used). Throws InputError for
+// invalid options.
 Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
                              const RmrcOptions& shared,
                              const ForceControlOptions& options,

@@ -48,6 +48,9 @@ void NullSpaceProjection::Finish(const Eigen::MatrixXd& scaled,
   pseudo_inverse_.setZero(n, k);
   if (k == 0) {
     projection_.setIdentity(n, n);
+    singular_values_.resize(0);
+    factored_v_.resize(n, 0);
+    u_.resize(0, 0);
     return;
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
@@ -64,14 +67,31 @@ void NullSpaceProjection::Finish(const Eigen::MatrixXd& scaled,
   row_space = 0.5 * (row_space + row_space.transpose()).eval();
   Eigen::MatrixXd scaled_pinv =
       v * sigma.head(rank_).cwiseInverse().asDiagonal() * u.transpose();
+  singular_values_ = sigma;
+  u_ = u;
   if (factor == nullptr) {
     projection_ = Eigen::MatrixXd::Identity(n, n) - row_space;
     pseudo_inverse_ = scaled_pinv;
+    factored_v_ = v;
   } else {
     projection_ = Eigen::MatrixXd::Identity(n, n) -
                   (*factor) * row_space * (*factor_inverse);
     pseudo_inverse_ = (*factor) * scaled_pinv;
+    factored_v_ = (*factor) * v;
   }
+}
+
+}  // namespace nullspace
+
+namespace nullspace {
+
+Eigen::MatrixXd NullSpaceProjection::DampedPseudoInverse(double damping) const {
+  if (damping == 0) return pseudo_inverse_;
+  const Eigen::VectorXd sigma = singular_values_.head(rank_);
+  const Eigen::VectorXd gain =
+      sigma.cwiseQuotient(sigma.cwiseAbs2().array().matrix() +
+                          Eigen::VectorXd::Constant(rank_, damping * damping));
+  return factored_v_ * gain.asDiagonal() * u_.transpose();
 }
 
 }  // namespace nullspace

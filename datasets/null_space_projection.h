@@ -50,6 +50,14 @@ class NullSpaceProjection {
   const Eigen::MatrixXd& projection() const { return projection_; }
   const Eigen::MatrixXd& pseudo_inverse() const { return pseudo_inverse_; }
   int rank() const { return rank_; }
+  // Singular values of J G (all of them, descending).
+  const Eigen::VectorXd& singular_values() const { return singular_values_; }
+
+  // The damped (singularity-robust) inverse G V_r diag(σ/(σ² + λ²)) U_rᵀ,
+  // i.e. W⁻¹Jᵀ(JW⁻¹Jᵀ + λ²I)⁻¹ restricted to the kept directions. λ = 0
+  // gives pseudo_inverse(). Used for task commands near singularities,
+  // where J⁺ṙ grows without bound; N stays exact.
+  Eigen::MatrixXd DampedPseudoInverse(double damping) const;
 
  private:
   void Finish(const Eigen::MatrixXd& scaled, const Eigen::MatrixXd* factor,
@@ -58,6 +66,9 @@ class NullSpaceProjection {
   Eigen::MatrixXd projection_;
   Eigen::MatrixXd pseudo_inverse_;
   int rank_ = 0;
+  Eigen::VectorXd singular_values_;
+  Eigen::MatrixXd factored_v_;  // G V_r
+  Eigen::MatrixXd u_;           // U_r
 };
 
 }  // namespace nullspace

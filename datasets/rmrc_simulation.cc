@@ -86,7 +86,9 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
         }
         command = selection *
                   (velocity + options.tracking_gain * (target - position));
-        u_task.noalias() = projector.pseudo_inverse() * command;
+        u_task.noalias() =
+            projector.DampedPseudoInverse(options.singularity_damping) *
+            command;
         task_error = (selection * (target - position)).norm();
       }
       u = u_null;

@@ -7,7 +7,8 @@
 // tracking ṙ* = 0 (the task is held and x_{t+1} = x_t + dt·N a(x_t), seed
 // eq. 8); with tracking the constraint's task point follows a straight line
 // p*(t) = p₀ + v t at speed `target_speed` in a random direction, restarted
-// at every switch, with ṙ* = S(v + K(p* − p)).
+// at every switch, with ṙ* = S(v + K(p* − p)); the task command uses a damped
+// inverse (λ = singularity_damping) so that it stays bounded at singularities.
 //
 // Every sample records x_t, the null-space part u_t = N_t a(x_t) (plus
 // Gaussian noise of std `noise` when asked), N_t, a(x_t) and φ(x_t) when the
@@ -54,6 +55,9 @@ struct RmrcOptions {
   double noise = 0;
   // Relative singular-value threshold of the pseudo-inverse.
   double rank_tolerance = 1e-10;
+  // Damping λ of the task command's inverse near singularities
+  // (NullSpaceProjection::DampedPseudoInverse); N is always exact.
+  double singularity_damping = 0.1;
   // Seed of the random numbers (starts, constraints, noise).
   uint64_t seed = 1;
 };
