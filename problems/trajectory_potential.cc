@@ -1,9 +1,9 @@
 #include "problems/trajectory_potential.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <unordered_set>
-
-#include <glog/logging.h>
 
 #include "base/error.h"
 

@@ -15,8 +15,8 @@
 // Two forms of the same least squares:
 // - TrajectoryPotentialCost: the Ceres cost function, parameter blocks w (K)
 //   and c_j (1), a batch of samples of one trajectory per residual block;
-//   block-sparse (each block touches one offset), for
-//   SPARSE_NORMAL_CHOLESKY.
+//   block-sparse (each block touches one offset): the Schur solvers
+//   eliminate the offsets, SPARSE_NORMAL_CHOLESKY exploits the sparsity.
 // - CentredTrajectoryRows: the offsets eliminated exactly (c_j* is the
 //   trajectory's mean of ψᵀw − φ̃), leaving LinearRows over w alone with one
 //   sample per trajectory: rows (ψ(x_t) − ψ̄_j)ᵀ and targets φ̃_t − φ̃̄_j.
@@ -26,10 +26,10 @@
 #ifndef NULLSPACE_PROBLEMS_TRAJECTORY_POTENTIAL_H_
 #define NULLSPACE_PROBLEMS_TRAJECTORY_POTENTIAL_H_
 
+#include <ceres/cost_function.h>
+
 #include <cstdint>
 #include <vector>
-
-#include <ceres/cost_function.h>
 
 #include "datasets/dataset.h"
 #include "models/gaussian_rbf.h"

@@ -21,7 +21,7 @@ ceres::LinearSolverType ChooseLinearSolver(LinearSolverKind kind,
     case LinearSolverKind::kAuto:
       break;
   }
-  if (shape.block_sparse) return ceres::SPARSE_NORMAL_CHOLESKY;
+  if (shape.block_sparse) return ceres::DENSE_SCHUR;
   const double flops = static_cast<double>(shape.residuals) *
                        static_cast<double>(shape.parameters) *
                        static_cast<double>(shape.parameters);
@@ -40,9 +40,9 @@ ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
   options.initial_trust_region_radius = 1e16;
   options.max_trust_region_radius = 1e32;
   options.max_num_iterations = spec.max_iterations;
-  options.function_tolerance = 1e-14;
+  options.function_tolerance = 1e-12;
   options.gradient_tolerance = 1e-16;
-  options.parameter_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
   options.num_threads = ResolveThreadCount(spec.threads);
   options.minimizer_progress_to_stdout = false;
   options.logging_type = ceres::SILENT;

@@ -12,7 +12,13 @@
 // Linear solver for `linear_solver: auto`: dense problems (one weight block)
 // use DENSE_QR while the Jacobian is small (rows·P² below ~2·10⁹ flops) and
 // DENSE_NORMAL_CHOLESKY above; block-sparse problems (integrate: one offset
-// per trajectory) use SPARSE_NORMAL_CHOLESKY (SuiteSparse). The settings are
+// per trajectory, each residual block touching one) use DENSE_SCHUR with the
+// small blocks eliminated first — the caller sets
+// options.linear_solver_ordering. (SPARSE_NORMAL_CHOLESKY, selectable, was
+// measured to fail on such problems when wide bases make the unregularised
+// offsets nearly collinear with the weights: "CHOLMOD: not positive
+// definite"; the Schur complement is the ridge-regularised reduced system
+// and stays definite.) The settings are
 // tuned for problems that are linear in the parameters: Levenberg–Marquardt
 // with a huge initial trust region, so the first step is the Gauss–Newton
 // step and plain least squares converges in one or two iterations; a robust

@@ -27,6 +27,25 @@ std::vector<char> HeldOutMask(int64_t samples, double fraction, unsigned seed) {
   return mask;
 }
 
+std::vector<char> HeldOutMask(const std::vector<int64_t>& groups,
+                              double fraction, unsigned seed) {
+  std::vector<int64_t> ids = groups;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const int64_t count = static_cast<int64_t>(ids.size());
+  if (count < 2) {
+    return HeldOutMask(static_cast<int64_t>(groups.size()), fraction, seed);
+  }
+  const std::vector<char> id_mask = HeldOutMask(count, fraction, seed);
+  std::vector<char> mask(groups.size(), 0);
+  for (size_t n = 0; n < groups.size(); ++n) {
+    const int64_t index =
+        std::lower_bound(ids.begin(), ids.end(), groups[n]) - ids.begin();
+    mask[n] = id_mask[index];
+  }
+  return mask;
+}
+
 HyperparameterChoice SearchHyperparameters(
     const RowsForWidth& rows_for_width, double length_scale,
     std::optional<double> fixed_width, std::optional<double> fixed_ridge,
@@ -52,8 +71,13 @@ HyperparameterChoice SearchHyperparameters(
     std::unique_ptr<LinearRows> rows = rows_for_width(width);
     CHECK(rows != nullptr);
     const int64_t samples = rows->num_samples();
+    CHECK(options.groups.empty() ||
+          static_cast<int64_t>(options.groups.size()) == samples);
     const std::vector<char> mask =
-        HeldOutMask(samples, options.validation_fraction, options.seed);
+        options.groups.empty()
+            ? HeldOutMask(samples, options.validation_fraction, options.seed)
+            : HeldOutMask(options.groups, options.validation_fraction,
+                          options.seed);
     const bool can_validate =
         std::find(mask.begin(), mask.end(), 1) != mask.end();
     if (!can_validate && !fixed_width && width != length_scale) {

@@ -12,7 +12,8 @@
 // solved by Cholesky and scored on the held-out samples with the same
 // residual as training: relative error Σ‖B w − y‖² / Σ‖y‖². The lowest
 // wins; on ties the larger ridge. The split is a fixed-seed random subset of
-// the samples (for trajectory problems the samples are trajectories).
+// the samples, or of groups of samples (options.groups: trajectories) so
+// that held-out samples are not neighbours of training ones.
 //
 //   HyperparameterChoice choice = SearchHyperparameters(
 //       rows_for_width, length_scale, spec.model.width,
@@ -37,7 +38,8 @@ namespace nullspace {
 
 struct HyperparameterSearchOptions {
   // Candidate widths, as multiples of the length scale.
-  std::vector<double> width_factors = {0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0};
+  std::vector<double> width_factors = {0.5, 1.0, 2.0,  2.8, 4.0,
+                                       5.6, 8.0, 11.0, 16.0};
   // Candidate ridge weights, as multiples of tr(BᵀB)/(P·R) of the training
   // part.
   std::vector<double> ridge_factors = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
@@ -47,6 +49,11 @@ struct HyperparameterSearchOptions {
   unsigned seed = 1;
   // Threads for the accumulation, 0: all cores.
   int threads = 0;
+  // Optional group id per sample of the LinearRows (e.g. its trajectory).
+  // When set (and there are at least two groups), whole groups are held
+  // out, so that validation measures generalisation to new trajectories
+  // rather than interpolation between neighbours of one trajectory.
+  std::vector<int64_t> groups;
 };
 
 // The problem for one width. Must return the same samples and residual for

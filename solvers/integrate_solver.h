@@ -8,9 +8,10 @@
 // Centres by k-means++; width and ridge by held-out validation over whole
 // trajectories on the normal equations with the offsets eliminated; the final
 // fit through Ceres with one weight block and one offset block per
-// trajectory (SPARSE_NORMAL_CHOLESKY by default), or on the normal equations
-// for `linear_solver: normal_equations`. Assumes orthogonal projections and
-// motion only in the null space (u_task = 0), as the proposition does.
+// trajectory (DENSE_SCHUR by default, offsets eliminated), or on the normal
+// equations for `linear_solver: normal_equations`. Assumes orthogonal
+// projections and motion only in the null space (u_task = 0), as the
+// proposition does.
 //
 // `FitIntegrate` is the C++ entry with extra options; `SolveIntegrate`
 // (solvers/method_solvers.h) calls it with defaults.

@@ -91,4 +91,27 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
   return fit;
 }
 
+std::vector<double> RobustSampleWeights(const LinearRows& rows,
+                                        const VectorXd& w,
+                                        const SolverSpec& solver) {
+  const int64_t s = rows.num_samples();
+  std::vector<double> weights(s, 1.0);
+  if (solver.loss == LossKind::kNone) return weights;
+  const double a = solver.loss_scale;
+  RowMatrix b(std::max(rows.max_rows(), 1), rows.num_parameters());
+  VectorXd y(std::max(rows.max_rows(), 1));
+  for (int64_t n = 0; n < s; ++n) {
+    const int m = rows.NumRows(n);
+    if (m == 0) continue;
+    rows.Rows(n, b.data(), y.data());
+    const double squared = (b.topRows(m) * w - y.head(m)).squaredNorm();
+    if (solver.loss == LossKind::kHuber) {
+      weights[n] = squared <= a * a ? 1.0 : a / std::sqrt(squared);
+    } else {
+      weights[n] = 1.0 / (1.0 + squared / (a * a));
+    }
+  }
+  return weights;
+}
+
 }  // namespace nullspace

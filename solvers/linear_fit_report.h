@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "base/matrix.h"
 #include "problems/linear_rows.h"
@@ -29,6 +30,14 @@ struct FinalLinearFit {
 FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
                                   const SolverSpec& solver,
                                   const std::string& path);
+
+// The iteratively-reweighted-least-squares weight of every sample of `rows`
+// at parameters w under the solver's loss: ρ'(‖r_n‖²), i.e. 1 for `none`,
+// min(1, a/‖r_n‖) for Huber and 1/(1 + ‖r_n‖²/a²) for Cauchy (a =
+// loss_scale). Used to make the hyper-parameter search robust too.
+std::vector<double> RobustSampleWeights(const LinearRows& rows,
+                                        const VectorXd& w,
+                                        const SolverSpec& solver);
 
 }  // namespace nullspace
 

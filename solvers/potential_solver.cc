@@ -9,7 +9,9 @@
 #include "base/error.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
+#include "problems/weighted_rows.h"
 #include "solvers/linear_fit_report.h"
+#include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
 
 namespace nullspace {
@@ -79,7 +81,15 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
-  const HyperparameterChoice choice = SearchHyperparameters(
+  if (search.groups.empty() && data.has_traj()) {
+    // Hold out whole trajectories.
+    if (known) {
+      search.groups = data.traj;
+    } else {
+      for (int64_t n : samples) search.groups.push_back(data.traj[n]);
+    }
+  }
+  HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
         return make_rows(bases.back().get());
@@ -88,6 +98,33 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       data.path);
   bases.clear();
   report += choice.Describe();
+  if (spec.solver.loss != LossKind::kNone &&
+      (choice.width_searched || choice.ridge_searched)) {
+    // A robust loss: search again with the loss' reweighting at the
+    // least-squares fit, so that outliers steer neither the fit nor the
+    // validation error.
+    const GaussianRbf first_basis(centres.centres, choice.width);
+    const std::unique_ptr<LinearRows> first_rows = make_rows(&first_basis);
+    const RidgeSolution first =
+        SolveRidge(AccumulateNormalEquations(*first_rows, spec.solver.threads),
+                   choice.ridge);
+    if (first.ok) {
+      const std::vector<double> weights =
+          RobustSampleWeights(*first_rows, first.w, spec.solver);
+      choice = SearchHyperparameters(
+          [&](double width) -> std::unique_ptr<LinearRows> {
+            bases.push_back(
+                std::make_unique<GaussianRbf>(centres.centres, width));
+            return std::make_unique<WeightedRows>(make_rows(bases.back().get()),
+                                                  weights);
+          },
+          centres.length_scale, spec.model.width, spec.model.regularization,
+          search, data.path);
+      bases.clear();
+      report += "robust search (" + std::string(ToString(spec.solver.loss)) +
+                " weights at the least-squares fit): " + choice.Describe();
+    }
+  }
 
   const GaussianRbf basis(centres.centres, choice.width);
   const std::unique_ptr<LinearRows> rows = make_rows(&basis);

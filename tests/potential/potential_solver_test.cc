@@ -3,9 +3,9 @@
 // potentials, robust losses, degenerate data.
 #include "solvers/potential_solver.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "base/error.h"
 #include "datasets/metrics.h"
@@ -32,7 +32,8 @@ ProblemSpec Spec(Method method, ProjectionMode projection) {
 
 RowMatrix Predict(const PolicyModel& model, const RowMatrix& x) {
   RowMatrix a(x.rows(), x.cols());
-  for (int64_t n = 0; n < x.rows(); ++n) model.Evaluate(x.row(n).data(), a.row(n).data());
+  for (int64_t n = 0; n < x.rows(); ++n)
+    model.Evaluate(x.row(n).data(), a.row(n).data());
   return a;
 }
 
@@ -59,8 +60,10 @@ TEST(PotentialSolverTest, RecoversGeneratingWeightsExactly) {
   const RbfPotential truth = GeneratingPotential(12, 3, 0.7, 21);
   SyntheticOptions options;
   options.samples = 400;
-  const Dataset data = MakeSyntheticData(testing::RbfPotentialFunction(truth), options);
-  for (ProjectionMode projection : {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
+  const Dataset data =
+      MakeSyntheticData(testing::RbfPotentialFunction(truth), options);
+  for (ProjectionMode projection :
+       {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
     ProblemSpec spec = Spec(Method::kPotential, projection);
     spec.model.width = 0.7;
     spec.model.regularization = 0.0;
@@ -70,7 +73,8 @@ TEST(PotentialSolverTest, RecoversGeneratingWeightsExactly) {
     EXPECT_TRUE(result.converged) << result.report;
     const auto& model = dynamic_cast<const RbfPotential&>(*result.model.model);
     EXPECT_LT((model.weights() - truth.weights()).cwiseAbs().maxCoeff(), 1e-8)
-        << ToString(projection) << "\n" << result.report;
+        << ToString(projection) << "\n"
+        << result.report;
     EXPECT_EQ(result.model.hyperparameters["width_auto"], false);
     EXPECT_EQ(result.model.hyperparameters["centres"], 12);
   }
@@ -85,10 +89,12 @@ TEST(PotentialSolverTest, UnknownProjectionLeavesOutZeroActions) {
   const SolveResult result =
       FitPotential(spec, data, ProjectionMode::kUnknown, PotentialFitOptions());
   EXPECT_EQ(result.model.training["samples_left_out"], 7);
-  EXPECT_NE(result.report.find("left out: 7"), std::string::npos) << result.report;
+  EXPECT_NE(result.report.find("left out: 7"), std::string::npos)
+      << result.report;
   data.u.setZero();
-  EXPECT_THROW(FitPotential(spec, data, ProjectionMode::kUnknown, PotentialFitOptions()),
-               InputError);
+  EXPECT_THROW(
+      FitPotential(spec, data, ProjectionMode::kUnknown, PotentialFitOptions()),
+      InputError);
 }
 
 struct AccuracyCase {
@@ -102,10 +108,14 @@ struct AccuracyCase {
 // 4, a box of scale 3.
 TEST(PotentialSolverTest, AutoSettingsAreAccurateOnSmoothPotentials) {
   const AccuracyCase cases[] = {
-      {"quadratic known", testing::QuadraticPotential, ProjectionMode::kKnown, 2e-3},
-      {"quadratic unknown", testing::QuadraticPotential, ProjectionMode::kUnknown, 5e-3},
-      {"sinusoid known", testing::SinusoidalPotential, ProjectionMode::kKnown, 5e-3},
-      {"sinusoid unknown", testing::SinusoidalPotential, ProjectionMode::kUnknown, 2e-2},
+      {"quadratic known", testing::QuadraticPotential, ProjectionMode::kKnown,
+       2e-3},
+      {"quadratic unknown", testing::QuadraticPotential,
+       ProjectionMode::kUnknown, 5e-3},
+      {"sinusoid known", testing::SinusoidalPotential, ProjectionMode::kKnown,
+       5e-3},
+      {"sinusoid unknown", testing::SinusoidalPotential,
+       ProjectionMode::kUnknown, 2e-2},
   };
   for (int dim : {2, 4}) {
     for (const AccuracyCase& c : cases) {
@@ -118,11 +128,12 @@ TEST(PotentialSolverTest, AutoSettingsAreAccurateOnSmoothPotentials) {
       test_options.seed = 99;
       const Dataset train = MakeSyntheticData(c.potential, train_options);
       const Dataset test = MakeSyntheticData(c.potential, test_options);
-      const SolveResult result = FitPotential(Spec(Method::kPotential, c.projection),
-                                              train, c.projection,
-                                              PotentialFitOptions());
+      const SolveResult result =
+          FitPotential(Spec(Method::kPotential, c.projection), train,
+                       c.projection, PotentialFitOptions());
       const double nupe = TestNupe(result, test);
-      EXPECT_LT(nupe, c.threshold) << c.name << " D=" << dim << "\n" << result.report;
+      EXPECT_LT(nupe, c.threshold) << c.name << " D=" << dim << "\n"
+                                   << result.report;
       std::printf("[ accuracy ] %s D=%d nUPE %.3e\n", c.name, dim, nupe);
     }
   }
@@ -136,7 +147,8 @@ TEST(IntegrateTest, TrapezoidIsExactForQuadraticsUnderConstantConstraints) {
   ASSERT_EQ(trajs.size(), 5u);
   const VectorXd trapezoid =
       IntegrateAlongTrajectories(data, trajs, IntegrationRule::kTrapezoid);
-  const VectorXd euler = IntegrateAlongTrajectories(data, trajs, IntegrationRule::kEuler);
+  const VectorXd euler =
+      IntegrateAlongTrajectories(data, trajs, IntegrationRule::kEuler);
   double euler_error = 0.0;
   for (const TrajectoryRange& t : trajs) {
     for (int64_t i = t.begin; i < t.end; ++i) {
@@ -163,20 +175,24 @@ TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
   TrajectoryOptions options;
   options.trajectories = 40;
   options.steps = 30;
-  const Dataset train = MakeTrajectoryData(testing::QuadraticPotential, options);
+  const Dataset train =
+      MakeTrajectoryData(testing::QuadraticPotential, options);
   SyntheticOptions test_options;
   test_options.samples = 400;
   test_options.seed = 77;
   test_options.box = 0.8;
-  const Dataset test = MakeSyntheticData(testing::QuadraticPotential, test_options);
-  for (IntegrationRule rule : {IntegrationRule::kTrapezoid, IntegrationRule::kEuler}) {
+  const Dataset test =
+      MakeSyntheticData(testing::QuadraticPotential, test_options);
+  for (IntegrationRule rule :
+       {IntegrationRule::kTrapezoid, IntegrationRule::kEuler}) {
     ProblemSpec spec = Spec(Method::kIntegrate, ProjectionMode::kAuto);
     spec.integration = rule;
     const SolveResult result = FitIntegrate(spec, train, IntegrateFitOptions());
     EXPECT_TRUE(result.converged) << result.report;
     const double nupe = TestNupe(result, test);
     std::printf("[ accuracy ] integrate %s nUPE %.3e\n", ToString(rule), nupe);
-    EXPECT_LT(nupe, rule == IntegrationRule::kTrapezoid ? 2e-2 : 5e-2) << result.report;
+    EXPECT_LT(nupe, rule == IntegrationRule::kTrapezoid ? 2e-2 : 5e-2)
+        << result.report;
   }
   // Ceres (offset blocks) and the normal equations (offsets eliminated)
   // solve the same problem.
@@ -186,7 +202,8 @@ TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
   spec.model.regularization = 1e-6;
   const SolveResult result = FitIntegrate(spec, train, IntegrateFitOptions());
   EXPECT_TRUE(result.converged) << result.report;
-  EXPECT_LT(result.model.training["normal_equations_difference"].get<double>(), 1e-8)
+  EXPECT_LT(result.model.training["normal_equations_difference"].get<double>(),
+            1e-8)
       << result.report;
 }
 

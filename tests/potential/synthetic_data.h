@@ -97,10 +97,10 @@ inline Dataset MakeSyntheticData(const PotentialFunction& potential,
 
 struct TrajectoryOptions {
   int trajectories = 20;
-  int steps = 30;            // samples per trajectory
+  int steps = 30;  // samples per trajectory
   int dim = 3;
-  double box = 1.0;          // starts uniform in [−box, box]^D
-  double dt = 0.05;          // x_{t+1} = x_t + dt·N∇φ(x_t)
+  double box = 1.0;  // starts uniform in [−box, box]^D
+  double dt = 0.05;  // x_{t+1} = x_t + dt·N∇φ(x_t)
   unsigned seed = 1;
 };
 
