@@ -301,10 +301,12 @@ def figure_errors(root, names, out, dpi):
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
     metric_names = ["nUPE", "nCPE", "potential_error"]
     width = 0.8 / max(1, len(names))
+    largest = 0.0
     for i, name in enumerate(names):
         m = read_metrics(os.path.join(root, name, "evaluate.txt"))
         values = [m.get(k, np.nan) for k in metric_names]
         bars = axes[0].bar(np.arange(3) + i * width, values, width, label=name)
+        largest = max([largest] + [v for v in values if np.isfinite(v)])
         for bar, v in zip(bars, values):
             if np.isfinite(v):
                 axes[0].text(bar.get_x() + bar.get_width() / 2, v, "%.1e" % v,
@@ -312,8 +314,10 @@ def figure_errors(root, names, out, dpi):
     axes[0].set_xticks(np.arange(3) + 0.4 - width / 2)
     axes[0].set_xticklabels(metric_names)
     axes[0].set_yscale("log")
+    if largest > 0:
+        axes[0].set_ylim(top=largest * 30)  # room for the labels and legend
     axes[0].set_title("nullspace evaluate (test set)", fontsize=9)
-    axes[0].legend(fontsize=7)
+    axes[0].legend(fontsize=7, loc="upper left", ncol=2)
     styles = {"rmrc": "-", "force": "--"}
     for i, name in enumerate(names):
         colour = "C%d" % i
