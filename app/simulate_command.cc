@@ -131,12 +131,16 @@ std::vector<std::string> ParseTasks(const std::string& text) {
   return tasks;
 }
 
+struct Table {
+  std::vector<std::string> columns;
+  RowMatrix values;
+};
+
 // φ and a of the true and learnt policies on a q1-q2 grid, q3 fixed, with
 // the projections under the hand constraint.
-void WriteGrid(const std::string& path, const PlanarArm& arm,
-               const Policy& truth, const PolicyModel& learnt,
-               const Eigen::VectorXd& low, const Eigen::VectorXd& high,
-               int points) {
+Table ComputeGrid(const PlanarArm& arm, const Policy& truth,
+                  const PolicyModel& learnt, const Eigen::VectorXd& low,
+                  const Eigen::VectorXd& high, int points) {
   const int n = arm.links();
   std::vector<std::string> columns;
   for (int j = 1; j <= n; ++j) columns.push_back("q" + std::to_string(j));
@@ -182,7 +186,7 @@ void WriteGrid(const std::string& path, const PlanarArm& arm,
                     "the model's predictions on the grid are "
                     "not finite");
   }
-  WriteCsv(path, columns, values);
+  return {std::move(columns), std::move(values)};
 }
 
 }  // namespace
@@ -291,6 +295,13 @@ int RunSimulate(const std::vector<std::string>& positional) {
   }
   progress.Finish();
 
+  Table grid;
+  if (FLAGS_grid_points > 0) {
+    // The grid spans the training start box of the chosen potential.
+    grid = ComputeGrid(arm, *truth, *learnt_model, box_low, box_high,
+                       FLAGS_grid_points);
+  }
+
   std::error_code error;
   std::filesystem::create_directories(FLAGS_output, error);
   if (error || !std::filesystem::is_directory(FLAGS_output)) {
@@ -306,11 +317,8 @@ int RunSimulate(const std::vector<std::string>& positional) {
     rows.middleRows(2 * length, length) = ReplayRows(run.none, 2);
     WriteCsv(dir + run.task + ".csv", columns, rows);
   }
-  if (FLAGS_grid_points > 0) {
-    // The grid spans the training start box of the chosen potential.
-    WriteGrid(dir + "grid.csv", arm, *truth, *learnt_model, box_low, box_high,
-              FLAGS_grid_points);
-  }
+  if (FLAGS_grid_points > 0)
+    WriteCsv(dir + "grid.csv", grid.columns, grid.values);
 
   std::printf("# %s vs %s; hand moves (%g, %g) in %g s from q = (%s)\n",
               truth->Describe().c_str(), learnt.Describe().c_str(), move[0],
