@@ -112,6 +112,18 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   if (file_ == nullptr) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   }
+  try {
+    ReadHeader();
+  } catch (...) {
+    // The destructor does not run when a constructor throws.
+    std::fclose(file_);
+    std::free(buffer_);
+    throw;
+  }
+}
+
+void CsvReader::ReadHeader() {
+  const std::string& path = path_;
   std::string_view line;
   while (true) {
     if (!NextLine(&line)) ThrowInputError(path, "empty file: no header line");

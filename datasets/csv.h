@@ -56,6 +56,7 @@ class CsvReader {
   static constexpr size_t kMaxLineBytes = size_t{64} << 20;
 
  private:
+  void ReadHeader();
   bool NextLine(std::string_view* line);  // false at end of file
 
   std::string path_;
