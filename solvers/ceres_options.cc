@@ -25,7 +25,7 @@ ceres::LinearSolverType ChooseLinearSolver(LinearSolverKind kind,
   const double flops = static_cast<double>(shape.residuals) *
                        static_cast<double>(shape.parameters) *
                        static_cast<double>(shape.parameters);
-  return flops < 2e9 ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+  return flops < 1e8 ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
 }
 
 ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
@@ -42,7 +42,7 @@ ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
   options.max_num_iterations = spec.max_iterations;
   options.function_tolerance = 1e-12;
   options.gradient_tolerance = 1e-16;
-  options.parameter_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-10;
   options.num_threads = ResolveThreadCount(spec.threads);
   options.minimizer_progress_to_stdout = false;
   options.logging_type = ceres::SILENT;

@@ -10,7 +10,7 @@
 //   report += DescribeSummary(summary);
 //
 // Linear solver for `linear_solver: auto`: dense problems (one weight block)
-// use DENSE_QR while the Jacobian is small (rows·P² below ~2·10⁹ flops) and
+// use DENSE_QR while the Jacobian is small (rows·P² below 10⁸ flops) and
 // DENSE_NORMAL_CHOLESKY above; block-sparse problems (integrate: one offset
 // per trajectory, each residual block touching one) use DENSE_SCHUR with the
 // small blocks eliminated first — the caller sets

@@ -4,6 +4,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -75,6 +76,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
       PlaceRbfCentres(spec, points, equations, options.centres);
   report += centres.Describe();
 
+  const auto search_start = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<GaussianRbf>> bases;
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
@@ -90,6 +92,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   bases.clear();
   report += choice.Describe();
 
+  const auto fit_start = std::chrono::steady_clock::now();
   const GaussianRbf basis(centres.centres, choice.width);
   const int k_count = basis.size();
   const CentredTrajectoryRows centred(&basis, &data, &values, trajs);
@@ -113,11 +116,12 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     training["solver"] = "normal_equations";
   } else {
     // Ceres: w shared, one offset per trajectory.
-    w = (spec.solver.loss != LossKind::kNone && least_squares.ok)
-            ? least_squares.w
-            : VectorXd::Zero(k_count);
+    // From the normal-equations solution (offsets at their optimum for it),
+    // or from zero when asked.
+    const bool warm = !options.ceres_from_zero && least_squares.ok;
+    w = warm ? least_squares.w : VectorXd::Zero(k_count);
     std::vector<double> offsets(trajs.size(), 0.0);
-    if (spec.solver.loss != LossKind::kNone) {
+    if (warm) {
       // Start each offset at its least-squares value for the starting w.
       std::vector<double> psi(k_count);
       for (size_t j = 0; j < trajs.size(); ++j) {
@@ -175,10 +179,12 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
       const double difference = (w - least_squares.w).cwiseAbs().maxCoeff();
       const double scale =
           std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
-      std::snprintf(line, sizeof(line),
-                    "check: Ceres vs normal equations (offsets eliminated), "
-                    "largest weight difference %.3e (relative %.3e)\n",
-                    difference, difference / scale);
+      std::snprintf(
+          line, sizeof(line),
+          "check: Ceres vs normal equations (offsets eliminated, %s), "
+          "largest weight difference %.3e (relative %.3e)\n",
+          warm ? "Ceres started there" : "Ceres from zero", difference,
+          difference / scale);
       report += line;
       training["normal_equations_difference"] = difference / scale;
     }
@@ -208,6 +214,15 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   training["trajectories"] = static_cast<int64_t>(all_trajs.size());
   training["trajectories_left_out"] = single;
 
+  {
+    const auto fit_end = std::chrono::steady_clock::now();
+    std::snprintf(
+        line, sizeof(line),
+        "time: hyper-parameter search %.3f s, final fit %.3f s\n",
+        std::chrono::duration<double>(fit_start - search_start).count(),
+        std::chrono::duration<double>(fit_end - fit_start).count());
+    report += line;
+  }
   result.report = report;
   result.model.method = "integrate";
   result.model.projection = "unknown";

@@ -32,6 +32,9 @@ struct IntegrateFitOptions {
   // Width / ridge grid and split; seed and threads are taken from the
   // problem.
   HyperparameterSearchOptions search;
+  // Start Ceres from zero instead of the normal-equations solution (slower;
+  // makes the two paths independent, for tests).
+  bool ceres_from_zero = false;
 };
 
 // Throws InputError when the data cannot determine the model (no traj

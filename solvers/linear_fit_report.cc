@@ -12,7 +12,8 @@ namespace nullspace {
 
 FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
                                   const SolverSpec& solver,
-                                  const std::string& path) {
+                                  const std::string& path,
+                                  bool ceres_from_zero) {
   FinalLinearFit fit;
   char line[512];
   const NormalEquations all = AccumulateNormalEquations(rows, solver.threads);
@@ -34,12 +35,11 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
                   std::to_string(rows.num_parameters()) + " weights\n";
     fit.training["solver"] = "normal_equations";
   } else {
-    // Plain least squares starts from zero so that Ceres solves it on its
-    // own; a robust loss starts from the least-squares solution.
+    // Ceres starts from the normal-equations solution (it then only
+    // polishes plain least squares, and reweights from there for a robust
+    // loss), or from zero when asked, to solve the problem on its own.
     VectorXd initial;
-    if (solver.loss != LossKind::kNone && least_squares.ok) {
-      initial = least_squares.w;
-    }
+    if (!ceres_from_zero && least_squares.ok) initial = least_squares.w;
     const CeresLinearFit ceres_fit =
         FitLinearRowsWithCeres(rows, ridge, solver, initial);
     fit.w = ceres_fit.w;
@@ -61,8 +61,9 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
       const double scale =
           std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
       std::snprintf(line, sizeof(line),
-                    "check: Ceres vs normal equations, largest weight "
+                    "check: Ceres vs normal equations (%s), largest weight "
                     "difference %.3e (relative %.3e)\n",
+                    ceres_from_zero ? "Ceres from zero" : "Ceres started there",
                     difference, difference / scale);
       fit.report += line;
       fit.training["normal_equations_difference"] = difference / scale;

@@ -21,15 +21,17 @@ struct FinalLinearFit {
   nlohmann::json training;  // for ModelFile::training
 };
 
-// Fits `rows` with ridge λ as `solver` asks: through Ceres (the default; a
-// robust loss starts from the least-squares solution), or on the normal
+// Fits `rows` with ridge λ as `solver` asks: through Ceres (the default,
+// started from the normal-equations solution, or from zero with
+// `ceres_from_zero`), or on the normal
 // equations for `linear_solver: normal_equations` (no robust loss: an
 // InputError naming `path`). Reports iterations, termination, RMS residual
 // and, for plain Ceres fits, the largest difference to the normal-equations
 // solution. Throws InputError when the weights are not determined.
 FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
                                   const SolverSpec& solver,
-                                  const std::string& path);
+                                  const std::string& path,
+                                  bool ceres_from_zero = false);
 
 // The iteratively-reweighted-least-squares weight of every sample of `rows`
 // at parameters w under the solver's loss: ρ'(‖r_n‖²), i.e. 1 for `none`,

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -76,6 +77,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
     if (known) return std::make_unique<KnownProjectionRows>(basis, &data);
     return std::make_unique<UnknownProjectionRows>(basis, &data, samples);
   };
+  const auto search_start = std::chrono::steady_clock::now();
   // The search builds one basis per width; it must outlive the rows.
   std::vector<std::unique_ptr<GaussianRbf>> bases;
   HyperparameterSearchOptions search = options.search;
@@ -126,12 +128,24 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
     }
   }
 
+  const auto fit_start = std::chrono::steady_clock::now();
   const GaussianRbf basis(centres.centres, choice.width);
   const std::unique_ptr<LinearRows> rows = make_rows(&basis);
-  const FinalLinearFit fit =
-      FitLinearRowsFinal(*rows, choice.ridge, spec.solver, data.path);
+  const FinalLinearFit fit = FitLinearRowsFinal(
+      *rows, choice.ridge, spec.solver, data.path, options.ceres_from_zero);
   report += fit.report;
 
+  const auto fit_end = std::chrono::steady_clock::now();
+  {
+    const double search_seconds =
+        std::chrono::duration<double>(fit_start - search_start).count();
+    const double fit_seconds =
+        std::chrono::duration<double>(fit_end - fit_start).count();
+    std::snprintf(line, sizeof(line),
+                  "time: hyper-parameter search %.3f s, final fit %.3f s\n",
+                  search_seconds, fit_seconds);
+    report += line;
+  }
   SolveResult result;
   result.converged = fit.converged;
   result.report = report;

@@ -31,6 +31,9 @@ struct PotentialFitOptions {
   // Width / ridge grid and split; seed and threads are taken from the
   // problem.
   HyperparameterSearchOptions search;
+  // Start Ceres from zero instead of the normal-equations solution (slower;
+  // makes the two paths independent, for tests).
+  bool ceres_from_zero = false;
 };
 
 // `projection` must be resolved (known or unknown). Throws InputError when

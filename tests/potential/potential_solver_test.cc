@@ -200,7 +200,9 @@ TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
   spec.model.centres = 40;
   spec.model.width = 0.5;
   spec.model.regularization = 1e-6;
-  const SolveResult result = FitIntegrate(spec, train, IntegrateFitOptions());
+  IntegrateFitOptions from_zero;
+  from_zero.ceres_from_zero = true;
+  const SolveResult result = FitIntegrate(spec, train, from_zero);
   EXPECT_TRUE(result.converged) << result.report;
   EXPECT_LT(result.model.training["normal_equations_difference"].get<double>(),
             1e-8)
