@@ -73,13 +73,26 @@ HyperparameterChoice SearchHyperparameters(
     const int64_t samples = rows->num_samples();
     CHECK(options.groups.empty() ||
           static_cast<int64_t>(options.groups.size()) == samples);
-    const std::vector<char> mask =
+    std::vector<char> mask =
         options.groups.empty()
             ? HeldOutMask(samples, options.validation_fraction, options.seed)
             : HeldOutMask(options.groups, options.validation_fraction,
                           options.seed);
+    if (options.max_samples > 0 && samples > options.max_samples) {
+      // Keep a random fraction of the samples (of the groups) for the
+      // search; the split stays as it was on the kept ones.
+      const double keep = static_cast<double>(options.max_samples) / samples;
+      const std::vector<char> skip =
+          options.groups.empty()
+              ? HeldOutMask(samples, 1.0 - keep, options.seed + 1)
+              : HeldOutMask(options.groups, 1.0 - keep, options.seed + 1);
+      for (int64_t n = 0; n < samples; ++n) {
+        if (skip[n]) mask[n] = kSkipSample;
+      }
+    }
     const bool can_validate =
-        std::find(mask.begin(), mask.end(), 1) != mask.end();
+        std::find(mask.begin(), mask.end(), 1) != mask.end() &&
+        std::find(mask.begin(), mask.end(), 0) != mask.end();
     if (!can_validate && !fixed_width && width != length_scale) {
       // Too few samples to hold any out: width = the length scale.
       width = length_scale;

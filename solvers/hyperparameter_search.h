@@ -49,6 +49,10 @@ struct HyperparameterSearchOptions {
   unsigned seed = 1;
   // Threads for the accumulation, 0: all cores.
   int threads = 0;
+  // At most about this many samples (or whole groups) take part in the
+  // search, a fixed-seed random subset, so that the many candidates stay
+  // cheap on large data sets; the final fit uses every sample. 0: all.
+  int64_t max_samples = 20000;
   // Optional group id per sample of the LinearRows (e.g. its trajectory).
   // When set (and there are at least two groups), whole groups are held
   // out, so that validation measures generalisation to new trajectories

@@ -51,6 +51,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
                   static_cast<long long>(single));
     report += line;
   }
+  report += OrthogonalProjectionNote(data);
   if (trajs.empty()) {
     ThrowInputError(data.path,
                     "no trajectory has two or more samples: nothing to "

@@ -37,7 +37,9 @@ void AccumulateRange(const LinearRows& rows, const std::vector<char>& held_out,
     filled[k] = 0;
   };
   for (int64_t n = begin; n < end; ++n) {
-    const int k = (!held_out.empty() && held_out[n]) ? 1 : 0;
+    const char part = held_out.empty() ? 0 : held_out[n];
+    if (part == kSkipSample) continue;
+    const int k = part != 0 ? 1 : 0;
     const int m = rows.NumRows(n);
     ++out->part[k].samples;
     if (m == 0) continue;

@@ -57,6 +57,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                   "samples with u = 0 left out: %lld (no direction)\n",
                   static_cast<long long>(left_out));
     report += line;
+    report += OrthogonalProjectionNote(data);
   }
 
   // Centres over the states that take part.

@@ -1,8 +1,10 @@
 #include "solvers/rbf_centres.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "base/error.h"
+#include "datasets/dataset.h"
 
 namespace nullspace {
 
@@ -45,6 +47,27 @@ std::string RbfCentres::Describe() const {
                     : "",
                 length_scale);
   return line;
+}
+
+std::string OrthogonalProjectionNote(const Dataset& data) {
+  std::string note = "assumes orthogonal projections (N symmetric, W = I)\n";
+  if (!data.has_projection()) return note;
+  double worst = 0.0;
+  for (int64_t n = 0; n < data.size(); ++n) {
+    const auto projection = data.Projection(n);
+    worst = std::max(
+        worst, (projection - projection.transpose()).cwiseAbs().maxCoeff());
+  }
+  if (worst > 1e-8) {
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "WARNING: the data's N columns are not symmetric (largest "
+                  "|N - N^T| %.3g): the residual is biased; use projection: "
+                  "known\n",
+                  worst);
+    note += line;
+  }
+  return note;
 }
 
 }  // namespace nullspace

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "base/matrix.h"
+#include "datasets/dataset.h"
 #include "models/kmeans.h"
 #include "problems/problem_file.h"
 
@@ -41,6 +42,11 @@ struct RbfCentres {
 // InputError naming spec.path when given centres have the wrong dimension.
 RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
                            int64_t equations, const RbfCentresOptions& options);
+
+// The report line of methods that assume orthogonal projections (the
+// unknown-projection residual, integrate): says so, and — when the data
+// carry N columns — warns if some N_n is not symmetric (W ≠ I).
+std::string OrthogonalProjectionNote(const Dataset& data);
 
 }  // namespace nullspace
 

@@ -203,6 +203,14 @@ TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
     if (c.ok) EXPECT_GE(c.validation_error, choice.validation_error);
   }
   EXPECT_LT(choice.validation_error, 1e-2);
+  // A large data set is searched on a subset.
+  HyperparameterSearchOptions subset = options;
+  subset.max_samples = 200;
+  const HyperparameterChoice sub = SearchHyperparameters(
+      rows_for_width, scale, std::nullopt, std::nullopt, subset, "test");
+  EXPECT_TRUE(sub.validated);
+  EXPECT_NEAR(sub.train_samples + sub.validation_samples, 200, 2);
+  EXPECT_LT(sub.validation_error, 1e-2);
   // Fixed values are not searched.
   const HyperparameterChoice fixed =
       SearchHyperparameters(rows_for_width, scale, 0.5, 1e-3, options, "test");

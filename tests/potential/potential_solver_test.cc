@@ -120,7 +120,7 @@ TEST(PotentialSolverTest, AutoSettingsAreAccurateOnSmoothPotentials) {
   for (int dim : {2, 4}) {
     for (const AccuracyCase& c : cases) {
       SyntheticOptions train_options;
-      train_options.samples = dim == 2 ? 400 : 1200;
+      train_options.samples = dim == 2 ? 400 : 800;
       train_options.dim = dim;
       train_options.seed = 3;
       SyntheticOptions test_options = train_options;
@@ -136,6 +136,39 @@ TEST(PotentialSolverTest, AutoSettingsAreAccurateOnSmoothPotentials) {
                                    << result.report;
       std::printf("[ accuracy ] %s D=%d nUPE %.3e\n", c.name, dim, nupe);
     }
+  }
+}
+
+// Widths and ridges follow the data's scale: the same data in other units
+// (x' = s·x, so u' = u/s and a' = a/s) give the same test error.
+TEST(PotentialSolverTest, AutoSettingsAreScaleInvariant) {
+  SyntheticOptions options;
+  options.samples = 300;
+  options.seed = 8;
+  const Dataset train =
+      MakeSyntheticData(testing::SinusoidalPotential, options);
+  options.seed = 9;
+  const Dataset test = MakeSyntheticData(testing::SinusoidalPotential, options);
+  auto scaled = [](Dataset data, double s) {
+    data.x *= s;
+    data.u /= s;
+    data.a /= s;
+    return data;
+  };
+  const ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  const SolveResult base =
+      FitPotential(spec, train, ProjectionMode::kKnown, PotentialFitOptions());
+  const double reference = TestNupe(base, test);
+  const double width = base.model.hyperparameters["width"].get<double>();
+  for (double s : {1e-2, 1e2}) {
+    const SolveResult result = FitPotential(
+        spec, scaled(train, s), ProjectionMode::kKnown, PotentialFitOptions());
+    const double nupe = TestNupe(result, scaled(test, s));
+    EXPECT_LT(nupe, 1.5 * reference + 1e-12) << "scale " << s << "\n"
+                                             << result.report;
+    EXPECT_GT(nupe, reference / 1.5) << "scale " << s;
+    EXPECT_NEAR(result.model.hyperparameters["width"].get<double>() / s, width,
+                1e-9 * width);
   }
 }
 
