@@ -82,6 +82,12 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
+  if (search.max_samples > 0) {
+    // The search's samples are trajectories: bound the rows it touches.
+    search.max_samples = std::max<int64_t>(
+        10,
+        search.max_samples * static_cast<int64_t>(trajs.size()) / rows_total);
+  }
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
