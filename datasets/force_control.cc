@@ -161,6 +161,7 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
   const ArmDynamics dynamics(arm, options.mass_model);
   ConstraintSchedule schedule(shared.schedule, &arm, dim);
   Random rng(shared.seed);
+  Random noise_rng(NoiseSeed(shared.seed));
   const int64_t total =
       static_cast<int64_t>(shared.trajectories) * shared.steps;
   Dataset data = internal::AllocateDataset(dim, total, policy.has_potential());
@@ -196,7 +197,7 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
       internal::CheckFinite(state.action, "the policy's action", traj, step);
       Eigen::VectorXd u = state.command.projection * state.action;
       if (shared.noise > 0) {
-        for (int i = 0; i < dim; ++i) u[i] += shared.noise * rng.Normal();
+        for (int i = 0; i < dim; ++i) u[i] += shared.noise * noise_rng.Normal();
       }
       internal::StoreSample(n, traj, t, q, u, state.command.projection,
                             state.action, policy, &data);

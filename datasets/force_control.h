@@ -5,12 +5,12 @@
 //
 // for M q̈ = τ + F (F = −(h + g + D q̇), arm_dynamics.h) and task constraints
 // A q̈ = b. The weight chooses the paradigm: resolved acceleration control
-// (RAC, W = M⁻², N = M⁻¹(I − A⁺A)M) or the operational space formulation
-// (W = M⁻¹). N is computed rank-revealingly (null_space_projection.h) with
-// J = A M⁻¹, so A M⁻¹ N = 0: the null-space torque N a never disturbs the
-// task. N is not symmetric. The task torque may use a damped inverse
-// (λ = singularity_damping) so that it stays bounded at singularities; then
-// A q̈ = b holds only approximately near them.
+// (RAC, W = M⁻², N = M(I − A⁺A)M⁻¹) or the operational space formulation
+// (W = M⁻¹, N = I − Aᵀ(AM⁻¹Aᵀ)⁻¹AM⁻¹). N is computed rank-revealingly
+// (null_space_projection.h) with J = A M⁻¹, so A M⁻¹ N = 0: the null-space
+// torque N a never disturbs the task. N is not symmetric. The task torque may
+// use a damped inverse (λ = singularity_damping) so that it stays bounded at
+// singularities; then A q̈ = b holds only approximately near them.
 //
 // `SimulateForceControl` integrates the closed loop with RK4 from random
 // starts at rest, with the constraint schedule, tracking and noise options

@@ -65,6 +65,7 @@ Dataset GenerateToy(const ToyOptions& options) {
   }
   const std::unique_ptr<Policy> policy = MakeToyPolicy(options.policy);
   Random rng(options.seed);
+  Random noise_rng(NoiseSeed(options.seed));
   Dataset data =
       internal::AllocateDataset(2, options.samples, policy->has_potential());
   data.traj.clear();
@@ -77,7 +78,7 @@ Dataset GenerateToy(const ToyOptions& options) {
     projector.Compute(constraint);
     const Eigen::VectorXd a = policy->Action(x);
     Eigen::VectorXd u = projector.projection() * a;
-    for (int i = 0; i < 2; ++i) u[i] += options.noise * rng.Normal();
+    for (int i = 0; i < 2; ++i) u[i] += options.noise * noise_rng.Normal();
     data.x.row(n) = x.transpose();
     data.u.row(n) = u.transpose();
     data.a.row(n) = a.transpose();

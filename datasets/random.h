@@ -46,6 +46,13 @@ class Random {
   double spare_ = 0.0;
 };
 
+// The seed of the observation-noise stream that goes with `seed`: the
+// simulators draw noise from its own stream so that adding noise changes
+// only the recorded actions, never the trajectories.
+inline uint64_t NoiseSeed(uint64_t seed) {
+  return seed ^ 0x9e3779b97f4a7c15ull;
+}
+
 }  // namespace nullspace
 
 #endif  // NULLSPACE_DATASETS_RANDOM_H_

@@ -39,6 +39,7 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
   }
   ConstraintSchedule schedule(options.schedule, arm, dim);
   Random rng(options.seed);
+  Random noise_rng(NoiseSeed(options.seed));
   const int64_t total =
       static_cast<int64_t>(options.trajectories) * options.steps;
   Dataset data = internal::AllocateDataset(dim, total, policy.has_potential());
@@ -93,7 +94,8 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
       }
       u = u_null;
       if (options.noise > 0) {
-        for (int i = 0; i < dim; ++i) u[i] += options.noise * rng.Normal();
+        for (int i = 0; i < dim; ++i)
+          u[i] += options.noise * noise_rng.Normal();
       }
       internal::StoreSample(n, traj, t, x, u, projector.projection(), a, policy,
                             &data);
