@@ -1,0 +1,114 @@
+// Speed of the simulators (datasets/), against baselines measured in the
+// same run:
+//
+//   BM_Kinematics       forward kinematics + hand Jacobian of a 7-link arm
+//                       (the least any arm simulator must do per sample)
+//   BM_RmrcSevenLink    10⁶ samples of RMRC on a 7-link arm, switching
+//                       constraints from {hand, wrist, elbow, none}
+//   BM_WriteCsv         writing 10⁵ of those samples (73 columns) as CSV
+//   BM_ForceSevenLink   force control (RK4, 5 substeps of 4 evaluations)
+//   BM_Toy              the CCL toy
+//
+// Every benchmark reports samples/s ("items_per_second"); the ratios
+// between them are the result (docs/datasets.md).
+//
+//   ./build/generate_benchmark --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+#include "datasets/dataset.h"
+#include "datasets/planar_arm.h"
+#include "datasets/policy.h"
+#include "datasets/presets.h"
+#include "datasets/random.h"
+#include "datasets/rmrc_simulation.h"
+
+namespace nullspace {
+namespace {
+
+GenerateSpec SevenLinkSpec(int trajectories, int steps, ControlKind control) {
+  GenerateSpec spec;
+  spec.link_lengths.assign(7, 0.5);
+  spec.control = control;
+  spec.policy.kind = PolicyKind::kSinusoidal;
+  spec.rmrc.trajectories = trajectories;
+  spec.rmrc.steps = steps;
+  spec.rmrc.dt = 0.01;
+  spec.rmrc.schedule.kind = ScheduleKind::kSwitching;
+  spec.rmrc.schedule.constraints = {"hand", "wrist", "elbow", "none"};
+  return spec;
+}
+
+void BM_Kinematics(benchmark::State& state) {
+  const int64_t samples = state.range(0);
+  const PlanarArm arm(std::vector<double>(7, 0.5));
+  Random rng(1);
+  Eigen::VectorXd q(7);
+  ArmPose pose;
+  Eigen::MatrixXd jacobian(2, 7);
+  double sum = 0;
+  for (auto _ : state) {
+    for (int64_t n = 0; n < samples; ++n) {
+      for (int j = 0; j < 7; ++j) q[j] = rng.Uniform(-1.0, 1.0);
+      arm.Compute(q, &pose);
+      arm.PositionJacobian(pose, arm.Hand(), &jacobian);
+      sum += jacobian(0, 0);
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations() * samples);
+}
+BENCHMARK(BM_Kinematics)->Arg(1000000)->Unit(benchmark::kMillisecond);
+
+void BM_RmrcSevenLink(benchmark::State& state) {
+  const int trajectories = static_cast<int>(state.range(0) / 1000);
+  const GenerateSpec spec =
+      SevenLinkSpec(trajectories, 1000, ControlKind::kRmrc);
+  for (auto _ : state) {
+    Dataset data = GenerateFromSpec(spec);
+    benchmark::DoNotOptimize(data.u.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RmrcSevenLink)->Arg(1000000)->Unit(benchmark::kMillisecond);
+
+void BM_WriteCsv(benchmark::State& state) {
+  const Dataset data = GenerateFromSpec(SevenLinkSpec(
+      static_cast<int>(state.range(0) / 1000), 1000, ControlKind::kRmrc));
+  const std::string path =
+      "/tmp/nullspace_generate_benchmark." + std::to_string(getpid()) + ".csv";
+  for (auto _ : state) WriteDataset(path, data);
+  std::remove(path.c_str());
+  state.SetItemsProcessed(state.iterations() * data.size());
+}
+BENCHMARK(BM_WriteCsv)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_ForceSevenLink(benchmark::State& state) {
+  const GenerateSpec spec = SevenLinkSpec(
+      static_cast<int>(state.range(0) / 100), 100, ControlKind::kForce);
+  for (auto _ : state) {
+    Dataset data = GenerateFromSpec(spec);
+    benchmark::DoNotOptimize(data.u.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_ForceSevenLink)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+void BM_Toy(benchmark::State& state) {
+  ToyOptions options;
+  options.samples = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    Dataset data = GenerateToy(options);
+    benchmark::DoNotOptimize(data.u.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_Toy)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace nullspace
+
+BENCHMARK_MAIN();
