@@ -111,6 +111,26 @@ std::vector<TaskRow> PositionRows(const ArmPoint& p) {
 
 TaskConstraint MakeConstraint(const std::string& name, const PlanarArm* arm,
                               int dim, Random* rng) {
+  if (name.find('+') != std::string::npos) {
+    // A union of arm rows: "hand_x+elbow".
+    std::vector<TaskRow> rows;
+    size_t begin = 0;
+    while (true) {
+      const size_t plus = name.find('+', begin);
+      const std::string part = name.substr(begin, plus - begin);
+      const TaskConstraint c = MakeConstraint(part, arm, dim, rng);
+      if (!c.uses_arm()) {
+        throw InputError("constraint '" + name +
+                         "': only arm rows can be "
+                         "combined with '+', not '" +
+                         part + "'");
+      }
+      rows.insert(rows.end(), c.arm_rows().begin(), c.arm_rows().end());
+      if (plus == std::string::npos) break;
+      begin = plus + 1;
+    }
+    return TaskConstraint::ArmRows(name, std::move(rows), dim);
+  }
   const size_t colon = name.find(':');
   const std::string stem = name.substr(0, colon);
   const std::string arg =

@@ -13,6 +13,8 @@
 //   hand_pose              hand position and orientation (3 rows)
 //   point:K, point_x:K     position / x coordinate of joint point K (1…n)
 //   none                   no constraint
+//   A+B+…                  the rows of several arm constraints together,
+//                          e.g. hand_x+elbow, wrist+hand_orientation
 //   random, random:K       K (default 1) rows with entries ~ U[−1, 1], drawn
 //                          anew every time the constraint is chosen; works
 //                          without an arm
@@ -50,6 +52,7 @@ class TaskConstraint {
   int rows() const { return rows_; }
   int dim() const { return dim_; }
   bool uses_arm() const { return !arm_rows_.empty(); }
+  const std::vector<TaskRow>& arm_rows() const { return arm_rows_; }
 
   // r(x) (rows() entries). `arm` and `pose` may be null unless uses_arm().
   void Position(const PlanarArm* arm, const ArmPose* pose,

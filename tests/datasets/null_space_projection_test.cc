@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "datasets/planar_arm.h"
 #include "datasets/random.h"
 #include "datasets/task_constraint.h"
@@ -199,6 +200,30 @@ TEST(NullSpaceProjectionTest, DampedInverseIsBoundedAndExactWithoutDamping) {
       j.transpose() *
       (j * j.transpose() + 0.01 * Eigen::MatrixXd::Identity(2, 2)).inverse();
   EXPECT_LT((damped - reference).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+}  // namespace
+}  // namespace nullspace
+
+namespace nullspace {
+namespace {
+
+TEST(TaskConstraintTest, CombinedRowsStackTheirJacobians) {
+  const PlanarArm arm({1.0, 0.8, 0.6, 0.4});
+  Random rng(5);
+  const ArmPose pose = arm.Compute(Eigen::Vector4d(0.3, -0.2, 0.9, 0.4));
+  Eigen::MatrixXd combined, hand_x, elbow;
+  MakeConstraint("hand_x+elbow", &arm, 4, &rng)
+      .Jacobian(&arm, &pose, &combined);
+  MakeConstraint("hand_x", &arm, 4, &rng).Jacobian(&arm, &pose, &hand_x);
+  MakeConstraint("elbow", &arm, 4, &rng).Jacobian(&arm, &pose, &elbow);
+  ASSERT_EQ(combined.rows(), 3);
+  EXPECT_EQ(combined.row(0), hand_x.row(0));
+  EXPECT_TRUE(combined.bottomRows(2) == elbow);
+  EXPECT_THROW(MakeConstraint("hand+random", &arm, 4, &rng), InputError);
+  EXPECT_THROW(MakeConstraint("hand+", &arm, 4, &rng), InputError);
+  EXPECT_THROW(MakeConstraint("point:9", &arm, 4, &rng), InputError);
+  EXPECT_THROW(MakeConstraint("random:0", nullptr, 4, &rng), InputError);
 }
 
 }  // namespace
