@@ -78,6 +78,27 @@ Eigen::VectorXd ArmDynamics::PassiveForces(const ArmPose& pose,
   return Coriolis(pose, qdot) + Gravity(pose) + damping_ * qdot;
 }
 
+void ArmDynamics::MassAndPassiveForces(const ArmPose& pose,
+                                       const Eigen::VectorXd& qdot,
+                                       Eigen::MatrixXd* mass,
+                                       Eigen::VectorXd* passive) const {
+  const int n = dim();
+  mass->setZero(n, n);
+  *passive = damping_ * qdot;
+  Eigen::MatrixXd jacobian(2, n);
+  for (int k = 1; k <= n; ++k) {
+    const ArmPoint centre = Centre(k);
+    arm_.PositionJacobian(pose, centre, &jacobian);
+    const double m = masses_[k - 1];
+    mass->noalias() += m * jacobian.transpose() * jacobian;
+    mass->topLeftCorner(k, k).array() += inertias_[k - 1];
+    Eigen::Vector2d force = m * arm_.PositionBias(pose, centre, qdot);
+    force[1] += m * gravity_;
+    passive->noalias() += jacobian.transpose() * force;
+  }
+  *mass = 0.5 * (*mass + mass->transpose());
+}
+
 double ArmDynamics::Energy(const Eigen::VectorXd& q,
                            const Eigen::VectorXd& qdot) const {
   const ArmPose pose = arm_.Compute(q);

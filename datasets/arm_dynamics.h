@@ -52,6 +52,10 @@ class ArmDynamics {
   // All passive forces h + g + D q̇ (the −F of seed eq. 4).
   Eigen::VectorXd PassiveForces(const ArmPose& pose,
                                 const Eigen::VectorXd& qdot) const;
+  // M and h + g + D q̇ in one pass over the links (what the simulators use).
+  void MassAndPassiveForces(const ArmPose& pose, const Eigen::VectorXd& qdot,
+                            Eigen::MatrixXd* mass,
+                            Eigen::VectorXd* passive) const;
   double Energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) const;
   // q̈ = M⁻¹(τ − h − g − D q̇).
   Eigen::VectorXd Acceleration(const Eigen::VectorXd& q,

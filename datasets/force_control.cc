@@ -56,6 +56,7 @@ ForceCommand ComputeForceCommand(const Eigen::MatrixXd& mass,
   command.task_torque = projector.DampedPseudoInverse(singularity_damping) *
                         (target - jacobian * forces);
   command.projection = projector.projection();
+  command.mass_inverse = mass_inverse;
   command.rank = projector.rank();
   return command;
 }
@@ -114,15 +115,17 @@ class ForceLoop {
       target = selection * (wanted - bias);
       state.task_error = (selection * error).norm();
     }
-    const Eigen::MatrixXd mass = dynamics_.MassMatrix(pose);
-    const Eigen::VectorXd forces = -dynamics_.PassiveForces(pose, qdot);
+    Eigen::MatrixXd mass;
+    Eigen::VectorXd forces;
+    dynamics_.MassAndPassiveForces(pose, qdot, &mass, &forces);
+    forces = -forces;
     state.command = ComputeForceCommand(mass, forces, constraint, target,
                                         options_.weighting, rank_tolerance_,
                                         singularity_damping_);
     state.action = policy_.Action(q);
     const Eigen::VectorXd tau =
         state.command.task_torque + state.command.projection * state.action;
-    state.acceleration = mass.llt().solve(tau + forces);
+    state.acceleration = state.command.mass_inverse * (tau + forces);
     if (constraint.rows() > 0) {
       state.residual = (constraint * state.acceleration - target).norm();
     }

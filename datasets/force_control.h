@@ -40,9 +40,10 @@ ForceWeighting ParseForceWeighting(const std::string& name);  // InputError
 
 // The torque of seed eq. 4 at one state.
 struct ForceCommand {
-  Eigen::VectorXd task_torque;  // W^{-1/2}(AM⁻¹W^{-1/2})⁺(b − AM⁻¹F)
-  Eigen::MatrixXd projection;   // N
-  int rank = 0;                 // rank of A M⁻¹
+  Eigen::VectorXd task_torque;   // W^{-1/2}(AM⁻¹W^{-1/2})⁺(b − AM⁻¹F)
+  Eigen::MatrixXd projection;    // N
+  Eigen::MatrixXd mass_inverse;  // M⁻¹
+  int rank = 0;                  // rank of A M⁻¹
 };
 
 // M symmetric positive definite (n×n), F (n), A (k×n), b (k).

@@ -316,3 +316,23 @@ TEST(ForceControlSimulationTest, InvalidOptions) {
 
 }  // namespace
 }  // namespace nullspace
+
+namespace nullspace {
+namespace {
+
+TEST(ArmDynamicsTest, OnePassTermsMatchTheSeparateOnes) {
+  const ArmDynamics dynamics(TestArm(), TestMasses(9.81, 0.3));
+  Random rng(6);
+  const Eigen::VectorXd q = RandomMatrix(3, 1, &rng) * 3;
+  const Eigen::VectorXd qd = RandomMatrix(3, 1, &rng) * 2;
+  const ArmPose pose = TestArm().Compute(q);
+  Eigen::MatrixXd mass;
+  Eigen::VectorXd passive;
+  dynamics.MassAndPassiveForces(pose, qd, &mass, &passive);
+  EXPECT_LT((mass - dynamics.MassMatrix(pose)).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((passive - dynamics.PassiveForces(pose, qd)).cwiseAbs().maxCoeff(),
+            1e-13);
+}
+
+}  // namespace
+}  // namespace nullspace
