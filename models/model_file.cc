@@ -3,6 +3,7 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "models/json_fields.h"
+#include "models/local_linear_policy.h"
 #include "models/rbf_policy.h"
 #include "models/rbf_potential.h"
 
@@ -16,6 +17,10 @@ std::unique_ptr<PolicyModel> PolicyModelFromJson(const nlohmann::json& json,
   }
   if (type == "rbf_policy") {
     return std::make_unique<RbfPolicy>(RbfPolicy::FromJson(json, path));
+  }
+  if (type == "local_linear_policy") {
+    return std::make_unique<LocalLinearPolicy>(
+        LocalLinearPolicy::FromJson(json, path));
   }
   ThrowInputError(path, "unknown model type '" + type + "'");
 }

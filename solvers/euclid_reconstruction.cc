@@ -28,6 +28,7 @@ EuclidPoint SolveEuclidPoint(const RowMatrix& observations,
   EuclidPoint point;
   point.policy = VectorXd::Zero(dim);
   point.span = RowMatrix(dim, 0);
+  point.singular_values = VectorXd(0);
   point.count = observations.rows();
 
   // Non-zero observations; u = 0 says 0ᵀa = 0, no information.
@@ -55,15 +56,15 @@ EuclidPoint SolveEuclidPoint(const RowMatrix& observations,
   }
   if (used.empty()) return point;
 
-  // Row i: a_iᵀ a = ‖a_i‖², divided by ‖a_i‖ (row equilibration: the same
-  // solution, a condition number that measures only the constraints'
-  // geometry, and residuals in the units of a).
+  // Row i: a_iᵀ a = ‖a_i‖². Kept unscaled: noise ε in an observation
+  // enters this equation with a size independent of ‖a_i‖, while dividing
+  // by ‖a_i‖ would amplify the noise of short observations.
   const Eigen::Index m = static_cast<Eigen::Index>(used.size());
   MatrixXd a(m, dim);
   VectorXd d(m);
   for (Eigen::Index i = 0; i < m; ++i) {
-    a.row(i) = observations.row(used[i]) / norms[i];
-    d(i) = norms[i];
+    a.row(i) = observations.row(used[i]);
+    d(i) = norms[i] * norms[i];
   }
   Eigen::JacobiSVD<MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const VectorXd& s = svd.singularValues();
@@ -76,9 +77,14 @@ EuclidPoint SolveEuclidPoint(const RowMatrix& observations,
                                     .cwiseQuotient(s.head(rank));
   point.policy = v * coefficients;
   point.span = v;
+  point.singular_values = s.head(rank);
   point.condition = rank <= 1 ? 1.0 : s(0) / s(rank - 1);
-  point.residual =
-      std::sqrt((a * point.policy - d).squaredNorm() / static_cast<double>(m));
+  const VectorXd misfit = a * point.policy - d;
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    sum += (misfit(i) / norms[i]) * (misfit(i) / norms[i]);
+  }
+  point.residual = std::sqrt(sum / static_cast<double>(m));
   return point;
 }
 

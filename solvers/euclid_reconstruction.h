@@ -5,8 +5,10 @@
 // of the perpendicular from a onto the null space, so (a − a_i) ⊥ a_i and
 //   a_iᵀ a = ‖a_i‖²        (Euclid: the triangle 0, a_i, a is right-angled).
 // Stacking the observations at one state gives the linear system A a = d
-// with rows a_iᵀ and d_i = ‖a_i‖². It is solved in the least-squares sense
-// with a singular value decomposition and a relative rank threshold:
+// with rows a_iᵀ and d_i = ‖a_i‖² (unscaled, so that noise in the
+// observations weighs the same in every equation). It is solved in the
+// least-squares sense with a singular value decomposition and a relative
+// rank threshold:
 //   - rank D (the constraints span the space): a is recovered exactly on
 //     noise-free data;
 //   - rank r < D: the minimum-norm solution, which is a's component in the
@@ -57,15 +59,17 @@ struct EuclidPoint {
   int64_t count = 0;         // rows at the point (including u = 0 rows)
   int64_t zero_actions = 0;  // rows with u = 0 (no equation)
   int64_t duplicates = 0;    // rows repeating an earlier observation
-  // σ_max / σ_rank of the stacked observations (the conditioning of the
-  // resolved part; for rank < D the full system is singular). 1 when
-  // rank <= 1.
+  // σ_max / σ_rank of the stacked observations a_iᵀ (the conditioning of
+  // the resolved part; for rank < D the full system is singular). 1 when
+  // rank <= 1. Large for near-parallel constraints and for observations
+  // much shorter than the others (a nearly along a constraint).
   double condition = 1.0;
   // RMS over the non-zero observations of (a_iᵀa − ‖a_i‖²)/‖a_i‖, in the
   // units of a: 0 for consistent data, noise-sized with noise, large when
   // the projections are not orthogonal or the states are not the same.
   double residual = 0.0;
   RowMatrix span;             // D×rank basis of the observed span
+  VectorXd singular_values;   // the retained singular values of A, decreasing
   std::vector<int64_t> rows;  // the data rows of the point
   double extent = 0.0;        // spread of the rows' states
 

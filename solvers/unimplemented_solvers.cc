@@ -12,12 +12,5 @@ SolveResult SolvePotential(const ProblemSpec& spec, const Dataset&,
 SolveResult SolveIntegrate(const ProblemSpec& spec, const Dataset&) {
   ThrowInputError(spec.path, "method 'integrate' is not available yet");
 }
-SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset&,
-                        ProjectionMode) {
-  ThrowInputError(spec.path, "method 'policy' is not available yet");
-}
-SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset&) {
-  ThrowInputError(spec.path, "method 'euclid' is not available yet");
-}
 
 }  // namespace nullspace

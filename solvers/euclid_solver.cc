@@ -1,0 +1,58 @@
+// method: euclid — Theorem 3.1 at every point (solvers/
+// euclid_reconstruction.h), the reconstruction returned for the
+// `reconstructed:` file, then a policy model fitted to the reconstructed
+// points, each weighted by its precision (solvers/policy_residuals.h).
+#include <string>
+
+#include "base/error.h"
+#include "solvers/euclid_reconstruction.h"
+#include "solvers/method_solvers.h"
+#include "solvers/policy_fit.h"
+#include "solvers/policy_residuals.h"
+
+namespace nullspace {
+
+SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data) {
+  EuclidOptions options;
+  options.tolerance = spec.tolerance;
+  const EuclidReconstruction reconstruction =
+      ReconstructPolicy(data.x, data.u, options);
+  if (reconstruction.full_rank + reconstruction.rank_deficient == 0) {
+    ThrowInputError(data.path,
+                    "every observation u is zero: nothing to reconstruct");
+  }
+  const PolicyResiduals residuals =
+      ReconstructionResiduals(reconstruction, data.path);
+  const PolicyFit fit = FitPolicy(residuals, PolicyFitOptionsFromSpec(spec));
+
+  SolveResult result;
+  result.model.method = "euclid";
+  result.model.projection = "unknown";
+  result.model.model = fit.model;
+  result.model.hyperparameters = fit.Hyperparameters();
+  result.model.hyperparameters["tolerance"] = spec.tolerance;
+  result.model.training = {
+      {"samples", data.size()},
+      {"points", reconstruction.points.size()},
+      {"full_rank_points", reconstruction.full_rank},
+      {"rank_deficient_points", reconstruction.rank_deficient},
+      {"no_information_points", reconstruction.no_information},
+      {"single_observation_points", reconstruction.single_observation},
+      {"ill_conditioned_points", reconstruction.ill_conditioned},
+      {"zero_actions", reconstruction.zero_actions},
+      {"duplicate_observations", reconstruction.duplicates},
+      {"max_condition", reconstruction.max_condition},
+      {"median_residual", reconstruction.median_residual},
+      {"training_rms", fit.training_rms},
+      {"converged", fit.converged}};
+  if (fit.validated) result.model.training["validation_rms"] = fit.validation_rms;
+  result.reconstruction_columns = reconstruction.Columns();
+  result.reconstruction = reconstruction.Table();
+  result.report = "method: euclid, " + std::to_string(data.size()) +
+                  " samples in " + data.path + "\n" + reconstruction.Report() +
+                  fit.report;
+  result.converged = fit.converged;
+  return result;
+}
+
+}  // namespace nullspace

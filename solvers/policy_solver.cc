@@ -1,0 +1,78 @@
+// method: policy — a general policy a(x) fitted with the known-projection
+// residual N_n a(x_n) − u_n or, with unknown projections, the inconsistency
+// residual û_nᵀa(x_n) − ‖u_n‖ (solvers/policy_residuals.h,
+// solvers/policy_fit.h).
+#include <string>
+
+#include "base/error.h"
+#include "solvers/method_solvers.h"
+#include "solvers/policy_fit.h"
+#include "solvers/policy_residuals.h"
+#include "solvers/state_index.h"
+
+namespace nullspace {
+namespace {
+
+// Rows that repeat an earlier row exactly (same x and u).
+int64_t CountDuplicateSamples(const Dataset& data) {
+  const StateIndex index(data.x);
+  int64_t duplicates = 0;
+  for (const StateGroup& g : GroupStates(index, 0.0)) {
+    for (size_t i = 1; i < g.rows.size(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (data.u.row(g.rows[i]) == data.u.row(g.rows[j])) {
+          ++duplicates;
+          break;
+        }
+      }
+    }
+  }
+  return duplicates;
+}
+
+}  // namespace
+
+SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
+                        ProjectionMode projection) {
+  const bool known = projection == ProjectionMode::kKnown;
+  const PolicyResiduals residuals =
+      known ? KnownProjectionResiduals(data) : InconsistencyResiduals(data);
+  if (residuals.size() == 0) {
+    ThrowInputError(data.path,
+                    "every observation u is zero: the data cannot determine "
+                    "a policy");
+  }
+  const PolicyFit fit = FitPolicy(residuals, PolicyFitOptionsFromSpec(spec));
+  const int64_t duplicates = CountDuplicateSamples(data);
+
+  SolveResult result;
+  result.model.method = "policy";
+  result.model.projection = known ? "known" : "unknown";
+  result.model.model = fit.model;
+  result.model.hyperparameters = fit.Hyperparameters();
+  result.model.training = {{"samples", data.size()},
+                           {"fitted_samples", fit.samples},
+                           {"zero_actions_left_out", residuals.left_out},
+                           {"duplicate_samples", duplicates},
+                           {"training_rms", fit.training_rms},
+                           {"converged", fit.converged}};
+  if (fit.validated) result.model.training["validation_rms"] = fit.validation_rms;
+  std::string report = std::string("method: policy, projection ") +
+                       (known ? "known (residual N a − u)"
+                              : "unknown (residual ûᵀa − ‖u‖)") +
+                       ", " + std::to_string(data.size()) + " samples in " +
+                       data.path + "\n";
+  if (residuals.left_out > 0) {
+    report += "  warning: " + std::to_string(residuals.left_out) +
+              " samples have u = 0 (no direction) and were left out\n";
+  }
+  if (duplicates > 0) {
+    report += "  warning: " + std::to_string(duplicates) +
+              " samples repeat an earlier sample exactly\n";
+  }
+  result.report = report + fit.report;
+  result.converged = fit.converged;
+  return result;
+}
+
+}  // namespace nullspace
