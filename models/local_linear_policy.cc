@@ -1,9 +1,9 @@
 #include "models/local_linear_policy.h"
 
+#include <glog/logging.h>
+
 #include <cmath>
 #include <limits>
-
-#include <glog/logging.h>
 
 #include "base/error.h"
 #include "models/json_fields.h"
@@ -12,7 +12,9 @@ namespace nullspace {
 
 LocalLinearPolicy::LocalLinearPolicy(RowMatrix centres, double width,
                                      RowMatrix weights)
-    : centres_(std::move(centres)), width_(width), weights_(std::move(weights)) {
+    : centres_(std::move(centres)),
+      width_(width),
+      weights_(std::move(weights)) {
   CHECK_GE(centres_.rows(), 1);
   CHECK(width_ > 0.0 && std::isfinite(1.0 / (width_ * width_)));
   CHECK_EQ(weights_.rows(), centres_.rows() * (centres_.cols() + 1));
@@ -32,10 +34,9 @@ void LocalLinearPolicy::Activations(const double* x,
   }
   const double scale = -0.5 / (width_ * width_);
   for (int k = 0; k < size(); ++k) {
-    activations[k] =
-        std::isfinite(activations[k])
-            ? std::exp(scale * (activations[k] - nearest))
-            : 0.0;
+    activations[k] = std::isfinite(activations[k])
+                         ? std::exp(scale * (activations[k] - nearest))
+                         : 0.0;
   }
 }
 
@@ -63,7 +64,8 @@ void LocalLinearPolicy::Evaluate(const double* x, double* a) const {
     const int first = k * (dim + 1);
     for (int e = 0; e < dim; ++e) {
       double local = weights_(first + dim, e);  // the constant term
-      for (int d = 0; d < dim; ++d) local += (x[d] - c[d]) * weights_(first + d, e);
+      for (int d = 0; d < dim; ++d)
+        local += (x[d] - c[d]) * weights_(first + d, e);
       a[e] += w * local;
     }
   }
@@ -93,9 +95,9 @@ LocalLinearPolicy LocalLinearPolicy::FromJson(const nlohmann::json& json,
   if (centres.rows() < 1 || centres.cols() < 1) {
     ThrowInputError(path, "field 'centres' must have at least one row");
   }
-  RowMatrix weights = JsonMatrix(json, "weights",
-                                 centres.rows() * (centres.cols() + 1),
-                                 centres.cols(), path);
+  RowMatrix weights =
+      JsonMatrix(json, "weights", centres.rows() * (centres.cols() + 1),
+                 centres.cols(), path);
   return LocalLinearPolicy(std::move(centres), width, std::move(weights));
 }
 

@@ -1,5 +1,10 @@
 #include "solvers/policy_fit.h"
 
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,11 +14,6 @@
 #include <sstream>
 #include <thread>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <ceres/ceres.h>
-#include <glog/logging.h>
-
 #include "base/error.h"
 #include "models/local_linear_policy.h"
 #include "models/rbf_policy.h"
@@ -21,11 +21,11 @@
 namespace nullspace {
 namespace {
 
-// Candidate widths are base × 2^(i/2), i = −2…10; candidate ridge weights are
+// Candidate widths are base × 2^(i/2), i = −4…10; candidate ridge weights are
 // c × (mean diagonal of the normal matrix).
-constexpr double kWidthFactors[] = {0.5,    0.7071, 1.0,     1.4142, 2.0,
-                                    2.8284, 4.0,    5.6569,  8.0,    11.3137,
-                                    16.0,   22.6274, 32.0};
+constexpr double kWidthFactors[] = {0.25,   0.3536,  0.5,    0.7071,  1.0,
+                                    1.4142, 2.0,     2.8284, 4.0,     5.6569,
+                                    8.0,    11.3137, 16.0,   22.6274, 32.0};
 constexpr double kRidgeFactors[] = {1e-10, 1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 1e-1};
 
 std::string Format(const char* format, double value) {
@@ -136,8 +136,8 @@ RowMatrix KMeansCentres(const RowMatrix& x, int count, unsigned seed) {
     }
     if (!(nearest(next) > 0.0)) break;
     chosen.push_back(next);
-    nearest = nearest.cwiseMin(
-        (x.rowwise() - x.row(next)).rowwise().squaredNorm());
+    nearest =
+        nearest.cwiseMin((x.rowwise() - x.row(next)).rowwise().squaredNorm());
   }
   RowMatrix centres(static_cast<Eigen::Index>(chosen.size()), dim);
   for (size_t k = 0; k < chosen.size(); ++k) {
@@ -178,7 +178,8 @@ double CentreSpacing(const RowMatrix& centres, const RowMatrix& x) {
     for (Eigen::Index i = 0; i < k; ++i) {
       double best = std::numeric_limits<double>::infinity();
       for (Eigen::Index j = 0; j < k; ++j) {
-        if (j != i) best = std::min(best, (centres.row(i) - centres.row(j)).norm());
+        if (j != i)
+          best = std::min(best, (centres.row(i) - centres.row(j)).norm());
       }
       sum += best;
     }
@@ -222,10 +223,9 @@ Loss Evaluate(const PolicyModel& model, const PolicyResiduals& r,
   for (int64_t n : samples) {
     model.Evaluate(r.x.row(n).data(), a.data());
     const Eigen::Index count = r.RowCount(n);
-    const double s =
-        (r.rows.middleRows(r.begin[n], count) * a -
-         r.targets.segment(r.begin[n], count))
-            .squaredNorm();
+    const double s = (r.rows.middleRows(r.begin[n], count) * a -
+                      r.targets.segment(r.begin[n], count))
+                         .squaredNorm();
     out.squared += s;
     out.robust += Rho(loss, s);
     out.rows += count;
@@ -266,7 +266,8 @@ class LinearBlockCost : public ceres::CostFunction {
     }
     for (int d = 0; d < dim_; ++d) policy[d] = 0.0;
     for (int k = 0; k < feature_count_; ++k) {
-      for (int d = 0; d < dim_; ++d) policy[d] += features_[k] * theta[k * dim_ + d];
+      for (int d = 0; d < dim_; ++d)
+        policy[d] += features_[k] * theta[k * dim_ + d];
     }
     const int p = feature_count_ * dim_;
     for (int j = 0; j < num_residuals(); ++j) {
@@ -277,7 +278,8 @@ class LinearBlockCost : public ceres::CostFunction {
       if (jacobians != nullptr && jacobians[0] != nullptr) {
         double* jac = jacobians[0] + j * p;
         for (int k = 0; k < feature_count_; ++k) {
-          for (int d = 0; d < dim_; ++d) jac[k * dim_ + d] = features_[k] * row[d];
+          for (int d = 0; d < dim_; ++d)
+            jac[k * dim_ + d] = features_[k] * row[d];
         }
       }
     }
@@ -384,7 +386,8 @@ Design MakeDesign(const PolicyResiduals& r, const RowMatrix& centres,
     RowMatrix local(n, dim + 1);
     local.leftCols(dim) = r.x.rowwise() - centres.row(c);
     local.col(dim).setOnes();
-    VectorXd w = (scale * local.leftCols(dim).rowwise().squaredNorm()).array().exp();
+    VectorXd w =
+        (scale * local.leftCols(dim).rowwise().squaredNorm()).array().exp();
     // Ignore samples the field does not see (keeps the sums short).
     for (Eigen::Index i = 0; i < n; ++i) {
       if (w(i) < 1e-12) w(i) = 0.0;
@@ -450,7 +453,7 @@ int AutoCentres(const PolicyResiduals& r, const PolicyFitOptions& options) {
   const int64_t n = r.size();
   int64_t k = options.type == ModelType::kRbf
                   ? n / 5
-                  : n / (10 * (static_cast<int64_t>(r.dim) + 1));
+                  : n / (2 * r.dim * (static_cast<int64_t>(r.dim) + 1));
   const int64_t cap = options.type == ModelType::kRbf
                           ? options.max_centres
                           : std::min(options.max_centres, 100);
@@ -491,17 +494,18 @@ nlohmann::json PolicyFit::Hyperparameters() const {
 
 double ResidualRms(const PolicyModel& model, const PolicyResiduals& r) {
   const Loss loss = Evaluate(model, r, AllSamples(r.size()), nullptr);
-  return loss.rows > 0 ? std::sqrt(loss.squared / static_cast<double>(loss.rows))
-                       : 0.0;
+  return loss.rows > 0
+             ? std::sqrt(loss.squared / static_cast<double>(loss.rows))
+             : 0.0;
 }
 
 PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   if (r.size() == 0) {
-    ThrowInputError(r.path, "no samples to fit the policy to" +
-                                (r.left_out > 0
-                                     ? " (all " + std::to_string(r.left_out) +
-                                           " have u = 0 or no information)"
-                                     : std::string()));
+    ThrowInputError(
+        r.path, "no samples to fit the policy to" +
+                    (r.left_out > 0 ? " (all " + std::to_string(r.left_out) +
+                                          " have u = 0 or no information)"
+                                    : std::string()));
   }
   CHECK_GE(options.folds, 2);
   PolicyFit fit;
@@ -516,7 +520,8 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
       MakeLoss(options.loss, options.loss_scale);
 
   fit.centres_auto = !options.centres.has_value();
-  const int asked = options.centres ? *options.centres : AutoCentres(r, options);
+  const int asked =
+      options.centres ? *options.centres : AutoCentres(r, options);
   const RowMatrix centres = KMeansCentres(r.x, asked, options.seed);
   fit.centres = static_cast<int>(centres.rows());
   const double spacing = CentreSpacing(centres, r.x);
@@ -574,8 +579,8 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
           for (size_t s = 0; s < total.size(); ++s) {
             train.push_back(total[s] - parts[f][s]);
           }
-          const auto model = BuildModel(SolveAll(train, lambda), centres,
-                                        width, dim, options);
+          const auto model =
+              BuildModel(SolveAll(train, lambda), centres, width, dim, options);
           const Loss l = Evaluate(*model, r, fold_samples[f], loss.get());
           score += l.robust;
           squared += l.squared;
@@ -607,9 +612,9 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
                                    options, &thetas[0], &ceres_line);
     } else {
       for (size_t c = 0; c < thetas.size(); ++c) {
-        fit.converged &= RobustRefine(r, design.local[c],
-                                      &design.local_weight[c], all, lambda,
-                                      options, &thetas[c], &ceres_line);
+        fit.converged &=
+            RobustRefine(r, design.local[c], &design.local_weight[c], all,
+                         lambda, options, &thetas[c], &ceres_line);
       }
     }
   }
@@ -619,19 +624,19 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   fit.training_rms = ResidualRms(*fit.model, r);
 
   std::ostringstream out;
-  out << "policy fit: " << fit.model->type() << " ("
-      << r.kind << " residual), " << fit.samples << " samples, " << fit.rows
-      << " residual rows";
+  out << "policy fit: " << fit.model->type() << " (" << r.kind << " residual), "
+      << fit.samples << " samples, " << fit.rows << " residual rows";
   if (r.left_out > 0) out << ", " << r.left_out << " left out";
   out << "\n";
   out << "  centres: " << fit.centres
       << (fit.centres_auto ? " (auto, k-means++)" : "");
-  if (fit.centres < asked) out << " (only " << fit.centres << " distinct states)";
+  if (fit.centres < asked)
+    out << " (only " << fit.centres << " distinct states)";
   out << "\n  width: " << Format("%.4g", fit.width)
-      << (fit.width_auto ? " (auto: " + Format("%.3g", best_width / spacing) +
-                               " × centre spacing " + Format("%.3g", spacing) +
-                               ")"
-                         : "")
+      << (fit.width_auto
+              ? " (auto: " + Format("%.3g", best_width / spacing) +
+                    " × centre spacing " + Format("%.3g", spacing) + ")"
+              : "")
       << "\n  regularization: " << Format("%.4g", fit.regularization)
       << (fit.regularization_auto
               ? " (auto: " + Format("%.0e", best_ridge) + " × mean diagonal)"
@@ -639,14 +644,14 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
       << "\n";
   if (fit.validated) {
     out << "  held-out validation (" << folds << " folds, " << widths.size()
-        << " widths × " << ridges.size()
-        << " ridge weights): RMS residual " << Format("%.4g", fit.validation_rms)
-        << "\n";
+        << " widths × " << ridges.size() << " ridge weights): RMS residual "
+        << Format("%.4g", fit.validation_rms) << "\n";
   } else if (search) {
     out << "  too few samples for " << folds
         << "-fold validation: default width and ridge used\n";
   }
-  out << "  training RMS residual: " << Format("%.4g", fit.training_rms) << "\n";
+  out << "  training RMS residual: " << Format("%.4g", fit.training_rms)
+      << "\n";
   if (options.loss != LossKind::kNone) {
     out << "  robust loss " << ToString(options.loss) << " (scale "
         << options.loss_scale << "): " << ceres_line

@@ -15,7 +15,7 @@
 //
 // `auto` hyper-parameters: centres by k-means++ on the states (count from
 // the number of samples), widths relative to the data's scale (the mean
-// distance between neighbouring centres times 0.5…32), and the ridge weight
+// distance between neighbouring centres times 0.25…32), and the ridge weight
 // relative to the mean diagonal of the normal matrix (1e-10…1e-1); width and
 // ridge are chosen together by k-fold held-out validation with the same
 // residual (and loss) as training, then the model is refitted on all data.
@@ -29,10 +29,9 @@
 #define NULLSPACE_SOLVERS_POLICY_FIT_H_
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "models/policy_model.h"
 #include "problems/problem_file.h"

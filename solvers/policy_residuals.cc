@@ -62,12 +62,11 @@ PolicyResiduals InconsistencyResiduals(const Dataset& data,
                                        InconsistencyWeighting weighting) {
   CHECK(data.has_u());
   const int dim = data.dim;
-  PolicyResiduals r = Empty(
-      data.path,
-      weighting == InconsistencyWeighting::kByNorm
-          ? "norm-weighted inconsistency"
-          : "inconsistency",
-      dim);
+  PolicyResiduals r = Empty(data.path,
+                            weighting == InconsistencyWeighting::kByNorm
+                                ? "norm-weighted inconsistency"
+                                : "inconsistency",
+                            dim);
   const int64_t n = data.size();
   double largest = 0.0;
   VectorXd norms(n);

@@ -56,12 +56,12 @@ SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
                            {"duplicate_samples", duplicates},
                            {"training_rms", fit.training_rms},
                            {"converged", fit.converged}};
-  if (fit.validated) result.model.training["validation_rms"] = fit.validation_rms;
-  std::string report = std::string("method: policy, projection ") +
-                       (known ? "known (residual N a − u)"
-                              : "unknown (residual ûᵀa − ‖u‖)") +
-                       ", " + std::to_string(data.size()) + " samples in " +
-                       data.path + "\n";
+  if (fit.validated)
+    result.model.training["validation_rms"] = fit.validation_rms;
+  std::string report =
+      std::string("method: policy, projection ") +
+      (known ? "known (residual N a − u)" : "unknown (residual ûᵀa − ‖u‖)") +
+      ", " + std::to_string(data.size()) + " samples in " + data.path + "\n";
   if (residuals.left_out > 0) {
     report += "  warning: " + std::to_string(residuals.left_out) +
               " samples have u = 0 (no direction) and were left out\n";

@@ -5,11 +5,11 @@
 // [−1.1, 1.1]², σ² = 1.0 (0.5 for the sinusoid), the closed-form
 // unknown-constraint fit with an eigen pseudo-inverse (eigenvalues above
 // 1e-6), no ridge and no guard for u = 0 (CCL's learn_ccl_pi).
-#include <cmath>
-#include <cstdio>
+#include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <cstdio>
 
 #include "datasets/metrics.h"
 #include "models/local_linear_policy.h"
@@ -38,7 +38,8 @@ RowMatrix CclPolicyPrediction(const Dataset& train, const RowMatrix& test,
   auto features = [&](const Eigen::RowVector2d& x) {
     VectorXd phi(k);
     for (int c = 0; c < k; ++c) {
-      phi(c) = std::exp(-0.5 * (x - centres.row(c)).squaredNorm() / sigma_squared);
+      phi(c) =
+          std::exp(-0.5 * (x - centres.row(c)).squaredNorm() / sigma_squared);
     }
     return VectorXd(phi / phi.sum());
   };
@@ -61,7 +62,8 @@ RowMatrix CclPolicyPrediction(const Dataset& train, const RowMatrix& test,
   Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(h);
   VectorXd inverse = VectorXd::Zero(p);
   for (int i = 0; i < p; ++i) {
-    if (eigen.eigenvalues()(i) > 1e-6) inverse(i) = 1.0 / eigen.eigenvalues()(i);
+    if (eigen.eigenvalues()(i) > 1e-6)
+      inverse(i) = 1.0 / eigen.eigenvalues()(i);
   }
   const VectorXd theta = eigen.eigenvectors() * inverse.asDiagonal() *
                          (eigen.eigenvectors().transpose() * g);
@@ -108,29 +110,29 @@ TEST_P(CclToy, DefaultPolicyBeatsCclByTwentyPercentInTestNupe) {
 
   // For the record: the same fit without the norm weighting (CCL's
   // residual weighting, our model selection).
-  const PolicyFit uniform = FitPolicy(
-      InconsistencyResiduals(train, InconsistencyWeighting::kUniform),
-      PolicyFitOptions{});
+  const PolicyFit uniform =
+      FitPolicy(InconsistencyResiduals(train, InconsistencyWeighting::kUniform),
+                PolicyFitOptions{});
   const double nupe_uniform = Nupe(test.a, Predict(*uniform.model, test.x));
 
-  std::printf("[ toy %-11s ] test nUPE: ours rbf %.3e, ours local_linear "
-              "%.3e, ours rbf unweighted %.3e, CCL %.3e (ratio rbf/CCL "
-              "%.3f)\n",
-              ToyName(c.policy), nupe_ours, nupe_local, nupe_uniform,
-              nupe_ccl, nupe_ours / nupe_ccl);
-  std::printf("%s", ours.report.c_str());
+  std::printf(
+      "[ toy %-11s ] test nUPE: ours rbf %.3e, ours local_linear "
+      "%.3e, ours rbf unweighted %.3e, CCL %.3e (ratio rbf/CCL "
+      "%.3f)\n",
+      ToyName(c.policy), nupe_ours, nupe_local, nupe_uniform, nupe_ccl,
+      nupe_ours / nupe_ccl);
+  std::printf("%s%s", ours.report.c_str(), local.report.c_str());
   EXPECT_LT(nupe_ours, 0.8 * nupe_ccl);
   EXPECT_LT(nupe_local, nupe_ccl);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Policies, CclToy,
-    ::testing::Values(ToyCase{ToyPolicy::kLinear, 1.0},
-                      ToyCase{ToyPolicy::kLimitCycle, 1.0},
-                      ToyCase{ToyPolicy::kSinusoid, 0.5}),
-    [](const ::testing::TestParamInfo<ToyCase>& info) {
-      return std::string(ToyName(info.param.policy));
-    });
+INSTANTIATE_TEST_SUITE_P(Policies, CclToy,
+                         ::testing::Values(ToyCase{ToyPolicy::kLinear, 1.0},
+                                           ToyCase{ToyPolicy::kLimitCycle, 1.0},
+                                           ToyCase{ToyPolicy::kSinusoid, 0.5}),
+                         [](const ::testing::TestParamInfo<ToyCase>& info) {
+                           return std::string(ToyName(info.param.policy));
+                         });
 
 }  // namespace
 }  // namespace nullspace
