@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include "datasets/metrics.h"
+#include "datasets/presets.h"
 #include "models/local_linear_policy.h"
 #include "solvers/method_solvers.h"
 #include "solvers/policy_fit.h"
@@ -20,9 +21,6 @@
 namespace nullspace {
 namespace {
 
-using testing::MakeToy;
-using testing::ToyName;
-using testing::ToyPolicy;
 
 // The CCL peer: returns its predictions at `test`.
 RowMatrix CclPolicyPrediction(const Dataset& train, const RowMatrix& test,
@@ -92,8 +90,12 @@ class CclToy : public ::testing::TestWithParam<ToyCase> {};
 
 TEST_P(CclToy, DefaultPolicyBeatsCclByTwentyPercentInTestNupe) {
   const ToyCase c = GetParam();
-  const Dataset train = MakeToy(c.policy, 500, 0.01, 2024);
-  const Dataset test = MakeToy(c.policy, 500, 0.01, 4048);
+  ToyOptions options;  // 500 points, noise 0.01
+  options.policy = c.policy;
+  options.seed = 11;
+  const Dataset train = GenerateToy(options);
+  options.seed = 12;
+  const Dataset test = GenerateToy(options);
 
   ProblemSpec spec;  // default settings, unknown constraints
   spec.path = "toy.yaml";
@@ -119,7 +121,7 @@ TEST_P(CclToy, DefaultPolicyBeatsCclByTwentyPercentInTestNupe) {
       "[ toy %-11s ] test nUPE: ours rbf %.3e, ours local_linear "
       "%.3e, ours rbf unweighted %.3e, CCL %.3e (ratio rbf/CCL "
       "%.3f)\n",
-      ToyName(c.policy), nupe_ours, nupe_local, nupe_uniform, nupe_ccl,
+      ToyPolicyName(c.policy), nupe_ours, nupe_local, nupe_uniform, nupe_ccl,
       nupe_ours / nupe_ccl);
   std::printf("%s%s", ours.report.c_str(), local.report.c_str());
   EXPECT_LT(nupe_ours, 0.8 * nupe_ccl);
@@ -131,7 +133,7 @@ INSTANTIATE_TEST_SUITE_P(Policies, CclToy,
                                            ToyCase{ToyPolicy::kLimitCycle, 1.0},
                                            ToyCase{ToyPolicy::kSinusoid, 0.5}),
                          [](const ::testing::TestParamInfo<ToyCase>& info) {
-                           return std::string(ToyName(info.param.policy));
+                           return std::string(ToyPolicyName(info.param.policy));
                          });
 
 }  // namespace
