@@ -45,8 +45,7 @@ SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data) {
       {"median_residual", reconstruction.median_residual},
       {"training_rms", fit.training_rms},
       {"converged", fit.converged}};
-  if (fit.validated)
-    result.model.training["validation_rms"] = fit.validation_rms;
+  result.model.training.update(fit.training);
   result.reconstruction_columns = reconstruction.Columns();
   result.reconstruction = reconstruction.Table();
   result.report = "method: euclid, " + std::to_string(data.size()) +

@@ -1,12 +1,12 @@
 #include "solvers/integrate_solver.h"
 
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
-
-#include <ceres/ceres.h>
-#include <glog/logging.h>
 
 #include "base/error.h"
 #include "models/rbf_potential.h"
@@ -23,7 +23,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
                          const IntegrateFitOptions& options) {
   if (!data.has_u()) ThrowInputError(data.path, "no action columns u1…uD");
   if (spec.model.type != ModelType::kRbf) {
-    ThrowInputError(spec.path, "method 'integrate' supports model type 'rbf' only");
+    ThrowInputError(spec.path,
+                    "method 'integrate' supports model type 'rbf' only");
   }
   std::string report;
   char line[512];
@@ -66,7 +67,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   {
     int64_t i = 0;
     for (const TrajectoryRange& traj : trajs)
-      for (int64_t t = traj.begin; t < traj.end; ++t) points.row(i++) = data.x.row(t);
+      for (int64_t t = traj.begin; t < traj.end; ++t)
+        points.row(i++) = data.x.row(t);
   }
   const int64_t equations = rows_total - static_cast<int64_t>(trajs.size());
   const RbfCentres centres =
@@ -80,8 +82,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
-        return std::make_unique<CentredTrajectoryRows>(bases.back().get(), &data,
-                                                       &values, trajs);
+        return std::make_unique<CentredTrajectoryRows>(bases.back().get(),
+                                                       &data, &values, trajs);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       data.path);
@@ -91,7 +93,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   const GaussianRbf basis(centres.centres, choice.width);
   const int k_count = basis.size();
   const CentredTrajectoryRows centred(&basis, &data, &values, trajs);
-  const NormalEquations all = AccumulateNormalEquations(centred, spec.solver.threads);
+  const NormalEquations all =
+      AccumulateNormalEquations(centred, spec.solver.threads);
   const RidgeSolution least_squares = SolveRidge(all, choice.ridge);
 
   SolveResult result;
@@ -121,7 +124,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
         double sum = 0.0;
         for (int64_t t = trajs[j].begin; t < trajs[j].end; ++t) {
           basis.Values(data.x.row(t).data(), psi.data());
-          sum += Eigen::Map<const VectorXd>(psi.data(), k_count).dot(w) - values(t);
+          sum += Eigen::Map<const VectorXd>(psi.data(), k_count).dot(w) -
+                 values(t);
         }
         offsets[j] = sum / trajs[j].size();
       }
@@ -130,21 +134,24 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     ceres::LossFunction* loss = MakeLoss(spec.solver);
     const int64_t batch = loss != nullptr ? 1 : kSamplesPerResidualBlock;
     for (size_t j = 0; j < trajs.size(); ++j) {
-      for (int64_t begin = trajs[j].begin; begin < trajs[j].end; begin += batch) {
+      for (int64_t begin = trajs[j].begin; begin < trajs[j].end;
+           begin += batch) {
         const int64_t end = std::min(begin + batch, trajs[j].end);
         problem.AddResidualBlock(
-            new TrajectoryPotentialCost(&basis, &data, &values, begin, end), loss,
-            w.data(), &offsets[j]);
+            new TrajectoryPotentialCost(&basis, &data, &values, begin, end),
+            loss, w.data(), &offsets[j]);
       }
     }
     if (choice.ridge > 0.0) {
       problem.AddResidualBlock(
-          new RidgeCost(k_count, std::sqrt(choice.ridge * static_cast<double>(rows_total))),
+          new RidgeCost(k_count, std::sqrt(choice.ridge *
+                                           static_cast<double>(rows_total))),
           nullptr, w.data());
     }
-    const ProblemShape shape{rows_total, k_count + static_cast<int64_t>(trajs.size()),
-                             true};
-    const ceres::Solver::Options ceres_options = MakeSolverOptions(spec.solver, shape);
+    const ProblemShape shape{
+        rows_total, k_count + static_cast<int64_t>(trajs.size()), true};
+    const ceres::Solver::Options ceres_options =
+        MakeSolverOptions(spec.solver, shape);
     ceres::Solver::Summary summary;
     ceres::Solve(ceres_options, &problem, &summary);
     result.converged = Converged(summary) && w.allFinite();
@@ -152,14 +159,17 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     training["solver"] = "ceres";
     training["linear_solver"] =
         ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
-    training["termination"] = ceres::TerminationTypeToString(summary.termination_type);
+    training["termination"] =
+        ceres::TerminationTypeToString(summary.termination_type);
     training["iterations"] = static_cast<int>(summary.iterations.size()) - 1;
     training["initial_cost"] = summary.initial_cost;
     training["final_cost"] = summary.final_cost;
     training["seconds"] = summary.total_time_in_seconds;
-    if (spec.solver.loss == LossKind::kNone && least_squares.ok && w.allFinite()) {
+    if (spec.solver.loss == LossKind::kNone && least_squares.ok &&
+        w.allFinite()) {
       const double difference = (w - least_squares.w).cwiseAbs().maxCoeff();
-      const double scale = std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
+      const double scale =
+          std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
       std::snprintf(line, sizeof(line),
                     "check: Ceres vs normal equations (offsets eliminated), "
                     "largest weight difference %.3e (relative %.3e)\n",
@@ -169,8 +179,9 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     }
   }
   if (!w.allFinite()) {
-    ThrowInputError(data.path, "the fit produced non-finite weights: the data "
-                               "do not determine the model");
+    ThrowInputError(data.path,
+                    "the fit produced non-finite weights: the data "
+                    "do not determine the model");
   }
   // Training fit with the optimal offsets (the centred residual).
   const double squared = SquaredResidual(centred, w, spec.solver.threads);

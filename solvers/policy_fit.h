@@ -3,23 +3,28 @@
 // a(x) = Wᵀψ(x) (models/rbf_policy.h) or the locally weighted linear policy
 // (models/local_linear_policy.h, the CCL library's `lwpi`).
 //
-// Both are linear in their parameters, so with `loss: none` the fit solves
-// the ridge-regularised normal equations
-//   (Σ_n (f_n f_nᵀ) ⊗ (R_nᵀR_n) + λI) θ = Σ_n f_n ⊗ (R_nᵀ y_n)
-// (f_n the features at x_n, θ the row-major entries of W). The local linear
-// model solves one such system per receptive field k, each sample weighted
-// by w_k(x_n), and blends the local models at prediction. With a robust loss
-// (huber, cauchy) the linear solution starts a Ceres fit of
-// Σ_n ρ(‖R_n a(x_n) − y_n‖²) + λ‖θ‖² (one residual block per sample, so a
-// sample is down-weighted as a whole).
+// Both are linear in their parameters θ (the row-major entries of W):
+// sample n's block R_n a(x_n) − y_n has the rows kron(f_n, r_j)ᵀθ − y_j
+// with f_n the features at x_n. The fits are built on the toolkit's shared
+// linear least-squares layer (problems/linear_rows.h as `PolicyRows`,
+// solvers/linear_least_squares.h, solvers/ceres_linear_fit.h), so the
+// objective and the meaning of `regularization` are the potential's:
+//   (1/R) Σ_n ρ(‖R_n a(x_n) − y_n‖²) + λ‖θ‖²      (R: residual rows).
 //
-// `auto` hyper-parameters: centres by k-means++ on the states (count from
-// the number of samples), widths relative to the data's scale (the mean
-// distance between neighbouring centres times 0.25…32), and the ridge weight
-// relative to the mean diagonal of the normal matrix (1e-10…1e-1); width and
-// ridge are chosen together by k-fold held-out validation with the same
-// residual (and loss) as training, then the model is refitted on all data.
-// The chosen values are returned and stored in the model file.
+// RBF policy: centres by k-means++ (models/kmeans.h, `centres: auto` is
+// AutoCentreCount), width and ridge by the shared held-out search
+// (solvers/hyperparameter_search.h) over a wider width grid than the
+// potential's (policies such as the toy's linear field want σ up to ~30
+// centre spacings), final fit by FitLinearRowsFinal (Ceres, robust losses,
+// or the normal equations).
+//
+// Local linear policy: one weighted fit per receptive field k (sample n
+// weighted by w_k(x_n)), blended at prediction. Width and ridge are chosen
+// by the same held-out split and relative error, but scored on the blended
+// prediction — which the shared search, fitting one system, cannot do — so
+// that loop lives here, on the shared normal equations and ridge solve.
+// With a robust loss each local fit goes through FitLinearRowsWithCeres
+// (the weight scales the residual, ρ(w‖r‖²), rather than the loss).
 //
 // Usage:
 //   PolicyFit fit = FitPolicy(InconsistencyResiduals(data),
@@ -45,13 +50,9 @@ struct PolicyFitOptions {
   std::optional<double> width;           // Gaussian σ (empty: validated)
   std::optional<double> regularization;  // ridge λ (empty: validated)
   bool normalised = true;                // RBF features ψ_k / Σ_j ψ_j
-  LossKind loss = LossKind::kNone;       // none: linear solve; else Ceres
-  double loss_scale = 1.0;               // robust loss scale (residual units)
-  int max_iterations = 100;              // Ceres iterations (robust fits)
-  int threads = 0;                       // Ceres threads, 0: all cores
-  unsigned seed = 1;                     // k-means++ and the fold split
-  int folds = 5;                         // held-out validation folds
-  int max_centres = 200;                 // cap for `centres: auto`
+  SolverSpec solver;                     // loss, iterations, threads, path
+  unsigned seed = 1;                     // k-means++ and the held-out split
+  double validation_fraction = 0.2;      // samples held out for validation
 };
 
 // Reads model/solver/seed from a problem file.
@@ -59,22 +60,24 @@ PolicyFitOptions PolicyFitOptionsFromSpec(const ProblemSpec& spec);
 
 struct PolicyFit {
   std::shared_ptr<const PolicyModel> model;
-  int centres = 0;
-  double width = 0.0;
-  double regularization = 0.0;
-  bool centres_auto = false, width_auto = false, regularization_auto = false;
-  bool validated = false;       // a held-out search ran
-  double validation_rms = 0.0;  // held-out RMS residual of the choice
-  double training_rms = 0.0;    // RMS residual over the training rows
-  int64_t samples = 0, rows = 0, left_out = 0;
-  bool converged = true;  // false: the robust fit stopped early
-  std::string report;     // multi-line, for `solve`
-
-  // {"type", "centres", "width", "regularization", "normalised", "loss", …}
-  nlohmann::json Hyperparameters() const;
   ModelType type = ModelType::kRbf;
   bool normalised = true;
   LossKind loss = LossKind::kNone;
+  int centres = 0;
+  double width = 0.0;
+  double regularization = 0.0;  // λ of the objective above
+  double length_scale = 0.0;    // mean nearest-centre distance
+  bool centres_auto = false, width_auto = false, regularization_auto = false;
+  bool validated = false;         // a held-out search ran
+  double validation_error = 0.0;  // held-out Σ‖r‖² / Σ‖y‖² of the choice
+  double training_rms = 0.0;  // RMS residual over the training rows
+  int64_t samples = 0, rows = 0, left_out = 0;
+  bool converged = true;  // false: a Ceres fit stopped early
+  std::string report;     // multi-line, for `solve`
+  nlohmann::json training = nlohmann::json::object();  // for the model file
+
+  // {"type", "centres", "width", "regularization", "normalised", "loss", …}
+  nlohmann::json Hyperparameters() const;
 };
 
 // Fits the model. Throws InputError (naming residuals.path) when there are

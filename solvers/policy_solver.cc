@@ -56,8 +56,7 @@ SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
                            {"duplicate_samples", duplicates},
                            {"training_rms", fit.training_rms},
                            {"converged", fit.converged}};
-  if (fit.validated)
-    result.model.training["validation_rms"] = fit.validation_rms;
+  result.model.training.update(fit.training);
   std::string report =
       std::string("method: policy, projection ") +
       (known ? "known (residual N a − u)" : "unknown (residual ûᵀa − ‖u‖)") +

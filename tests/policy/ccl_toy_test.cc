@@ -21,7 +21,6 @@
 namespace nullspace {
 namespace {
 
-
 // The CCL peer: returns its predictions at `test`.
 RowMatrix CclPolicyPrediction(const Dataset& train, const RowMatrix& test,
                               double sigma_squared) {
