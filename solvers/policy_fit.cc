@@ -363,7 +363,7 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   fit.centres_auto = !options.centres.has_value();
   const int asked = options.centres ? *options.centres
                     : options.type == ModelType::kRbf
-                        ? AutoCentreCount(r.rows.rows(), dim)
+                        ? AutoCentreCount(r.rows.rows() / dim, dim)
                         : AutoLocalModels(r);
   KMeansOptions kmeans;
   kmeans.seed = options.seed;

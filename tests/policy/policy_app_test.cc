@@ -2,12 +2,12 @@
 // euclid (reconstruction file, model file, hyper-parameters), `predict` and
 // `evaluate` on the models, and the degenerate inputs that must end in one
 // `error:` line with no output file.
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
@@ -82,20 +82,20 @@ TEST(PolicyApp, EuclidWritesTheReconstructionAndAModel) {
   EXPECT_EQ(model.model->type(), "rbf_policy");
   EXPECT_TRUE(model.hyperparameters.contains("width"));
   EXPECT_EQ(model.training["full_rank_points"], 150);
-  const auto evaluate =
-      RunApp("evaluate --model " + dir + "/euclid.json --data " + dir +
-             "/test.csv");
+  const auto evaluate = RunApp("evaluate --model " + dir +
+                               "/euclid.json --data " + dir + "/test.csv");
   ASSERT_EQ(evaluate.status, 0) << evaluate.err;
   // nUPE of the model fitted to the reconstructed points.
   const size_t at = evaluate.out.find("nUPE");
   ASSERT_NE(at, std::string::npos) << evaluate.out;
-  std::istringstream in(evaluate.out.substr(evaluate.out.find_first_of(
-      "0123456789", at + 4)));
+  std::istringstream in(
+      evaluate.out.substr(evaluate.out.find_first_of("0123456789", at + 4)));
   double nupe = 1.0;
   in >> nupe;
-  std::printf("[ euclid app ] 150 points × 4 rank-1 constraints, D = 3: test "
-              "nUPE %.3e\n",
-              nupe);
+  std::printf(
+      "[ euclid app ] 150 points × 4 rank-1 constraints, D = 3: test "
+      "nUPE %.3e\n",
+      nupe);
   EXPECT_LT(nupe, 1e-3);
 }
 
@@ -119,8 +119,9 @@ TEST(PolicyApp, PolicyLocalLinearModelRoundTripsThroughPredict) {
   again.model->Evaluate(x, b);
   for (int d = 0; d < 3; ++d) EXPECT_EQ(a[d], b[d]);
   WriteTempFile("points.csv", "x1,x2,x3\n0.3,-0.2,0.9\n1e6,1e6,-1e6\n");
-  const auto predict = RunApp("predict --model " + dir + "/local.json --input " +
-                              dir + "/points.csv --output " + dir + "/out.csv");
+  const auto predict =
+      RunApp("predict --model " + dir + "/local.json --input " + dir +
+             "/points.csv --output " + dir + "/out.csv");
   ASSERT_EQ(predict.status, 0) << predict.err;
   const CsvTable out = ReadCsv(dir + "/out.csv");  // finite far away too
   ASSERT_EQ(out.values.rows(), 2);
