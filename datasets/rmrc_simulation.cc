@@ -39,6 +39,7 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
   }
   ConstraintSchedule schedule(options.schedule, arm, dim);
   Random rng(options.seed);
+  Random noise_rng(NoiseSeed(options.seed));
   const int64_t total =
       static_cast<int64_t>(options.trajectories) * options.steps;
   Dataset data = internal::AllocateDataset(dim, total, policy.has_potential());
@@ -86,12 +87,15 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
         }
         command = selection *
                   (velocity + options.tracking_gain * (target - position));
-        u_task.noalias() = projector.pseudo_inverse() * command;
+        u_task.noalias() =
+            projector.DampedPseudoInverse(options.singularity_damping) *
+            command;
         task_error = (selection * (target - position)).norm();
       }
       u = u_null;
       if (options.noise > 0) {
-        for (int i = 0; i < dim; ++i) u[i] += options.noise * rng.Normal();
+        for (int i = 0; i < dim; ++i)
+          u[i] += options.noise * noise_rng.Normal();
       }
       internal::StoreSample(n, traj, t, x, u, projector.projection(), a, policy,
                             &data);
