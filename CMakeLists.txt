@@ -23,6 +23,11 @@ if(NULLSPACE_SANITIZE)
   add_link_options(-fsanitize=${NULLSPACE_SANITIZE})
 endif()
 
+# Fuzzers need the library's coverage too, not only the targets'.
+if(NULLSPACE_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(gflags REQUIRED)

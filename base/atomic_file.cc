@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -81,26 +82,39 @@ std::string ReadWholeFile(const std::string& path, size_t max_bytes) {
   if (stat(path.c_str(), &info) != 0) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   }
-  if (S_ISDIR(info.st_mode)) ThrowInputError(path, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  if (S_ISDIR(info.st_mode))
+    ThrowInputError(path, "is a directory, not a file");
+  if (S_ISREG(info.st_mode) && static_cast<size_t>(info.st_size) > max_bytes) {
+    ThrowInputError(
+        path, "file is larger than " + std::to_string(max_bytes) + " bytes");
+  }
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   }
-  if (static_cast<size_t>(info.st_size) > max_bytes) {
-    ThrowInputError(path, "file is larger than " + std::to_string(max_bytes) +
-                              " bytes");
-  }
+  // Read in blocks up to one byte past the limit: files that grow while
+  // being read, pipes and devices (/dev/zero) cannot exhaust memory.
   std::string contents;
-  contents.resize(static_cast<size_t>(info.st_size));
-  in.read(contents.data(), static_cast<std::streamsize>(contents.size()));
-  contents.resize(static_cast<size_t>(in.gcount()));
-  // Files that grow while being read (pipes, /proc) are read to the end.
-  std::ostringstream rest;
-  rest << in.rdbuf();
-  contents += rest.str();
+  if (S_ISREG(info.st_mode)) {
+    contents.reserve(static_cast<size_t>(info.st_size) + 1);
+  }
+  char block[1 << 16];
+  while (contents.size() <= max_bytes) {
+    const size_t want =
+        std::min(sizeof(block), max_bytes + 1 - contents.size());
+    const size_t got = std::fread(block, 1, want, file);
+    contents.append(block, got);
+    if (got < want) break;
+  }
+  const bool failed = std::ferror(file) != 0;
+  const int error = errno;
+  std::fclose(file);
+  if (failed) {
+    ThrowInputError(path, std::string("read error: ") + std::strerror(error));
+  }
   if (contents.size() > max_bytes) {
-    ThrowInputError(path, "file is larger than " + std::to_string(max_bytes) +
-                              " bytes");
+    ThrowInputError(
+        path, "file is larger than " + std::to_string(max_bytes) + " bytes");
   }
   return contents;
 }

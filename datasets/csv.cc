@@ -1,5 +1,6 @@
 #include "datasets/csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -112,6 +113,20 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   if (file_ == nullptr) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   }
+  // The destructor does not run when a constructor throws.
+  try {
+    ReadHeader();
+  } catch (...) {
+    std::fclose(file_);
+    file_ = nullptr;
+    std::free(buffer_);
+    buffer_ = nullptr;
+    throw;
+  }
+}
+
+void CsvReader::ReadHeader() {
+  const std::string& path = path_;
   std::string_view line;
   while (true) {
     if (!NextLine(&line)) ThrowInputError(path, "empty file: no header line");
@@ -143,9 +158,13 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
     }
     if (!seen.insert(name).second) {
       ThrowInputError(path, header_line_, column,
-                      "column '" + name + "' appears twice");
+                      "column " + Quote(name) + " appears twice");
     }
     columns_.push_back(name);
+    if (columns_.size() > kMaxColumns) {
+      ThrowInputError(path, header_line_, column,
+                      "more than " + std::to_string(kMaxColumns) + " columns");
+    }
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -157,31 +176,70 @@ CsvReader::~CsvReader() {
 }
 
 bool CsvReader::NextLine(std::string_view* line) {
-  const ssize_t length = getline(&buffer_, &capacity_, file_);
-  if (length < 0) {
-    if (std::ferror(file_)) {
-      ThrowInputError(path_, line_number_ + 1, 0,
-                      std::string("read error: ") + std::strerror(errno));
+  // Reads in blocks and never holds more than one line (at most
+  // kMaxLineBytes) plus one block, whatever the file (no line breaks at all,
+  // /dev/zero, a pipe).
+  constexpr size_t kBlock = size_t{1} << 16;
+  size_t searched = begin_;
+  while (true) {
+    const void* found =
+        end_ > searched ? std::memchr(buffer_ + searched, '\n', end_ - searched)
+                        : nullptr;
+    if (found != nullptr || (at_eof_ && begin_ < end_)) {
+      const size_t stop =
+          found != nullptr
+              ? static_cast<size_t>(static_cast<const char*>(found) - buffer_)
+              : end_;
+      ++line_number_;
+      if (stop - begin_ > kMaxLineBytes) {
+        ThrowInputError(
+            path_, line_number_, 0,
+            "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+      }
+      size_t n = stop - begin_;
+      if (n > 0 && buffer_[begin_ + n - 1] == '\r') --n;
+      *line = std::string_view(buffer_ + begin_, n);
+      begin_ = found != nullptr ? stop + 1 : end_;
+      return true;
     }
-    return false;
+    if (at_eof_) return false;
+    if (end_ - begin_ > kMaxLineBytes) {
+      ThrowInputError(
+          path_, line_number_ + 1, 0,
+          "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    }
+    // Make room for one more block: drop the used bytes, then grow.
+    if (begin_ > 0) {
+      std::memmove(buffer_, buffer_ + begin_, end_ - begin_);
+      end_ -= begin_;
+      searched -= begin_;
+      begin_ = 0;
+    }
+    searched = end_;
+    if (capacity_ - end_ < kBlock) {
+      const size_t wanted = std::max(capacity_ * 2, end_ + kBlock);
+      char* grown = static_cast<char*>(std::realloc(buffer_, wanted));
+      if (grown == nullptr) ThrowInputError(path_, "out of memory");
+      buffer_ = grown;
+      capacity_ = wanted;
+    }
+    const size_t got = std::fread(buffer_ + end_, 1, capacity_ - end_, file_);
+    end_ += got;
+    if (got == 0) {
+      if (std::ferror(file_)) {
+        ThrowInputError(path_, line_number_ + 1, 0,
+                        std::string("read error: ") + std::strerror(errno));
+      }
+      at_eof_ = true;
+    }
   }
-  ++line_number_;
-  if (static_cast<size_t>(length) > kMaxLineBytes) {
-    ThrowInputError(path_, line_number_, 0,
-                    "line longer than " + std::to_string(kMaxLineBytes) +
-                        " bytes");
-  }
-  size_t n = static_cast<size_t>(length);
-  if (n > 0 && buffer_[n - 1] == '\n') --n;
-  if (n > 0 && buffer_[n - 1] == '\r') --n;
-  *line = std::string_view(buffer_, n);
-  return true;
 }
 
 int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
                         std::vector<int64_t>* lines) {
   const int64_t width = static_cast<int64_t>(columns_.size());
-  values->resize(max_rows, width);
+  // Grown as rows arrive, so a small file does not allocate max_rows rows.
+  values->resize(std::min<int64_t>(max_rows, 64), width);
   lines->clear();
   int64_t rows = 0;
   std::string_view line;
@@ -196,6 +254,9 @@ int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
       ThrowInputError(path_, line_number_ - 1, 0,
                       "empty line inside the data (only a trailing empty "
                       "line is allowed)");
+    }
+    if (rows == values->rows()) {
+      values->conservativeResize(std::min(max_rows, 2 * rows), width);
     }
     double* row = values->row(rows).data();
     int64_t column = 0;
@@ -219,8 +280,9 @@ int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
     }
     if (column < width) {
       ThrowInputError(path_, line_number_, column + 1,
-                      "only " + std::to_string(column) + " fields, the header has " +
-                          std::to_string(width) + " columns");
+                      "only " + std::to_string(column) +
+                          " fields, the header has " + std::to_string(width) +
+                          " columns");
     }
     lines->push_back(line_number_);
     ++rows;
@@ -245,6 +307,14 @@ CsvTable ReadCsv(const std::string& path) {
     const int64_t rows = reader.Read(chunk_rows, &chunk, &lines);
     if (rows == 0) break;
     total += rows;
+    if (total >
+        CsvReader::kMaxValues / std::max<int64_t>(1, table.columns.size())) {
+      ThrowInputError(path, lines.back(), 0,
+                      "too much data: more than " +
+                          std::to_string(CsvReader::kMaxValues) +
+                          " values (rows × columns); split the file or "
+                          "drop unused columns");
+    }
     table.lines.insert(table.lines.end(), lines.begin(), lines.end());
     chunks.push_back(std::move(chunk));
   }

@@ -54,14 +54,23 @@ class CsvReader {
   // Longest line accepted (bytes); longer lines are an error, so a file
   // without line breaks cannot exhaust memory.
   static constexpr size_t kMaxLineBytes = size_t{64} << 20;
+  // Most values (rows × columns) `ReadCsv` holds in memory (2 GiB of
+  // doubles); larger files are an error rather than an out-of-memory kill.
+  static constexpr int64_t kMaxValues = int64_t{1} << 28;
+  // Most columns a header may name.
+  static constexpr size_t kMaxColumns = size_t{1} << 21;
 
  private:
   bool NextLine(std::string_view* line);  // false at end of file
+  void ReadHeader();
 
   std::string path_;
   std::FILE* file_ = nullptr;
-  char* buffer_ = nullptr;
+  char* buffer_ = nullptr;  // bytes [begin_, end_) are read but not used
   size_t capacity_ = 0;
+  size_t begin_ = 0;
+  size_t end_ = 0;
+  bool at_eof_ = false;
   int64_t line_number_ = 0;
   int64_t header_line_ = 0;
   bool saw_empty_line_ = false;  // only allowed as the very last line

@@ -1,5 +1,6 @@
 #include "datasets/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -9,16 +10,28 @@
 namespace nullspace {
 namespace {
 
+// Largest state dimension D accepted.
+constexpr int kMaxDim = 100000;
+
 // Parses a positive decimal index without leading zeros ("12"); nullopt
-// otherwise.
+// otherwise. Indices above kMaxDim are returned as kMaxDim + 1.
 std::optional<int> ParseIndex(const std::string& text) {
-  if (text.empty() || text.size() > 7 || text[0] == '0') return std::nullopt;
+  if (text.empty() || text[0] == '0') return std::nullopt;
   int value = 0;
   for (const char c : text) {
     if (c < '0' || c > '9') return std::nullopt;
-    value = value * 10 + (c - '0');
+    if (value <= kMaxDim) value = value * 10 + (c - '0');
   }
-  return value;
+  return std::min(value, kMaxDim + 1);
+}
+
+[[noreturn]] void ThrowTooLarge(const CsvTable& table, int64_t header_line,
+                                int column, const std::string& name) {
+  ThrowInputError(table.path, header_line, column + 1,
+                  "column '" + name +
+                      "': index exceeds the largest supported "
+                      "state dimension D = " +
+                      std::to_string(kMaxDim));
 }
 
 // Column indices of one vector quantity ("x", "u", "a") by 1-based index.
@@ -50,6 +63,7 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
                         "column '" + name +
                             "': indices start at 1 and have no leading zeros");
       }
+      if (*index > kMaxDim) ThrowTooLarge(table, header_line, column, name);
       VectorColumns& target =
           name[0] == 'x' ? map.x : (name[0] == 'u' ? map.u : map.a);
       target[*index] = column;
@@ -67,6 +81,9 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
                         "column '" + name +
                             "' is not of the form N{row}_{col} with indices "
                             "from 1");
+      }
+      if (*row > kMaxDim || *col > kMaxDim) {
+        ThrowTooLarge(table, header_line, column, name);
       }
       map.projection[{*row, *col}] = column;
     }
@@ -86,18 +103,20 @@ void CheckVectorColumns(const CsvTable& table, const VectorColumns& columns,
     }
   }
   if (!columns.empty() && columns.rbegin()->first > dim) {
-    ThrowInputError(table.path,
-                    std::string("column '") + prefix +
-                        std::to_string(columns.rbegin()->first) +
-                        "' exceeds the state dimension D = " +
-                        std::to_string(dim) + " of the x columns");
+    ThrowInputError(table.path, std::string("column '") + prefix +
+                                    std::to_string(columns.rbegin()->first) +
+                                    "' exceeds the state dimension D = " +
+                                    std::to_string(dim) + " of the x columns");
   }
 }
 
 RowMatrix GatherVector(const CsvTable& table, const VectorColumns& columns,
                        int dim) {
   RowMatrix out(table.values.rows(), dim);
-  for (int i = 1; i <= dim; ++i) out.col(i - 1) = table.values.col(columns.at(i));
+  // Eigen's col() on a 0-row matrix offsets a null pointer (UB).
+  if (out.rows() == 0) return out;
+  for (int i = 1; i <= dim; ++i)
+    out.col(i - 1) = table.values.col(columns.at(i));
   return out;
 }
 
@@ -111,10 +130,6 @@ Dataset DatasetFromCsv(const CsvTable& table,
     ThrowInputError(table.path, "no state columns x1…xD in the header");
   }
   const int dim = map.x.rbegin()->first;
-  if (dim > 100000) {
-    ThrowInputError(table.path, "state dimension D = " + std::to_string(dim) +
-                                    " is larger than the supported 100000");
-  }
   CheckVectorColumns(table, map.x, "x", dim);
   Dataset data;
   data.path = table.path;
@@ -137,19 +152,40 @@ Dataset DatasetFromCsv(const CsvTable& table,
                                     " (needed to evaluate)");
   }
   if (!map.projection.empty()) {
+    // All D² columns must be named before D² columns are allocated.
+    for (const auto& [index, column] : map.projection) {
+      if (index.first > dim || index.second > dim) {
+        ThrowInputError(
+            table.path, header_line, column + 1,
+            "projection column '" + table.columns[static_cast<size_t>(column)] +
+                "' exceeds the state dimension D = " + std::to_string(dim) +
+                " of the x columns");
+      }
+    }
+    if (map.projection.size() != static_cast<size_t>(dim) * dim) {
+      int r = 1, c = 1;
+      while (map.projection.count({r, c}) != 0) {
+        if (++c > dim) c = 1, ++r;
+      }
+      ThrowInputError(table.path, "column 'N" + std::to_string(r) + "_" +
+                                      std::to_string(c) +
+                                      "' is missing (all of N1_1…N" +
+                                      std::to_string(dim) + "_" +
+                                      std::to_string(dim) + " are needed)");
+    }
     data.projection.resize(table.values.rows(),
                            static_cast<int64_t>(dim) * dim);
     for (int r = 1; r <= dim; ++r) {
       for (int c = 1; c <= dim; ++c) {
         const auto it = map.projection.find({r, c});
         if (it == map.projection.end()) {
-          ThrowInputError(table.path,
-                          "column 'N" + std::to_string(r) + "_" +
-                              std::to_string(c) +
-                              "' is missing (all of N1_1…N" +
-                              std::to_string(dim) + "_" + std::to_string(dim) +
-                              " are needed)");
+          ThrowInputError(table.path, "column 'N" + std::to_string(r) + "_" +
+                                          std::to_string(c) +
+                                          "' is missing (all of N1_1…N" +
+                                          std::to_string(dim) + "_" +
+                                          std::to_string(dim) + " are needed)");
         }
+        if (table.values.rows() == 0) continue;
         data.projection.col((r - 1) * dim + (c - 1)) =
             table.values.col(it->second);
       }
@@ -180,8 +216,10 @@ Dataset DatasetFromCsv(const CsvTable& table,
   } else if (required.traj) {
     ThrowInputError(table.path, "no 'traj' column (needed for 'integrate')");
   }
-  if (map.t >= 0) data.t = table.values.col(map.t);
-  if (map.phi >= 0) data.phi = table.values.col(map.phi);
+  if (table.values.rows() > 0 && map.t >= 0) data.t = table.values.col(map.t);
+  if (table.values.rows() > 0 && map.phi >= 0) {
+    data.phi = table.values.col(map.phi);
+  }
   return data;
 }
 
@@ -232,8 +270,8 @@ void Dataset::Validate() const {
   check(dim > 0 && x.cols() == dim, "x must have D > 0 columns");
   check(!has_u() || (u.rows() == n && u.cols() == dim), "u must be N×D");
   check(!has_a() || (a.rows() == n && a.cols() == dim), "a must be N×D");
-  check(!has_projection() || (projection.rows() == n &&
-                              projection.cols() == int64_t{dim} * dim),
+  check(!has_projection() ||
+            (projection.rows() == n && projection.cols() == int64_t{dim} * dim),
         "N must be N×D²");
   check(!has_traj() || static_cast<int64_t>(traj.size()) == n,
         "traj must have N entries");
@@ -273,6 +311,7 @@ RowMatrix DatasetValues(const Dataset& data) {
   const int64_t n = data.size();
   const int64_t width = static_cast<int64_t>(DatasetColumns(data).size());
   RowMatrix values(n, width);
+  if (n == 0) return values;  // Eigen blocks of 0-row matrices are UB
   int64_t c = 0;
   if (data.has_traj()) {
     for (int64_t i = 0; i < n; ++i) {

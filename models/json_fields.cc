@@ -1,6 +1,8 @@
 #include "models/json_fields.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "base/error.h"
 
@@ -40,6 +42,11 @@ int64_t JsonInteger(const nlohmann::json& object, const std::string& key,
                     const std::string& path) {
   const nlohmann::json& value = JsonField(object, key, path);
   if (!value.is_number_integer()) Fail(path, key, "must be an integer");
+  if (value.is_number_unsigned() &&
+      value.get<uint64_t>() >
+          static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
+    Fail(path, key, "is out of range");
+  }
   return value.get<int64_t>();
 }
 
@@ -56,23 +63,26 @@ RowMatrix JsonMatrix(const nlohmann::json& object, const std::string& key,
   if (!value.is_array()) Fail(path, key, "must be an array of rows");
   const int64_t n = static_cast<int64_t>(value.size());
   if (rows >= 0 && n != rows) {
-    Fail(path, key, "must have " + std::to_string(rows) + " rows, not " +
-                        std::to_string(n));
+    Fail(path, key,
+         "must have " + std::to_string(rows) + " rows, not " +
+             std::to_string(n));
   }
   if (n == 0) Fail(path, key, "must not be empty");
   if (!value[0].is_array()) Fail(path, key, "must be an array of rows");
   const int64_t m = static_cast<int64_t>(value[0].size());
   if (cols >= 0 && m != cols) {
-    Fail(path, key, "must have " + std::to_string(cols) + " columns, not " +
-                        std::to_string(m));
+    Fail(path, key,
+         "must have " + std::to_string(cols) + " columns, not " +
+             std::to_string(m));
   }
   if (m == 0) Fail(path, key, "must not have empty rows");
   RowMatrix out(n, m);
   for (int64_t r = 0; r < n; ++r) {
     const nlohmann::json& row = value[static_cast<size_t>(r)];
     if (!row.is_array() || static_cast<int64_t>(row.size()) != m) {
-      Fail(path, key, "row " + std::to_string(r + 1) + " must have " +
-                          std::to_string(m) + " numbers");
+      Fail(path, key,
+           "row " + std::to_string(r + 1) + " must have " + std::to_string(m) +
+               " numbers");
     }
     for (int64_t c = 0; c < m; ++c) {
       out(r, c) = FiniteNumber(row[static_cast<size_t>(c)], key, path);
@@ -87,8 +97,9 @@ VectorXd JsonVector(const nlohmann::json& object, const std::string& key,
   if (!value.is_array()) Fail(path, key, "must be an array of numbers");
   const int64_t n = static_cast<int64_t>(value.size());
   if (size >= 0 && n != size) {
-    Fail(path, key, "must have " + std::to_string(size) + " numbers, not " +
-                        std::to_string(n));
+    Fail(path, key,
+         "must have " + std::to_string(size) + " numbers, not " +
+             std::to_string(n));
   }
   VectorXd out(n);
   for (int64_t i = 0; i < n; ++i) {

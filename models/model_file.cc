@@ -1,5 +1,7 @@
 #include "models/model_file.h"
 
+#include <cmath>
+
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "models/json_fields.h"
@@ -7,10 +9,87 @@
 #include "models/rbf_potential.h"
 
 namespace nullspace {
+namespace {
+
+// Deepest nesting of arrays and objects accepted. A model file needs 4
+// (file, model, centres, row); nlohmann::json copies and prints recursively,
+// so a deeper file could overflow the stack.
+constexpr int kMaxJsonDepth = 128;
+// Most values (numbers, strings, containers…) accepted: about 16 bytes of
+// memory each once parsed, so at most ~1 GB however the file is written.
+constexpr int64_t kMaxJsonValues = 50000000;
+// Largest model file read.
+constexpr size_t kMaxModelFileBytes = size_t{1} << 30;
+// Largest state dimension (as for data sets).
+constexpr int64_t kMaxDim = 100000;
+
+// Checks nesting depth and size before parsing: the JSON grammar makes this
+// exact outside strings.
+void CheckJsonShape(const std::string& text, const std::string& path) {
+  int depth = 0;
+  int64_t values = 1;
+  int64_t line = 1;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    switch (c) {
+      case '"':
+        in_string = true;
+        break;
+      case '[':
+      case '{':
+        if (++depth > kMaxJsonDepth) {
+          ThrowInputError(path, line, 0,
+                          "JSON nested more than " +
+                              std::to_string(kMaxJsonDepth) +
+                              " levels deep (a model file needs 4)");
+        }
+        ++values;
+        break;
+      case ']':
+      case '}':
+        if (depth > 0) --depth;
+        break;
+      case ',':
+        if (++values > kMaxJsonValues) {
+          ThrowInputError(path, line, 0,
+                          "more than " + std::to_string(kMaxJsonValues) +
+                              " values: the model is too large to read");
+        }
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+// The Gaussian width as GaussianRbf requires it (σ > 0 with 1/σ² finite),
+// so that no model file can reach its CHECK.
+void CheckWidth(const nlohmann::json& json, const std::string& path) {
+  const double width = JsonNumber(json, "width", path);
+  if (!(width > 0.0) || !std::isfinite(1.0 / (width * width))) {
+    ThrowInputError(path,
+                    "field 'width' must be a length > 0 whose inverse "
+                    "square is finite (about 1e-154 or more), not " +
+                        JsonField(json, "width", path).dump());
+  }
+}
+
+}  // namespace
 
 std::unique_ptr<PolicyModel> PolicyModelFromJson(const nlohmann::json& json,
                                                  const std::string& path) {
   const std::string type = JsonString(json, "type", path);
+  if (type == "rbf_potential" || type == "rbf_policy") CheckWidth(json, path);
   if (type == "rbf_potential") {
     return std::make_unique<RbfPotential>(RbfPotential::FromJson(json, path));
   }
@@ -37,8 +116,9 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
   const auto format = json.find("format");
   if (format == json.end() || !format->is_string() ||
       format->get<std::string>() != kModelFormat) {
-    ThrowInputError(path, std::string("not a model file: \"format\" must be \"") +
-                              kModelFormat + "\"");
+    ThrowInputError(path,
+                    std::string("not a model file: \"format\" must be \"") +
+                        kModelFormat + "\"");
   }
   const int64_t version = JsonInteger(json, "version", path);
   if (version < 1 || version > kModelVersion) {
@@ -53,10 +133,16 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
     ThrowInputError(path, "unknown method '" + file.method + "'");
   }
   const int64_t dim = JsonInteger(json, "dim", path);
+  if (dim < 1 || dim > kMaxDim) {
+    ThrowInputError(path, "field 'dim' must be between 1 and " +
+                              std::to_string(kMaxDim) + ", not " +
+                              std::to_string(dim));
+  }
   if (json.contains("projection")) {
     file.projection = JsonString(json, "projection", path);
   }
-  if (json.contains("hyperparameters")) file.hyperparameters = json["hyperparameters"];
+  if (json.contains("hyperparameters"))
+    file.hyperparameters = json["hyperparameters"];
   if (json.contains("training")) file.training = json["training"];
   file.model = PolicyModelFromJson(JsonField(json, "model", path), path);
   if (file.model->dim() != dim) {
@@ -72,17 +158,23 @@ void WriteModelFile(const std::string& path, const ModelFile& file) {
 }
 
 ModelFile ParseModelFile(const std::string& text, const std::string& path) {
+  CheckJsonShape(text, path);
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond a double.
     ThrowInputError(path, std::string("not valid JSON: ") + e.what());
   }
-  return ModelFileFromJson(json, path);
+  try {
+    return ModelFileFromJson(json, path);
+  } catch (const nlohmann::json::exception& e) {
+    ThrowInputError(path, std::string("not a valid model file: ") + e.what());
+  }
 }
 
 ModelFile ReadModelFile(const std::string& path) {
-  return ParseModelFile(ReadWholeFile(path, size_t{2} << 30), path);
+  return ParseModelFile(ReadWholeFile(path, kMaxModelFileBytes), path);
 }
 
 }  // namespace nullspace

@@ -1,12 +1,14 @@
 #include "problems/problem_file.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <set>
+#include <string_view>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "base/atomic_file.h"
 #include "base/error.h"
@@ -95,9 +97,8 @@ class Reader {
     return node.IsScalar() && node.Scalar() == "auto";
   }
 
-  double Number(const YAML::Node& node, const std::string& key,
-                double minimum, bool exclusive,
-                const std::string& what) const {
+  double Number(const YAML::Node& node, const std::string& key, double minimum,
+                bool exclusive, const std::string& what) const {
     const std::string text = Scalar(node, key);
     double value = 0.0;
     size_t used = 0;
@@ -154,8 +155,9 @@ class Reader {
           handlers) const {
     if (!node.IsMap()) {
       if (section.empty()) {
-        ThrowInputError(path_, "a problem file must be a mapping of keys "
-                               "(data:, method:, …)");
+        ThrowInputError(path_,
+                        "a problem file must be a mapping of keys "
+                        "(data:, method:, …)");
       }
       Fail(node, section, "must be a mapping of keys");
     }
@@ -170,8 +172,10 @@ class Reader {
       const auto handler = handlers.find(key);
       if (handler == handlers.end()) {
         std::string known;
-        for (const auto& h : handlers) known += (known.empty() ? "" : ", ") + h.first;
-        Fail(entry.first, full, "is not a known key (known here: " + known + ")");
+        for (const auto& h : handlers)
+          known += (known.empty() ? "" : ", ") + h.first;
+        Fail(entry.first, full,
+             "is not a known key (known here: " + known + ")");
       }
       if (!seen.insert(key).second) Fail(entry.first, full, "appears twice");
       if (entry.second.IsNull()) Fail(entry.first, full, "has no value");
@@ -184,6 +188,57 @@ class Reader {
  private:
   std::string path_;
 };
+
+// Deepest nesting accepted; a valid problem file needs 2 (model.width).
+constexpr int kMaxYamlDepth = 100;
+
+// Rejects absurdly nested text before yaml-cpp, which parses recursively,
+// sees it. The estimate counts flow brackets (quotes ignored, so it can only
+// over-count an already invalid file), indentation levels and compact "- "
+// / "? " indicators; yaml-cpp's own recursion limit backs it up.
+void CheckYamlNesting(const std::string& text, const std::string& path) {
+  std::vector<size_t> indents;  // block indentation levels open
+  int flow = 0;
+  int64_t line_number = 0;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t stop = text.find('\n', start);
+    if (stop == std::string::npos) stop = text.size();
+    const std::string_view line(text.data() + start, stop - start);
+    ++line_number;
+    size_t indent = 0;
+    while (indent < line.size() && line[indent] == ' ') ++indent;
+    int depth = flow;
+    if (indent < line.size() && line[indent] != '#' && line[indent] != '\r') {
+      while (!indents.empty() && indents.back() > indent) indents.pop_back();
+      if (indents.empty() || indents.back() < indent) indents.push_back(indent);
+      size_t at = indent;
+      int compact = 0;
+      while (at < line.size() && (line[at] == '-' || line[at] == '?') &&
+             (at + 1 == line.size() || line[at + 1] == ' ' ||
+              line[at + 1] == '\t')) {
+        ++compact;
+        ++at;
+        while (at < line.size() && (line[at] == ' ' || line[at] == '\t')) ++at;
+      }
+      depth += static_cast<int>(indents.size()) + 2 * compact;
+    }
+    for (const char c : line) {
+      if (c == '[' || c == '{') {
+        depth = std::max(depth, ++flow + static_cast<int>(indents.size()));
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      }
+      if (depth > kMaxYamlDepth) break;
+    }
+    if (depth > kMaxYamlDepth) {
+      ThrowInputError(path, line_number, 0,
+                      "nested more than " + std::to_string(kMaxYamlDepth) +
+                          " levels deep (a problem file needs 2)");
+    }
+    start = stop + 1;
+  }
+}
 
 std::string Resolve(const std::string& problem_path, const std::string& path) {
   if (path.empty() || path.front() == '/') return path;
@@ -200,14 +255,18 @@ const char* ToString(IntegrationRule v) { return NameOf(kRules, v); }
 const char* ToString(LossKind v) { return NameOf(kLosses, v); }
 const char* ToString(ModelType v) { return NameOf(kModelTypes, v); }
 const char* ToString(LinearSolverKind v) { return NameOf(kLinearSolvers, v); }
-bool FromString(const std::string& s, Method* v) { return ValueOf(kMethods, s, v); }
+bool FromString(const std::string& s, Method* v) {
+  return ValueOf(kMethods, s, v);
+}
 bool FromString(const std::string& s, ProjectionMode* v) {
   return ValueOf(kProjections, s, v);
 }
 bool FromString(const std::string& s, IntegrationRule* v) {
   return ValueOf(kRules, s, v);
 }
-bool FromString(const std::string& s, LossKind* v) { return ValueOf(kLosses, s, v); }
+bool FromString(const std::string& s, LossKind* v) {
+  return ValueOf(kLosses, s, v);
+}
 bool FromString(const std::string& s, ModelType* v) {
   return ValueOf(kModelTypes, s, v);
 }
@@ -216,6 +275,7 @@ bool FromString(const std::string& s, LinearSolverKind* v) {
 }
 
 ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
+  CheckYamlNesting(text, path);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -284,15 +344,24 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
                  {"centres",
                   [&](const YAML::Node& n) {
                     if (!in.IsAuto(n)) {
-                      spec.model.centres = in.Integer(
-                          n, "model.centres", 1, "a count >= 1 or auto");
+                      spec.model.centres = in.Integer(n, "model.centres", 1,
+                                                      "a count >= 1 or auto");
                     }
                   }},
                  {"width",
                   [&](const YAML::Node& n) {
                     if (!in.IsAuto(n)) {
-                      spec.model.width = in.Number(
-                          n, "model.width", 0.0, true, "a length > 0 or auto");
+                      // 1/σ² and σ² must both be finite and non-zero.
+                      const char* what =
+                          "a length between 1e-150 and 1e150, or auto";
+                      const double width =
+                          in.Number(n, "model.width", 0.0, true, what);
+                      if (width < 1e-150 || width > 1e150) {
+                        in.Fail(n, "model.width",
+                                std::string("must be ") + what + ", not '" +
+                                    n.Scalar() + "'");
+                      }
+                      spec.model.width = width;
                     }
                   }},
                  {"regularization", [&](const YAML::Node& n) {
@@ -336,7 +405,8 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
                     "not a valid problem file: " + e.msg);
   }
   if (!has_data) ThrowInputError(path, "the required key 'data' is missing");
-  if (!has_method) ThrowInputError(path, "the required key 'method' is missing");
+  if (!has_method)
+    ThrowInputError(path, "the required key 'method' is missing");
   spec.data = Resolve(path, spec.data);
   spec.reconstructed = Resolve(path, spec.reconstructed);
   spec.output = Resolve(path, output);

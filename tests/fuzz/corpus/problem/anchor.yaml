@@ -1,0 +1,2 @@
+data: &a x.csv
+method: *a

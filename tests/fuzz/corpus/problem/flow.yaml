@@ -1,0 +1,1 @@
+{data: a.csv, method: integrate, integration: euler, model: {centres: 10, width: auto}}

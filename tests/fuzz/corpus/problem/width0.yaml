@@ -1,0 +1,4 @@
+data: x.csv
+method: potential
+model:
+  width: 0
