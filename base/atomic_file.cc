@@ -77,7 +77,10 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   file.Commit();
 }
 
-std::string ReadWholeFile(const std::string& path, size_t max_bytes) {
+namespace {
+
+std::string ReadFileBounded(const std::string& path, size_t max_bytes,
+                            bool text) {
   struct stat info;
   if (stat(path.c_str(), &info) != 0) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
@@ -103,6 +106,15 @@ std::string ReadWholeFile(const std::string& path, size_t max_bytes) {
     const size_t want =
         std::min(sizeof(block), max_bytes + 1 - contents.size());
     const size_t got = std::fread(block, 1, want, file);
+    const void* nul = text ? std::memchr(block, '\0', got) : nullptr;
+    if (nul != nullptr) {
+      std::fclose(file);
+      const size_t at =
+          contents.size() +
+          static_cast<size_t>(static_cast<const char*>(nul) - block);
+      ThrowInputError(path, "binary data (a NUL byte at offset " +
+                                std::to_string(at) + "), not a text file");
+    }
     contents.append(block, got);
     if (got < want) break;
   }
@@ -117,6 +129,16 @@ std::string ReadWholeFile(const std::string& path, size_t max_bytes) {
         path, "file is larger than " + std::to_string(max_bytes) + " bytes");
   }
   return contents;
+}
+
+}  // namespace
+
+std::string ReadWholeFile(const std::string& path, size_t max_bytes) {
+  return ReadFileBounded(path, max_bytes, false);
+}
+
+std::string ReadWholeTextFile(const std::string& path, size_t max_bytes) {
+  return ReadFileBounded(path, max_bytes, true);
 }
 
 }  // namespace nullspace

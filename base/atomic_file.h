@@ -43,6 +43,11 @@ void WriteFileAtomically(const std::string& path, const std::string& contents);
 std::string ReadWholeFile(const std::string& path,
                           size_t max_bytes = size_t{1} << 32);
 
+// ReadWholeFile for text formats (JSON, YAML): also refuses, as soon as it is
+// read, a NUL byte, so binary input (/dev/zero, an image) fails at once.
+std::string ReadWholeTextFile(const std::string& path,
+                              size_t max_bytes = size_t{1} << 32);
+
 }  // namespace nullspace
 
 #endif  // NULLSPACE_BASE_ATOMIC_FILE_H_

@@ -78,8 +78,8 @@ void CheckWidth(const nlohmann::json& json, const std::string& path) {
   const double width = JsonNumber(json, "width", path);
   if (!(width > 0.0) || !std::isfinite(1.0 / (width * width))) {
     ThrowInputError(path,
-                    "field 'width' must be a length > 0 whose inverse "
-                    "square is finite (about 1e-154 or more), not " +
+                    "field 'width' must be > 0 with a finite "
+                    "1/width² (about 1e-154 or more), not " +
                         JsonField(json, "width", path).dump());
   }
 }
@@ -174,7 +174,7 @@ ModelFile ParseModelFile(const std::string& text, const std::string& path) {
 }
 
 ModelFile ReadModelFile(const std::string& path) {
-  return ParseModelFile(ReadWholeFile(path, kMaxModelFileBytes), path);
+  return ParseModelFile(ReadWholeTextFile(path, kMaxModelFileBytes), path);
 }
 
 }  // namespace nullspace

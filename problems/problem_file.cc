@@ -352,13 +352,12 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
                   [&](const YAML::Node& n) {
                     if (!in.IsAuto(n)) {
                       // 1/σ² and σ² must both be finite and non-zero.
-                      const char* what =
-                          "a length between 1e-150 and 1e150, or auto";
-                      const double width =
-                          in.Number(n, "model.width", 0.0, true, what);
+                      const double width = in.Number(
+                          n, "model.width", 0.0, true, "a length > 0 or auto");
                       if (width < 1e-150 || width > 1e150) {
                         in.Fail(n, "model.width",
-                                std::string("must be ") + what + ", not '" +
+                                "must be between 1e-150 and 1e150 (or auto), "
+                                "not '" +
                                     n.Scalar() + "'");
                       }
                       spec.model.width = width;
@@ -414,7 +413,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
 }
 
 ProblemSpec ReadProblemFile(const std::string& path) {
-  return ParseProblem(ReadWholeFile(path, size_t{16} << 20), path);
+  return ParseProblem(ReadWholeTextFile(path, size_t{16} << 20), path);
 }
 
 }  // namespace nullspace

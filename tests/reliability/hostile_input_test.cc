@@ -1,0 +1,241 @@
+// Hostile and oversized input to the `nullspace` app: every case ends with
+// exit status 1 and one "error:" line naming the file, or with a correct
+// answer, within bounded memory and never by a signal.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <string>
+
+#include "datasets/csv.h"
+#include "tests/reliability/reliability_util.h"
+#include "tests/test_util.h"
+
+namespace nullspace {
+namespace {
+
+using testing::FailsCleanly;
+using testing::FreshDir;
+using testing::RunApp;
+using testing::WriteSmallModel;
+using testing::WriteTempFile;
+
+std::string Repeat(const std::string& piece, size_t times) {
+  std::string out;
+  out.reserve(piece.size() * times);
+  for (size_t i = 0; i < times; ++i) out += piece;
+  return out;
+}
+
+// A sparse file of `bytes` zero bytes (no disk space used).
+std::string WriteSparseFile(const std::string& name, off_t bytes) {
+  const std::string path = testing::TempDir() + "/" + name;
+  const int fd = open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
+  EXPECT_GE(fd, 0);
+  EXPECT_EQ(ftruncate(fd, bytes), 0);
+  close(fd);
+  return path;
+}
+
+std::string Predict(const std::string& model, const std::string& input,
+                    const std::string& output) {
+  return "predict --model '" + model + "' --input '" + input + "' --output '" +
+         output + "'";
+}
+
+class HostileInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = FreshDir("hostile");
+    model2_ = WriteSmallModel(dir_ + "/model2.json", 2);
+    out_ = dir_ + "/out.csv";
+  }
+  // Predicting from `input` with the 2-D model fails cleanly naming it and
+  // writes nothing.
+  void ExpectPredictFails(const std::string& input,
+                          const std::string& names = "") {
+    const testing::AppResult result = RunApp(Predict(model2_, input, out_));
+    EXPECT_TRUE(FailsCleanly(result, names.empty() ? input : names));
+    EXPECT_FALSE(testing::FileExists(out_));
+  }
+  std::string dir_, model2_, out_;
+};
+
+TEST_F(HostileInput, HundredThousandStateColumnsIsADimensionMismatch) {
+  std::string header, row;
+  for (int d = 1; d <= 100000; ++d) {
+    header += (d > 1 ? ",x" : "x") + std::to_string(d);
+    row += d > 1 ? ",0" : "0";
+  }
+  const std::string input =
+      WriteTempFile("wide.csv", header + "\n" + row + "\n" + row + "\n");
+  const testing::AppResult result = RunApp(Predict(model2_, input, out_));
+  EXPECT_TRUE(FailsCleanly(result, input));
+  EXPECT_NE(result.err.find("dimension 100000"), std::string::npos)
+      << result.err;
+}
+
+TEST_F(HostileInput, IndexBeyondTheLargestDimension) {
+  for (const char* header :
+       {"x99999999", "x1,x100001", "x1,u99999999999999", "x1,N1_99999999"}) {
+    std::string row = "1";
+    for (const char* c = header; *c != '\0'; ++c) row += *c == ',' ? ",1" : "";
+    const std::string input = WriteTempFile(
+        "huge_index.csv", std::string(header) + "\n" + row + "\n");
+    const testing::AppResult result = RunApp(Predict(model2_, input, out_));
+    EXPECT_TRUE(FailsCleanly(result, input)) << header;
+    EXPECT_NE(result.err.find("100000"), std::string::npos) << result.err;
+  }
+}
+
+TEST_F(HostileInput, ProjectionColumnsForAHugeDimensionAreNotAllocated) {
+  // D = 100000 would need 10¹⁰ N columns; one present must not allocate them.
+  std::string header = "N1_1";
+  for (int d = 1; d <= 100000; ++d) header += ",x" + std::to_string(d);
+  const std::string input = WriteTempFile("wide_n.csv", header + "\n");
+  ExpectPredictFails(input);
+}
+
+TEST_F(HostileInput, LineLongerThanTheLimit) {
+  const std::string input = WriteTempFile(
+      "long_line.csv",
+      "x1,x2\n" + std::string(CsvReader::kMaxLineBytes + 10, '1') + "\n");
+  ExpectPredictFails(input + ":2");
+}
+
+TEST_F(HostileInput, FileWithoutLineBreaks) {
+  // 5 GB of zero bytes: no line end ever, must stop at the line limit.
+  const std::string input = WriteSparseFile("zeros.csv", off_t{5} << 30);
+  ExpectPredictFails(input);
+}
+
+TEST_F(HostileInput, DeviceFilesEndCleanly) {
+  ExpectPredictFails("/dev/zero");
+  const testing::AppResult model =
+      RunApp(Predict("/dev/zero", dir_ + "/points.csv", out_));
+  EXPECT_TRUE(FailsCleanly(model, "/dev/zero"));
+  EXPECT_TRUE(FailsCleanly(RunApp("solve /dev/zero"), "/dev/zero"));
+  EXPECT_TRUE(FailsCleanly(RunApp("solve /dev/null"), "/dev/null"));
+}
+
+TEST_F(HostileInput, MegabyteFieldsReadCorrectlyOrFail) {
+  // A 3 MB number that is a plain 0.5 written long, and one out of range.
+  const std::string half = "0.5" + std::string(3000000, '0');
+  const std::string input =
+      WriteTempFile("long_fields.csv", "x1,x2\n" + half + ",-" + half + "\n");
+  const testing::AppResult ok = RunApp(Predict(model2_, input, out_));
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  const CsvTable table = ReadCsv(out_);
+  ASSERT_EQ(table.values.rows(), 1);
+  EXPECT_EQ(table.values(0, 0), 0.5);
+  EXPECT_EQ(table.values(0, 1), -0.5);
+  std::remove(out_.c_str());
+  const std::string big = WriteTempFile(
+      "big_field.csv", "x1,x2\n1" + std::string(3000000, '0') + ",1\n");
+  ExpectPredictFails(big + ":2:1");
+}
+
+TEST_F(HostileInput, BinaryAndMalformedFiles) {
+  std::string garbage;
+  for (int i = 0; i < 4096; ++i) garbage += static_cast<char>((i * 37) % 256);
+  ExpectPredictFails(WriteTempFile("garbage.csv", garbage));
+  ExpectPredictFails(WriteTempFile("nul.csv", std::string("x1,x2\n1,\0", 9)));
+  ExpectPredictFails(dir_);  // a folder
+  ExpectPredictFails(dir_ + "/missing.csv");
+  const std::string points = WriteTempFile("points.csv", "x1,x2\n0,0\n");
+  for (const std::string& model :
+       {WriteTempFile("garbage.json", garbage),
+        WriteTempFile("truncated.json", "{\"format\": \"nullspace-model\""),
+        WriteTempFile("overflow.json",
+                      "{\"format\": \"nullspace-model\", \"version\": 1e999}"),
+        WriteTempFile("bigint.json",
+                      "{\"format\": \"nullspace-model\", \"version\": 1, "
+                      "\"method\": \"policy\", \"dim\": 18446744073709551615}"),
+        WriteTempFile(
+            "tiny_width.json",
+            "{\"format\": \"nullspace-model\", \"version\": 1, \"method\": "
+            "\"policy\", \"dim\": 1, \"model\": {\"type\": \"rbf_policy\", "
+            "\"width\": 1e-300, \"normalised\": false, \"centres\": [[0]], "
+            "\"weights\": [[1]]}}")}) {
+    EXPECT_TRUE(FailsCleanly(RunApp(Predict(model, points, out_)), model));
+    EXPECT_FALSE(testing::FileExists(out_));
+  }
+}
+
+TEST_F(HostileInput, DeeplyNestedYaml) {
+  const std::string data = WriteTempFile("d.csv", "x1,u1\n0,1\n");
+  for (const std::string& text :
+       {Repeat("[", 100000), Repeat("{a: ", 100000),
+        "data: d.csv\nmethod: potential\nmodel: " + Repeat("[", 100000),
+        Repeat("- ", 100000) + "x\n",
+        "data: '" + Repeat("]", 1000) + "'\n" + Repeat("[", 100000)}) {
+    const std::string problem = WriteTempFile("nested.yaml", text);
+    EXPECT_TRUE(FailsCleanly(RunApp("solve '" + problem + "'"), problem));
+  }
+  std::string indented;
+  for (int i = 0; i < 3000; ++i) indented += std::string(i, ' ') + "a:\n";
+  const std::string problem = WriteTempFile("indented.yaml", indented + "\n");
+  EXPECT_TRUE(FailsCleanly(RunApp("solve '" + problem + "'"), problem));
+}
+
+TEST_F(HostileInput, OversizedProblemFile) {
+  const std::string problem = WriteSparseFile("big.yaml", off_t{1} << 30);
+  EXPECT_TRUE(FailsCleanly(RunApp("solve '" + problem + "'"), problem));
+}
+
+TEST_F(HostileInput, DeeplyNestedJson) {
+  const std::string points = WriteTempFile("points.csv", "x1,x2\n0,0\n");
+  const std::string head =
+      "{\"format\": \"nullspace-model\", \"version\": 1, \"method\": "
+      "\"policy\", \"dim\": 1, \"hyperparameters\": ";
+  const std::string tail =
+      ", \"model\": {\"type\": \"rbf_policy\", \"width\": 1, \"normalised\": "
+      "false, \"centres\": [[0]], \"weights\": [[1]]}}";
+  for (const std::string& text :
+       {Repeat("[", 100000), Repeat("[", 100000) + Repeat("]", 100000),
+        head + Repeat("[", 100000) + Repeat("]", 100000) + tail,
+        head + Repeat("{\"a\":", 100000) + "1" + Repeat("}", 100000) + tail}) {
+    const std::string model = WriteTempFile("nested.json", text);
+    EXPECT_TRUE(FailsCleanly(RunApp(Predict(model, points, out_)), model));
+    EXPECT_FALSE(testing::FileExists(out_));
+  }
+}
+
+TEST_F(HostileInput, OversizedModelFile) {
+  const std::string points = WriteTempFile("points.csv", "x1,x2\n0,0\n");
+  const std::string model = WriteSparseFile("big.json", off_t{3} << 30);
+  EXPECT_TRUE(FailsCleanly(RunApp(Predict(model, points, out_)), model));
+}
+
+TEST_F(HostileInput, ManyCentresGiveTheRightAnswer) {
+  // 200000 centres along a line, each weight 1, width 1: φ at a point far
+  // from all of them is ~0, and at the first centre is Σ exp(−k²/2) ≈ 1.2533
+  // (half a Gaussian integral: √(π/2) + 1/2 ≈ 1.7533 counting k = 0 once).
+  const int count = 200000;
+  std::string centres, weights;
+  for (int k = 0; k < count; ++k) {
+    centres += (k > 0 ? ",[" : "[") + std::to_string(k) + "]";
+    weights += k > 0 ? ",1" : "1";
+  }
+  const std::string model = WriteTempFile(
+      "many.json",
+      "{\"format\": \"nullspace-model\", \"version\": 1, \"method\": "
+      "\"potential\", \"dim\": 1, \"model\": {\"type\": \"rbf_potential\", "
+      "\"width\": 1, \"centres\": [" +
+          centres + "], \"weights\": [" + weights + "]}}");
+  const std::string points = WriteTempFile("points1.csv", "x1\n0\n-100\n");
+  const testing::AppResult result = RunApp(Predict(model, points, out_));
+  ASSERT_EQ(result.status, 0) << result.err;
+  const CsvTable table = ReadCsv(out_);
+  ASSERT_EQ(table.values.rows(), 2);
+  const int phi = table.ColumnIndex("phi");
+  ASSERT_GE(phi, 0);
+  double expected = 0.0;
+  for (int k = 0; k < 40; ++k) expected += std::exp(-0.5 * k * k);
+  EXPECT_NEAR(table.values(0, phi), expected, 1e-9);
+  EXPECT_NEAR(table.values(1, phi), 0.0, 1e-300);
+}
+
+}  // namespace
+}  // namespace nullspace
