@@ -84,6 +84,29 @@ void CheckWidth(const nlohmann::json& json, const std::string& path) {
   }
 }
 
+// The first non-finite number in `json` (JSON cannot store NaN or inf:
+// nlohmann would write null, and the file would not read back); returns
+// false when there is none. `where` gets its location, e.g. "model.weights".
+bool FindNonFinite(const nlohmann::json& json, const std::string& at,
+                   std::string* where) {
+  if (json.is_number_float() && !std::isfinite(json.get<double>())) {
+    *where = at;
+    return true;
+  }
+  if (json.is_object()) {
+    for (const auto& [key, value] : json.items()) {
+      if (FindNonFinite(value, at.empty() ? key : at + "." + key, where)) {
+        return true;
+      }
+    }
+  } else if (json.is_array()) {
+    for (const auto& value : json) {
+      if (FindNonFinite(value, at, where)) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::unique_ptr<PolicyModel> PolicyModelFromJson(const nlohmann::json& json,
@@ -154,7 +177,17 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
 }
 
 void WriteModelFile(const std::string& path, const ModelFile& file) {
-  WriteFileAtomically(path, ModelFileToJson(file).dump(1) + "\n");
+  const nlohmann::json json = ModelFileToJson(file);
+  std::string where;
+  if (FindNonFinite(json, "", &where)) {
+    ThrowInputError(path,
+                    "not written: the learnt model has a non-finite "
+                    "value (NaN or inf) in '" +
+                        where +
+                        "'; the data or the hyper-parameters (width, "
+                        "regularization) are degenerate");
+  }
+  WriteFileAtomically(path, json.dump(1) + "\n");
 }
 
 ModelFile ParseModelFile(const std::string& text, const std::string& path) {

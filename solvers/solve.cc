@@ -1,6 +1,7 @@
 #include "solvers/solve.h"
 
 #include "base/error.h"
+#include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
 
 namespace nullspace {
@@ -28,6 +29,10 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
   if (projection == ProjectionMode::kKnown && !data.has_projection()) {
     ThrowInputError(data.path, "'projection: known' needs the N columns");
   }
+  TrainingChecks checks;
+  checks.known_projection = projection == ProjectionMode::kKnown;
+  checks.trajectories = spec.method == Method::kIntegrate;
+  CheckTrainingData(data, checks);
   switch (spec.method) {
     case Method::kPotential:
       return SolvePotential(spec, data, projection);
