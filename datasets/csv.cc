@@ -329,6 +329,19 @@ CsvTable ReadCsv(const std::string& path) {
 
 void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
               const RowMatrix& values) {
+  // The format has no NaN or inf: such a file would not read back.
+  for (int64_t r = 0; r < values.rows(); ++r) {
+    for (int64_t c = 0; c < values.cols(); ++c) {
+      if (!std::isfinite(values(r, c))) {
+        ThrowInputError(path, "not written: the value in row " +
+                                  std::to_string(r + 1) + ", column '" +
+                                  (static_cast<size_t>(c) < columns.size()
+                                       ? columns[static_cast<size_t>(c)]
+                                       : std::to_string(c + 1)) +
+                                  "' is not finite (NaN or inf)");
+      }
+    }
+  }
   AtomicFile file(path);
   std::string text;
   for (size_t c = 0; c < columns.size(); ++c) {

@@ -392,6 +392,11 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
                   [&](const YAML::Node& n) {
                     spec.solver.threads =
                         in.Integer(n, "solver.threads", 0, "an integer >= 0");
+                    // More threads than any machine has would fail to start.
+                    if (spec.solver.threads > 1024) {
+                      in.Fail(n, "solver.threads",
+                              "must be at most 1024, not '" + n.Scalar() + "'");
+                    }
                   }},
                  {"linear_solver", [&](const YAML::Node& n) {
                     spec.solver.linear_solver =

@@ -169,6 +169,14 @@ TEST(AtomicOutput, FailedGenerateKeepsTheOldOutput) {
     EXPECT_EQ(ReadFile(out), "precious\n");
   }
   EXPECT_EQ(ListDir(dir).size(), 1u);
+  // Noise so large that u overflows: nothing is written (the CSV format has
+  // no inf, the file would not read back).
+  const testing::AppResult result =
+      RunApp("generate toy --noise 1e308 --output '" + out + "'");
+  EXPECT_TRUE(FailsCleanly(result, out));
+  EXPECT_NE(result.err.find("not finite"), std::string::npos) << result.err;
+  EXPECT_EQ(ReadFile(out), "precious\n");
+  EXPECT_EQ(ListDir(dir).size(), 1u);
 }
 
 TEST(AtomicOutput, FailedSolveKeepsTheOldModel) {

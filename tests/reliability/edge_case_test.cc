@@ -165,6 +165,115 @@ TEST(EdgeCase, OneDimension) {
   }
 }
 
+// What a case must end in.
+enum class Expect {
+  kSolves,  // status 0, a finite model
+  kError,   // status 1, one "error:" line naming the data file
+  kEither,  // one of the two (not yet pinned for this method)
+};
+
+struct EdgeCaseRow {
+  const char* name;
+  const char* method;
+  Demo demo;
+  const char* extra;  // more problem-file keys
+  Expect expect;
+  // With kSolves: a at x = (0.3, …) must be within `tolerance` of −x
+  // (0 skips the check).
+  double tolerance = 0.0;
+};
+
+Demo Single() {
+  Demo d;
+  d.trajectories = 1;
+  d.steps = 1;
+  return d;
+}
+Demo OneTrajectory() {
+  Demo d;
+  d.trajectories = 1;
+  d.steps = 30;
+  return d;
+}
+Demo OneState() {
+  Demo d;
+  d.one_state = true;
+  return d;
+}
+Demo Few() {
+  Demo d;
+  d.trajectories = 1;
+  d.steps = 5;
+  return d;
+}
+
+std::vector<EdgeCaseRow> EdgeCaseRows() {
+  const char* fixed_k = "model:\n  centres: 50\n";
+  const char* tiny = "model:\n  width: 1e-100\n";
+  const char* huge = "model:\n  width: 1e100\n";
+  return {
+      // One sample cannot fix RBF weights without a ridge: the held-out
+      // search finds every candidate singular.
+      {"single", "potential", Single(), "", Expect::kError},
+      {"single", "integrate", Single(), "", Expect::kError},
+      {"single", "policy", Single(), "", Expect::kEither},
+      {"single", "euclid", Single(), "", Expect::kEither},
+      {"one_trajectory", "potential", OneTrajectory(), "", Expect::kSolves},
+      {"one_trajectory", "integrate", OneTrajectory(), "", Expect::kSolves},
+      {"one_trajectory", "policy", OneTrajectory(), "", Expect::kSolves},
+      {"one_trajectory", "euclid", OneTrajectory(), "", Expect::kSolves},
+      // Every sample at x = (0.3, 0.3) under 6 different constraints: a
+      // there is determined (Euclid's theorem) …
+      {"one_state", "potential", OneState(), "", Expect::kSolves, 1e-3},
+      {"one_state", "policy", OneState(), "", Expect::kSolves, 1e-3},
+      {"one_state", "euclid", OneState(), "", Expect::kSolves, 1e-3},
+      // … but nothing moves along a trajectory, so integration has nothing.
+      {"one_state", "integrate", OneState(), "", Expect::kError},
+      // A ridge-regularised fit of 50 centres to 5 samples: finite.
+      {"few", "potential", Few(), fixed_k, Expect::kSolves},
+      {"few", "integrate", Few(), fixed_k, Expect::kSolves},
+      {"few", "policy", Few(), fixed_k, Expect::kSolves},
+      {"few", "euclid", Few(), fixed_k, Expect::kSolves},
+      // Widths the problem file accepts but that make every feature 0 (or
+      // every feature 1): singular, an error rather than NaN.
+      {"tiny_width", "potential", Demo(), tiny, Expect::kError},
+      {"tiny_width", "integrate", Demo(), tiny, Expect::kError},
+      {"tiny_width", "policy", Demo(), tiny, Expect::kEither},
+      {"tiny_width", "euclid", Demo(), tiny, Expect::kEither},
+      {"huge_width", "potential", Demo(), huge, Expect::kError},
+      {"huge_width", "integrate", Demo(), huge, Expect::kError},
+      {"huge_width", "policy", Demo(), huge, Expect::kEither},
+      {"huge_width", "euclid", Demo(), huge, Expect::kEither},
+  };
+}
+
+TEST(EdgeCase, Table) {
+  int ran = 0;
+  for (const EdgeCaseRow& row : EdgeCaseRows()) {
+    SCOPED_TRACE(std::string(row.name) + " / " + row.method);
+    const SolveRun run =
+        Solve(row.name, row.method, DemoCsv(row.demo), row.extra);
+    if (run.result.err.find("is not available yet") != std::string::npos) {
+      continue;
+    }
+    ++ran;
+    EXPECT_EQ(run.result.signal, 0) << run.result.err;
+    const bool solved = run.result.status == 0;
+    if (row.expect == Expect::kError ||
+        (row.expect == Expect::kEither && !solved)) {
+      EXPECT_TRUE(FailsCleanly(run.result, run.dir));
+      EXPECT_FALSE(testing::FileExists(run.model));
+      continue;
+    }
+    const std::vector<double> x(static_cast<size_t>(row.demo.dim), 0.3);
+    const std::vector<double> a = ExpectFiniteModel(run, x);
+    if (row.tolerance > 0.0 && !a.empty()) {
+      for (const double v : a) EXPECT_NEAR(v, -0.3, row.tolerance);
+    }
+  }
+  if (ran == 0) GTEST_SKIP() << "no method available in this build";
+}
+
 TEST(EdgeCase, AllActionsZeroIsAnError) {
   Demo demo;
   demo.zero_u = true;
