@@ -130,6 +130,11 @@ void CsvReader::ReadHeader() {
   std::string_view line;
   while (true) {
     if (!NextLine(&line)) ThrowInputError(path, "empty file: no header line");
+    // A UTF-8 byte order mark (spreadsheets write one) is not part of the
+    // first name.
+    if (line_number_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") {
+      line.remove_prefix(3);
+    }
     if (!line.empty() && line.front() == '#') continue;
     break;
   }
@@ -238,6 +243,7 @@ bool CsvReader::NextLine(std::string_view* line) {
 int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
                         std::vector<int64_t>* lines) {
   const int64_t width = static_cast<int64_t>(columns_.size());
+  max_rows = std::max<int64_t>(max_rows, 0);
   // Grown as rows arrive, so a small file does not allocate max_rows rows.
   values->resize(std::min<int64_t>(max_rows, 64), width);
   lines->clear();

@@ -163,6 +163,16 @@ TEST_F(HostileInput, BinaryAndMalformedFiles) {
   }
 }
 
+TEST_F(HostileInput, ByteOrderMarkAndOldMacLineEnds) {
+  const std::string bom =
+      WriteTempFile("bom.csv", "\xEF\xBB\xBFx1,x2\n0.5,0.25\n");
+  const testing::AppResult ok = RunApp(Predict(model2_, bom, out_));
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_EQ(ReadCsv(out_).values(0, 1), 0.25);
+  std::remove(out_.c_str());
+  ExpectPredictFails(WriteTempFile("cr.csv", "x1,x2\r0.5,0.25\r"));
+}
+
 TEST_F(HostileInput, DeeplyNestedYaml) {
   const std::string data = WriteTempFile("d.csv", "x1,u1\n0,1\n");
   for (const std::string& text :
