@@ -21,6 +21,23 @@ std::string Format(const char* format, double value) {
 
 }  // namespace
 
+int64_t CountRepeatedRows(const RowMatrix& m,
+                          const std::vector<Eigen::Index>& rows) {
+  std::vector<Eigen::Index> order(rows);
+  auto less = [&](Eigen::Index a, Eigen::Index b) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      if (m(a, c) != m(b, c)) return m(a, c) < m(b, c);
+    }
+    return false;
+  };
+  std::sort(order.begin(), order.end(), less);
+  int64_t repeated = 0;
+  for (size_t i = 1; i < order.size(); ++i) {
+    if (m.row(order[i]) == m.row(order[i - 1])) ++repeated;
+  }
+  return repeated;
+}
+
 EuclidPoint SolveEuclidPoint(const RowMatrix& observations,
                              const EuclidOptions& options) {
   const Eigen::Index dim = observations.cols();
@@ -34,7 +51,6 @@ EuclidPoint SolveEuclidPoint(const RowMatrix& observations,
   // Non-zero observations; u = 0 says 0ᵀa = 0, no information.
   std::vector<Eigen::Index> used;
   std::vector<double> norms;
-  double largest = 0.0;
   for (Eigen::Index i = 0; i < observations.rows(); ++i) {
     const double norm = observations.row(i).stableNorm();
     if (norm == 0.0) {
@@ -43,17 +59,8 @@ EuclidPoint SolveEuclidPoint(const RowMatrix& observations,
     }
     used.push_back(i);
     norms.push_back(norm);
-    largest = std::max(largest, norm);
   }
-  for (size_t i = 0; i < used.size(); ++i) {
-    for (size_t j = 0; j < i; ++j) {
-      if ((observations.row(used[i]) - observations.row(used[j]))
-              .stableNorm() <= options.duplicate_tolerance * largest) {
-        ++point.duplicates;
-        break;
-      }
-    }
-  }
+  point.duplicates = CountRepeatedRows(observations, used);
   if (used.empty()) return point;
 
   // Row i: a_iᵀ a = ‖a_i‖². Kept unscaled: noise ε in an observation

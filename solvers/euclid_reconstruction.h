@@ -45,9 +45,6 @@ struct EuclidOptions {
   // Points whose condition number exceeds this are reported as
   // ill-conditioned (near-parallel constraints amplify noise by about κ).
   double ill_conditioned = 1e6;
-  // Two observations at a point closer than this, relative to the largest
-  // observation there, count as duplicates.
-  double duplicate_tolerance = 1e-12;
 };
 
 // The reconstruction at one point. Invariants: policy and state have D
@@ -75,6 +72,11 @@ struct EuclidPoint {
 
   bool full_rank() const { return rank == static_cast<int>(policy.size()); }
 };
+
+// The number of rows among `rows` of `m` that exactly repeat another of
+// them (a sort of the row indices, O(m log m)).
+int64_t CountRepeatedRows(const RowMatrix& m,
+                          const std::vector<Eigen::Index>& rows);
 
 // Solves one point's system from its observations (rows a_iᵀ, m×D).
 EuclidPoint SolveEuclidPoint(const RowMatrix& observations,

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "base/error.h"
+#include "solvers/euclid_reconstruction.h"
 #include "solvers/method_solvers.h"
 #include "solvers/policy_fit.h"
 #include "solvers/policy_residuals.h"
@@ -13,19 +14,14 @@
 namespace nullspace {
 namespace {
 
-// Rows that repeat an earlier row exactly (same x and u).
+// Rows that repeat another row exactly (same x and u).
 int64_t CountDuplicateSamples(const Dataset& data) {
   const StateIndex index(data.x);
   int64_t duplicates = 0;
   for (const StateGroup& g : GroupStates(index, 0.0)) {
-    for (size_t i = 1; i < g.rows.size(); ++i) {
-      for (size_t j = 0; j < i; ++j) {
-        if (data.u.row(g.rows[i]) == data.u.row(g.rows[j])) {
-          ++duplicates;
-          break;
-        }
-      }
-    }
+    if (g.rows.size() < 2) continue;
+    std::vector<Eigen::Index> rows(g.rows.begin(), g.rows.end());
+    duplicates += CountRepeatedRows(data.u, rows);
   }
   return duplicates;
 }

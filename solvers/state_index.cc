@@ -89,8 +89,13 @@ std::vector<StateGroup> GroupStates(const StateIndex& index, double tolerance) {
   const int64_t n = x.rows();
   std::vector<int64_t> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), int64_t{0});
+  // A row with exactly the state of an earlier query would find the same
+  // rows: skip it (keeps many repeats of one state linear, not quadratic).
+  std::vector<char> covered(static_cast<size_t>(n), 0);
   for (int64_t i = 0; i < n; ++i) {
+    if (covered[i]) continue;
     for (int64_t j : index.Within(x.row(i).data(), tolerance)) {
+      if (x.row(j) == x.row(i)) covered[j] = 1;
       const int64_t a = Find(parent, i);
       const int64_t b = Find(parent, j);
       if (a != b) parent[std::max(a, b)] = std::min(a, b);
@@ -118,7 +123,9 @@ std::vector<StateGroup> GroupStates(const StateIndex& index, double tolerance) {
     }
     // The diameter (largest distance between two rows); for very large
     // groups its upper bound 2·max‖x_r − state‖.
-    if (g.rows.size() <= 4096) {
+    if (tolerance == 0.0) {
+      // Equal states: extent 0.
+    } else if (g.rows.size() <= 4096) {
       for (size_t i = 0; i < g.rows.size(); ++i) {
         for (size_t j = 0; j < i; ++j) {
           g.extent = std::max(

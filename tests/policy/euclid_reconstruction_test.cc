@@ -201,6 +201,25 @@ TEST(EuclidReconstruction, ZeroActionsDuplicatesAndNearParallelConstraints) {
   EXPECT_TRUE(table.allFinite());
 }
 
+TEST(EuclidReconstruction, ManyRepeatsAtOnePoint) {
+  // 20000 rows at one state: 4 distinct observations, each repeated.
+  std::mt19937 rng(8);
+  const Eigen::Vector3d a(0.5, -1.0, 2.0);
+  RowMatrix distinct(4, 3);
+  for (int i = 0; i < 4; ++i) {
+    distinct.row(i) = (RandomProjection(3, 1, rng) * a).transpose();
+  }
+  const int n = 20000;
+  RowMatrix x = RowMatrix::Constant(n, 3, 0.125), u(n, 3);
+  for (int i = 0; i < n; ++i) u.row(i) = distinct.row(i % 4);
+  const EuclidReconstruction r = ReconstructPolicy(x, u);
+  ASSERT_EQ(r.points.size(), 1u);
+  EXPECT_EQ(r.points[0].count, n);
+  EXPECT_EQ(r.points[0].rank, 3);
+  EXPECT_EQ(r.duplicates, n - 4);
+  EXPECT_LT((r.points[0].policy - a).norm(), 1e-12);
+}
+
 TEST(EuclidReconstruction, NonOrthogonalProjectionShowsInTheResidual) {
   // N = I − J⁺J with a weighted pseudo-inverse is not symmetric.
   const Eigen::RowVector2d j1(1.0, 0.3), j2(-0.4, 1.0);
