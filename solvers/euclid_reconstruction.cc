@@ -154,7 +154,8 @@ std::string EuclidReconstruction::Report() const {
       << " (only the component in the observed span), no information: "
       << no_information << "\n";
   out << "  largest condition number (full-rank points): "
-      << Format("%.3g", max_condition) << "; residual median "
+      << (full_rank > 0 ? Format("%.3g", max_condition) : std::string("n/a"))
+      << "; residual median "
       << Format("%.3g", median_residual) << ", max "
       << Format("%.3g", max_residual) << "\n";
   if (single_observation > 0) {
