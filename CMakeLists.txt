@@ -23,6 +23,11 @@ if(NULLSPACE_SANITIZE)
   add_link_options(-fsanitize=${NULLSPACE_SANITIZE})
 endif()
 
+# Fuzzers need the library's coverage too, not only the targets'.
+if(NULLSPACE_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(gflags REQUIRED)
@@ -61,6 +66,15 @@ add_executable(nullspace_app ${APP_SOURCES})
 set_target_properties(nullspace_app PROPERTIES OUTPUT_NAME nullspace)
 target_link_libraries(nullspace_app PRIVATE nullspace gflags glog::glog)
 target_compile_options(nullspace_app PRIVATE -Wall -Wextra)
+
+# Examples of embedding the library: each examples/*.cc is one program
+# (examples/consumer/ is a separate outside project, not built here).
+file(GLOB EXAMPLE_SOURCES CONFIGURE_DEPENDS examples/*.cc)
+foreach(src ${EXAMPLE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE nullspace)
+endforeach()
 
 if(NULLSPACE_BUILD_TESTS)
   enable_testing()

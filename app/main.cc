@@ -34,19 +34,24 @@ const char kMainUsage[] =
     "  nullspace predict --model MODEL.json --input POINTS.csv --output OUT.csv\n"
     "  nullspace evaluate --model MODEL.json --data TEST.csv\n"
     "  nullspace generate [PRESET] --output DATA.csv [flags]\n"
+    "  nullspace simulate --model MODEL.json --output DIR [flags]\n"
     "  nullspace --help | nullspace COMMAND --help\n"
     "\n"
     "commands:\n";
 
 std::vector<Command> Commands() {
   return {
-      {"solve", "learn a model from a problem file", kSolveUsage, {}, RunSolve},
+      {"solve", "learn a model from a problem file", kSolveUsage,
+       {"output", "threads"}, {}, RunSolve},
       {"predict", "evaluate a model at the states of a CSV file", kPredictUsage,
-       {}, RunPredict},
+       {"model", "input", "output"}, {}, RunPredict},
       {"evaluate", "print nUPE, nCPE and the potential error on test data",
-       kEvaluateUsage, {}, RunEvaluate},
+       kEvaluateUsage, {"model", "data"}, {}, RunEvaluate},
       {"generate", "simulate constrained demonstrations (arms, toy data)",
-       kGenerateUsage, {"app/generate_command.cc"}, RunGenerate},
+       kGenerateUsage, {"output"}, {"app/generate_command.cc"}, RunGenerate},
+      {"simulate", "replay a learnt policy on the arm and compare it with the "
+       "true one", kSimulateUsage, {"model", "output"},
+       {"app/simulate_command.cc"}, RunSimulate},
   };
 }
 
@@ -86,7 +91,11 @@ std::vector<std::string> CheckArguments(const Command& command, int argc,
       known = gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) &&
               info.type == "bool";
     }
-    bool ours = known && EndsWith(info.filename, "app/main.cc");
+    bool ours = false;
+    for (const std::string& shared : command.shared_flags) {
+      ours = ours || (known && info.name == shared &&
+                      EndsWith(info.filename, "app/main.cc"));
+    }
     for (const std::string& file : command.flag_files) {
       ours = ours || (known && EndsWith(info.filename, file));
     }
