@@ -109,7 +109,7 @@ TEST(LargestNorm, IterativeTrainingMovesTheEstimateTowardsThePolicy) {
   }
   std::printf("%s", t.report.c_str());
   // The plain regression is biased towards the constrained observations;
-  // the scheme converges and cuts its error tenfold (0.379 → 0.006).
+  // the scheme converges and cuts its error tenfold (measured 0.377 → 0.005).
   EXPECT_TRUE(t.converged);
   EXPECT_LT(errors.back(), 0.1 * errors.front());
   EXPECT_LT(errors[1], errors[0]);
