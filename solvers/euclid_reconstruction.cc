@@ -155,8 +155,7 @@ std::string EuclidReconstruction::Report() const {
       << no_information << "\n";
   out << "  largest condition number (full-rank points): "
       << (full_rank > 0 ? Format("%.3g", max_condition) : std::string("n/a"))
-      << "; residual median "
-      << Format("%.3g", median_residual) << ", max "
+      << "; residual median " << Format("%.3g", median_residual) << ", max "
       << Format("%.3g", max_residual) << "\n";
   if (single_observation > 0) {
     out << "  warning: " << single_observation
