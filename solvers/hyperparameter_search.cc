@@ -50,18 +50,35 @@ HyperparameterChoice SearchHyperparameters(
     const RowsForWidth& rows_for_width, double length_scale,
     std::optional<double> fixed_width, std::optional<double> fixed_ridge,
     const HyperparameterSearchOptions& options, const std::string& path) {
-  CHECK(length_scale > 0.0);
+  if (!(length_scale > 0.0) || !std::isfinite(length_scale)) {
+    ThrowInputError(path, "the states have no finite length scale");
+  }
   CHECK(!options.width_factors.empty() && !options.ridge_factors.empty());
   HyperparameterChoice choice;
   choice.length_scale = length_scale;
   choice.width_searched = !fixed_width.has_value();
   choice.ridge_searched = !fixed_ridge.has_value();
 
+  // A Gaussian width must be finite with a finite 1/σ².
+  auto usable = [](double width) {
+    return width > 0.0 && std::isfinite(width) &&
+           std::isfinite(1.0 / (width * width));
+  };
   std::vector<double> widths;
   if (fixed_width) {
+    if (!usable(*fixed_width)) {
+      ThrowInputError(path, "model.width " + std::to_string(*fixed_width) +
+                                " is too small or too large for a Gaussian "
+                                "basis");
+    }
     widths.push_back(*fixed_width);
   } else {
-    for (double f : options.width_factors) widths.push_back(f * length_scale);
+    for (double f : options.width_factors) {
+      if (usable(f * length_scale)) widths.push_back(f * length_scale);
+    }
+    if (widths.empty()) {
+      ThrowInputError(path, "the states' scale gives no usable Gaussian width");
+    }
   }
 
   double best_error = std::numeric_limits<double>::infinity();

@@ -96,8 +96,9 @@ struct HyperparameterChoice {
 // samples (at least 1 and at most samples − 1 when samples >= 2).
 std::vector<char> HeldOutMask(int64_t samples, double fraction, unsigned seed);
 
-// Throws InputError (with `path`) when no candidate can be solved.
-// Requires length_scale > 0 and a non-empty grid (CHECKed).
+// Throws InputError (with `path`) when no candidate can be solved, when the
+// length scale is not finite and positive, or when a fixed width is unusable
+// (1/σ² not finite). Requires a non-empty grid (CHECKed).
 HyperparameterChoice SearchHyperparameters(
     const RowsForWidth& rows_for_width, double length_scale,
     std::optional<double> fixed_width, std::optional<double> fixed_ridge,

@@ -1,6 +1,7 @@
 #include "solvers/rbf_centres.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "base/error.h"
@@ -34,6 +35,11 @@ RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
     placed.source = spec.model.centres ? "k-means++" : "k-means++ (auto count)";
   }
   placed.length_scale = MeanNearestCentreDistance(placed.centres, points);
+  if (!placed.centres.allFinite() || !std::isfinite(placed.length_scale)) {
+    ThrowInputError(spec.data.empty() ? spec.path : spec.data,
+                    "the states are too large to place basis centres "
+                    "(distances overflow); rescale the data");
+  }
   return placed;
 }
 

@@ -97,6 +97,46 @@ TEST(PotentialSolverTest, UnknownProjectionLeavesOutZeroActions) {
       InputError);
 }
 
+// Degenerate input is an InputError, never a crash.
+TEST(PotentialSolverTest, DegenerateInputIsAnInputError) {
+  SyntheticOptions options;
+  options.samples = 50;
+  const Dataset data = MakeSyntheticData(testing::QuadraticPotential, options);
+  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  spec.model.width = 1e-200;  // 1/σ² overflows
+  EXPECT_THROW(
+      FitPotential(spec, data, ProjectionMode::kKnown, PotentialFitOptions()),
+      InputError);
+  Dataset huge = data;
+  huge.x *= 1e300;
+  spec.model.width.reset();
+  EXPECT_THROW(
+      FitPotential(spec, huge, ProjectionMode::kKnown, PotentialFitOptions()),
+      InputError);
+  // Tiny data sets give a model or an InputError, nothing else.
+  for (const std::vector<int64_t>& rows :
+       {std::vector<int64_t>{0}, {0, 1}, {0, 1, 2}, {3, 3, 3, 3}}) {
+    for (ProjectionMode mode :
+         {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
+      try {
+        const SolveResult r =
+            FitPotential(spec, data.Subset(rows), mode, PotentialFitOptions());
+        EXPECT_TRUE(r.model.model != nullptr);
+      } catch (const InputError&) {
+      }
+    }
+  }
+  // No regularisation with more weights than the data determine.
+  ProblemSpec unregularised = spec;
+  unregularised.model.width = 0.5;
+  unregularised.model.regularization = 0.0;
+  PotentialFitOptions forty;
+  forty.centres.centres = RowMatrix::Random(40, 3);
+  EXPECT_THROW(FitPotential(unregularised, data.Subset({0, 1, 2}),
+                            ProjectionMode::kKnown, forty),
+               InputError);
+}
+
 struct AccuracyCase {
   const char* name;
   testing::PotentialFunction potential;
