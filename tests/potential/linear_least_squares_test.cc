@@ -12,6 +12,7 @@
 #include "problems/linear_rows_cost.h"
 #include "problems/potential_rows.h"
 #include "problems/ridge_cost.h"
+#include "problems/trajectory_potential.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/hyperparameter_search.h"
 #include "tests/potential/synthetic_data.h"
@@ -150,6 +151,38 @@ TEST(CostFunctionTest, UnknownProjectionJacobianIsCorrect) {
   VectorXd w = VectorXd::Random(rows.num_parameters());
   LinearRowsCost cost(&rows, 0, rows.num_samples());
   CheckGradient(&cost, {w.data()});
+}
+
+TEST(CostFunctionTest, TrajectoryPotentialJacobianIsCorrect) {
+  testing::TrajectoryOptions options;
+  options.trajectories = 3;
+  options.steps = 6;
+  const Dataset data =
+      testing::MakeTrajectoryData(testing::SinusoidalPotential, options);
+  const GaussianRbf basis(KMeansCentres(data.x, 5), 0.6);
+  const std::vector<TrajectoryRange> trajs = SplitTrajectories(data);
+  const VectorXd values =
+      IntegrateAlongTrajectories(data, trajs, IntegrationRule::kTrapezoid);
+  VectorXd w = VectorXd::Random(5);
+  double offset = 0.3;
+  TrajectoryPotentialCost cost(&basis, &data, &values, trajs[1].begin + 1,
+                               trajs[1].end);
+  EXPECT_EQ(cost.num_residuals(), 5);
+  CheckGradient(&cost, {w.data(), &offset});
+  // The residual is ψᵀw − (φ̃ + c).
+  double residuals[5];
+  const double* parameters[2] = {w.data(), &offset};
+  ASSERT_TRUE(cost.Evaluate(parameters, residuals, nullptr));
+  std::vector<double> psi(5);
+  basis.Values(data.x.row(trajs[1].begin + 1).data(), psi.data());
+  EXPECT_NEAR(residuals[0],
+              Eigen::Map<VectorXd>(psi.data(), 5).dot(w) -
+                  values(trajs[1].begin + 1) - offset,
+              1e-14);
+  // The centred rows (offsets eliminated) as a Ceres cost.
+  CentredTrajectoryRows centred(&basis, &data, &values, trajs);
+  LinearRowsCost centred_cost(&centred, 0, centred.num_samples());
+  CheckGradient(&centred_cost, {w.data()});
 }
 
 TEST(CostFunctionTest, RidgeJacobianIsCorrect) {
