@@ -137,6 +137,26 @@ TEST(PotentialSolverTest, DegenerateInputIsAnInputError) {
                InputError);
 }
 
+// An iteration limit hit is reported, not hidden.
+TEST(PotentialSolverTest, NonConvergenceIsReported) {
+  SyntheticOptions options;
+  options.samples = 100;
+  const Dataset data = MakeSyntheticData(testing::QuadraticPotential, options);
+  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  spec.model.centres = 10;
+  spec.solver.max_iterations = 0;
+  PotentialFitOptions from_zero;
+  from_zero.ceres_from_zero = true;
+  const SolveResult result =
+      FitPotential(spec, data, ProjectionMode::kKnown, from_zero);
+  EXPECT_FALSE(result.converged);
+  EXPECT_NE(result.report.find("WARNING"), std::string::npos) << result.report;
+  EXPECT_EQ(result.model.training["converged"], false);
+  spec.solver.max_iterations = 100;
+  EXPECT_TRUE(
+      FitPotential(spec, data, ProjectionMode::kKnown, from_zero).converged);
+}
+
 struct AccuracyCase {
   const char* name;
   testing::PotentialFunction potential;
