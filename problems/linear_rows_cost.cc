@@ -10,8 +10,8 @@
 namespace nullspace {
 
 LinearRowsCost::LinearRowsCost(const LinearRows* rows, int64_t begin,
-                               int64_t end)
-    : rows_(rows), begin_(begin), end_(end) {
+                               int64_t end, double scale)
+    : rows_(rows), begin_(begin), end_(end), scale_(scale) {
   CHECK(rows_ != nullptr);
   CHECK(0 <= begin && begin < end && end <= rows_->num_samples());
   int total = 0;
@@ -44,7 +44,10 @@ bool LinearRowsCost::Evaluate(double const* const* parameters,
       const double* row = b + static_cast<ptrdiff_t>(i) * p;
       double dot = 0.0;
       for (int j = 0; j < p; ++j) dot += row[j] * w[j];
-      r[i] = dot - r[i];
+      r[i] = scale_ * (dot - r[i]);
+    }
+    if (jacobian != nullptr && scale_ != 1.0) {
+      for (int i = 0; i < m * p; ++i) b[i] *= scale_;
     }
     offset += m;
   }
@@ -53,7 +56,7 @@ bool LinearRowsCost::Evaluate(double const* const* parameters,
 
 int64_t AddLinearRowsResiduals(const LinearRows& rows, double* w,
                                ceres::LossFunction* loss, int batch_size,
-                               ceres::Problem* problem) {
+                               ceres::Problem* problem, double scale) {
   if (loss != nullptr) batch_size = 1;
   batch_size = std::max(batch_size, 1);
   int64_t blocks = 0;
@@ -68,7 +71,8 @@ int64_t AddLinearRowsResiduals(const LinearRows& rows, double* w,
       ++count;
     }
     if (nonempty > 0) {
-      problem->AddResidualBlock(new LinearRowsCost(&rows, begin, end), loss, w);
+      problem->AddResidualBlock(new LinearRowsCost(&rows, begin, end, scale),
+                                loss, w);
       ++blocks;
     }
     begin = end;

@@ -27,7 +27,10 @@ class LinearRowsCost : public ceres::CostFunction {
  public:
   // Requires 0 <= begin < end <= rows->num_samples() and at least one row
   // in the batch (CHECKed).
-  LinearRowsCost(const LinearRows* rows, int64_t begin, int64_t end);
+  // Residuals and Jacobian are multiplied by `scale` (> 0): a robust fit
+  // divides by its loss scale so that Ceres' tolerances are relative to it.
+  LinearRowsCost(const LinearRows* rows, int64_t begin, int64_t end,
+                 double scale = 1.0);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -36,16 +39,17 @@ class LinearRowsCost : public ceres::CostFunction {
   const LinearRows* rows_;
   int64_t begin_;
   int64_t end_;
+  double scale_;
 };
 
 // Adds the residual blocks of all samples of `rows` to `problem` over the
 // parameter block `w` (rows->num_parameters() values): batches of
 // `batch_size` samples (1 when `loss` is not null). `loss` may be null; the
 // problem takes ownership of it (shared by all blocks). Returns the number
-// of residual blocks added.
+// of residual blocks added. `scale` as in LinearRowsCost.
 int64_t AddLinearRowsResiduals(const LinearRows& rows, double* w,
                                ceres::LossFunction* loss, int batch_size,
-                               ceres::Problem* problem);
+                               ceres::Problem* problem, double scale = 1.0);
 
 }  // namespace nullspace
 

@@ -56,8 +56,14 @@ VectorXd IntegrateAlongTrajectories(const Dataset& data,
 TrajectoryPotentialCost::TrajectoryPotentialCost(const GaussianRbf* basis,
                                                  const Dataset* data,
                                                  const VectorXd* values,
-                                                 int64_t begin, int64_t end)
-    : basis_(basis), data_(data), values_(values), begin_(begin), end_(end) {
+                                                 int64_t begin, int64_t end,
+                                                 double scale)
+    : basis_(basis),
+      data_(data),
+      values_(values),
+      begin_(begin),
+      end_(end),
+      scale_(scale) {
   CHECK(0 <= begin && begin < end && end <= data->size());
   set_num_residuals(static_cast<int>(end - begin));
   mutable_parameter_block_sizes()->push_back(basis_->size());
@@ -80,8 +86,13 @@ bool TrajectoryPotentialCost::Evaluate(double const* const* parameters,
     basis_->Values(data_->x.row(t).data(), psi);
     double phi = 0.0;
     for (int k = 0; k < k_count; ++k) phi += psi[k] * w[k];
-    residuals[i] = phi - ((*values_)(t) + offset);
-    if (jacobians != nullptr && jacobians[1] != nullptr) jacobians[1][i] = -1.0;
+    residuals[i] = scale_ * (phi - ((*values_)(t) + offset));
+    if (psi != scratch.data() && scale_ != 1.0) {
+      for (int k = 0; k < k_count; ++k) psi[k] *= scale_;
+    }
+    if (jacobians != nullptr && jacobians[1] != nullptr) {
+      jacobians[1][i] = -scale_;
+    }
   }
   return true;
 }

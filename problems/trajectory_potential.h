@@ -61,8 +61,11 @@ class TrajectoryPotentialCost : public ceres::CostFunction {
  public:
   // Samples [begin, end) of one trajectory; `values` = φ̃ (all samples).
   // Pointers must outlive the cost function.
+  // Residuals and Jacobians are multiplied by `scale` (> 0; see
+  // LinearRowsCost).
   TrajectoryPotentialCost(const GaussianRbf* basis, const Dataset* data,
-                          const VectorXd* values, int64_t begin, int64_t end);
+                          const VectorXd* values, int64_t begin, int64_t end,
+                          double scale = 1.0);
 
   // parameters[0] = w (K), parameters[1] = c_j (1).
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -74,6 +77,7 @@ class TrajectoryPotentialCost : public ceres::CostFunction {
   const VectorXd* values_;
   int64_t begin_;
   int64_t end_;
+  double scale_;
 };
 
 class CentredTrajectoryRows : public LinearRows {

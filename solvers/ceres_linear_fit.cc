@@ -24,11 +24,15 @@ CeresLinearFit FitLinearRowsWithCeres(const LinearRows& rows, double ridge,
 
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
-  AddLinearRowsResiduals(rows, fit.w.data(), MakeLoss(solver),
-                         kSamplesPerResidualBlock, &problem);
+  // A robust loss ρ_a(s) = a²·ρ_1(s/a²): solve with residuals / a and the
+  // unit loss — the same minimiser, with Ceres' tolerances relative to a.
+  const double scale = ResidualScale(solver);
+  AddLinearRowsResiduals(rows, fit.w.data(), MakeUnitScaleLoss(solver),
+                         kSamplesPerResidualBlock, &problem, scale);
   if (ridge > 0.0) {
     problem.AddResidualBlock(
-        new RidgeCost(p, std::sqrt(ridge * static_cast<double>(total_rows))),
+        new RidgeCost(
+            p, scale * std::sqrt(ridge * static_cast<double>(total_rows))),
         nullptr, fit.w.data());
   }
   const ProblemShape shape{total_rows + (ridge > 0.0 ? p : 0), p, false};

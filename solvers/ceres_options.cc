@@ -1,5 +1,6 @@
 #include "solvers/ceres_options.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "solvers/linear_least_squares.h"
@@ -61,9 +62,20 @@ ceres::LossFunction* MakeLoss(const SolverSpec& spec) {
   return nullptr;
 }
 
+double ResidualScale(const SolverSpec& spec) {
+  if (spec.loss == LossKind::kNone) return 1.0;
+  return 1.0 / spec.loss_scale;
+}
+
+ceres::LossFunction* MakeUnitScaleLoss(const SolverSpec& spec) {
+  SolverSpec unit = spec;
+  unit.loss_scale = 1.0;
+  return MakeLoss(unit);
+}
+
 bool Converged(const ceres::Solver::Summary& summary) {
   return summary.termination_type == ceres::CONVERGENCE &&
-         summary.IsSolutionUsable();
+         summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
 }
 
 std::string DescribeSummary(const ceres::Solver::Summary& summary) {
@@ -89,10 +101,15 @@ std::string DescribeSummary(const ceres::Solver::Summary& summary) {
       summary.num_threads_used, summary.total_time_in_seconds);
   out += line;
   if (!Converged(summary)) {
-    out +=
-        "WARNING: the solver did not converge (" +
-        std::string(ceres::TerminationTypeToString(summary.termination_type)) +
-        "): the model is the last iterate and may be inaccurate\n";
+    const std::string why =
+        summary.termination_type == ceres::CONVERGENCE
+            ? std::string(
+                  "the cost is not finite: residuals overflow, e.g. "
+                  "a loss_scale far below the residuals")
+            : std::string(
+                  ceres::TerminationTypeToString(summary.termination_type));
+    out += "WARNING: the solver did not converge (" + why +
+           "): the model is the last iterate and may be inaccurate\n";
   }
   return out;
 }

@@ -59,6 +59,15 @@ ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
 // otherwise. Ownership goes to the caller (or to a ceres::Problem).
 ceres::LossFunction* MakeLoss(const SolverSpec& spec);
 
+// Huber and Cauchy satisfy ρ_a(s) = a²·ρ_1(s/a²): dividing residuals by the
+// loss scale a and using the unit-scale loss leaves the minimiser unchanged
+// while making Ceres' absolute gradient tolerance relative to a (a tiny
+// loss_scale otherwise stops the solver at once). ResidualScale is 1/a for
+// a robust loss and 1 for `none`; MakeUnitScaleLoss the loss with a = 1
+// (null for `none`).
+double ResidualScale(const SolverSpec& spec);
+ceres::LossFunction* MakeUnitScaleLoss(const SolverSpec& spec);
+
 // True when Ceres reports CONVERGENCE (a usable solution that met a
 // tolerance). NO_CONVERGENCE (iteration limit) and FAILURE are not.
 bool Converged(const ceres::Solver::Summary& summary);

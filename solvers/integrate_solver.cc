@@ -15,6 +15,7 @@
 #include "problems/trajectory_potential.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/ceres_options.h"
+#include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
 
@@ -106,6 +107,26 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   const NormalEquations all =
       AccumulateNormalEquations(centred, spec.solver.threads);
   const RidgeSolution least_squares = SolveRidge(all, choice.ridge);
+  // With a robust loss the data term shrinks by the IRLS weights; a searched
+  // ridge (chosen on plain least squares) is scaled by the largest weight at
+  // the least-squares fit, so a tiny loss scale does not let the ridge win.
+  double ridge = choice.ridge;
+  if (spec.solver.loss != LossKind::kNone && choice.ridge_searched &&
+      least_squares.ok) {
+    RowMatrix b(std::max(centred.max_rows(), 1), k_count);
+    VectorXd y(std::max(centred.max_rows(), 1));
+    double largest = 0.0;
+    for (int64_t j = 0; j < centred.num_samples(); ++j) {
+      const int m = centred.NumRows(j);
+      if (m == 0) continue;
+      centred.Rows(j, b.data(), y.data());
+      const VectorXd r = b.topRows(m) * least_squares.w - y.head(m);
+      for (int i = 0; i < m; ++i) {
+        largest = std::max(largest, RobustWeight(r(i) * r(i), spec.solver));
+      }
+    }
+    if (largest > 0.0) ridge *= largest;
+  }
 
   SolveResult result;
   VectorXd w;
@@ -142,21 +163,23 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
       }
     }
     ceres::Problem problem;
-    ceres::LossFunction* loss = MakeLoss(spec.solver);
+    // Residuals / loss scale with the unit loss (see ResidualScale).
+    ceres::LossFunction* loss = MakeUnitScaleLoss(spec.solver);
+    const double scale = ResidualScale(spec.solver);
     const int64_t batch = loss != nullptr ? 1 : kSamplesPerResidualBlock;
     for (size_t j = 0; j < trajs.size(); ++j) {
       for (int64_t begin = trajs[j].begin; begin < trajs[j].end;
            begin += batch) {
         const int64_t end = std::min(begin + batch, trajs[j].end);
-        problem.AddResidualBlock(
-            new TrajectoryPotentialCost(&basis, &data, &values, begin, end),
-            loss, w.data(), &offsets[j]);
+        problem.AddResidualBlock(new TrajectoryPotentialCost(
+                                     &basis, &data, &values, begin, end, scale),
+                                 loss, w.data(), &offsets[j]);
       }
     }
-    if (choice.ridge > 0.0) {
+    if (ridge > 0.0) {
       problem.AddResidualBlock(
-          new RidgeCost(k_count, std::sqrt(choice.ridge *
-                                           static_cast<double>(rows_total))),
+          new RidgeCost(k_count, scale * std::sqrt(ridge * static_cast<double>(
+                                                               rows_total))),
           nullptr, w.data());
     }
     const ProblemShape shape{
@@ -172,6 +195,14 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     ceres::Solve(ceres_options, &problem, &summary);
     result.converged = Converged(summary) && w.allFinite();
     report += DescribeSummary(summary);
+    if (!result.converged && least_squares.ok &&
+        (summary.termination_type == ceres::FAILURE ||
+         !std::isfinite(summary.final_cost) || !w.allFinite())) {
+      w = least_squares.w;
+      report +=
+          "WARNING: Ceres failed; the model is the plain least-squares "
+          "solution (the loss was not applied)\n";
+    }
     training["solver"] = "ceres";
     training["linear_solver"] =
         ceres::LinearSolverTypeToString(summary.linear_solver_type_used);

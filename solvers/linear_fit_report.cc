@@ -1,5 +1,6 @@
 #include "solvers/linear_fit_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -18,7 +19,15 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
   char line[512];
   const NormalEquations all = AccumulateNormalEquations(rows, solver.threads);
   if (all.rows == 0) ThrowInputError(path, "no equations to fit");
-  const RidgeSolution least_squares = SolveRidge(all, ridge);
+  RidgeSolution least_squares = SolveRidge(all, ridge);
+  if (!least_squares.ok && solver.loss != LossKind::kNone) {
+    // Only a starting point / fallback for the robust fit: regularise it
+    // enough to exist.
+    const double floor =
+        1e-12 * all.lhs.trace() /
+        (static_cast<double>(rows.num_parameters()) * all.rows);
+    if (floor > ridge) least_squares = SolveRidge(all, floor);
+  }
   const bool use_normal_equations =
       solver.linear_solver == LinearSolverKind::kNormalEquations;
   if (use_normal_equations) {
@@ -45,6 +54,14 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
     fit.w = ceres_fit.w;
     fit.converged = ceres_fit.converged;
     fit.report += ceres_fit.report;
+    if (!ceres_fit.converged && least_squares.ok &&
+        (ceres_fit.summary.termination_type == ceres::FAILURE ||
+         !std::isfinite(ceres_fit.summary.final_cost) || !fit.w.allFinite())) {
+      fit.w = least_squares.w;
+      fit.report +=
+          "WARNING: Ceres failed; the model is the plain least-squares "
+          "solution (the loss was not applied)\n";
+    }
     fit.training["solver"] = "ceres";
     fit.training["linear_solver"] = ceres::LinearSolverTypeToString(
         ceres_fit.summary.linear_solver_type_used);
@@ -92,25 +109,44 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
   return fit;
 }
 
+double RobustWeight(double squared, const SolverSpec& solver) {
+  const double a = solver.loss_scale;
+  switch (solver.loss) {
+    case LossKind::kNone:
+      return 1.0;
+    case LossKind::kHuber:
+      return squared <= a * a ? 1.0 : a / std::sqrt(squared);
+    case LossKind::kCauchy:
+      return 1.0 / (1.0 + squared / (a * a));
+  }
+  return 1.0;
+}
+
 std::vector<double> RobustSampleWeights(const LinearRows& rows,
                                         const VectorXd& w,
-                                        const SolverSpec& solver) {
+                                        const SolverSpec& solver,
+                                        double* largest_out) {
+  if (largest_out != nullptr) *largest_out = 1.0;
   const int64_t s = rows.num_samples();
   std::vector<double> weights(s, 1.0);
   if (solver.loss == LossKind::kNone) return weights;
-  const double a = solver.loss_scale;
   RowMatrix b(std::max(rows.max_rows(), 1), rows.num_parameters());
   VectorXd y(std::max(rows.max_rows(), 1));
   for (int64_t n = 0; n < s; ++n) {
     const int m = rows.NumRows(n);
     if (m == 0) continue;
     rows.Rows(n, b.data(), y.data());
-    const double squared = (b.topRows(m) * w - y.head(m)).squaredNorm();
-    if (solver.loss == LossKind::kHuber) {
-      weights[n] = squared <= a * a ? 1.0 : a / std::sqrt(squared);
-    } else {
-      weights[n] = 1.0 / (1.0 + squared / (a * a));
-    }
+    weights[n] =
+        RobustWeight((b.topRows(m) * w - y.head(m)).squaredNorm(), solver);
+  }
+  // Only relative weights matter (the ridge grid follows the data's scale);
+  // normalising keeps them far from underflow for tiny loss scales.
+  const double largest = *std::max_element(weights.begin(), weights.end());
+  if (largest_out != nullptr) *largest_out = largest;
+  if (largest > 0.0 && std::isfinite(largest)) {
+    // A floor keeps the reweighted system well posed when the loss scale
+    // is tiny next to the residuals (every weight then ~ equal).
+    for (double& w : weights) w = std::max(w / largest, 1e-6);
   }
   return weights;
 }

@@ -36,10 +36,19 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
 // The iteratively-reweighted-least-squares weight of every sample of `rows`
 // at parameters w under the solver's loss: ρ'(‖r_n‖²), i.e. 1 for `none`,
 // min(1, a/‖r_n‖) for Huber and 1/(1 + ‖r_n‖²/a²) for Cauchy (a =
-// loss_scale). Used to make the hyper-parameter search robust too.
+// loss_scale), divided by their largest value and floored at 10⁻⁶. Used to
+// make the
+// hyper-parameter search robust too.
+// `*largest` (optional) receives the largest weight before normalising: a
+// ridge chosen on the normalised weights corresponds to ridge·largest in the
+// robust objective (whose data term a tiny loss scale shrinks).
 std::vector<double> RobustSampleWeights(const LinearRows& rows,
                                         const VectorXd& w,
-                                        const SolverSpec& solver);
+                                        const SolverSpec& solver,
+                                        double* largest = nullptr);
+
+// The IRLS weight ρ'(s) of a squared residual norm s under the loss.
+double RobustWeight(double squared, const SolverSpec& solver);
 
 }  // namespace nullspace
 

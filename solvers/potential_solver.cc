@@ -101,6 +101,9 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       data.path);
   bases.clear();
   report += choice.Describe();
+  // A searched ridge was chosen against normalised robust weights; the
+  // robust objective's data term carries their true size.
+  double robust_ridge_factor = 1.0;
   if (spec.solver.loss != LossKind::kNone &&
       (choice.width_searched || choice.ridge_searched)) {
     // A robust loss: search again with the loss' reweighting at the
@@ -112,8 +115,8 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
         SolveRidge(AccumulateNormalEquations(*first_rows, spec.solver.threads),
                    choice.ridge);
     if (first.ok) {
-      const std::vector<double> weights =
-          RobustSampleWeights(*first_rows, first.w, spec.solver);
+      const std::vector<double> weights = RobustSampleWeights(
+          *first_rows, first.w, spec.solver, &robust_ridge_factor);
       choice = SearchHyperparameters(
           [&](double width) -> std::unique_ptr<LinearRows> {
             bases.push_back(
@@ -133,7 +136,9 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   const GaussianRbf basis(centres.centres, choice.width);
   const std::unique_ptr<LinearRows> rows = make_rows(&basis);
   const FinalLinearFit fit = FitLinearRowsFinal(
-      *rows, choice.ridge, spec.solver, data.path, options.ceres_from_zero);
+      *rows,
+      choice.ridge_searched ? choice.ridge * robust_ridge_factor : choice.ridge,
+      spec.solver, data.path, options.ceres_from_zero);
   report += fit.report;
 
   const auto fit_end = std::chrono::steady_clock::now();
