@@ -143,7 +143,11 @@ std::vector<double> RobustSampleWeights(const LinearRows& rows,
   // normalising keeps them far from underflow for tiny loss scales.
   const double largest = *std::max_element(weights.begin(), weights.end());
   if (largest_out != nullptr) *largest_out = largest;
-  if (largest > 0.0 && std::isfinite(largest)) {
+  if (!(largest > 0.0) || !std::isfinite(largest)) {
+    // Every weight underflowed (a loss scale far below every residual): no
+    // sample stands out, so weigh them equally.
+    std::fill(weights.begin(), weights.end(), 1.0);
+  } else {
     // A floor keeps the reweighted system well posed when the loss scale
     // is tiny next to the residuals (every weight then ~ equal).
     for (double& w : weights) w = std::max(w / largest, 1e-6);

@@ -117,18 +117,24 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
     if (first.ok) {
       const std::vector<double> weights = RobustSampleWeights(
           *first_rows, first.w, spec.solver, &robust_ridge_factor);
-      choice = SearchHyperparameters(
-          [&](double width) -> std::unique_ptr<LinearRows> {
-            bases.push_back(
-                std::make_unique<GaussianRbf>(centres.centres, width));
-            return std::make_unique<WeightedRows>(make_rows(bases.back().get()),
-                                                  weights);
-          },
-          centres.length_scale, spec.model.width, spec.model.regularization,
-          search, data.path);
+      try {
+        choice = SearchHyperparameters(
+            [&](double width) -> std::unique_ptr<LinearRows> {
+              bases.push_back(
+                  std::make_unique<GaussianRbf>(centres.centres, width));
+              return std::make_unique<WeightedRows>(
+                  make_rows(bases.back().get()), weights);
+            },
+            centres.length_scale, spec.model.width, spec.model.regularization,
+            search, data.path);
+        report += "robust search (" + std::string(ToString(spec.solver.loss)) +
+                  " weights at the least-squares fit): " + choice.Describe();
+      } catch (const InputError& e) {
+        robust_ridge_factor = 1.0;
+        report += std::string("robust search failed (") + e.what() +
+                  "); keeping the least-squares choice\n";
+      }
       bases.clear();
-      report += "robust search (" + std::string(ToString(spec.solver.loss)) +
-                " weights at the least-squares fit): " + choice.Describe();
     }
   }
 

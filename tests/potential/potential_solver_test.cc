@@ -157,6 +157,32 @@ TEST(PotentialSolverTest, NonConvergenceIsReported) {
       FitPotential(spec, data, ProjectionMode::kKnown, from_zero).converged);
 }
 
+// A loss scale far below the residuals: Huber's linear branch scales the
+// data term by the loss scale. Never a silent near-zero model: either a fit
+// close to the truth, or a reported non-convergence with a usable model.
+TEST(PotentialSolverTest, TinyLossScaleIsNotASilentZeroModel) {
+  SyntheticOptions options;
+  options.samples = 200;
+  const Dataset train = MakeSyntheticData(testing::QuadraticPotential, options);
+  options.seed = 5;
+  const Dataset test = MakeSyntheticData(testing::QuadraticPotential, options);
+  for (double scale : {1e-300, 1e-14, 1e-6}) {
+    for (LossKind loss : {LossKind::kHuber, LossKind::kCauchy}) {
+      ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+      spec.solver.loss = loss;
+      spec.solver.loss_scale = scale;
+      const SolveResult result = FitPotential(
+          spec, train, ProjectionMode::kKnown, PotentialFitOptions());
+      const double nupe = TestNupe(result, test);
+      EXPECT_LT(nupe, 0.1) << ToString(loss) << " " << scale << "\n"
+                           << result.report;
+      if (!result.converged) {
+        EXPECT_NE(result.report.find("WARNING"), std::string::npos);
+      }
+    }
+  }
+}
+
 struct AccuracyCase {
   const char* name;
   testing::PotentialFunction potential;
