@@ -86,20 +86,25 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
 
 // The sinusoid's test error at 40 trajectories comes from extrapolation: 99%
 // of it at test states more than 0.2 rad from every training state. With
-// twice the trajectories the brief's bound holds (measured 1.0e-3).
-TEST(SeedAccuracyTest, SinusoidMeetsTheBoundWithTwiceTheTrajectories) {
+// twice the trajectories the brief's bounds hold (measured 1.0e-3 known,
+// 2.0e-3 unknown).
+TEST(SeedAccuracyTest, SinusoidMeetsTheBoundsWithTwiceTheTrajectories) {
   SeedExperimentOptions options;
   options.potential = SeedPotential::kSinusoidal;
   options.trajectories = 80;
   const Dataset train = GenerateSeedExperiment(options);
   const Dataset test = Seed(SeedPotential::kSinusoidal, 2);
-  const SolveResult result =
-      FitPotential(Spec(Method::kPotential, ProjectionMode::kKnown), train,
-                   ProjectionMode::kKnown, PotentialFitOptions());
-  const double nupe = TestNupe(result, test);
-  std::printf("[ accuracy ] seed sinusoidal known, 80 trajectories: %.3e\n",
-              nupe);
-  EXPECT_LT(nupe, 5e-3) << result.report;
+  for (const auto& [projection, bound] :
+       {std::pair{ProjectionMode::kKnown, 5e-3},
+        std::pair{ProjectionMode::kUnknown, 1e-2}}) {
+    const SolveResult result =
+        FitPotential(Spec(Method::kPotential, projection), train, projection,
+                     PotentialFitOptions());
+    const double nupe = TestNupe(result, test);
+    std::printf("[ accuracy ] seed sinusoidal %s, 80 trajectories: %.3e\n",
+                ToString(projection), nupe);
+    EXPECT_LT(nupe, bound) << result.report;
+  }
 }
 
 // 10% observation noise, then 5% of the samples replaced by outliers. The
