@@ -10,6 +10,7 @@
 #include "models/model_file.h"
 #include "problems/problem_file.h"
 #include "solvers/solve.h"
+#include "solvers/streaming_solve.h"
 
 DECLARE_string(output);
 DECLARE_int32(threads);
@@ -34,8 +35,15 @@ int RunSolve(const std::vector<std::string>& positional) {
   ProblemSpec spec = ReadProblemFile(positional[0]);
   if (!FLAGS_output.empty()) spec.output = FLAGS_output;
   if (FLAGS_threads >= 0) spec.solver.threads = FLAGS_threads;
-  const Dataset data = ReadDataset(spec.data, RequirementsFor(spec));
-  const SolveResult result = Solve(spec, data);
+  // Large files for method potential without a robust loss are streamed
+  // (solvers/streaming_solve.h); everything else is read whole.
+  SolveResult result;
+  if (ShouldStream(spec)) {
+    result = SolvePotentialStreaming(spec);
+  } else {
+    const Dataset data = ReadDataset(spec.data, RequirementsFor(spec));
+    result = Solve(spec, data);
+  }
   if (!spec.reconstructed.empty() && result.reconstruction.rows() > 0) {
     WriteCsv(spec.reconstructed, result.reconstruction_columns,
              result.reconstruction);

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <thread>
 
+#include "solvers/gram_kernel.h"
+
 namespace nullspace {
 namespace {
 
@@ -31,7 +33,7 @@ void AccumulateRange(const LinearRows& rows, const std::vector<char>& held_out,
     if (filled[k] == 0) return;
     const auto b = block[k].topRows(filled[k]);
     const auto y = target[k].head(filled[k]);
-    out->part[k].lhs.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
+    AddLowerGram(block[k].data(), filled[k], p, p, out->part[k].lhs.data(), p);
     out->part[k].rhs.noalias() += b.transpose() * y;
     out->part[k].yy += y.squaredNorm();
     filled[k] = 0;

@@ -11,6 +11,7 @@
 #include "problems/potential_rows.h"
 #include "solvers/linear_fit_report.h"
 #include "solvers/method_solvers.h"
+#include "solvers/solver_path.h"
 
 namespace nullspace {
 
@@ -69,10 +70,19 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       PlaceRbfCentres(spec, points, equations, options.centres);
   report += centres.Describe();
 
+  // The search runs on a bounded subsample (solvers/solver_path.h); only
+  // the final fit sees all samples.
+  const std::vector<int64_t> search_samples =
+      SearchSubsample(known ? data.size() : 0, samples,
+                      static_cast<int>(centres.centres.rows()), spec.seed);
   auto make_rows =
       [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
-    if (known) return std::make_unique<KnownProjectionRows>(basis, &data);
-    return std::make_unique<UnknownProjectionRows>(basis, &data, samples);
+    if (known) {
+      return std::make_unique<KnownProjectionRows>(basis, &data,
+                                                   search_samples);
+    }
+    return std::make_unique<UnknownProjectionRows>(basis, &data,
+                                                   search_samples);
   };
   // The search builds one basis per width; it must outlive the rows.
   std::vector<std::unique_ptr<GaussianRbf>> bases;
@@ -90,9 +100,8 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   report += choice.Describe();
 
   const GaussianRbf basis(centres.centres, choice.width);
-  const std::unique_ptr<LinearRows> rows = make_rows(&basis);
-  const FinalLinearFit fit =
-      FitLinearRowsFinal(*rows, choice.ridge, spec.solver, data.path);
+  const FinalLinearFit fit = FitPotentialWeights(
+      basis, data, known, samples, choice.ridge, spec.solver, data.path);
   report += fit.report;
 
   SolveResult result;

@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""The baseline for bench/scale: a plain numpy least-squares fit.
+
+Fits the same Gaussian RBF potential as nullspace (the centres and width
+taken from a nullspace model file, so both fit the same model) through the
+known-projection residual N_n ∇φ(x_n) − u_n, or the unknown-projection
+residual û_nᵀ∇φ(x_n) − ‖u_n‖, by building the dense design matrix and
+solving the ridge normal equations with numpy.linalg.solve. The data is
+loaded first and not timed: the timed part works on in-memory arrays.
+
+Prints one JSON line: {"seconds": ..., "nupe": ..., "peak_mb": ...}.
+"""
+import argparse
+import json
+import resource
+import sys
+import time
+
+import numpy as np
+
+
+def load(path):
+    """Reads a nullspace CSV into a dict of columns (comments skipped)."""
+    with open(path) as f:
+        for header_index, line in enumerate(f):
+            if not line.startswith("#"):
+                break
+    names = [name.strip() for name in line.strip().split(",")]
+    data = np.loadtxt(path, delimiter=",", skiprows=header_index + 1, ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(names)}
+
+
+def columns(table, prefix, dim):
+    return np.stack([table[f"{prefix}{d + 1}"] for d in range(dim)], axis=1)
+
+
+def basis_gradients(x, centres, width):
+    """G[n, k, d] = ∂ψ_k/∂x_d at x_n."""
+    diff = x[:, None, :] - centres[None, :, :]
+    psi = np.exp(-0.5 * np.sum(diff * diff, axis=2) / width**2)
+    return -psi[:, :, None] * diff / width**2
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--train", required=True)
+    parser.add_argument("--test", required=True)
+    parser.add_argument("--model", required=True, help="nullspace model file")
+    parser.add_argument("--projection", choices=["known", "unknown"],
+                        default="known")
+    args = parser.parse_args()
+
+    model = json.load(open(args.model))
+    centres = np.array(model["model"]["centres"])
+    width = float(model["model"]["width"])
+    ridge = float(model["hyperparameters"].get("regularization", 1e-8))
+    dim = centres.shape[1]
+    train = load(args.train)
+    test = load(args.test)
+    x = columns(train, "x", dim)
+    u = columns(train, "u", dim)
+    n = x.shape[0]
+    if args.projection == "known":
+        projection = np.stack([train[f"N{r + 1}_{c + 1}"]
+                               for r in range(dim) for c in range(dim)],
+                              axis=1).reshape(n, dim, dim)
+
+    start = time.perf_counter()
+    gradients = basis_gradients(x, centres, width)  # n × K × D
+    if args.projection == "known":
+        design = np.einsum("nrd,nkd->nrk", projection, gradients)
+        design = design.reshape(n * dim, -1)
+        target = u.reshape(-1)
+    else:
+        norms = np.linalg.norm(u, axis=1)
+        keep = norms > 0
+        directions = u[keep] / norms[keep, None]
+        design = np.einsum("nd,nkd->nk", directions, gradients[keep])
+        target = norms[keep]
+    normal = design.T @ design + ridge * design.shape[0] * np.eye(design.shape[1])
+    weights = np.linalg.solve(normal, design.T @ target)
+    seconds = time.perf_counter() - start
+
+    x_test = columns(test, "x", dim)
+    a_test = columns(test, "a", dim)
+    predicted = np.einsum("nkd,k->nd", basis_gradients(x_test, centres, width),
+                          weights)
+    variance = np.sum(np.var(a_test, axis=0))
+    nupe = float(np.mean(np.sum((a_test - predicted) ** 2, axis=1)) / variance)
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(json.dumps({"seconds": seconds, "nupe": nupe, "peak_mb": peak_mb}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,185 @@
+#include "problems/truncated_rbf_rows.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nanoflann.hpp>
+#include <utility>
+
+namespace nullspace {
+
+struct NearCentres::Tree {
+  // nanoflann dataset adaptor over the rows of a RowMatrix.
+  struct Points {
+    const RowMatrix* m;
+    size_t kdtree_get_point_count() const { return m->rows(); }
+    double kdtree_get_pt(size_t i, size_t d) const { return (*m)(i, d); }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const {
+      return false;
+    }
+  };
+  using Index = nanoflann::KDTreeSingleIndexAdaptor<
+      nanoflann::L2_Simple_Adaptor<double, Points>, Points, -1, int>;
+  RowMatrix centres;
+  VectorXd low, high;  // bounding box of the centres
+  Points points;
+  std::unique_ptr<Index> index;
+};
+
+NearCentres::NearCentres(const RowMatrix& centres, double radius)
+    : tree_(std::make_unique<Tree>()), radius_(radius) {
+  CHECK_GT(centres.rows(), 0);
+  tree_->centres = centres;
+  tree_->points.m = &tree_->centres;
+  tree_->low = centres.colwise().minCoeff().transpose();
+  tree_->high = centres.colwise().maxCoeff().transpose();
+  tree_->index = std::make_unique<Tree::Index>(
+      static_cast<int>(centres.cols()), tree_->points,
+      nanoflann::KDTreeSingleIndexAdaptorParams(8));
+  tree_->index->buildIndex();
+}
+
+NearCentres::~NearCentres() = default;
+
+void NearCentres::Find(const double* x, std::vector<int>* out) const {
+  // When the whole bounding box is within the radius, every centre is.
+  const int dim = static_cast<int>(tree_->low.size());
+  double farthest = 0.0;
+  for (int d = 0; d < dim; ++d) {
+    const double e = std::max(std::abs(x[d] - tree_->low(d)),
+                              std::abs(x[d] - tree_->high(d)));
+    farthest += e * e;
+  }
+  if (farthest <= radius_ * radius_) {
+    out->resize(tree_->centres.rows());
+    for (size_t i = 0; i < out->size(); ++i) (*out)[i] = static_cast<int>(i);
+    return;
+  }
+  thread_local std::vector<std::pair<int, double>> matches;
+  matches.clear();
+  nanoflann::SearchParams params;
+  params.sorted = false;
+  tree_->index->radiusSearch(x, radius_ * radius_, matches, params);
+  out->resize(matches.size());
+  for (size_t i = 0; i < matches.size(); ++i) (*out)[i] = matches[i].first;
+  std::sort(out->begin(), out->end());
+}
+
+double TruncationRadius(double width, double cutoff) {
+  CHECK(cutoff > 0.0 && cutoff < 1.0);
+  return width * std::sqrt(2.0 * std::log(1.0 / cutoff));
+}
+
+TruncatedPotentialRows::TruncatedPotentialRows(const GaussianRbf* basis,
+                                               const Dataset* data, bool known,
+                                               std::vector<int64_t> samples,
+                                               double cutoff)
+    : basis_(basis),
+      data_(data),
+      known_(known),
+      samples_(std::move(samples)),
+      near_(basis->centres(), TruncationRadius(basis->width(), cutoff)) {
+  CHECK(data_->has_u());
+  CHECK(!known_ || data_->has_projection());
+  CHECK_EQ(basis_->dim(), data_->dim);
+}
+
+int64_t TruncatedPotentialRows::num_samples() const {
+  return samples_.empty() ? data_->size()
+                          : static_cast<int64_t>(samples_.size());
+}
+
+void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
+                                       std::vector<double>* jacobian,
+                                       double* target) const {
+  const int64_t s = Sample(n);
+  const int dim = data_->dim;
+  const double* x = data_->x.row(s).data();
+  near_.Find(x, parameters);
+  const int m = static_cast<int>(parameters->size());
+  const RowMatrix& c = basis_->centres();
+  const double inverse_variance = 1.0 / (basis_->width() * basis_->width());
+  const double* u = data_->u.row(s).data();
+  // coefficient_j = −ψ_j/σ²; ∇ψ_j = coefficient_j (x − c_j).
+  double diff[64];
+  std::vector<double> local_diff;
+  double* dx = diff;
+  if (dim > 64) {
+    local_diff.resize(dim);
+    dx = local_diff.data();
+  }
+  if (known_) {
+    jacobian->resize(static_cast<size_t>(dim) * m);
+    const double* projection = data_->projection.row(s).data();
+    for (int j = 0; j < m; ++j) {
+      const double* cj = c.row((*parameters)[j]).data();
+      double squared = 0.0;
+      for (int d = 0; d < dim; ++d) {
+        dx[d] = x[d] - cj[d];
+        squared += dx[d] * dx[d];
+      }
+      const double coefficient =
+          -std::exp(-0.5 * squared * inverse_variance) * inverse_variance;
+      for (int i = 0; i < dim; ++i) {
+        const double* n_row = projection + static_cast<ptrdiff_t>(i) * dim;
+        double sum = 0.0;
+        for (int d = 0; d < dim; ++d) sum += n_row[d] * dx[d];
+        (*jacobian)[static_cast<size_t>(i) * m + j] = coefficient * sum;
+      }
+    }
+    for (int i = 0; i < dim; ++i) target[i] = u[i];
+  } else {
+    jacobian->resize(m);
+    double norm = 0.0;
+    for (int d = 0; d < dim; ++d) norm += u[d] * u[d];
+    norm = std::sqrt(norm);
+    const double inverse = 1.0 / norm;
+    for (int j = 0; j < m; ++j) {
+      const double* cj = c.row((*parameters)[j]).data();
+      double squared = 0.0, dot = 0.0;
+      for (int d = 0; d < dim; ++d) {
+        const double e = x[d] - cj[d];
+        squared += e * e;
+        dot += u[d] * e;
+      }
+      (*jacobian)[j] = -std::exp(-0.5 * squared * inverse_variance) *
+                       inverse_variance * dot * inverse;
+    }
+    target[0] = norm;
+  }
+}
+
+void TruncatedPotentialRows::Rows(int64_t n, double* jacobian,
+                                  double* target) const {
+  thread_local std::vector<int> parameters;
+  thread_local std::vector<double> local;
+  LocalRows(n, &parameters, &local, target);
+  const int k_count = basis_->size();
+  const int rows = max_rows();
+  const int m = static_cast<int>(parameters.size());
+  std::fill(jacobian, jacobian + static_cast<size_t>(rows) * k_count, 0.0);
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < m; ++j) {
+      jacobian[static_cast<size_t>(i) * k_count + parameters[j]] =
+          local[static_cast<size_t>(i) * m + j];
+    }
+  }
+}
+
+double TruncatedPotentialRows::NearFraction(int64_t max_samples) const {
+  const int64_t s = num_samples();
+  if (s == 0) return 0.0;
+  const int64_t count = std::min(s, std::max<int64_t>(max_samples, 1));
+  std::vector<int> near;
+  double total = 0.0;
+  for (int64_t i = 0; i < count; ++i) {
+    const int64_t n = s * i / count;
+    near_.Find(data_->x.row(Sample(n)).data(), &near);
+    total += static_cast<double>(near.size());
+  }
+  return total / (static_cast<double>(count) * basis_->size());
+}
+
+}  // namespace nullspace

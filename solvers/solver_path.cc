@@ -1,0 +1,318 @@
+#include "solvers/solver_path.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+
+#include "base/error.h"
+#include "problems/block_sparse_cost.h"
+#include "problems/ridge_cost.h"
+#include "problems/truncated_rbf_rows.h"
+#include "solvers/ceres_linear_fit.h"
+#include "solvers/ceres_options.h"
+#include "solvers/linear_least_squares.h"
+#include "solvers/sparse_normal_equations.h"
+
+namespace nullspace {
+namespace {
+
+constexpr int kBlockSize = 8;
+constexpr int kBatchRows = 256;
+
+void Bisect(const RowMatrix& centres, std::vector<int>::iterator begin,
+            std::vector<int>::iterator end) {
+  if (end - begin <= kBlockSize) return;
+  const int dim = static_cast<int>(centres.cols());
+  int widest = 0;
+  double widest_range = -1.0;
+  for (int d = 0; d < dim; ++d) {
+    double lo = centres(*begin, d), hi = lo;
+    for (auto it = begin; it != end; ++it) {
+      lo = std::min(lo, centres(*it, d));
+      hi = std::max(hi, centres(*it, d));
+    }
+    if (hi - lo > widest_range) {
+      widest_range = hi - lo;
+      widest = d;
+    }
+  }
+  const auto middle = begin + (end - begin) / 2;
+  std::nth_element(begin, middle, end, [&](int a, int b) {
+    return centres(a, widest) < centres(b, widest);
+  });
+  Bisect(centres, begin, middle);
+  Bisect(centres, middle, end);
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+}  // namespace
+
+const char* ToString(SolverPath path) {
+  switch (path) {
+    case SolverPath::kNormalEquations:
+      return "normal_equations";
+    case SolverPath::kCeresSparse:
+      return "ceres_sparse_normal_cholesky";
+    case SolverPath::kCeresDenseQr:
+      return "ceres_dense_qr";
+    case SolverPath::kCeresDenseNormalCholesky:
+      return "ceres_dense_normal_cholesky";
+  }
+  return "?";
+}
+
+SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
+                                  int parameters, double near_fraction,
+                                  const std::string& path) {
+  SolverPathChoice choice;
+  const bool robust = solver.loss != LossKind::kNone;
+  const double dense_nonzeros = static_cast<double>(rows) * parameters;
+  const double sparse_nonzeros =
+      static_cast<double>(rows) *
+      std::min(1.0, near_fraction * 2.0 + 8.0 / parameters) *
+      parameters;  // blocks round the near set up
+  char line[256];
+  switch (solver.linear_solver) {
+    case LinearSolverKind::kNormalEquations:
+      if (robust) {
+        ThrowInputError(path,
+                        "linear_solver: normal_equations has no robust loss; "
+                        "use loss: none or another linear solver");
+      }
+      choice.path = SolverPath::kNormalEquations;
+      choice.reason = "requested";
+      break;
+    case LinearSolverKind::kSparseNormalCholesky:
+      choice.path = SolverPath::kCeresSparse;
+      choice.reason = "requested";
+      break;
+    case LinearSolverKind::kDenseQr:
+      choice.path = SolverPath::kCeresDenseQr;
+      choice.reason = "requested";
+      break;
+    case LinearSolverKind::kDenseNormalCholesky:
+      choice.path = SolverPath::kCeresDenseNormalCholesky;
+      choice.reason = "requested";
+      break;
+    case LinearSolverKind::kAuto:
+      if (!robust) {
+        choice.path = SolverPath::kNormalEquations;
+        choice.reason =
+            "auto: no robust loss, so the linear problem is solved exactly "
+            "by its normal equations (no Jacobian stored)";
+      } else if (near_fraction < 0.5) {
+        choice.path = SolverPath::kCeresSparse;
+        std::snprintf(line, sizeof(line),
+                      "auto: robust loss and a sample touches %.1f%% of the "
+                      "centres",
+                      100.0 * near_fraction);
+        choice.reason = line;
+      } else {
+        const double flops = dense_nonzeros * parameters;
+        choice.path = flops < 2e9 ? SolverPath::kCeresDenseQr
+                                  : SolverPath::kCeresDenseNormalCholesky;
+        std::snprintf(line, sizeof(line),
+                      "auto: robust loss and a sample touches %.1f%% of the "
+                      "centres (dense)",
+                      100.0 * near_fraction);
+        choice.reason = line;
+      }
+      break;
+  }
+  const double nonzeros = choice.path == SolverPath::kCeresSparse
+                              ? sparse_nonzeros
+                              : dense_nonzeros;
+  if (choice.path != SolverPath::kNormalEquations &&
+      nonzeros > static_cast<double>(kCeresNonzeroLimit)) {
+    std::snprintf(line, sizeof(line),
+                  "the Jacobian would have about %.3g non-zeros, past Ceres' "
+                  "32-bit limit; use loss: none with linear_solver: auto or "
+                  "normal_equations",
+                  nonzeros);
+    ThrowInputError(path, line);
+  }
+  return choice;
+}
+
+std::vector<int64_t> SearchSubsample(int64_t count,
+                                     const std::vector<int64_t>& samples,
+                                     int parameters, unsigned seed) {
+  const int64_t limit = std::max<int64_t>(5000, int64_t{25} * parameters);
+  const int64_t available =
+      samples.empty() ? count : static_cast<int64_t>(samples.size());
+  if (available <= limit) return samples;
+  std::vector<int64_t> all(available);
+  for (int64_t i = 0; i < available; ++i)
+    all[i] = samples.empty() ? i : samples[i];
+  std::mt19937_64 rng(seed + 7919);
+  for (int64_t i = 0; i < limit; ++i) {
+    std::uniform_int_distribution<int64_t> pick(i, available - 1);
+    std::swap(all[i], all[pick(rng)]);
+  }
+  all.resize(limit);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+std::vector<int> SpatialOrder(const RowMatrix& centres) {
+  std::vector<int> order(centres.rows());
+  std::iota(order.begin(), order.end(), 0);
+  Bisect(centres, order.begin(), order.end());
+  return order;
+}
+
+FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
+                                   const Dataset& data, bool known,
+                                   const std::vector<int64_t>& samples,
+                                   double ridge, const SolverSpec& solver,
+                                   const std::string& path) {
+  const auto start = std::chrono::steady_clock::now();
+  const int p = basis.size();
+  const std::vector<int> order = SpatialOrder(basis.centres());
+  RowMatrix ordered_centres(p, basis.dim());
+  for (int i = 0; i < p; ++i)
+    ordered_centres.row(i) = basis.centres().row(order[i]);
+  const GaussianRbf ordered(ordered_centres, basis.width());
+  const TruncatedPotentialRows rows(&ordered, &data, known,
+                                    known ? std::vector<int64_t>{} : samples,
+                                    kRbfCutoff);
+  const double near_fraction = rows.NearFraction();
+  const int64_t total_rows = rows.num_samples() * rows.max_rows();
+  const SolverPathChoice choice =
+      ChooseSolverPath(solver, total_rows, p, near_fraction, path);
+
+  FinalLinearFit fit;
+  char line[512];
+  NormalEquations sums(p);
+  SparseAccumulationStats stats;
+  AccumulateSparseNormalEquations(rows, solver.threads, &sums, &stats,
+                                  kBatchRows);
+  const double accumulate_seconds = Seconds(start);
+  if (sums.rows == 0) ThrowInputError(path, "no equations to fit");
+  const RidgeSolution least_squares = SolveRidge(sums, ridge);
+  const double solve_seconds = Seconds(start) - accumulate_seconds;
+  std::snprintf(line, sizeof(line),
+                "solver path: %s (%s)\n"
+                "truncated RBF: radius %.4g (cut-off %.0e), %.1f centres per "
+                "sample (%.1f%%), %.1f per batch of %d rows, %.4g Jacobian "
+                "non-zeros (never stored)\n",
+                ToString(choice.path), choice.reason.c_str(), rows.radius(),
+                kRbfCutoff, stats.mean_near, 100.0 * near_fraction,
+                stats.mean_union, kBatchRows,
+                static_cast<double>(stats.jacobian_nonzeros));
+  fit.report += line;
+  VectorXd w;
+  if (choice.path == SolverPath::kNormalEquations) {
+    if (!least_squares.ok) ThrowInputError(path, least_squares.message);
+    w = least_squares.w;
+    fit.converged = true;
+    std::snprintf(line, sizeof(line),
+                  "normal equations: %lld rows, %d weights, accumulated in "
+                  "%.3f s, Cholesky %.3f s\n",
+                  static_cast<long long>(sums.rows), p, accumulate_seconds,
+                  solve_seconds);
+    fit.report += line;
+    fit.training["solver"] = "normal_equations";
+  } else {
+    VectorXd initial;
+    if (solver.loss != LossKind::kNone && least_squares.ok) {
+      initial = least_squares.w;
+    }
+    ceres::Solver::Summary summary;
+    if (choice.path == SolverPath::kCeresSparse) {
+      w = initial.size() == p ? initial : VectorXd::Zero(p);
+      ceres::Problem problem;
+      const int64_t nonzeros = AddBlockSparseResiduals(
+          rows, w.data(), kBlockSize, MakeLoss(solver), kBatchRows, &problem);
+      if (ridge > 0.0) {
+        const double scale = std::sqrt(ridge * static_cast<double>(sums.rows));
+        for (int b = 0; b * kBlockSize < p; ++b) {
+          problem.AddResidualBlock(
+              new RidgeCost(std::min(kBlockSize, p - b * kBlockSize), scale),
+              nullptr, w.data() + b * kBlockSize);
+        }
+      }
+      const ProblemShape shape{sums.rows, p, true};
+      ceres::Solver::Options options = MakeSolverOptions(solver, shape);
+      options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      ceres::Solve(options, &problem, &summary);
+      fit.converged = Converged(summary) && w.allFinite();
+      fit.report += DescribeSummary(summary);
+      fit.training["jacobian_nonzeros"] = nonzeros;
+    } else {
+      SolverSpec dense = solver;
+      dense.linear_solver = choice.path == SolverPath::kCeresDenseQr
+                                ? LinearSolverKind::kDenseQr
+                                : LinearSolverKind::kDenseNormalCholesky;
+      const CeresLinearFit ceres_fit =
+          FitLinearRowsWithCeres(rows, ridge, dense, initial);
+      w = ceres_fit.w;
+      summary = ceres_fit.summary;
+      fit.converged = ceres_fit.converged;
+      fit.report += ceres_fit.report;
+      fit.training["jacobian_nonzeros"] = total_rows * p;
+    }
+    fit.training["solver"] = "ceres";
+    fit.training["linear_solver"] =
+        ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
+    fit.training["termination"] =
+        ceres::TerminationTypeToString(summary.termination_type);
+    fit.training["iterations"] =
+        static_cast<int>(summary.iterations.size()) - 1;
+    fit.training["seconds"] = summary.total_time_in_seconds;
+    if (solver.loss == LossKind::kNone && least_squares.ok && w.allFinite()) {
+      const double difference = (w - least_squares.w).cwiseAbs().maxCoeff();
+      const double scale =
+          std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
+      std::snprintf(line, sizeof(line),
+                    "check: Ceres vs normal equations, largest weight "
+                    "difference %.3e (relative %.3e)\n",
+                    difference, difference / scale);
+      fit.report += line;
+      fit.training["normal_equations_difference"] = difference / scale;
+    }
+  }
+  if (!w.allFinite()) {
+    ThrowInputError(path,
+                    "the fit produced non-finite weights: the data do "
+                    "not determine the model");
+  }
+  const double squared = SquaredResidual(sums, w);
+  const double rms = std::sqrt(squared / static_cast<double>(sums.rows));
+  const double relative = sums.yy > 0.0 ? squared / sums.yy : 0.0;
+  std::snprintf(line, sizeof(line),
+                "training fit: RMS residual %.6e, relative squared residual "
+                "%.6e over %lld rows\n",
+                rms, relative, static_cast<long long>(sums.rows));
+  fit.report += line;
+  if (!fit.converged) {
+    fit.report += "WARNING: not converged; the model may be inaccurate\n";
+  }
+  fit.w = VectorXd(p);
+  for (int i = 0; i < p; ++i) fit.w(order[i]) = w(i);
+  fit.training["path"] = ToString(choice.path);
+  fit.training["path_reason"] = choice.reason;
+  fit.training["near_fraction"] = near_fraction;
+  fit.training["truncation_radius"] = rows.radius();
+  if (!fit.training.contains("jacobian_nonzeros")) {
+    fit.training["jacobian_nonzeros"] = stats.jacobian_nonzeros;
+  }
+  fit.training["converged"] = fit.converged;
+  fit.training["rows"] = sums.rows;
+  fit.training["rms_residual"] = rms;
+  fit.training["relative_residual"] = relative;
+  fit.training["fit_seconds"] = Seconds(start);
+  return fit;
+}
+
+}  // namespace nullspace

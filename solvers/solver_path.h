@@ -1,0 +1,94 @@
+// Which solver path fits the weights of an RBF potential, chosen by problem
+// size, sparsity and loss, and the fit itself (the final, all-data fit of
+// solvers/potential_solver.cc).
+//
+// Paths (all solve the same truncated problem, problems/truncated_rbf_rows.h,
+// and agree to rounding; tests/scale/ checks 1e-8):
+//
+//   normal_equations        accumulated normal equations, sparse-aware
+//                           (solvers/sparse_normal_equations.h), Cholesky;
+//                           no Jacobian, memory P², any N. No robust loss.
+//   ceres_sparse            Ceres SPARSE_NORMAL_CHOLESKY (SuiteSparse), the
+//                           weights split into blocks of 8 spatially ordered
+//                           centres, residuals batched 256 rows per block
+//                           (one sample per block with a robust loss).
+//   ceres_dense_qr / ceres_dense_normal_cholesky
+//                           Ceres over one dense weight block.
+//
+// `linear_solver: auto` picks: no loss → normal_equations (always the
+// cheapest for a linear problem); a robust loss → ceres_sparse when a
+// sample touches under half of the centres, else Ceres dense; and refuses
+// a Ceres path whose Jacobian would pass Ceres' 32-bit non-zero limit.
+// An explicit `linear_solver` is obeyed (normal_equations with a robust
+// loss is an error). The choice and its reason go into the report and into
+// the model file's "training" ("path", "path_reason", "near_fraction",
+// "truncation_radius", "jacobian_nonzeros").
+#ifndef NULLSPACE_SOLVERS_SOLVER_PATH_H_
+#define NULLSPACE_SOLVERS_SOLVER_PATH_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/matrix.h"
+#include "datasets/dataset.h"
+#include "models/gaussian_rbf.h"
+#include "problems/problem_file.h"
+#include "solvers/linear_fit_report.h"
+
+namespace nullspace {
+
+enum class SolverPath {
+  kNormalEquations,
+  kCeresSparse,
+  kCeresDenseQr,
+  kCeresDenseNormalCholesky,
+};
+const char* ToString(SolverPath path);
+
+struct SolverPathChoice {
+  SolverPath path = SolverPath::kNormalEquations;
+  std::string reason;
+};
+
+// Ceres stores Jacobian non-zeros in an int: stay below this.
+inline constexpr int64_t kCeresNonzeroLimit = int64_t{2000000000};
+// Relative cut-off of the truncated Gaussians.
+inline constexpr double kRbfCutoff = 1e-8;
+
+// The samples the hyper-parameter search uses, so that its cost stays
+// bounded at large N: at most max(5000, 25·parameters) of them, a
+// fixed-seed random subset in ascending order. `samples`: the candidates
+// (empty: all of 0…count−1). Returns `samples` itself (empty for all) when
+// there are not more than that.
+std::vector<int64_t> SearchSubsample(int64_t count,
+                                     const std::vector<int64_t>& samples,
+                                     int parameters, unsigned seed);
+
+// `rows`: scalar residuals, `parameters`: P, `near_fraction`: mean fraction
+// of the P parameters one row touches. Throws InputError (naming `path`)
+// for normal_equations with a robust loss and for a Ceres path past the
+// non-zero limit.
+SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
+                                  int parameters, double near_fraction,
+                                  const std::string& path);
+
+// A permutation of the centres (rows of `centres`) by recursive bisection
+// along the widest coordinate, so that centres with neighbouring indices
+// are near: order[i] is the original index of the i-th centre.
+std::vector<int> SpatialOrder(const RowMatrix& centres);
+
+// The final fit of a potential's weights over `basis` on the samples of
+// `data` (known: all samples, projected-gradient residual; unknown:
+// `samples`, those with u ≠ 0), ridge λ per row as in
+// solvers/linear_least_squares.h. Chooses the path as above. Returns the
+// weights in the basis' centre order with the report and "training".
+FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
+                                   const Dataset& data, bool known,
+                                   const std::vector<int64_t>& samples,
+                                   double ridge, const SolverSpec& solver,
+                                   const std::string& path);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_SOLVER_PATH_H_

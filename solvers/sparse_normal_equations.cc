@@ -1,0 +1,158 @@
+#include "solvers/sparse_normal_equations.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <thread>
+#include <vector>
+
+#include "solvers/gram_kernel.h"
+
+namespace nullspace {
+namespace {
+
+struct ThreadSums {
+  NormalEquations sums;
+  SparseAccumulationStats stats;
+  double near_total = 0.0;
+  double union_total = 0.0;
+};
+
+void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
+                     int batch_rows, ThreadSums* out) {
+  const int p = rows.num_parameters();
+  const int max_rows = std::max(rows.max_rows(), 1);
+  out->sums = NormalEquations(p);
+  // Per batch: each sample's parameters and local rows, then the union.
+  std::vector<std::vector<int>> parameters;
+  std::vector<std::vector<double>> local;
+  std::vector<int> counts;
+  std::vector<double> targets;
+  std::vector<int> position(p, -1);
+  std::vector<int> union_list;
+  std::vector<double> a, gram;
+  const int max_samples = std::max(1, batch_rows / max_rows);
+  parameters.resize(max_samples);
+  local.resize(max_samples);
+  counts.resize(max_samples);
+  targets.resize(static_cast<size_t>(max_samples) * max_rows);
+  MatrixXd& lhs = out->sums.lhs;
+  for (int64_t first = begin; first < end;) {
+    const int64_t last = std::min<int64_t>(end, first + max_samples);
+    const int batch = static_cast<int>(last - first);
+    int total_rows = 0;
+    union_list.clear();
+    for (int i = 0; i < batch; ++i) {
+      const int64_t n = first + i;
+      counts[i] = rows.NumRows(n);
+      ++out->sums.samples;
+      if (counts[i] == 0) continue;
+      rows.LocalRows(n, &parameters[i], &local[i], targets.data() + total_rows);
+      total_rows += counts[i];
+      out->near_total += static_cast<double>(parameters[i].size());
+      out->stats.jacobian_nonzeros +=
+          static_cast<int64_t>(counts[i]) * parameters[i].size();
+      for (int k : parameters[i]) {
+        if (position[k] < 0) {
+          position[k] = 0;
+          union_list.push_back(k);
+        }
+      }
+    }
+    first = last;
+    if (total_rows == 0) continue;
+    std::sort(union_list.begin(), union_list.end());
+    const int m = static_cast<int>(union_list.size());
+    for (int j = 0; j < m; ++j) position[union_list[j]] = j;
+    // The batch's rows over the union, row-major (total_rows × m).
+    a.assign(static_cast<size_t>(total_rows) * m, 0.0);
+    int row = 0;
+    for (int i = 0; i < batch; ++i) {
+      if (counts[i] == 0) continue;
+      const std::vector<int>& near = parameters[i];
+      const int local_m = static_cast<int>(near.size());
+      for (int r = 0; r < counts[i]; ++r, ++row) {
+        double* out_row = a.data() + static_cast<size_t>(row) * m;
+        const double* in_row =
+            local[i].data() + static_cast<size_t>(r) * local_m;
+        for (int j = 0; j < local_m; ++j)
+          out_row[position[near[j]]] = in_row[j];
+      }
+    }
+    const Eigen::Map<const RowMatrix> block(a.data(), total_rows, m);
+    const Eigen::Map<const VectorXd> y(targets.data(), total_rows);
+    if (m == p) {
+      // Dense batch: straight into the sums (union = all, in order).
+      AddLowerGram(a.data(), total_rows, m, m, lhs.data(), p);
+      out->sums.rhs.noalias() += block.transpose() * y;
+    } else {
+      gram.assign(static_cast<size_t>(m) * m, 0.0);
+      AddLowerGram(a.data(), total_rows, m, m, gram.data(), m);
+      const VectorXd rhs = block.transpose() * y;
+      for (int j = 0; j < m; ++j) {
+        const int gj = union_list[j];
+        double* column = lhs.data() + static_cast<size_t>(gj) * p;
+        const double* local_column = gram.data() + static_cast<size_t>(j) * m;
+        for (int i = j; i < m; ++i) column[union_list[i]] += local_column[i];
+        out->sums.rhs(gj) += rhs(j);
+      }
+    }
+    out->sums.yy += y.squaredNorm();
+    out->sums.rows += total_rows;
+    out->union_total += m;
+    ++out->stats.batches;
+    for (int k : union_list) position[k] = -1;
+  }
+}
+
+}  // namespace
+
+void AccumulateSparseNormalEquations(const LocalLinearRows& rows, int threads,
+                                     NormalEquations* sums,
+                                     SparseAccumulationStats* stats,
+                                     int batch_rows) {
+  CHECK(sums != nullptr);
+  const int p = rows.num_parameters();
+  CHECK_EQ(sums->rhs.size(), p);
+  const int64_t s = rows.num_samples();
+  const int count = static_cast<int>(std::max<int64_t>(
+      1, std::min<int64_t>(ResolveThreadCount(threads), s / 256)));
+  std::vector<ThreadSums> partials(count);
+  std::vector<std::thread> workers;
+  for (int t = 0; t < count; ++t) {
+    const int64_t begin = s * t / count;
+    const int64_t end = s * (t + 1) / count;
+    if (t + 1 == count) {
+      AccumulateRange(rows, begin, end, batch_rows, &partials[t]);
+    } else {
+      workers.emplace_back(AccumulateRange, std::cref(rows), begin, end,
+                           batch_rows, &partials[t]);
+    }
+  }
+  for (std::thread& w : workers) w.join();
+  // The incoming sums are full symmetric; the new ones lower only.
+  NormalEquations added(p);
+  SparseAccumulationStats total;
+  double near_total = 0.0, union_total = 0.0;
+  for (const ThreadSums& partial : partials) {
+    added.Add(partial.sums);
+    total.batches += partial.stats.batches;
+    total.jacobian_nonzeros += partial.stats.jacobian_nonzeros;
+    near_total += partial.near_total;
+    union_total += partial.union_total;
+  }
+  added.lhs = added.lhs.selfadjointView<Eigen::Lower>();
+  sums->Add(added);
+  if (stats != nullptr) {
+    const int64_t nonempty = std::max<int64_t>(total.batches, 1);
+    total.mean_near = near_total / std::max<double>(1.0, s);
+    total.mean_union = union_total / nonempty;
+    stats->batches += total.batches;
+    stats->jacobian_nonzeros += total.jacobian_nonzeros;
+    stats->mean_near = total.mean_near;
+    stats->mean_union = total.mean_union;
+  }
+}
+
+}  // namespace nullspace

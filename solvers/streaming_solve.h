@@ -1,0 +1,53 @@
+// `method: potential` on data files too large to hold: two streaming passes
+// over the CSV file, so memory stays a small multiple of the model (P² per
+// thread plus one chunk of rows and a bounded reservoir), not of the data.
+//
+//   pass 1: read the file in chunks (datasets/csv.h CsvReader), validate
+//           every row, keep a fixed-seed reservoir sample (Algorithm R) of
+//           at most `reservoir` rows and the global statistics (samples,
+//           Σ trace N, largest ‖u‖). Centres (k-means++) and the width /
+//           ridge search (held-out validation) run on the reservoir.
+//   pass 2: read again; each chunk's truncated-RBF rows
+//           (problems/truncated_rbf_rows.h) are added into the normal
+//           equations (solvers/sparse_normal_equations.h) while the next
+//           chunk is parsed on another thread. One Cholesky solve at the end.
+//
+// No robust loss (that needs iterations over the data). When the file has
+// at most `reservoir` rows, the reservoir is the whole file and the result
+// equals the in-memory FitPotential with linear_solver: normal_equations
+// (tests/scale/ checks 1e-8).
+//
+//   if (ShouldStream(spec)) result = SolvePotentialStreaming(spec);
+#ifndef NULLSPACE_SOLVERS_STREAMING_SOLVE_H_
+#define NULLSPACE_SOLVERS_STREAMING_SOLVE_H_
+
+#include <cstdint>
+
+#include "problems/problem_file.h"
+#include "solvers/solve.h"
+
+namespace nullspace {
+
+struct StreamingOptions {
+  // Rows parsed per chunk.
+  int64_t chunk_rows = 32768;
+  // Rows kept for centre placement and the hyper-parameter search.
+  int64_t reservoir = 50000;
+  // ShouldStream: data files at least this large (bytes) are streamed.
+  int64_t min_bytes = int64_t{200} << 20;
+};
+
+// True when the problem can and should be streamed: method potential, model
+// rbf, loss none, linear_solver auto or normal_equations, and a data file
+// of at least options.min_bytes.
+bool ShouldStream(const ProblemSpec& spec,
+                  const StreamingOptions& options = {});
+
+// Solves a `method: potential` problem by streaming spec.data. Throws
+// InputError like FitPotential (bad rows name the file and line).
+SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
+                                    const StreamingOptions& options = {});
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_STREAMING_SOLVE_H_
