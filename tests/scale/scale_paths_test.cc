@@ -1,0 +1,237 @@
+// The scale paths (issue 6): the Gram kernel, the sparse-aware normal
+// equations, the Ceres block-sparse path and the streaming solve must all
+// solve the same least-squares problem as the dense paths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "base/error.h"
+#include "datasets/dataset.h"
+#include "models/rbf_potential.h"
+#include "problems/potential_rows.h"
+#include "problems/truncated_rbf_rows.h"
+#include "solvers/gram_kernel.h"
+#include "solvers/linear_least_squares.h"
+#include "solvers/potential_solver.h"
+#include "solvers/solver_path.h"
+#include "solvers/sparse_normal_equations.h"
+#include "solvers/streaming_solve.h"
+#include "tests/potential/synthetic_data.h"
+#include "tests/test_util.h"
+
+namespace nullspace {
+namespace {
+
+using testing::MakeSyntheticData;
+using testing::SinusoidalPotential;
+using testing::SyntheticOptions;
+
+RowMatrix GridCentres(int per_side, double box) {
+  RowMatrix c(per_side * per_side, 2);
+  for (int i = 0; i < per_side; ++i)
+    for (int j = 0; j < per_side; ++j) {
+      c(i * per_side + j, 0) = -box + 2.0 * box * i / (per_side - 1);
+      c(i * per_side + j, 1) = -box + 2.0 * box * j / (per_side - 1);
+    }
+  return c;
+}
+
+Dataset Data2d(int64_t samples, unsigned seed) {
+  SyntheticOptions options;
+  options.samples = samples;
+  options.dim = 2;
+  options.seed = seed;
+  return MakeSyntheticData(SinusoidalPotential, options);
+}
+
+double RelativeDifference(const VectorXd& a, const VectorXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+TEST(GramKernelTest, MatchesNaiveLowerTriangle) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  for (int cols : {1, 3, 7, 8, 9, 15, 16, 17, 31, 40, 67}) {
+    for (int rows : {0, 1, 5, 33}) {
+      const int lda = cols + 3;
+      std::vector<double> a(static_cast<size_t>(rows) * lda);
+      for (double& v : a) v = normal(rng);
+      MatrixXd c = MatrixXd::Constant(cols, cols, 0.5);
+      AddLowerGram(a.data(), rows, cols, lda, c.data(), cols);
+      for (int l = 0; l < cols; ++l) {
+        for (int k = l; k < cols; ++k) {
+          double sum = 0.5;
+          for (int r = 0; r < rows; ++r) sum += a[r * lda + k] * a[r * lda + l];
+          ASSERT_NEAR(c(k, l), sum, 1e-12 * (1 + std::abs(sum)))
+              << rows << "x" << cols << " at " << k << "," << l;
+        }
+      }
+    }
+  }
+}
+
+TEST(TruncatedRbfRowsTest, DenseFormMatchesPotentialRowsNearTheCentres) {
+  const Dataset data = Data2d(50, 4);
+  // A radius larger than the box: nothing is truncated.
+  const GaussianRbf basis(GridCentres(5, 1.0), 0.3);
+  const TruncatedPotentialRows truncated(&basis, &data, true, {}, 1e-300);
+  const KnownProjectionRows full(&basis, &data);
+  std::vector<double> a(2 * 25), b(2 * 25);
+  double ya[2], yb[2];
+  for (int64_t n = 0; n < data.size(); ++n) {
+    truncated.Rows(n, a.data(), ya);
+    full.Rows(n, b.data(), yb);
+    for (int i = 0; i < 50; ++i) ASSERT_NEAR(a[i], b[i], 1e-14);
+    ASSERT_EQ(ya[0], yb[0]);
+  }
+  // With a cut-off, a sample touches only centres within the radius.
+  const TruncatedPotentialRows sparse(&basis, &data, true, {}, 1e-3);
+  std::vector<int> near;
+  std::vector<double> local;
+  for (int64_t n = 0; n < data.size(); ++n) {
+    sparse.LocalRows(n, &near, &local, ya);
+    for (int k = 0; k < 25; ++k) {
+      const double distance = (data.x.row(n) - basis.centres().row(k)).norm();
+      const bool inside = std::find(near.begin(), near.end(), k) != near.end();
+      ASSERT_EQ(inside, distance <= sparse.radius()) << n << " " << k;
+    }
+  }
+  EXPECT_LT(sparse.NearFraction(), 0.5);
+}
+
+TEST(SparseNormalEquationsTest, EqualDenseAccumulation) {
+  const Dataset data = Data2d(3000, 5);
+  const GaussianRbf basis(GridCentres(12, 1.0), 0.12);
+  for (bool known : {true, false}) {
+    const std::vector<int64_t> samples =
+        known ? std::vector<int64_t>{} : SamplesWithAction(data);
+    const TruncatedPotentialRows rows(&basis, &data, known, samples, 1e-8);
+    ASSERT_LT(rows.NearFraction(), 0.6);
+    const NormalEquations dense = AccumulateNormalEquations(rows, 2);
+    NormalEquations sparse(basis.size());
+    SparseAccumulationStats stats;
+    AccumulateSparseNormalEquations(rows, 2, &sparse, &stats, 64);
+    EXPECT_EQ(sparse.rows, dense.rows);
+    EXPECT_EQ(sparse.samples, dense.samples);
+    EXPECT_LT((sparse.lhs - dense.lhs).cwiseAbs().maxCoeff(),
+              1e-12 * dense.lhs.cwiseAbs().maxCoeff());
+    EXPECT_LT((sparse.rhs - dense.rhs).cwiseAbs().maxCoeff(),
+              1e-12 * dense.rhs.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(sparse.yy, dense.yy, 1e-12 * dense.yy);
+    EXPECT_LT(stats.mean_near, 0.6 * basis.size());
+  }
+}
+
+TEST(SolverPathTest, AllPathsAgreeOnTheSameProblem) {
+  const Dataset data = Data2d(2000, 6);
+  const GaussianRbf basis(GridCentres(10, 1.1), 0.15);
+  for (bool known : {true, false}) {
+    const std::vector<int64_t> samples =
+        known ? std::vector<int64_t>{} : SamplesWithAction(data);
+    SolverSpec solver;
+    solver.threads = 2;
+    solver.linear_solver = LinearSolverKind::kNormalEquations;
+    const FinalLinearFit reference =
+        FitPotentialWeights(basis, data, known, samples, 1e-9, solver, "d");
+    EXPECT_EQ(reference.training["path"], "normal_equations");
+    for (LinearSolverKind kind :
+         {LinearSolverKind::kAuto, LinearSolverKind::kSparseNormalCholesky,
+          LinearSolverKind::kDenseQr, LinearSolverKind::kDenseNormalCholesky}) {
+      solver.linear_solver = kind;
+      const FinalLinearFit fit =
+          FitPotentialWeights(basis, data, known, samples, 1e-9, solver, "d");
+      EXPECT_TRUE(fit.converged) << ToString(kind) << "\n" << fit.report;
+      EXPECT_LT(RelativeDifference(fit.w, reference.w), 1e-8)
+          << ToString(kind) << " known " << known << "\n"
+          << fit.report;
+    }
+  }
+}
+
+TEST(SolverPathTest, AutoChoiceAndLimits) {
+  SolverSpec solver;
+  EXPECT_EQ(ChooseSolverPath(solver, 1000, 100, 0.1, "p").path,
+            SolverPath::kNormalEquations);
+  solver.loss = LossKind::kHuber;
+  EXPECT_EQ(ChooseSolverPath(solver, 1000, 100, 0.1, "p").path,
+            SolverPath::kCeresSparse);
+  EXPECT_EQ(ChooseSolverPath(solver, 1000, 100, 0.9, "p").path,
+            SolverPath::kCeresDenseQr);
+  // Past Ceres' 32-bit non-zero limit.
+  EXPECT_THROW(ChooseSolverPath(solver, int64_t{70000000}, 200, 1.0, "p"),
+               InputError);
+  solver.linear_solver = LinearSolverKind::kNormalEquations;
+  EXPECT_THROW(ChooseSolverPath(solver, 1000, 100, 0.1, "p"), InputError);
+}
+
+TEST(SolverPathTest, RobustSparsePathIgnoresOutliers) {
+  Dataset data = Data2d(1500, 8);
+  const Dataset clean = data;
+  for (int64_t n = 0; n < data.size(); n += 50) data.u.row(n) *= 30.0;
+  const GaussianRbf basis(GridCentres(12, 1.1), 0.11);
+  SolverSpec solver;
+  solver.threads = 2;
+  solver.loss = LossKind::kCauchy;
+  solver.loss_scale = 0.05;
+  const FinalLinearFit robust =
+      FitPotentialWeights(basis, data, true, {}, 1e-9, solver, "d");
+  EXPECT_EQ(robust.training["path"], "ceres_sparse_normal_cholesky");
+  solver.loss = LossKind::kNone;
+  const FinalLinearFit plain =
+      FitPotentialWeights(basis, data, true, {}, 1e-9, solver, "d");
+  const FinalLinearFit truth =
+      FitPotentialWeights(basis, clean, true, {}, 1e-9, solver, "d");
+  EXPECT_LT(RelativeDifference(robust.w, truth.w),
+            0.2 * RelativeDifference(plain.w, truth.w));
+}
+
+TEST(StreamingSolveTest, EqualsInMemoryFit) {
+  const Dataset data = Data2d(1500, 9);
+  const std::string path = testing::TempDir() + "/scale_stream.csv";
+  WriteDataset(path, data);
+  for (ProjectionMode projection :
+       {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
+    ProblemSpec spec;
+    spec.path = "problem.yaml";
+    spec.data = path;
+    spec.projection = projection;
+    spec.model.centres = 40;
+    spec.model.width = 0.4;
+    spec.model.regularization = 1e-6;
+    spec.solver.threads = 2;
+    spec.solver.linear_solver = LinearSolverKind::kNormalEquations;
+    StreamingOptions options;
+    options.chunk_rows = 97;  // many chunks
+    const SolveResult streamed = SolvePotentialStreaming(spec, options);
+    const Dataset read = ReadDataset(path, {});
+    const SolveResult whole =
+        FitPotential(spec, read, projection, PotentialFitOptions());
+    const auto& a = static_cast<const RbfPotential&>(*streamed.model.model);
+    const auto& b = static_cast<const RbfPotential&>(*whole.model.model);
+    ASSERT_EQ(a.basis().width(), b.basis().width());
+    ASSERT_EQ(a.basis().centres(), b.basis().centres());
+    EXPECT_LT(RelativeDifference(a.weights(), b.weights()), 1e-8)
+        << streamed.report << whole.report;
+    EXPECT_EQ(streamed.model.training["path"], "streaming_normal_equations");
+    EXPECT_EQ(streamed.model.training["samples"], 1500);
+  }
+}
+
+TEST(StreamingSolveTest, BadRowNamesFileAndLine) {
+  const std::string path = testing::WriteTempFile(
+      "scale_bad.csv", "x1,x2,u1,u2\n0,0,1,0\n0.5,0.1,0,1\n1,nan,0,0\n");
+  ProblemSpec spec;
+  spec.path = "problem.yaml";
+  spec.data = path;
+  try {
+    SolvePotentialStreaming(spec);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scale_bad.csv:4"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nullspace
