@@ -1,0 +1,191 @@
+#!/usr/bin/env python3
+"""Scale benchmark (issue 6): time, peak memory and nUPE of `nullspace solve`
+against a plain numpy least-squares fit of the same model.
+
+Data: a 7-link planar arm (`nullspace generate arm --links 7`), quadratic
+potential, trajectories of 100 steps; a 5000-sample test set from another
+seed. For each (N, K, projection) it writes a problem file, runs
+`nullspace solve` as a child process (wall time, and peak RSS from wait4's
+rusage), evaluates nUPE with `nullspace evaluate`, then runs
+bench/numpy_baseline.py on the same data with the centres and width of our
+model file (its timed part excludes loading the CSV; ours includes it). The
+numpy command alone runs with OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset.
+
+  python3 bench/scale_benchmark.py --nullspace build/nullspace \
+      --workdir /tmp/scale_bench --output docs/performance.md
+
+Writes the results as JSON (workdir/results.json), a markdown table and a
+log-log plot (docs/images/performance.png).
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# (N, K, projection, run numpy)
+DEFAULT_GRID = [
+    (1000, 200, "known", True),
+    (10000, 200, "known", True),
+    (100000, 200, "known", True),
+    (1000000, 200, "known", False),
+    (100000, 50, "known", True),
+    (100000, 1000, "unknown", True),
+    (100000, 200, "unknown", True),
+]
+
+
+def run_measured(command, env=None):
+    """Like run() but with the child's own peak RSS (os.wait4)."""
+    start = time.perf_counter()
+    out_path = "/tmp/_scale_bench_out.txt"
+    err_path = "/tmp/_scale_bench_err.txt"
+    with open(out_path, "w") as out, open(err_path, "w") as err:
+        pid = os.fork()
+        if pid == 0:
+            os.dup2(out.fileno(), 1)
+            os.dup2(err.fileno(), 2)
+            try:
+                os.execvpe(command[0], command, env or os.environ)
+            finally:
+                os._exit(127)
+        _, status, usage = os.wait4(pid, 0)
+    seconds = time.perf_counter() - start
+    return (seconds, usage.ru_maxrss / 1024.0, open(out_path).read(),
+            open(err_path).read(), os.waitstatus_to_exitcode(status))
+
+
+def generate(nullspace, path, samples, seed):
+    if os.path.exists(path):
+        return
+    trajectories = max(1, samples // 100)
+    subprocess.run([nullspace, "generate", "arm", "--links", "7", "--policy",
+                    "quadratic", "--trajectories", str(trajectories),
+                    "--steps", str(min(samples, 100)), "--seed", str(seed),
+                    "--output", path], check=True, stdout=subprocess.DEVNULL)
+
+
+def nupe(nullspace, model, test):
+    out = subprocess.run([nullspace, "evaluate", "--model", model, "--data",
+                          test], check=True, capture_output=True, text=True)
+    return float(re.search(r"nUPE\s+(\S+)", out.stdout).group(1))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawTextHelpFormatter)
+    parser.add_argument("--nullspace", default="build/nullspace")
+    parser.add_argument("--workdir", default="/tmp/scale_bench")
+    parser.add_argument("--output", default="")
+    parser.add_argument("--plot", default="")
+    parser.add_argument("--with-1e7", action="store_true",
+                        help="add N = 10^7, K = 200, known (10 GB of CSV)")
+    parser.add_argument("--only", default="",
+                        help="comma-separated N values to run")
+    args = parser.parse_args()
+    nullspace = os.path.abspath(args.nullspace)
+    os.makedirs(args.workdir, exist_ok=True)
+    grid = list(DEFAULT_GRID)
+    if args.with_1e7:
+        grid.append((10000000, 200, "known", False))
+    if args.only:
+        keep = {int(float(v)) for v in args.only.split(",")}
+        grid = [g for g in grid if g[0] in keep]
+    test = os.path.join(args.workdir, "test.csv")
+    generate(nullspace, test, 5000, 2)
+    results_path = os.path.join(args.workdir, "results.json")
+    results = json.load(open(results_path)) if os.path.exists(results_path) else []
+    numpy_env = dict(os.environ)
+    numpy_env.pop("OPENBLAS_CORETYPE", None)
+    numpy_env.pop("OPENBLAS_L2_SIZE", None)
+    for samples, centres, projection, with_numpy in grid:
+        train = os.path.join(args.workdir, f"train_{samples}.csv")
+        generate(nullspace, train, samples, 1)
+        name = f"n{samples}_k{centres}_{projection}"
+        problem = os.path.join(args.workdir, name + ".yaml")
+        model = os.path.join(args.workdir, name + ".json")
+        with open(problem, "w") as f:
+            f.write(f"data: {train}\nmethod: potential\nprojection: {projection}\n"
+                    f"model:\n  centres: {centres}\noutput: {model}\n")
+        seconds, peak, out, err, status = run_measured([nullspace, "solve", problem])
+        if status != 0:
+            print(f"{name}: solve failed: {err}", file=sys.stderr)
+            continue
+        row = {"samples": samples, "centres": centres, "projection": projection,
+               "seconds": seconds, "peak_mb": peak,
+               "nupe": nupe(nullspace, model, test),
+               "path": json.load(open(model))["training"].get("path", "?"),
+               "report": out}
+        if with_numpy:
+            command = ["/usr/bin/python3", os.path.join(HERE, "numpy_baseline.py"),
+                       "--train", train, "--test", test, "--model", model,
+                       "--projection", projection]
+            n_seconds, n_peak, n_out, n_err, n_status = run_measured(command, numpy_env)
+            if n_status == 0:
+                baseline = json.loads(n_out.strip().splitlines()[-1])
+                row.update({"numpy_seconds": baseline["seconds"],
+                            "numpy_process_seconds": n_seconds,
+                            "numpy_peak_mb": n_peak, "numpy_nupe": baseline["nupe"]})
+            else:
+                print(f"{name}: numpy failed: {n_err[-500:]}", file=sys.stderr)
+        results = [r for r in results if not (r["samples"] == samples and
+                   r["centres"] == centres and r["projection"] == projection)]
+        results.append(row)
+        json.dump(results, open(results_path, "w"), indent=1)
+        print(json.dumps({k: v for k, v in row.items() if k != "report"}), flush=True)
+    table = markdown(results)
+    print(table)
+    if args.output:
+        with open(args.output + ".table", "w") as f:
+            f.write(table)
+    if args.plot:
+        plot(results, args.plot)
+    return 0
+
+
+def markdown(results):
+    lines = ["| N | K | projection | path | ours s | ours MiB | ours nUPE | "
+             "numpy fit s | numpy MiB | numpy nUPE | speed-up |",
+             "|---:|---:|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in sorted(results, key=lambda r: (r["projection"], r["centres"], r["samples"])):
+        numpy = ("| %.2f | %.0f | %.3e | %.1f× " % (
+            r["numpy_seconds"], r["numpy_peak_mb"], r["numpy_nupe"],
+            r["numpy_seconds"] / r["seconds"])) if "numpy_seconds" in r else "| – | – | – | – "
+        lines.append("| %d | %d | %s | %s | %.2f | %.0f | %.3e %s|" % (
+            r["samples"], r["centres"], r["projection"], r["path"], r["seconds"],
+            r["peak_mb"], r["nupe"], numpy))
+    return "\n".join(lines) + "\n"
+
+
+def plot(results, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    series = [r for r in results if r["centres"] == 200 and r["projection"] == "known"]
+    series.sort(key=lambda r: r["samples"])
+    ns = [r["samples"] for r in series]
+    ax.loglog(ns, [r["seconds"] for r in series], "o-",
+              label="nullspace solve (whole process)")
+    with_numpy = [r for r in series if "numpy_seconds" in r]
+    ax.loglog([r["samples"] for r in with_numpy],
+              [r["numpy_seconds"] for r in with_numpy], "s--",
+              label="numpy fit (loading excluded)")
+    if series:
+        ref = series[-1]
+        ax.loglog(ns, [ref["seconds"] * n / ref["samples"] for n in ns], ":",
+                  color="gray", label="linear in N")
+    ax.set_xlabel("samples N (7-link arm, D = 7, K = 200, projection known)")
+    ax.set_ylabel("seconds")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
