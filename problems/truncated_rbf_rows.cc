@@ -102,51 +102,36 @@ void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
   const RowMatrix& c = basis_->centres();
   const double inverse_variance = 1.0 / (basis_->width() * basis_->width());
   const double* u = data_->u.row(s).data();
-  // coefficient_j = −ψ_j/σ²; ∇ψ_j = coefficient_j (x − c_j).
-  double diff[64];
-  std::vector<double> local_diff;
-  double* dx = diff;
-  if (dim > 64) {
-    local_diff.resize(dim);
-    dx = local_diff.data();
+  // coefficient_j = −ψ_j/σ²; ∇ψ_j = coefficient_j (x − c_j). The
+  // differences go in a D×m matrix so the products below vectorise.
+  thread_local MatrixXd dx;
+  thread_local VectorXd coefficient;
+  dx.resize(dim, m);
+  coefficient.resize(m);
+  const Eigen::Map<const VectorXd> xv(x, dim);
+  for (int j = 0; j < m; ++j) {
+    dx.col(j) = xv - c.row((*parameters)[j]).transpose();
   }
+  coefficient = (dx.colwise().squaredNorm().transpose() *
+                 (-0.5 * inverse_variance))
+                    .array()
+                    .exp() *
+                -inverse_variance;
   if (known_) {
     jacobian->resize(static_cast<size_t>(dim) * m);
-    const double* projection = data_->projection.row(s).data();
-    for (int j = 0; j < m; ++j) {
-      const double* cj = c.row((*parameters)[j]).data();
-      double squared = 0.0;
-      for (int d = 0; d < dim; ++d) {
-        dx[d] = x[d] - cj[d];
-        squared += dx[d] * dx[d];
-      }
-      const double coefficient =
-          -std::exp(-0.5 * squared * inverse_variance) * inverse_variance;
-      for (int i = 0; i < dim; ++i) {
-        const double* n_row = projection + static_cast<ptrdiff_t>(i) * dim;
-        double sum = 0.0;
-        for (int d = 0; d < dim; ++d) sum += n_row[d] * dx[d];
-        (*jacobian)[static_cast<size_t>(i) * m + j] = coefficient * sum;
-      }
-    }
+    const Eigen::Map<const RowMatrix> projection(
+        data_->projection.row(s).data(), dim, dim);
+    Eigen::Map<RowMatrix> b(jacobian->data(), dim, m);
+    b.noalias() = projection.lazyProduct(dx);
+    b = b * coefficient.asDiagonal();
     for (int i = 0; i < dim; ++i) target[i] = u[i];
   } else {
     jacobian->resize(m);
-    double norm = 0.0;
-    for (int d = 0; d < dim; ++d) norm += u[d] * u[d];
-    norm = std::sqrt(norm);
-    const double inverse = 1.0 / norm;
-    for (int j = 0; j < m; ++j) {
-      const double* cj = c.row((*parameters)[j]).data();
-      double squared = 0.0, dot = 0.0;
-      for (int d = 0; d < dim; ++d) {
-        const double e = x[d] - cj[d];
-        squared += e * e;
-        dot += u[d] * e;
-      }
-      (*jacobian)[j] = -std::exp(-0.5 * squared * inverse_variance) *
-                       inverse_variance * dot * inverse;
-    }
+    const Eigen::Map<const VectorXd> uv(u, dim);
+    const double norm = uv.norm();
+    Eigen::Map<VectorXd> b(jacobian->data(), m);
+    b.noalias() = dx.transpose() * (uv / norm);
+    b.array() *= coefficient.array();
     target[0] = norm;
   }
 }
