@@ -82,16 +82,17 @@ def main():
     parser.add_argument("--workdir", default="/tmp/scale_bench")
     parser.add_argument("--output", default="")
     parser.add_argument("--plot", default="")
-    parser.add_argument("--with-1e7", action="store_true",
-                        help="add N = 10^7, K = 200, known (10 GB of CSV)")
+    parser.add_argument("--large", default="",
+                        help="extra N values with K = 200, known, no numpy "
+                             "(10^7 is 10 GB of CSV)")
     parser.add_argument("--only", default="",
                         help="comma-separated N values to run")
     args = parser.parse_args()
     nullspace = os.path.abspath(args.nullspace)
     os.makedirs(args.workdir, exist_ok=True)
     grid = list(DEFAULT_GRID)
-    if args.with_1e7:
-        grid.append((10000000, 200, "known", False))
+    for value in filter(None, args.large.split(",")):
+        grid.append((int(float(value)), 200, "known", False))
     if args.only:
         keep = {int(float(v)) for v in args.only.split(",")}
         grid = [g for g in grid if g[0] in keep]
@@ -120,6 +121,13 @@ def main():
                "nupe": nupe(nullspace, model, test),
                "path": json.load(open(model))["training"].get("path", "?"),
                "report": out}
+        # numpy holds N·K·D doubles several times over (gradients, design):
+        # skip it where that would crowd a shared 24 GiB machine.
+        numpy_bytes = 8 * samples * centres * 7 * 3
+        if with_numpy and numpy_bytes > (6 << 30):
+            print(f"{name}: numpy skipped (would need ~{numpy_bytes >> 30} GiB)",
+                  file=sys.stderr)
+            with_numpy = False
         if with_numpy:
             command = ["/usr/bin/python3", os.path.join(HERE, "numpy_baseline.py"),
                        "--train", train, "--test", test, "--model", model,

@@ -1,12 +1,13 @@
 #include "solvers/integrate_solver.h"
 
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
-
-#include <ceres/ceres.h>
-#include <glog/logging.h>
 
 #include "base/error.h"
 #include "models/rbf_potential.h"
@@ -23,7 +24,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
                          const IntegrateFitOptions& options) {
   if (!data.has_u()) ThrowInputError(data.path, "no action columns u1…uD");
   if (spec.model.type != ModelType::kRbf) {
-    ThrowInputError(spec.path, "method 'integrate' supports model type 'rbf' only");
+    ThrowInputError(spec.path,
+                    "method 'integrate' supports model type 'rbf' only");
   }
   std::string report;
   char line[512];
@@ -49,6 +51,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
                   static_cast<long long>(single));
     report += line;
   }
+  report += OrthogonalProjectionNote(data);
   if (trajs.empty()) {
     ThrowInputError(data.path,
                     "no trajectory has two or more samples: nothing to "
@@ -66,32 +69,42 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   {
     int64_t i = 0;
     for (const TrajectoryRange& traj : trajs)
-      for (int64_t t = traj.begin; t < traj.end; ++t) points.row(i++) = data.x.row(t);
+      for (int64_t t = traj.begin; t < traj.end; ++t)
+        points.row(i++) = data.x.row(t);
   }
   const int64_t equations = rows_total - static_cast<int64_t>(trajs.size());
   const RbfCentres centres =
       PlaceRbfCentres(spec, points, equations, options.centres);
   report += centres.Describe();
 
+  const auto search_start = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<GaussianRbf>> bases;
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
+  if (search.max_samples > 0) {
+    // The search's samples are trajectories: bound the rows it touches.
+    search.max_samples = std::max<int64_t>(
+        10,
+        search.max_samples * static_cast<int64_t>(trajs.size()) / rows_total);
+  }
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
-        return std::make_unique<CentredTrajectoryRows>(bases.back().get(), &data,
-                                                       &values, trajs);
+        return std::make_unique<CentredTrajectoryRows>(bases.back().get(),
+                                                       &data, &values, trajs);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       data.path);
   bases.clear();
   report += choice.Describe();
 
+  const auto fit_start = std::chrono::steady_clock::now();
   const GaussianRbf basis(centres.centres, choice.width);
   const int k_count = basis.size();
   const CentredTrajectoryRows centred(&basis, &data, &values, trajs);
-  const NormalEquations all = AccumulateNormalEquations(centred, spec.solver.threads);
+  const NormalEquations all =
+      AccumulateNormalEquations(centred, spec.solver.threads);
   const RidgeSolution least_squares = SolveRidge(all, choice.ridge);
 
   SolveResult result;
@@ -110,18 +123,20 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     training["solver"] = "normal_equations";
   } else {
     // Ceres: w shared, one offset per trajectory.
-    w = (spec.solver.loss != LossKind::kNone && least_squares.ok)
-            ? least_squares.w
-            : VectorXd::Zero(k_count);
+    // From the normal-equations solution (offsets at their optimum for it),
+    // or from zero when asked.
+    const bool warm = !options.ceres_from_zero && least_squares.ok;
+    w = warm ? least_squares.w : VectorXd::Zero(k_count);
     std::vector<double> offsets(trajs.size(), 0.0);
-    if (spec.solver.loss != LossKind::kNone) {
+    if (warm) {
       // Start each offset at its least-squares value for the starting w.
       std::vector<double> psi(k_count);
       for (size_t j = 0; j < trajs.size(); ++j) {
         double sum = 0.0;
         for (int64_t t = trajs[j].begin; t < trajs[j].end; ++t) {
           basis.Values(data.x.row(t).data(), psi.data());
-          sum += Eigen::Map<const VectorXd>(psi.data(), k_count).dot(w) - values(t);
+          sum += Eigen::Map<const VectorXd>(psi.data(), k_count).dot(w) -
+                 values(t);
         }
         offsets[j] = sum / trajs[j].size();
       }
@@ -130,21 +145,29 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     ceres::LossFunction* loss = MakeLoss(spec.solver);
     const int64_t batch = loss != nullptr ? 1 : kSamplesPerResidualBlock;
     for (size_t j = 0; j < trajs.size(); ++j) {
-      for (int64_t begin = trajs[j].begin; begin < trajs[j].end; begin += batch) {
+      for (int64_t begin = trajs[j].begin; begin < trajs[j].end;
+           begin += batch) {
         const int64_t end = std::min(begin + batch, trajs[j].end);
         problem.AddResidualBlock(
-            new TrajectoryPotentialCost(&basis, &data, &values, begin, end), loss,
-            w.data(), &offsets[j]);
+            new TrajectoryPotentialCost(&basis, &data, &values, begin, end),
+            loss, w.data(), &offsets[j]);
       }
     }
     if (choice.ridge > 0.0) {
       problem.AddResidualBlock(
-          new RidgeCost(k_count, std::sqrt(choice.ridge * static_cast<double>(rows_total))),
+          new RidgeCost(k_count, std::sqrt(choice.ridge *
+                                           static_cast<double>(rows_total))),
           nullptr, w.data());
     }
-    const ProblemShape shape{rows_total, k_count + static_cast<int64_t>(trajs.size()),
-                             true};
-    const ceres::Solver::Options ceres_options = MakeSolverOptions(spec.solver, shape);
+    const ProblemShape shape{
+        rows_total, k_count + static_cast<int64_t>(trajs.size()), true};
+    ceres::Solver::Options ceres_options =
+        MakeSolverOptions(spec.solver, shape);
+    // Offsets first (eliminated by the Schur solvers), then the weights.
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (double& offset : offsets) ordering->AddElementToGroup(&offset, 0);
+    ordering->AddElementToGroup(w.data(), 1);
+    ceres_options.linear_solver_ordering = ordering;
     ceres::Solver::Summary summary;
     ceres::Solve(ceres_options, &problem, &summary);
     result.converged = Converged(summary) && w.allFinite();
@@ -152,25 +175,31 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     training["solver"] = "ceres";
     training["linear_solver"] =
         ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
-    training["termination"] = ceres::TerminationTypeToString(summary.termination_type);
+    training["termination"] =
+        ceres::TerminationTypeToString(summary.termination_type);
     training["iterations"] = static_cast<int>(summary.iterations.size()) - 1;
     training["initial_cost"] = summary.initial_cost;
     training["final_cost"] = summary.final_cost;
     training["seconds"] = summary.total_time_in_seconds;
-    if (spec.solver.loss == LossKind::kNone && least_squares.ok && w.allFinite()) {
+    if (spec.solver.loss == LossKind::kNone && least_squares.ok &&
+        w.allFinite()) {
       const double difference = (w - least_squares.w).cwiseAbs().maxCoeff();
-      const double scale = std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
-      std::snprintf(line, sizeof(line),
-                    "check: Ceres vs normal equations (offsets eliminated), "
-                    "largest weight difference %.3e (relative %.3e)\n",
-                    difference, difference / scale);
+      const double scale =
+          std::max(least_squares.w.cwiseAbs().maxCoeff(), 1e-300);
+      std::snprintf(
+          line, sizeof(line),
+          "check: Ceres vs normal equations (offsets eliminated, %s), "
+          "largest weight difference %.3e (relative %.3e)\n",
+          warm ? "Ceres started there" : "Ceres from zero", difference,
+          difference / scale);
       report += line;
       training["normal_equations_difference"] = difference / scale;
     }
   }
   if (!w.allFinite()) {
-    ThrowInputError(data.path, "the fit produced non-finite weights: the data "
-                               "do not determine the model");
+    ThrowInputError(data.path,
+                    "the fit produced non-finite weights: the data "
+                    "do not determine the model");
   }
   // Training fit with the optimal offsets (the centred residual).
   const double squared = SquaredResidual(centred, w, spec.solver.threads);
@@ -192,6 +221,15 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   training["trajectories"] = static_cast<int64_t>(all_trajs.size());
   training["trajectories_left_out"] = single;
 
+  {
+    const auto fit_end = std::chrono::steady_clock::now();
+    std::snprintf(
+        line, sizeof(line),
+        "time: hyper-parameter search %.3f s, final fit %.3f s\n",
+        std::chrono::duration<double>(fit_start - search_start).count(),
+        std::chrono::duration<double>(fit_end - fit_start).count());
+    report += line;
+  }
   result.report = report;
   result.model.method = "integrate";
   result.model.projection = "unknown";

@@ -8,9 +8,10 @@
 // Centres by k-means++; width and ridge by held-out validation over whole
 // trajectories on the normal equations with the offsets eliminated; the final
 // fit through Ceres with one weight block and one offset block per
-// trajectory (SPARSE_NORMAL_CHOLESKY by default), or on the normal equations
-// for `linear_solver: normal_equations`. Assumes orthogonal projections and
-// motion only in the null space (u_task = 0), as the proposition does.
+// trajectory (DENSE_SCHUR by default, offsets eliminated), or on the normal
+// equations for `linear_solver: normal_equations`. Assumes orthogonal
+// projections and motion only in the null space (u_task = 0), as the
+// proposition does.
 //
 // `FitIntegrate` is the C++ entry with extra options; `SolveIntegrate`
 // (solvers/method_solvers.h) calls it with defaults.
@@ -31,6 +32,9 @@ struct IntegrateFitOptions {
   // Width / ridge grid and split; seed and threads are taken from the
   // problem.
   HyperparameterSearchOptions search;
+  // Start Ceres from zero instead of the normal-equations solution (slower;
+  // makes the two paths independent, for tests).
+  bool ceres_from_zero = false;
 };
 
 // Throws InputError when the data cannot determine the model (no traj

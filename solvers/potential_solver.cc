@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,7 +10,9 @@
 #include "base/error.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
+#include "problems/weighted_rows.h"
 #include "solvers/linear_fit_report.h"
+#include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
 #include "solvers/solver_path.h"
 
@@ -55,6 +58,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                   "samples with u = 0 left out: %lld (no direction)\n",
                   static_cast<long long>(left_out));
     report += line;
+    report += OrthogonalProjectionNote(data);
   }
 
   // Centres over the states that take part.
@@ -70,26 +74,26 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       PlaceRbfCentres(spec, points, equations, options.centres);
   report += centres.Describe();
 
-  // The search runs on a bounded subsample (solvers/solver_path.h); only
-  // the final fit sees all samples.
-  const std::vector<int64_t> search_samples =
-      SearchSubsample(known ? data.size() : 0, samples,
-                      static_cast<int>(centres.centres.rows()), spec.seed);
   auto make_rows =
       [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
-    if (known) {
-      return std::make_unique<KnownProjectionRows>(basis, &data,
-                                                   search_samples);
-    }
-    return std::make_unique<UnknownProjectionRows>(basis, &data,
-                                                   search_samples);
+    if (known) return std::make_unique<KnownProjectionRows>(basis, &data);
+    return std::make_unique<UnknownProjectionRows>(basis, &data, samples);
   };
+  const auto search_start = std::chrono::steady_clock::now();
   // The search builds one basis per width; it must outlive the rows.
   std::vector<std::unique_ptr<GaussianRbf>> bases;
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
-  const HyperparameterChoice choice = SearchHyperparameters(
+  if (search.groups.empty() && data.has_traj()) {
+    // Hold out whole trajectories.
+    if (known) {
+      search.groups = data.traj;
+    } else {
+      for (int64_t n : samples) search.groups.push_back(data.traj[n]);
+    }
+  }
+  HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
         return make_rows(bases.back().get());
@@ -98,12 +102,60 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       data.path);
   bases.clear();
   report += choice.Describe();
+  if (spec.solver.loss != LossKind::kNone &&
+      (choice.width_searched || choice.ridge_searched)) {
+    // A robust loss: search again with the loss' reweighting at the
+    // least-squares fit, so that outliers steer neither the fit nor the
+    // validation error.
+    const GaussianRbf first_basis(centres.centres, choice.width);
+    const std::unique_ptr<LinearRows> first_rows = make_rows(&first_basis);
+    const RidgeSolution first =
+        SolveRidge(AccumulateNormalEquations(*first_rows, spec.solver.threads),
+                   choice.ridge);
+    if (first.ok) {
+      const std::vector<double> weights =
+          RobustSampleWeights(*first_rows, first.w, spec.solver);
+      choice = SearchHyperparameters(
+          [&](double width) -> std::unique_ptr<LinearRows> {
+            bases.push_back(
+                std::make_unique<GaussianRbf>(centres.centres, width));
+            return std::make_unique<WeightedRows>(make_rows(bases.back().get()),
+                                                  weights);
+          },
+          centres.length_scale, spec.model.width, spec.model.regularization,
+          search, data.path);
+      bases.clear();
+      report += "robust search (" + std::string(ToString(spec.solver.loss)) +
+                " weights at the least-squares fit): " + choice.Describe();
+    }
+  }
 
+  const auto fit_start = std::chrono::steady_clock::now();
   const GaussianRbf basis(centres.centres, choice.width);
-  const FinalLinearFit fit = FitPotentialWeights(
-      basis, data, known, samples, choice.ridge, spec.solver, data.path);
+  // The path (normal equations, Ceres sparse or dense) is chosen by size,
+  // sparsity and loss (solvers/solver_path.h).
+  FinalLinearFit fit;
+  if (options.ceres_from_zero) {
+    const std::unique_ptr<LinearRows> rows = make_rows(&basis);
+    fit = FitLinearRowsFinal(*rows, choice.ridge, spec.solver, data.path,
+                             options.ceres_from_zero);
+  } else {
+    fit = FitPotentialWeights(basis, data, known, samples, choice.ridge,
+                              spec.solver, data.path);
+  }
   report += fit.report;
 
+  const auto fit_end = std::chrono::steady_clock::now();
+  {
+    const double search_seconds =
+        std::chrono::duration<double>(fit_start - search_start).count();
+    const double fit_seconds =
+        std::chrono::duration<double>(fit_end - fit_start).count();
+    std::snprintf(line, sizeof(line),
+                  "time: hyper-parameter search %.3f s, final fit %.3f s\n",
+                  search_seconds, fit_seconds);
+    report += line;
+  }
   SolveResult result;
   result.converged = fit.converged;
   result.report = report;

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
-#include <random>
 
 #include "base/error.h"
 #include "problems/block_sparse_cost.h"
@@ -105,11 +104,22 @@ SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
       choice.reason = "requested";
       break;
     case LinearSolverKind::kAuto:
-      if (!robust) {
+      if (!robust && dense_nonzeros > kSmallJacobian) {
         choice.path = SolverPath::kNormalEquations;
-        choice.reason =
-            "auto: no robust loss, so the linear problem is solved exactly "
-            "by its normal equations (no Jacobian stored)";
+        std::snprintf(line, sizeof(line),
+                      "auto: no robust loss and a large problem (%.3g "
+                      "Jacobian entries): its normal equations are "
+                      "accumulated, no Jacobian stored",
+                      dense_nonzeros);
+        choice.reason = line;
+      } else if (!robust) {
+        // Small: Ceres, the reference path, with its full summary.
+        choice.path = near_fraction < 0.5
+                          ? SolverPath::kCeresSparse
+                          : (dense_nonzeros * parameters < 2e9
+                                 ? SolverPath::kCeresDenseQr
+                                 : SolverPath::kCeresDenseNormalCholesky);
+        choice.reason = "auto: small problem, no robust loss";
       } else if (near_fraction < 0.5) {
         choice.path = SolverPath::kCeresSparse;
         std::snprintf(line, sizeof(line),
@@ -142,26 +152,6 @@ SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
     ThrowInputError(path, line);
   }
   return choice;
-}
-
-std::vector<int64_t> SearchSubsample(int64_t count,
-                                     const std::vector<int64_t>& samples,
-                                     int parameters, unsigned seed) {
-  const int64_t limit = std::max<int64_t>(5000, int64_t{25} * parameters);
-  const int64_t available =
-      samples.empty() ? count : static_cast<int64_t>(samples.size());
-  if (available <= limit) return samples;
-  std::vector<int64_t> all(available);
-  for (int64_t i = 0; i < available; ++i)
-    all[i] = samples.empty() ? i : samples[i];
-  std::mt19937_64 rng(seed + 7919);
-  for (int64_t i = 0; i < limit; ++i) {
-    std::uniform_int_distribution<int64_t> pick(i, available - 1);
-    std::swap(all[i], all[pick(rng)]);
-  }
-  all.resize(limit);
-  std::sort(all.begin(), all.end());
-  return all;
 }
 
 std::vector<int> SpatialOrder(const RowMatrix& centres) {

@@ -15,9 +15,11 @@
 //   ceres_dense_qr / ceres_dense_normal_cholesky
 //                           Ceres over one dense weight block.
 //
-// `linear_solver: auto` picks: no loss → normal_equations (always the
-// cheapest for a linear problem); a robust loss → ceres_sparse when a
-// sample touches under half of the centres, else Ceres dense; and refuses
+// `linear_solver: auto` picks: no loss and more than kSmallJacobian
+// Jacobian entries (rows·P) → normal_equations (the cheapest for a linear
+// problem, and the only one past Ceres' limits); otherwise Ceres:
+// ceres_sparse when a sample touches under half of the centres, else Ceres
+// dense (DENSE_QR below ~2·10⁹ flops, DENSE_NORMAL_CHOLESKY above); and refuses
 // a Ceres path whose Jacobian would pass Ceres' 32-bit non-zero limit.
 // An explicit `linear_solver` is obeyed (normal_equations with a robust
 // loss is an error). The choice and its reason go into the report and into
@@ -53,17 +55,10 @@ struct SolverPathChoice {
 
 // Ceres stores Jacobian non-zeros in an int: stay below this.
 inline constexpr int64_t kCeresNonzeroLimit = int64_t{2000000000};
+// Below this many Jacobian entries (rows·P), auto uses Ceres without a loss.
+inline constexpr double kSmallJacobian = 2e7;
 // Relative cut-off of the truncated Gaussians.
 inline constexpr double kRbfCutoff = 1e-8;
-
-// The samples the hyper-parameter search uses, so that its cost stays
-// bounded at large N: at most max(5000, 25·parameters) of them, a
-// fixed-seed random subset in ascending order. `samples`: the candidates
-// (empty: all of 0…count−1). Returns `samples` itself (empty for all) when
-// there are not more than that.
-std::vector<int64_t> SearchSubsample(int64_t count,
-                                     const std::vector<int64_t>& samples,
-                                     int parameters, unsigned seed);
 
 // `rows`: scalar residuals, `parameters`: P, `near_fraction`: mean fraction
 // of the P parameters one row touches. Throws InputError (naming `path`)

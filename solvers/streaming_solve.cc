@@ -206,21 +206,27 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       PlaceRbfCentres(spec, points, equations, RbfCentresOptions());
   report += centres.Describe();
   const int p = static_cast<int>(centres.centres.rows());
-  const std::vector<int64_t> search_samples =
-      SearchSubsample(known ? sample.size() : 0, sample_active, p, spec.seed);
   std::vector<std::unique_ptr<GaussianRbf>> bases;
   HyperparameterSearchOptions search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
+  if (sample.has_traj()) {
+    // Hold out whole trajectories, as FitPotential does.
+    if (known) {
+      search.groups = sample.traj;
+    } else {
+      for (int64_t n : sample_active) search.groups.push_back(sample.traj[n]);
+    }
+  }
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
         if (known) {
           return std::make_unique<KnownProjectionRows>(bases.back().get(),
-                                                       &sample, search_samples);
+                                                       &sample);
         }
         return std::make_unique<UnknownProjectionRows>(bases.back().get(),
-                                                       &sample, search_samples);
+                                                       &sample, sample_active);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       spec.data);

@@ -152,6 +152,10 @@ TEST(SolverPathTest, AllPathsAgreeOnTheSameProblem) {
 TEST(SolverPathTest, AutoChoiceAndLimits) {
   SolverSpec solver;
   EXPECT_EQ(ChooseSolverPath(solver, 1000, 100, 0.1, "p").path,
+            SolverPath::kCeresSparse);
+  EXPECT_EQ(ChooseSolverPath(solver, 1000, 100, 0.9, "p").path,
+            SolverPath::kCeresDenseQr);
+  EXPECT_EQ(ChooseSolverPath(solver, 1000000, 100, 0.1, "p").path,
             SolverPath::kNormalEquations);
   solver.loss = LossKind::kHuber;
   EXPECT_EQ(ChooseSolverPath(solver, 1000, 100, 0.1, "p").path,
