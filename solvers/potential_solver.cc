@@ -85,6 +85,10 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
+  // Bounded by rows per weight (solvers/solver_path.h, issue 6).
+  search.max_samples =
+      SearchSampleBudget(search.max_samples, known ? data.dim : 1,
+                         static_cast<int>(centres.centres.rows()));
   if (search.groups.empty() && data.has_traj()) {
     // Hold out whole trajectories.
     if (known) {

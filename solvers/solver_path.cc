@@ -154,6 +154,13 @@ SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
   return choice;
 }
 
+int64_t SearchSampleBudget(int64_t max_samples, int rows_per_sample,
+                           int parameters) {
+  const int64_t by_rows = std::max<int64_t>(
+      2000, int64_t{250} * parameters / std::max(rows_per_sample, 1));
+  return max_samples > 0 ? std::min(max_samples, by_rows) : by_rows;
+}
+
 std::vector<int> SpatialOrder(const RowMatrix& centres) {
   std::vector<int> order(centres.rows());
   std::iota(order.begin(), order.end(), 0);

@@ -56,9 +56,16 @@ struct SolverPathChoice {
 // Ceres stores Jacobian non-zeros in an int: stay below this.
 inline constexpr int64_t kCeresNonzeroLimit = int64_t{2000000000};
 // Below this many Jacobian entries (rows·P), auto uses Ceres without a loss.
-inline constexpr double kSmallJacobian = 2e7;
+inline constexpr double kSmallJacobian = 2e6;
 // Relative cut-off of the truncated Gaussians.
 inline constexpr double kRbfCutoff = 1e-8;
+
+// The hyper-parameter search's sample budget: at most `max_samples`, and
+// no more than gives 250 rows per weight (samples of `rows_per_sample`
+// rows, `parameters` weights), at least 2000. The many search candidates
+// then cost less than the final fit over all samples.
+int64_t SearchSampleBudget(int64_t max_samples, int rows_per_sample,
+                           int parameters);
 
 // `rows`: scalar residuals, `parameters`: P, `near_fraction`: mean fraction
 // of the P parameters one row touches. Throws InputError (naming `path`)

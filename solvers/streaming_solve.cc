@@ -210,6 +210,8 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   HyperparameterSearchOptions search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
+  search.max_samples =
+      SearchSampleBudget(search.max_samples, known ? dim : 1, p);
   if (sample.has_traj()) {
     // Hold out whole trajectories, as FitPotential does.
     if (known) {
