@@ -8,6 +8,12 @@ residual û_nᵀ∇φ(x_n) − ‖u_n‖, by building the dense design matrix an
 solving the ridge normal equations with numpy.linalg.solve. The data is
 loaded first and not timed: the timed part works on in-memory arrays.
 
+Ridge convention, checked against solvers/linear_least_squares.h: both
+solve (BᵀB + λ·R·I) w = Bᵀy with R the number of residual rows (N·D with
+the projection known, the samples with u ≠ 0 without), λ the model file's
+"regularization". nullspace truncates its Gaussians at ψ < 1e-8 (see
+docs/performance.md); the difference is far below the nUPE reported.
+
 Prints one JSON line: {"seconds": ..., "nupe": ..., "peak_mb": ...}.
 """
 import argparse
