@@ -56,6 +56,7 @@ ForceCommand ComputeForceCommand(const Eigen::MatrixXd& mass,
   command.task_torque = projector.DampedPseudoInverse(singularity_damping) *
                         (target - jacobian * forces);
   command.projection = projector.projection();
+  command.mass_inverse = mass_inverse;
   command.rank = projector.rank();
   return command;
 }
@@ -114,15 +115,17 @@ class ForceLoop {
       target = selection * (wanted - bias);
       state.task_error = (selection * error).norm();
     }
-    const Eigen::MatrixXd mass = dynamics_.MassMatrix(pose);
-    const Eigen::VectorXd forces = -dynamics_.PassiveForces(pose, qdot);
+    Eigen::MatrixXd mass;
+    Eigen::VectorXd forces;
+    dynamics_.MassAndPassiveForces(pose, qdot, &mass, &forces);
+    forces = -forces;
     state.command = ComputeForceCommand(mass, forces, constraint, target,
                                         options_.weighting, rank_tolerance_,
                                         singularity_damping_);
     state.action = policy_.Action(q);
     const Eigen::VectorXd tau =
         state.command.task_torque + state.command.projection * state.action;
-    state.acceleration = mass.llt().solve(tau + forces);
+    state.acceleration = state.command.mass_inverse * (tau + forces);
     if (constraint.rows() > 0) {
       state.residual = (constraint * state.acceleration - target).norm();
     }
@@ -161,6 +164,7 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
   const ArmDynamics dynamics(arm, options.mass_model);
   ConstraintSchedule schedule(shared.schedule, &arm, dim);
   Random rng(shared.seed);
+  Random noise_rng(NoiseSeed(shared.seed));
   const int64_t total =
       static_cast<int64_t>(shared.trajectories) * shared.steps;
   Dataset data = internal::AllocateDataset(dim, total, policy.has_potential());
@@ -196,7 +200,7 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
       internal::CheckFinite(state.action, "the policy's action", traj, step);
       Eigen::VectorXd u = state.command.projection * state.action;
       if (shared.noise > 0) {
-        for (int i = 0; i < dim; ++i) u[i] += shared.noise * rng.Normal();
+        for (int i = 0; i < dim; ++i) u[i] += shared.noise * noise_rng.Normal();
       }
       internal::StoreSample(n, traj, t, q, u, state.command.projection,
                             state.action, policy, &data);

@@ -106,6 +106,9 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       data.path);
   bases.clear();
   report += choice.Describe();
+  // A searched ridge was chosen against normalised robust weights; the
+  // robust objective's data term carries their true size.
+  double robust_ridge_factor = 1.0;
   if (spec.solver.loss != LossKind::kNone &&
       (choice.width_searched || choice.ridge_searched)) {
     // A robust loss: search again with the loss' reweighting at the
@@ -117,20 +120,26 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
         SolveRidge(AccumulateNormalEquations(*first_rows, spec.solver.threads),
                    choice.ridge);
     if (first.ok) {
-      const std::vector<double> weights =
-          RobustSampleWeights(*first_rows, first.w, spec.solver);
-      choice = SearchHyperparameters(
-          [&](double width) -> std::unique_ptr<LinearRows> {
-            bases.push_back(
-                std::make_unique<GaussianRbf>(centres.centres, width));
-            return std::make_unique<WeightedRows>(make_rows(bases.back().get()),
-                                                  weights);
-          },
-          centres.length_scale, spec.model.width, spec.model.regularization,
-          search, data.path);
+      const std::vector<double> weights = RobustSampleWeights(
+          *first_rows, first.w, spec.solver, &robust_ridge_factor);
+      try {
+        choice = SearchHyperparameters(
+            [&](double width) -> std::unique_ptr<LinearRows> {
+              bases.push_back(
+                  std::make_unique<GaussianRbf>(centres.centres, width));
+              return std::make_unique<WeightedRows>(
+                  make_rows(bases.back().get()), weights);
+            },
+            centres.length_scale, spec.model.width, spec.model.regularization,
+            search, data.path);
+        report += "robust search (" + std::string(ToString(spec.solver.loss)) +
+                  " weights at the least-squares fit): " + choice.Describe();
+      } catch (const InputError& e) {
+        robust_ridge_factor = 1.0;
+        report += std::string("robust search failed (") + e.what() +
+                  "); keeping the least-squares choice\n";
+      }
       bases.clear();
-      report += "robust search (" + std::string(ToString(spec.solver.loss)) +
-                " weights at the least-squares fit): " + choice.Describe();
     }
   }
 
@@ -138,13 +147,15 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   const GaussianRbf basis(centres.centres, choice.width);
   // The path (normal equations, Ceres sparse or dense) is chosen by size,
   // sparsity and loss (solvers/solver_path.h).
+  const double final_ridge =
+      choice.ridge_searched ? choice.ridge * robust_ridge_factor : choice.ridge;
   FinalLinearFit fit;
   if (options.ceres_from_zero) {
     const std::unique_ptr<LinearRows> rows = make_rows(&basis);
-    fit = FitLinearRowsFinal(*rows, choice.ridge, spec.solver, data.path,
+    fit = FitLinearRowsFinal(*rows, final_ridge, spec.solver, data.path,
                              options.ceres_from_zero);
   } else {
-    fit = FitPotentialWeights(basis, data, known, samples, choice.ridge,
+    fit = FitPotentialWeights(basis, data, known, samples, final_ridge,
                               spec.solver, data.path);
   }
   report += fit.report;

@@ -196,7 +196,14 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
                                   kBatchRows);
   const double accumulate_seconds = Seconds(start);
   if (sums.rows == 0) ThrowInputError(path, "no equations to fit");
-  const RidgeSolution least_squares = SolveRidge(sums, ridge);
+  RidgeSolution least_squares = SolveRidge(sums, ridge);
+  if (!least_squares.ok && solver.loss != LossKind::kNone) {
+    // Only a starting point / fallback for the robust fit (as
+    // FitLinearRowsFinal): regularise it enough to exist.
+    const double floor =
+        1e-12 * sums.lhs.trace() / (static_cast<double>(p) * sums.rows);
+    if (floor > ridge) least_squares = SolveRidge(sums, floor);
+  }
   const double solve_seconds = Seconds(start) - accumulate_seconds;
   std::snprintf(line, sizeof(line),
                 "solver path: %s (%s)\n"
@@ -258,6 +265,16 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
       fit.converged = ceres_fit.converged;
       fit.report += ceres_fit.report;
       fit.training["jacobian_nonzeros"] = total_rows * p;
+    }
+    if (!fit.converged && least_squares.ok &&
+        (summary.termination_type == ceres::FAILURE ||
+         !std::isfinite(summary.final_cost) || !w.allFinite())) {
+      // As FitLinearRowsFinal: fall back to the plain least-squares fit.
+      w = least_squares.w;
+      fit.report +=
+          "WARNING: Ceres failed; the model is the plain least-squares "
+          "fit (normal equations)\n";
+      fit.training["fallback"] = "normal_equations";
     }
     fit.training["solver"] = "ceres";
     fit.training["linear_solver"] =

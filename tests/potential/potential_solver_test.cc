@@ -97,6 +97,92 @@ TEST(PotentialSolverTest, UnknownProjectionLeavesOutZeroActions) {
       InputError);
 }
 
+// Degenerate input is an InputError, never a crash.
+TEST(PotentialSolverTest, DegenerateInputIsAnInputError) {
+  SyntheticOptions options;
+  options.samples = 50;
+  const Dataset data = MakeSyntheticData(testing::QuadraticPotential, options);
+  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  spec.model.width = 1e-200;  // 1/σ² overflows
+  EXPECT_THROW(
+      FitPotential(spec, data, ProjectionMode::kKnown, PotentialFitOptions()),
+      InputError);
+  Dataset huge = data;
+  huge.x *= 1e300;
+  spec.model.width.reset();
+  EXPECT_THROW(
+      FitPotential(spec, huge, ProjectionMode::kKnown, PotentialFitOptions()),
+      InputError);
+  // Tiny data sets give a model or an InputError, nothing else.
+  for (const std::vector<int64_t>& rows :
+       {std::vector<int64_t>{0}, {0, 1}, {0, 1, 2}, {3, 3, 3, 3}}) {
+    for (ProjectionMode mode :
+         {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
+      try {
+        const SolveResult r =
+            FitPotential(spec, data.Subset(rows), mode, PotentialFitOptions());
+        EXPECT_TRUE(r.model.model != nullptr);
+      } catch (const InputError&) {
+      }
+    }
+  }
+  // No regularisation with more weights than the data determine.
+  ProblemSpec unregularised = spec;
+  unregularised.model.width = 0.5;
+  unregularised.model.regularization = 0.0;
+  PotentialFitOptions forty;
+  forty.centres.centres = RowMatrix::Random(40, 3);
+  EXPECT_THROW(FitPotential(unregularised, data.Subset({0, 1, 2}),
+                            ProjectionMode::kKnown, forty),
+               InputError);
+}
+
+// An iteration limit hit is reported, not hidden.
+TEST(PotentialSolverTest, NonConvergenceIsReported) {
+  SyntheticOptions options;
+  options.samples = 100;
+  const Dataset data = MakeSyntheticData(testing::QuadraticPotential, options);
+  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  spec.model.centres = 10;
+  spec.solver.max_iterations = 0;
+  PotentialFitOptions from_zero;
+  from_zero.ceres_from_zero = true;
+  const SolveResult result =
+      FitPotential(spec, data, ProjectionMode::kKnown, from_zero);
+  EXPECT_FALSE(result.converged);
+  EXPECT_NE(result.report.find("WARNING"), std::string::npos) << result.report;
+  EXPECT_EQ(result.model.training["converged"], false);
+  spec.solver.max_iterations = 100;
+  EXPECT_TRUE(
+      FitPotential(spec, data, ProjectionMode::kKnown, from_zero).converged);
+}
+
+// A loss scale far below the residuals: Huber's linear branch scales the
+// data term by the loss scale. Never a silent near-zero model: either a fit
+// close to the truth, or a reported non-convergence with a usable model.
+TEST(PotentialSolverTest, TinyLossScaleIsNotASilentZeroModel) {
+  SyntheticOptions options;
+  options.samples = 200;
+  const Dataset train = MakeSyntheticData(testing::QuadraticPotential, options);
+  options.seed = 5;
+  const Dataset test = MakeSyntheticData(testing::QuadraticPotential, options);
+  for (double scale : {1e-300, 1e-14, 1e-6}) {
+    for (LossKind loss : {LossKind::kHuber, LossKind::kCauchy}) {
+      ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+      spec.solver.loss = loss;
+      spec.solver.loss_scale = scale;
+      const SolveResult result = FitPotential(
+          spec, train, ProjectionMode::kKnown, PotentialFitOptions());
+      const double nupe = TestNupe(result, test);
+      EXPECT_LT(nupe, 0.1) << ToString(loss) << " " << scale << "\n"
+                           << result.report;
+      if (!result.converged) {
+        EXPECT_NE(result.report.find("WARNING"), std::string::npos);
+      }
+    }
+  }
+}
+
 struct AccuracyCase {
   const char* name;
   testing::PotentialFunction potential;

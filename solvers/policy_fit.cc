@@ -1,0 +1,439 @@
+#include "solvers/policy_fit.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "base/error.h"
+#include "models/kmeans.h"
+#include "models/local_linear_policy.h"
+#include "models/rbf_policy.h"
+#include "problems/linear_rows.h"
+#include "solvers/ceres_linear_fit.h"
+#include "solvers/hyperparameter_search.h"
+#include "solvers/linear_fit_report.h"
+#include "solvers/linear_least_squares.h"
+
+namespace nullspace {
+namespace {
+
+// Width candidates, as multiples of the mean nearest-centre distance:
+// 2^(i/2), i = −4…10. Wider than the potential's grid: a normalised RBF
+// policy reproduces smooth (e.g. linear) fields only with σ well above the
+// centre spacing, a local linear blend wants narrow fields.
+const std::vector<double> kWidthFactors = {
+    0.25, 0.3536, 0.5, 0.7071,  1.0,  1.4142,  2.0, 2.8284,
+    4.0,  5.6569, 8.0, 11.3137, 16.0, 22.6274, 32.0};
+// Ridge candidates, as multiples of tr(BᵀB)/(P·R) (the shared convention).
+const std::vector<double> kRidgeFactors = {1e-2, 1e-4,  1e-6,
+                                           1e-8, 1e-10, 1e-12};
+
+std::string Format(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+// Every line of `text` indented by two spaces.
+std::string Indent(const std::string& text) {
+  std::istringstream lines(text);
+  std::string out;
+  for (std::string line; std::getline(lines, line);) out += "  " + line + "\n";
+  return out;
+}
+
+// PolicyResiduals as LinearRows for a model that is linear in θ with
+// per-sample features f_n (F values): the rows of sample n are
+// √s_n kron(f_n, r_j) with targets √s_n y_j, s_n an optional weight.
+// Holds `residuals` by pointer: it must outlive the rows.
+class PolicyRows : public LinearRows {
+ public:
+  // `samples` selects samples of `residuals` (empty: all); `weights`, when
+  // not empty, has one entry per sample of `residuals`.
+  PolicyRows(const PolicyResiduals* residuals, RowMatrix features,
+             VectorXd weights = VectorXd(), std::vector<int64_t> samples = {})
+      : r_(residuals),
+        features_(std::move(features)),
+        weights_(std::move(weights)),
+        samples_(std::move(samples)) {
+    CHECK_EQ(features_.rows(), r_->size());
+    if (samples_.empty()) {
+      samples_.resize(static_cast<size_t>(r_->size()));
+      std::iota(samples_.begin(), samples_.end(), int64_t{0});
+    }
+    for (int64_t n : samples_) {
+      max_rows_ = std::max<int>(max_rows_, static_cast<int>(r_->RowCount(n)));
+    }
+  }
+
+  int num_parameters() const override {
+    return static_cast<int>(features_.cols()) * r_->dim;
+  }
+  int64_t num_samples() const override {
+    return static_cast<int64_t>(samples_.size());
+  }
+  int max_rows() const override { return max_rows_; }
+  int NumRows(int64_t n) const override {
+    return static_cast<int>(r_->RowCount(samples_[n]));
+  }
+  void Rows(int64_t n, double* jacobian, double* target) const override {
+    const int64_t s = samples_[n];
+    const double scale = weights_.size() > 0 ? std::sqrt(weights_(s)) : 1.0;
+    const int dim = r_->dim;
+    const Eigen::Index f_count = features_.cols();
+    const int p = num_parameters();
+    int row = 0;
+    for (int64_t j = r_->begin[s]; j < r_->begin[s + 1]; ++j, ++row) {
+      double* out = jacobian + static_cast<ptrdiff_t>(row) * p;
+      for (Eigen::Index k = 0; k < f_count; ++k) {
+        const double fk = scale * features_(s, k);
+        for (int d = 0; d < dim; ++d) out[k * dim + d] = fk * r_->rows(j, d);
+      }
+      target[row] = scale * r_->targets(j);
+    }
+  }
+
+  const std::vector<int64_t>& samples() const { return samples_; }
+
+ private:
+  const PolicyResiduals* r_;
+  RowMatrix features_;
+  VectorXd weights_;
+  std::vector<int64_t> samples_;
+  int max_rows_ = 0;
+};
+
+RowMatrix RbfFeatures(const PolicyResiduals& r, const RowMatrix& centres,
+                      double width, bool normalised) {
+  const RbfPolicy probe(GaussianRbf(centres, width),
+                        RowMatrix::Zero(centres.rows(), r.dim), normalised);
+  RowMatrix features(r.size(), centres.rows());
+  for (int64_t n = 0; n < r.size(); ++n) {
+    probe.Features(r.x.row(n).data(), features.row(n).data());
+  }
+  return features;
+}
+
+// The local fits of one width: for field k, features [x − c_k; 1] and
+// weights w_k(x_n), over the samples the field sees (w > 1e-12).
+std::vector<std::unique_ptr<PolicyRows>> LocalRows(const PolicyResiduals& r,
+                                                   const RowMatrix& centres,
+                                                   double width) {
+  std::vector<std::unique_ptr<PolicyRows>> out;
+  const int dim = r.dim;
+  const double scale = -0.5 / (width * width);
+  for (Eigen::Index c = 0; c < centres.rows(); ++c) {
+    RowMatrix local(r.size(), dim + 1);
+    local.leftCols(dim) = r.x.rowwise() - centres.row(c);
+    local.col(dim).setOnes();
+    const VectorXd w =
+        (scale * local.leftCols(dim).rowwise().squaredNorm()).array().exp();
+    std::vector<int64_t> seen;
+    for (int64_t n = 0; n < r.size(); ++n) {
+      if (w(n) > 1e-12) seen.push_back(n);
+    }
+    if (seen.empty()) {
+      out.push_back(nullptr);  // no data in this field
+      continue;
+    }
+    out.push_back(
+        std::make_unique<PolicyRows>(&r, std::move(local), w, std::move(seen)));
+  }
+  return out;
+}
+
+std::shared_ptr<LocalLinearPolicy> LocalModel(
+    const std::vector<VectorXd>& thetas, const RowMatrix& centres, double width,
+    int dim) {
+  RowMatrix w(centres.rows() * (dim + 1), dim);
+  for (Eigen::Index c = 0; c < centres.rows(); ++c) {
+    w.middleRows(c * (dim + 1), dim + 1) =
+        Eigen::Map<const RowMatrix>(thetas[c].data(), dim + 1, dim);
+  }
+  return std::make_shared<LocalLinearPolicy>(centres, width, std::move(w));
+}
+
+// Σ‖R_n a(x_n) − y_n‖² and Σ‖y_n‖² over the samples with mask[n] == want.
+void MaskedError(const PolicyModel& model, const PolicyResiduals& r,
+                 const std::vector<char>& mask, char want, double* squared,
+                 double* target) {
+  *squared = 0.0;
+  *target = 0.0;
+  VectorXd a(r.dim);
+  for (int64_t n = 0; n < r.size(); ++n) {
+    if (!mask.empty() && mask[n] != want) continue;
+    model.Evaluate(r.x.row(n).data(), a.data());
+    const Eigen::Index count = r.RowCount(n);
+    const auto y = r.targets.segment(r.begin[n], count);
+    *squared += (r.rows.middleRows(r.begin[n], count) * a - y).squaredNorm();
+    *target += y.squaredNorm();
+  }
+}
+
+// The local linear fit: search (held-out, blended prediction), then the
+// final per-field fits.
+void FitLocalLinear(const PolicyResiduals& r, const PolicyFitOptions& options,
+                    const RowMatrix& centres, PolicyFit* fit,
+                    std::string* details) {
+  const int dim = r.dim;
+  const int p = (dim + 1) * dim;
+  std::vector<double> widths;
+  if (options.width) {
+    widths.push_back(*options.width);
+  } else {
+    for (double f : kWidthFactors) widths.push_back(f * fit->length_scale);
+  }
+  const std::vector<double> ridges =
+      options.regularization ? std::vector<double>{*options.regularization}
+                             : kRidgeFactors;
+  const bool search = widths.size() > 1 || ridges.size() > 1;
+  const std::vector<char> mask =
+      HeldOutMask(r.size(), options.validation_fraction, options.seed);
+  const bool can_validate =
+      search && std::find(mask.begin(), mask.end(), 1) != mask.end();
+
+  // Mean diagonal per row over the fields' training systems.
+  auto scale_of = [&](const std::vector<NormalEquations>& systems) {
+    double sum = 0.0;
+    int count = 0;
+    for (const NormalEquations& e : systems) {
+      if (e.rows == 0) continue;
+      sum += e.lhs.trace() / (static_cast<double>(p) * e.rows);
+      ++count;
+    }
+    return count > 0 ? sum / count : 1.0;
+  };
+  auto solve_all = [&](const std::vector<NormalEquations>& systems,
+                       double ridge) {
+    std::vector<VectorXd> thetas;
+    for (const NormalEquations& e : systems) {
+      RidgeSolution s;
+      if (e.rows > 0) s = SolveRidge(e, ridge);
+      thetas.push_back(s.ok ? s.w : VectorXd(VectorXd::Zero(p)));
+    }
+    return thetas;
+  };
+
+  double best_width = options.width ? *options.width : fit->length_scale;
+  double best_factor = ridges[ridges.size() / 2];
+  if (can_validate) {
+    double best_error = std::numeric_limits<double>::infinity();
+    for (double width : widths) {
+      const auto rows = LocalRows(r, centres, width);
+      std::vector<NormalEquations> train;
+      for (const auto& field : rows) {
+        train.emplace_back(p);
+        if (!field) continue;
+        std::vector<char> field_mask;
+        for (int64_t n : field->samples()) field_mask.push_back(mask[n]);
+        NormalEquations held(p);
+        AccumulateNormalEquations(*field, field_mask, options.solver.threads,
+                                  &train.back(), &held);
+      }
+      const double scale = scale_of(train);
+      for (double ridge : ridges) {
+        const double lambda = options.regularization ? ridge : ridge * scale;
+        const auto model =
+            LocalModel(solve_all(train, lambda), centres, width, dim);
+        double squared = 0.0, target = 0.0;
+        MaskedError(*model, r, mask, 1, &squared, &target);
+        const double error = squared / (target > 0.0 ? target : 1.0);
+        if (std::isfinite(error) && error < best_error * (1.0 - 1e-9)) {
+          best_error = error;
+          best_width = width;
+          best_factor = ridge;
+        }
+      }
+    }
+    fit->validated = true;
+    fit->validation_error = best_error;
+  }
+
+  // Final fits on all samples.
+  const auto rows = LocalRows(r, centres, best_width);
+  std::vector<NormalEquations> all;
+  for (const auto& field : rows) {
+    all.emplace_back(p);
+    if (field) {
+      NormalEquations unused(p);
+      AccumulateNormalEquations(*field, {}, options.solver.threads, &all.back(),
+                                &unused);
+    }
+  }
+  const double lambda =
+      options.regularization ? best_factor : best_factor * scale_of(all);
+  std::vector<VectorXd> thetas = solve_all(all, lambda);
+  if (options.solver.loss != LossKind::kNone) {
+    int stopped = 0;
+    for (size_t c = 0; c < rows.size(); ++c) {
+      if (!rows[c]) continue;
+      const CeresLinearFit robust =
+          FitLinearRowsWithCeres(*rows[c], lambda, options.solver, thetas[c]);
+      if (robust.w.allFinite()) thetas[c] = robust.w;
+      if (!robust.converged) ++stopped;
+    }
+    fit->converged = stopped == 0;
+    *details +=
+        "  robust loss " + std::string(ToString(options.solver.loss)) +
+        " per local model (Ceres): " + std::to_string(rows.size() - stopped) +
+        " of " + std::to_string(rows.size()) + " converged\n";
+  }
+  fit->width = best_width;
+  fit->regularization = lambda;
+  fit->width_auto = !options.width.has_value();
+  fit->regularization_auto = !options.regularization.has_value();
+  fit->model = LocalModel(thetas, centres, best_width, dim);
+  if (fit->validated) {
+    *details += "  held-out validation (blended prediction): " +
+                std::to_string(std::count(mask.begin(), mask.end(), 1)) +
+                " held-out samples, " + std::to_string(widths.size()) +
+                " widths × " + std::to_string(ridges.size()) +
+                " ridge weights, best relative error " +
+                Format("%.4e", fit->validation_error) + "\n";
+  } else if (search) {
+    *details += "  held-out validation: too few samples, defaults used\n";
+  }
+}
+
+int AutoLocalModels(const PolicyResiduals& r) {
+  const int64_t k = r.size() / (2 * r.dim * (static_cast<int64_t>(r.dim) + 1));
+  return static_cast<int>(std::clamp<int64_t>(k, 1, 100));
+}
+
+}  // namespace
+
+PolicyFitOptions PolicyFitOptionsFromSpec(const ProblemSpec& spec) {
+  PolicyFitOptions o;
+  o.type = spec.model.type;
+  o.centres = spec.model.centres;
+  o.width = spec.model.width;
+  o.regularization = spec.model.regularization;
+  o.solver = spec.solver;
+  o.seed = spec.seed;
+  return o;
+}
+
+nlohmann::json PolicyFit::Hyperparameters() const {
+  nlohmann::json h = {
+      {"type", ToString(type)},
+      {"centres", centres},
+      {"width", width},
+      {"regularization", regularization},
+      {"centres_auto", centres_auto},
+      {"width_auto", width_auto},
+      {"regularization_auto", regularization_auto},
+      {"length_scale", length_scale},
+      {"loss", ToString(loss)},
+  };
+  if (type == ModelType::kRbf) h["normalised"] = normalised;
+  if (validated) h["validation_error"] = validation_error;
+  return h;
+}
+
+double ResidualRms(const PolicyModel& model, const PolicyResiduals& r) {
+  double squared = 0.0, target = 0.0;
+  MaskedError(model, r, {}, 0, &squared, &target);
+  return r.rows.rows() > 0
+             ? std::sqrt(squared / static_cast<double>(r.rows.rows()))
+             : 0.0;
+}
+
+PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
+  if (r.size() == 0 || r.rows.rows() == 0) {
+    ThrowInputError(
+        r.path, "no samples to fit the policy to" +
+                    (r.left_out > 0 ? " (all " + std::to_string(r.left_out) +
+                                          " have u = 0 or no information)"
+                                    : std::string()));
+  }
+  PolicyFit fit;
+  fit.type = options.type;
+  fit.normalised = options.normalised;
+  fit.loss = options.solver.loss;
+  fit.samples = r.size();
+  fit.rows = r.rows.rows();
+  fit.left_out = r.left_out;
+  const int dim = r.dim;
+
+  fit.centres_auto = !options.centres.has_value();
+  const int asked = options.centres ? *options.centres
+                    : options.type == ModelType::kRbf
+                        ? AutoCentreCount(r.rows.rows() / dim, dim)
+                        : AutoLocalModels(r);
+  KMeansOptions kmeans;
+  kmeans.seed = options.seed;
+  const RowMatrix centres = KMeansCentres(r.x, asked, kmeans);
+  fit.centres = static_cast<int>(centres.rows());
+  fit.length_scale = MeanNearestCentreDistance(centres, r.x);
+
+  std::string details;
+  if (options.type == ModelType::kRbf) {
+    HyperparameterSearchOptions search;
+    search.width_factors = kWidthFactors;
+    search.ridge_factors = kRidgeFactors;
+    search.validation_fraction = options.validation_fraction;
+    search.seed = options.seed;
+    search.threads = options.solver.threads;
+    const HyperparameterChoice choice = SearchHyperparameters(
+        [&](double width) -> std::unique_ptr<LinearRows> {
+          return std::make_unique<PolicyRows>(
+              &r, RbfFeatures(r, centres, width, options.normalised));
+        },
+        fit.length_scale, options.width, options.regularization, search,
+        r.path);
+    const PolicyRows rows(
+        &r, RbfFeatures(r, centres, choice.width, options.normalised));
+    const FinalLinearFit final_fit =
+        FitLinearRowsFinal(rows, choice.ridge, options.solver, r.path);
+    fit.width = choice.width;
+    fit.regularization = choice.ridge;
+    fit.width_auto = choice.width_searched;
+    fit.regularization_auto = choice.ridge_searched;
+    fit.validated = choice.validated;
+    fit.validation_error = choice.validation_error;
+    fit.converged = final_fit.converged;
+    fit.training = final_fit.training;
+    fit.model = std::make_shared<RbfPolicy>(
+        GaussianRbf(centres, choice.width),
+        RowMatrix(Eigen::Map<const RowMatrix>(final_fit.w.data(),
+                                              centres.rows(), dim)),
+        options.normalised);
+    details = Indent(choice.Describe()) + Indent(final_fit.report);
+  } else {
+    FitLocalLinear(r, options, centres, &fit, &details);
+  }
+  fit.training_rms = ResidualRms(*fit.model, r);
+  fit.training["training_rms"] = fit.training_rms;
+
+  std::ostringstream out;
+  out << "policy fit: " << fit.model->type() << " (" << r.kind << " residual), "
+      << fit.samples << " samples, " << fit.rows << " residual rows";
+  if (r.left_out > 0) out << ", " << r.left_out << " left out";
+  out << "\n  centres: " << fit.centres
+      << (fit.centres_auto ? " (auto, k-means++)" : " (k-means++)");
+  if (fit.centres < asked) {
+    out << " (only " << fit.centres << " distinct states)";
+  }
+  out << ", length scale " << Format("%.4g", fit.length_scale) << "\n";
+  if (options.type != ModelType::kRbf) {  // the RBF search describes itself
+    out << "  width: " << Format("%.4g", fit.width)
+        << (fit.width_auto
+                ? " (auto, " + Format("%.3g", fit.width / fit.length_scale) +
+                      " × length scale)"
+                : " (given)")
+        << ", regularization: " << Format("%.4g", fit.regularization)
+        << (fit.regularization_auto ? " (auto)" : " (given)") << "\n";
+  }
+  out << details;
+  out << "  training RMS residual: " << Format("%.4g", fit.training_rms)
+      << "\n";
+  fit.report = out.str();
+  return fit;
+}
+
+}  // namespace nullspace
