@@ -14,6 +14,7 @@
 #include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
+#include "solvers/solver_path.h"
 
 namespace nullspace {
 
@@ -84,6 +85,10 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
+  // Bounded by rows per weight (solvers/solver_path.h, issue 6).
+  search.max_samples =
+      SearchSampleBudget(search.max_samples, known ? data.dim : 1,
+                         static_cast<int>(centres.centres.rows()));
   if (search.groups.empty() && data.has_traj()) {
     // Hold out whole trajectories.
     if (known) {
@@ -140,11 +145,19 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
 
   const auto fit_start = std::chrono::steady_clock::now();
   const GaussianRbf basis(centres.centres, choice.width);
-  const std::unique_ptr<LinearRows> rows = make_rows(&basis);
-  const FinalLinearFit fit = FitLinearRowsFinal(
-      *rows,
-      choice.ridge_searched ? choice.ridge * robust_ridge_factor : choice.ridge,
-      spec.solver, data.path, options.ceres_from_zero);
+  // The path (normal equations, Ceres sparse or dense) is chosen by size,
+  // sparsity and loss (solvers/solver_path.h).
+  const double final_ridge =
+      choice.ridge_searched ? choice.ridge * robust_ridge_factor : choice.ridge;
+  FinalLinearFit fit;
+  if (options.ceres_from_zero) {
+    const std::unique_ptr<LinearRows> rows = make_rows(&basis);
+    fit = FitLinearRowsFinal(*rows, final_ridge, spec.solver, data.path,
+                             options.ceres_from_zero);
+  } else {
+    fit = FitPotentialWeights(basis, data, known, samples, final_ridge,
+                              spec.solver, data.path);
+  }
   report += fit.report;
 
   const auto fit_end = std::chrono::steady_clock::now();
