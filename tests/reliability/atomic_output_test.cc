@@ -63,11 +63,11 @@ void WriteTrainingData(const std::string& path, int samples) {
 
 TEST(AtomicOutput, KilledSolveLeavesTheOldModel) {
   const std::string dir = FreshDir("killed_solve");
-  WriteTrainingData(dir + "/train.csv", 60000);
+  WriteTrainingData(dir + "/train.csv", 5000);
   testing::WriteTempFile(
       "killed_solve/problem.yaml",
       "data: train.csv\nmethod: potential\nprojection: known\n"
-      "model:\n  centres: 400\n  width: 0.3\n  regularization: 1e-6\n"
+      "model:\n  centres: 50\n  width: 0.3\n  regularization: 1e-6\n"
       "output: model.json\n");
   const std::string model = dir + "/model.json";
   WriteSmallModel(model, 2);
@@ -78,7 +78,7 @@ TEST(AtomicOutput, KilledSolveLeavesTheOldModel) {
   // Kill at growing delays until one run finishes by itself.
   int kills = 0;
   bool finished = false;
-  for (double delay = 0.01; delay < 30.0 && !finished; delay *= 1.7) {
+  for (double delay = 0.005; delay < 60.0 && !finished; delay *= 1.5) {
     const pid_t child = fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
@@ -119,6 +119,7 @@ TEST(AtomicOutput, KilledSolveLeavesTheOldModel) {
     EXPECT_EQ(ReadModelFile(model).dim(), 2);
     finished = true;
   }
+  RecordProperty("kills", kills);
   EXPECT_TRUE(finished);
   EXPECT_GE(kills, 1) << "the solve finished before the first kill";
 }

@@ -124,7 +124,10 @@ SolveRun Solve(const std::string& name, const std::string& method,
   testing::WriteTempFile(name + "_" + method + "/train.csv", csv);
   testing::WriteTempFile(name + "_" + method + "/problem.yaml",
                          "data: train.csv\nmethod: " + method +
-                             "\noutput: model.json\nsolver:\n  threads: 1\n" +
+                             "\noutput: model.json\n" +
+                             (extra.find("solver:") == std::string::npos
+                                  ? "solver:\n  threads: 1\n"
+                                  : "") +
                              extra);
   run.result = RunApp("solve '" + run.problem + "'");
   return run;
@@ -272,6 +275,32 @@ TEST(EdgeCase, Table) {
     }
   }
   if (ran == 0) GTEST_SKIP() << "no method available in this build";
+}
+
+// DISABLED: a silent wrong answer, not in files this suite's author owns.
+// `solver.loss: huber` with `loss_scale: 1e-300` (accepted: any value > 0)
+// makes every robust gradient ~1e-300, Ceres stops at once on its gradient
+// tolerance ("CONVERGENCE after 1 iterations") and `solve` exits 0 with a
+// model whose a(0.3, 0.3) ≈ (−2e-12, −2e-12) instead of ≈ (−0.3, −0.3).
+// Scales down to 1e-12 still fit; 1e-14 already gives (−0.04, −0.05).
+// The fix belongs in the Ceres options (gradient tolerance relative to the
+// loss scale) or as a lower bound on loss_scale in the problem file.
+TEST(EdgeCase, DISABLED_TinyLossScaleStillFits) {
+  for (const char* method : {"potential", "integrate", "policy"}) {
+    SCOPED_TRACE(method);
+    const SolveRun run = Solve("tiny_loss_scale", method, DemoCsv(Demo()),
+                               "solver:\n  loss: huber\n  loss_scale: 1e-300\n"
+                               "  threads: 1\n");
+    if (run.result.err.find("is not available yet") != std::string::npos) {
+      continue;
+    }
+    if (run.result.status != 0) {
+      EXPECT_TRUE(FailsCleanly(run.result, run.dir));
+      continue;
+    }
+    const std::vector<double> a = ExpectFiniteModel(run, {0.3, 0.3});
+    for (const double v : a) EXPECT_NEAR(v, -0.3, 0.1);
+  }
 }
 
 TEST(EdgeCase, AllActionsZeroIsAnError) {
