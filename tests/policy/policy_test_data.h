@@ -1,0 +1,26 @@
+// Data for the policy tests: random orthogonal null-space projections (the
+// CCL toy comes from datasets/presets.h).
+#ifndef NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_
+#define NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+#include <random>
+
+#include "base/matrix.h"
+
+namespace nullspace::testing {
+
+// N = I − A⁺A for a random k×D constraint A (orthogonal projection).
+inline MatrixXd RandomProjection(int dim, int rank, std::mt19937& rng) {
+  std::normal_distribution<double> normal;
+  MatrixXd a(rank, dim);
+  for (int i = 0; i < rank; ++i)
+    for (int j = 0; j < dim; ++j) a(i, j) = normal(rng);
+  const MatrixXd pinv = a.completeOrthogonalDecomposition().pseudoInverse();
+  return MatrixXd::Identity(dim, dim) - pinv * a;
+}
+
+}  // namespace nullspace::testing
+
+#endif  // NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_
