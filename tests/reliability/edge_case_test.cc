@@ -3,19 +3,19 @@
 // naming the file, no signal) or with a documented degenerate answer whose
 // model reads back and predicts finite values.
 //
-// | case                               | behaviour                          |
-// |------------------------------------|------------------------------------|
-// | D = 1                              | solves; a(x) ≈ truth               |
-// | a single sample                    | see SingleSample                   |
-// | a single trajectory (integrate)    | solves                             |
-// | all samples at one state           | see OneState                       |
-// | all actions zero                   | error: "every action u is zero"    |
-// | N = 0 everywhere (known)           | error: "every projection N is zero"|
-// | width 1e-300 / 1e300               | error from the problem file        |
-// | tiny / huge width accepted         | finite model or error, never NaN   |
-// | model dimension ≠ data dimension   | error naming the data file         |
-// | fewer samples than parameters      | see FewerSamplesThanParameters     |
-#include <gtest/gtest.h>
+// | case                          | potential | integrate | policy | euclid |
+// |-------------------------------|-----------|-----------|--------|--------|
+// | D = 1                         | a ≈ truth | a ≈ truth | ≈      | ≈      |
+// | a single sample               | error (singular) | error (no step) | solves | solves |
+// | a single trajectory           | solves    | solves    | solves | solves |
+// | all samples at one state      | a exact there | error (no motion) | exact | exact |
+// | all actions zero              | error "every action u is zero" (all)      |
+// | N = 0 everywhere (known)      | error "every projection N is zero"        |
+// | width 1e-300 / 1e300, 0, nan  | error from the problem file (all)         |
+// | width 1e-100 / 1e100          | error (singular) | error | best constant policy | same |
+// | model dimension ≠ data's      | error naming the data file (predict, evaluate) |
+// | fewer samples than parameters | solves (ridge) for every method           |
+// | loss_scale 1e-300 (DISABLED)  | exit 0 with a ≈ 0 model: a silent wrong answer |
 
 #include <cmath>
 #include <random>
@@ -219,8 +219,10 @@ std::vector<EdgeCaseRow> EdgeCaseRows() {
       // search finds every candidate singular.
       {"single", "potential", Single(), "", Expect::kError},
       {"single", "integrate", Single(), "", Expect::kError},
-      {"single", "policy", Single(), "", Expect::kEither},
-      {"single", "euclid", Single(), "", Expect::kEither},
+      // The policy fit's ridge makes one observation a (nearly constant)
+      // policy that reproduces it.
+      {"single", "policy", Single(), "", Expect::kSolves},
+      {"single", "euclid", Single(), "", Expect::kSolves},
       {"one_trajectory", "potential", OneTrajectory(), "", Expect::kSolves},
       {"one_trajectory", "integrate", OneTrajectory(), "", Expect::kSolves},
       {"one_trajectory", "policy", OneTrajectory(), "", Expect::kSolves},
@@ -241,12 +243,15 @@ std::vector<EdgeCaseRow> EdgeCaseRows() {
       // every feature 1): singular, an error rather than NaN.
       {"tiny_width", "potential", Demo(), tiny, Expect::kError},
       {"tiny_width", "integrate", Demo(), tiny, Expect::kError},
-      {"tiny_width", "policy", Demo(), tiny, Expect::kEither},
-      {"tiny_width", "euclid", Demo(), tiny, Expect::kEither},
+      // The normalised RBF policy degenerates to the best constant policy
+      // (every ψ 0, or every ψ 1), and the report shows the poor fit
+      // (relative squared residual ≈ 0.9).
+      {"tiny_width", "policy", Demo(), tiny, Expect::kSolves},
+      {"tiny_width", "euclid", Demo(), tiny, Expect::kSolves},
       {"huge_width", "potential", Demo(), huge, Expect::kError},
       {"huge_width", "integrate", Demo(), huge, Expect::kError},
-      {"huge_width", "policy", Demo(), huge, Expect::kEither},
-      {"huge_width", "euclid", Demo(), huge, Expect::kEither},
+      {"huge_width", "policy", Demo(), huge, Expect::kSolves},
+      {"huge_width", "euclid", Demo(), huge, Expect::kSolves},
   };
 }
 
@@ -281,12 +286,13 @@ TEST(EdgeCase, Table) {
 // `solver.loss: huber` with `loss_scale: 1e-300` (accepted: any value > 0)
 // makes every robust gradient ~1e-300, Ceres stops at once on its gradient
 // tolerance ("CONVERGENCE after 1 iterations") and `solve` exits 0 with a
-// model whose a(0.3, 0.3) ≈ (−2e-12, −2e-12) instead of ≈ (−0.3, −0.3).
+// model whose a(0.3, 0.3) ≈ (−2e-12, −2e-12) instead of ≈ (−0.3, −0.3)
+// (potential, integrate; policy and euclid give ≈ −7e-11).
 // Scales down to 1e-12 still fit; 1e-14 already gives (−0.04, −0.05).
 // The fix belongs in the Ceres options (gradient tolerance relative to the
 // loss scale) or as a lower bound on loss_scale in the problem file.
 TEST(EdgeCase, DISABLED_TinyLossScaleStillFits) {
-  for (const char* method : {"potential", "integrate", "policy"}) {
+  for (const char* method : kMethods) {
     SCOPED_TRACE(method);
     const SolveRun run = Solve("tiny_loss_scale", method, DemoCsv(Demo()),
                                "solver:\n  loss: huber\n  loss_scale: 1e-300\n"
