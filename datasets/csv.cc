@@ -1,5 +1,7 @@
 #include "datasets/csv.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -109,6 +111,10 @@ void AppendCsvNumber(double value, std::string* out) {
 }
 
 CsvReader::CsvReader(const std::string& path) : path_(path) {
+  struct stat info;
+  if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+    ThrowInputError(path, "is a directory, not a file");
+  }
   file_ = std::fopen(path.c_str(), "rb");
   if (file_ == nullptr) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
