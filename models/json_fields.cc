@@ -108,6 +108,10 @@ VectorXd JsonVector(const nlohmann::json& object, const std::string& key,
   return out;
 }
 
+nlohmann::json FiniteOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
+
 nlohmann::json MatrixToJson(const RowMatrix& m) {
   nlohmann::json rows = nlohmann::json::array();
   for (int64_t r = 0; r < m.rows(); ++r) {

@@ -29,6 +29,10 @@ VectorXd JsonVector(const nlohmann::json& object, const std::string& key,
                     int64_t size, const std::string& path);
 
 nlohmann::json MatrixToJson(const RowMatrix& m);
+// A diagnostic number for a model file's "training": the value, or null when
+// it is not finite (e.g. a cost that overflowed), so that the model file
+// stays valid JSON with finite numbers.
+nlohmann::json FiniteOrNull(double value);
 nlohmann::json VectorToJson(const VectorXd& v);
 
 }  // namespace nullspace

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "base/error.h"
+#include "models/json_fields.h"
 #include "models/rbf_potential.h"
 #include "problems/ridge_cost.h"
 #include "problems/trajectory_potential.h"
@@ -209,8 +210,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     training["termination"] =
         ceres::TerminationTypeToString(summary.termination_type);
     training["iterations"] = static_cast<int>(summary.iterations.size()) - 1;
-    training["initial_cost"] = summary.initial_cost;
-    training["final_cost"] = summary.final_cost;
+    training["initial_cost"] = FiniteOrNull(summary.initial_cost);
+    training["final_cost"] = FiniteOrNull(summary.final_cost);
     training["seconds"] = summary.total_time_in_seconds;
     if (spec.solver.loss == LossKind::kNone && least_squares.ok &&
         w.allFinite()) {

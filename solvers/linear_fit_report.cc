@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "base/error.h"
+#include "models/json_fields.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/ceres_options.h"
 #include "solvers/linear_least_squares.h"
@@ -69,8 +70,8 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
         ceres::TerminationTypeToString(ceres_fit.summary.termination_type);
     fit.training["iterations"] =
         static_cast<int>(ceres_fit.summary.iterations.size()) - 1;
-    fit.training["initial_cost"] = ceres_fit.summary.initial_cost;
-    fit.training["final_cost"] = ceres_fit.summary.final_cost;
+    fit.training["initial_cost"] = FiniteOrNull(ceres_fit.summary.initial_cost);
+    fit.training["final_cost"] = FiniteOrNull(ceres_fit.summary.final_cost);
     fit.training["seconds"] = ceres_fit.summary.total_time_in_seconds;
     if (solver.loss == LossKind::kNone && least_squares.ok &&
         fit.w.allFinite()) {

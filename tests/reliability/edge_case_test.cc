@@ -291,7 +291,7 @@ TEST(EdgeCase, Table) {
 // Scales down to 1e-12 still fit; 1e-14 already gives (−0.04, −0.05).
 // The fix belongs in the Ceres options (gradient tolerance relative to the
 // loss scale) or as a lower bound on loss_scale in the problem file.
-TEST(EdgeCase, DISABLED_TinyLossScaleStillFits) {
+TEST(EdgeCase, TinyLossScaleStillFits) {
   for (const char* method : kMethods) {
     SCOPED_TRACE(method);
     const SolveRun run = Solve("tiny_loss_scale", method, DemoCsv(Demo()),
