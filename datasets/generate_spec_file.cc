@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "base/yaml_reader.h"
 #include "datasets/planar_arm.h"
 #include "datasets/presets.h"
 #include "datasets/task_constraint.h"
@@ -19,25 +20,15 @@
 namespace nullspace {
 namespace {
 
-using Handlers = std::map<std::string, std::function<void(const YAML::Node&)>>;
+using Handlers = YamlReader::Handlers;
 
 // Reads YAML nodes with errors that name "file:line:column" and the key.
-class Reader {
+class Reader : public YamlReader {
  public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& message) const {
-    const YAML::Mark mark = node.Mark();
-    ThrowInputError(path_, mark.line >= 0 ? mark.line + 1 : 0,
-                    mark.column >= 0 ? mark.column + 1 : 0,
-                    "'" + key + "' " + message);
-  }
-
-  std::string Scalar(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(node, key, "must be a single value");
-    return node.Scalar();
-  }
+  explicit Reader(std::string path)
+      : YamlReader(std::move(path),
+                   "a generate spec must be a mapping of keys "
+                   "(policy:, constraints:, …)") {}
 
   double Number(const YAML::Node& node, const std::string& key) const {
     const std::string text = Scalar(node, key);
@@ -144,52 +135,7 @@ class Reader {
     for (const auto& item : node) names.push_back(Scalar(item, key));
     return names;
   }
-
-  // Calls handlers[key] for every key of the mapping; unknown or repeated
-  // keys are errors.
-  void ForEachKey(const YAML::Node& node, const std::string& section,
-                  const Handlers& handlers) const {
-    if (!node.IsMap()) {
-      if (section.empty()) {
-        ThrowInputError(path_,
-                        "a generate spec must be a mapping of keys "
-                        "(policy:, constraints:, …)");
-      }
-      Fail(node, section, "must be a mapping of keys");
-    }
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) {
-        Fail(entry.first, section.empty() ? "<key>" : section,
-             "has a key that is not a plain name");
-      }
-      const std::string key = entry.first.Scalar();
-      const std::string full = section.empty() ? key : section + "." + key;
-      const auto handler = handlers.find(key);
-      if (handler == handlers.end()) {
-        std::string known;
-        for (const auto& h : handlers) {
-          known += (known.empty() ? "" : ", ") + h.first;
-        }
-        Fail(entry.first, full,
-             "is not a known key (known here: " + known + ")");
-      }
-      if (!seen.insert(key).second) Fail(entry.first, full, "appears twice");
-      if (entry.second.IsNull()) Fail(entry.first, full, "has no value");
-      handler->second(entry.second);
-    }
-  }
-
- private:
-  std::string path_;
 };
-
-std::string Resolve(const std::string& spec_path, const std::string& path) {
-  if (path.empty() || path.front() == '/') return path;
-  const size_t slash = spec_path.rfind('/');
-  if (slash == std::string::npos) return path;
-  return spec_path.substr(0, slash + 1) + path;
-}
 
 // Rethrows an InputError from a check as "file:line:column: 'key' message".
 template <typename F>
@@ -261,7 +207,7 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
         [&](const YAML::Node& n) { spec.rmrc.seed = in.Unsigned(n, "seed"); }},
        {"output",
         [&](const YAML::Node& n) {
-          *output = Resolve(path, in.Scalar(n, "output"));
+          *output = ResolveRelativeTo(path, in.Scalar(n, "output"));
           if (output->empty()) in.Fail(n, "output", "must name a file");
         }},
        {"trajectories",

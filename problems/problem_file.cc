@@ -12,6 +12,7 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "base/yaml_reader.h"
 
 namespace nullspace {
 namespace {
@@ -76,22 +77,12 @@ std::string Choices(const EnumName<Enum> (&table)[N]) {
 }
 
 // Reads one YAML node with error messages that name the key and place.
-class Reader {
+class Reader : public YamlReader {
  public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& message) const {
-    const YAML::Mark mark = node.Mark();
-    ThrowInputError(path_, mark.line >= 0 ? mark.line + 1 : 0,
-                    mark.column >= 0 ? mark.column + 1 : 0,
-                    "'" + key + "' " + message);
-  }
-
-  std::string Scalar(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(node, key, "must be a single value");
-    return node.Scalar();
-  }
+  explicit Reader(std::string path)
+      : YamlReader(std::move(path),
+                   "a problem file must be a mapping of keys "
+                   "(data:, method:, …)") {}
 
   bool IsAuto(const YAML::Node& node) const {
     return node.IsScalar() && node.Scalar() == "auto";
@@ -146,47 +137,6 @@ class Reader {
     }
     return value;
   }
-
-  // Calls `handlers[key]` for every key of the mapping `node`; unknown keys
-  // are errors.
-  void ForEachKey(
-      const YAML::Node& node, const std::string& section,
-      const std::map<std::string, std::function<void(const YAML::Node&)>>&
-          handlers) const {
-    if (!node.IsMap()) {
-      if (section.empty()) {
-        ThrowInputError(path_,
-                        "a problem file must be a mapping of keys "
-                        "(data:, method:, …)");
-      }
-      Fail(node, section, "must be a mapping of keys");
-    }
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) {
-        Fail(entry.first, section.empty() ? "<key>" : section,
-             "has a key that is not a plain name");
-      }
-      const std::string key = entry.first.Scalar();
-      const std::string full = section.empty() ? key : section + "." + key;
-      const auto handler = handlers.find(key);
-      if (handler == handlers.end()) {
-        std::string known;
-        for (const auto& h : handlers)
-          known += (known.empty() ? "" : ", ") + h.first;
-        Fail(entry.first, full,
-             "is not a known key (known here: " + known + ")");
-      }
-      if (!seen.insert(key).second) Fail(entry.first, full, "appears twice");
-      if (entry.second.IsNull()) Fail(entry.first, full, "has no value");
-      handler->second(entry.second);
-    }
-  }
-
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
 };
 
 // Deepest nesting accepted; a valid problem file needs 2 (model.width).
@@ -238,13 +188,6 @@ void CheckYamlNesting(const std::string& text, const std::string& path) {
     }
     start = stop + 1;
   }
-}
-
-std::string Resolve(const std::string& problem_path, const std::string& path) {
-  if (path.empty() || path.front() == '/') return path;
-  const size_t slash = problem_path.rfind('/');
-  if (slash == std::string::npos) return path;
-  return problem_path.substr(0, slash + 1) + path;
 }
 
 }  // namespace
@@ -411,9 +354,9 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
   if (!has_data) ThrowInputError(path, "the required key 'data' is missing");
   if (!has_method)
     ThrowInputError(path, "the required key 'method' is missing");
-  spec.data = Resolve(path, spec.data);
-  spec.reconstructed = Resolve(path, spec.reconstructed);
-  spec.output = Resolve(path, output);
+  spec.data = ResolveRelativeTo(path, spec.data);
+  spec.reconstructed = ResolveRelativeTo(path, spec.reconstructed);
+  spec.output = ResolveRelativeTo(path, output);
   return spec;
 }
 
