@@ -18,11 +18,7 @@ void GaussianRbf::Values(const double* x, double* values) const {
   const int d_count = dim();
   for (int k = 0; k < size(); ++k) {
     const double* c = centres_.row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < d_count; ++d) {
-      const double diff = x[d] - c[d];
-      squared += diff * diff;
-    }
+    const double squared = SquaredDistance(x, c, d_count);
     values[k] = std::exp(-0.5 * inverse_variance_ * squared);
   }
 }
@@ -32,11 +28,7 @@ void GaussianRbf::ValuesAndGradients(const double* x, double* values,
   const int d_count = dim();
   for (int k = 0; k < size(); ++k) {
     const double* c = centres_.row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < d_count; ++d) {
-      const double diff = x[d] - c[d];
-      squared += diff * diff;
-    }
+    const double squared = SquaredDistance(x, c, d_count);
     const double value = std::exp(-0.5 * inverse_variance_ * squared);
     values[k] = value;
     double* g = gradients + static_cast<ptrdiff_t>(k) * d_count;

@@ -10,6 +10,17 @@
 
 namespace nullspace {
 
+// ‖a − b‖² over `dim` entries (no allocation; used by every model's
+// evaluation loop).
+inline double SquaredDistance(const double* a, const double* b, int dim) {
+  double squared = 0.0;
+  for (int d = 0; d < dim; ++d) {
+    const double diff = a[d] - b[d];
+    squared += diff * diff;
+  }
+  return squared;
+}
+
 class GaussianRbf {
  public:
   GaussianRbf() = default;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "base/error.h"
+#include "models/gaussian_rbf.h"
 #include "models/json_fields.h"
 
 namespace nullspace {
@@ -27,8 +28,7 @@ void LocalLinearPolicy::Activations(const double* x,
   double nearest = std::numeric_limits<double>::infinity();
   for (int k = 0; k < size(); ++k) {
     const double* c = centres_.row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < dim; ++d) squared += (x[d] - c[d]) * (x[d] - c[d]);
+    const double squared = SquaredDistance(x, c, dim);
     activations[k] = squared;
     if (squared < nearest) nearest = squared;
   }
@@ -47,16 +47,14 @@ void LocalLinearPolicy::Evaluate(const double* x, double* a) const {
   double nearest = std::numeric_limits<double>::infinity();
   for (int k = 0; k < size(); ++k) {
     const double* c = centres_.row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < dim; ++d) squared += (x[d] - c[d]) * (x[d] - c[d]);
+    const double squared = SquaredDistance(x, c, dim);
     if (squared < nearest) nearest = squared;
   }
   const double scale = -0.5 / (width_ * width_);
   double sum = 0.0;
   for (int k = 0; k < size(); ++k) {
     const double* c = centres_.row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < dim; ++d) squared += (x[d] - c[d]) * (x[d] - c[d]);
+    const double squared = SquaredDistance(x, c, dim);
     if (!(squared < std::numeric_limits<double>::infinity())) continue;
     const double w = std::exp(scale * (squared - nearest));
     if (w == 0.0) continue;

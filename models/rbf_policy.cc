@@ -38,8 +38,7 @@ void RbfPolicy::Evaluate(const double* x, double* a) const {
   double sum = 0.0;
   for (int k = 0; k < basis_.size(); ++k) {
     const double* c = basis_.centres().row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < dim; ++d) squared += (x[d] - c[d]) * (x[d] - c[d]);
+    const double squared = SquaredDistance(x, c, dim);
     const double psi = std::exp(-0.5 * inverse_variance * squared);
     sum += psi;
     const double* w = weights_.row(k).data();

@@ -20,8 +20,7 @@ double RbfPotential::Potential(const double* x) const {
   double phi = 0.0;
   for (int k = 0; k < basis_.size(); ++k) {
     const double* c = basis_.centres().row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < dim; ++d) squared += (x[d] - c[d]) * (x[d] - c[d]);
+    const double squared = SquaredDistance(x, c, dim);
     phi += weights_(k) * std::exp(-0.5 * inverse_variance * squared);
   }
   return phi;
@@ -33,8 +32,7 @@ void RbfPotential::Evaluate(const double* x, double* a) const {
   for (int d = 0; d < dim; ++d) a[d] = 0.0;
   for (int k = 0; k < basis_.size(); ++k) {
     const double* c = basis_.centres().row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < dim; ++d) squared += (x[d] - c[d]) * (x[d] - c[d]);
+    const double squared = SquaredDistance(x, c, dim);
     const double scale =
         -weights_(k) * inverse_variance * std::exp(-0.5 * inverse_variance * squared);
     for (int d = 0; d < dim; ++d) a[d] += scale * (x[d] - c[d]);
@@ -48,8 +46,7 @@ void RbfPotential::Hessian(const double* x, double* hessian) const {
   for (int i = 0; i < dim * dim; ++i) hessian[i] = 0.0;
   for (int k = 0; k < basis_.size(); ++k) {
     const double* c = basis_.centres().row(k).data();
-    double squared = 0.0;
-    for (int d = 0; d < dim; ++d) squared += (x[d] - c[d]) * (x[d] - c[d]);
+    const double squared = SquaredDistance(x, c, dim);
     const double scale =
         weights_(k) * std::exp(-0.5 * inverse_variance * squared);
     for (int i = 0; i < dim; ++i) {
