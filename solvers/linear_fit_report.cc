@@ -87,26 +87,8 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
       fit.training["normal_equations_difference"] = difference / scale;
     }
   }
-  if (!fit.w.allFinite()) {
-    ThrowInputError(path,
-                    "the fit produced non-finite weights: the data do "
-                    "not determine the model");
-  }
-  const double squared = SquaredResidual(rows, fit.w, solver.threads);
-  const double rms = std::sqrt(squared / static_cast<double>(all.rows));
-  const double relative = all.yy > 0.0 ? squared / all.yy : 0.0;
-  std::snprintf(line, sizeof(line),
-                "training fit: RMS residual %.6e, relative squared residual "
-                "%.6e over %lld rows\n",
-                rms, relative, static_cast<long long>(all.rows));
-  fit.report += line;
-  if (!fit.converged) {
-    fit.report += "WARNING: not converged; the model may be inaccurate\n";
-  }
-  fit.training["converged"] = fit.converged;
-  fit.training["rows"] = all.rows;
-  fit.training["rms_residual"] = rms;
-  fit.training["relative_residual"] = relative;
+  ReportTrainingFit(fit.w, SquaredResidual(rows, fit.w, solver.threads),
+                    all.rows, all.yy, path, &fit);
   return fit;
 }
 
@@ -121,6 +103,31 @@ double RobustWeight(double squared, const SolverSpec& solver) {
       return 1.0 / (1.0 + squared / (a * a));
   }
   return 1.0;
+}
+
+void ReportTrainingFit(const VectorXd& w, double squared_residual, int64_t rows,
+                       double yy, const std::string& path,
+                       FinalLinearFit* fit) {
+  if (!w.allFinite()) {
+    ThrowInputError(path,
+                    "the fit produced non-finite weights: the data do "
+                    "not determine the model");
+  }
+  const double rms = std::sqrt(squared_residual / static_cast<double>(rows));
+  const double relative = yy > 0.0 ? squared_residual / yy : 0.0;
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "training fit: RMS residual %.6e, relative squared residual "
+                "%.6e over %lld rows\n",
+                rms, relative, static_cast<long long>(rows));
+  fit->report += line;
+  if (!fit->converged) {
+    fit->report += "WARNING: not converged; the model may be inaccurate\n";
+  }
+  fit->training["converged"] = fit->converged;
+  fit->training["rows"] = rows;
+  fit->training["rms_residual"] = rms;
+  fit->training["relative_residual"] = relative;
 }
 
 std::vector<double> RobustSampleWeights(const LinearRows& rows,

@@ -33,6 +33,13 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
                                   const std::string& path,
                                   bool ceres_from_zero = false);
 
+// The end of every final fit: throws InputError naming `path` unless `w` is
+// finite, then appends the "training fit" line (RMS and relative squared
+// residual from `squared_residual` over `rows` rows with Σ‖y‖² = `yy`), the
+// not-converged warning, and the same figures to `fit->training`.
+void ReportTrainingFit(const VectorXd& w, double squared_residual, int64_t rows,
+                       double yy, const std::string& path, FinalLinearFit* fit);
+
 // The iteratively-reweighted-least-squares weight of every sample of `rows`
 // at parameters w under the solver's loss: ρ'(‖r_n‖²), i.e. 1 for `none`,
 // min(1, a/‖r_n‖) for Huber and 1/(1 + ‖r_n‖²/a²) for Cauchy (a =

@@ -15,6 +15,7 @@
 #include "problems/truncated_rbf_rows.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/ceres_options.h"
+#include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/sparse_normal_equations.h"
 
@@ -296,22 +297,8 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
       fit.training["normal_equations_difference"] = difference / scale;
     }
   }
-  if (!w.allFinite()) {
-    ThrowInputError(path,
-                    "the fit produced non-finite weights: the data do "
-                    "not determine the model");
-  }
-  const double squared = SquaredResidual(sums, w);
-  const double rms = std::sqrt(squared / static_cast<double>(sums.rows));
-  const double relative = sums.yy > 0.0 ? squared / sums.yy : 0.0;
-  std::snprintf(line, sizeof(line),
-                "training fit: RMS residual %.6e, relative squared residual "
-                "%.6e over %lld rows\n",
-                rms, relative, static_cast<long long>(sums.rows));
-  fit.report += line;
-  if (!fit.converged) {
-    fit.report += "WARNING: not converged; the model may be inaccurate\n";
-  }
+  ReportTrainingFit(w, SquaredResidual(sums, w), sums.rows, sums.yy, path,
+                    &fit);
   fit.w = VectorXd(p);
   for (int i = 0; i < p; ++i) fit.w(order[i]) = w(i);
   fit.training["path"] = ToString(choice.path);
@@ -321,10 +308,6 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
   if (!fit.training.contains("jacobian_nonzeros")) {
     fit.training["jacobian_nonzeros"] = stats.jacobian_nonzeros;
   }
-  fit.training["converged"] = fit.converged;
-  fit.training["rows"] = sums.rows;
-  fit.training["rms_residual"] = rms;
-  fit.training["relative_residual"] = relative;
   fit.training["fit_seconds"] = Seconds(start);
   return fit;
 }
