@@ -36,6 +36,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Threads REQUIRED)
+# OpenBLAS (libopenblas-dev) for the normal-equations accumulation
+# (solvers/blas.h); the library calls openblas_set_num_threads, so it must be
+# OpenBLAS, not another BLAS.
+set(BLA_VENDOR OpenBLAS)
+find_package(BLAS REQUIRED)
 
 # The library: every .cc under the layer folders (tests and fuzzers excluded).
 set(NULLSPACE_LAYERS base datasets models problems solvers)
@@ -56,7 +61,8 @@ target_include_directories(nullspace PUBLIC
   $<INSTALL_INTERFACE:include/nullspace>)
 target_link_libraries(nullspace
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp glog::glog nanoflann::nanoflann Threads::Threads)
+  PRIVATE yaml-cpp glog::glog nanoflann::nanoflann Threads::Threads
+          BLAS::BLAS)
 target_compile_options(nullspace PRIVATE -Wall -Wextra)
 set_target_properties(nullspace PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

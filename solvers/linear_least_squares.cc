@@ -7,13 +7,15 @@
 #include <cmath>
 #include <thread>
 
-#include "solvers/gram_kernel.h"
+#include "solvers/blas.h"
 
 namespace nullspace {
 namespace {
 
-// Rows folded into the partial sums at once by a rank-k update.
-constexpr int kBlockRows = 128;
+// Rows folded into the partial sums at once by one BLAS rank-k update
+// (dsyrk): 512 rows × 200 weights is 0.8 MB, within a core's L2 cache, and
+// long enough for OpenBLAS to run near its peak (bench/blas_benchmark.cc).
+constexpr int kBlockRows = 512;
 
 struct Partial {
   NormalEquations part[2];
@@ -23,7 +25,7 @@ void AccumulateRange(const LinearRows& rows, const std::vector<char>& held_out,
                      int64_t begin, int64_t end, Partial* out) {
   const int p = rows.num_parameters();
   const int max_rows = std::max(rows.max_rows(), 1);
-  // Blocks for the two parts: rows gathered, then one rankUpdate.
+  // Blocks for the two parts: rows gathered, then one rank-k update.
   const int capacity = std::max(kBlockRows, max_rows);
   RowMatrix block[2] = {RowMatrix(capacity, p), RowMatrix(capacity, p)};
   VectorXd target[2] = {VectorXd(capacity), VectorXd(capacity)};
@@ -31,11 +33,10 @@ void AccumulateRange(const LinearRows& rows, const std::vector<char>& held_out,
   for (int k = 0; k < 2; ++k) out->part[k] = NormalEquations(p);
   auto flush = [&](int k) {
     if (filled[k] == 0) return;
-    const auto b = block[k].topRows(filled[k]);
-    const auto y = target[k].head(filled[k]);
     AddLowerGram(block[k].data(), filled[k], p, p, out->part[k].lhs.data(), p);
-    out->part[k].rhs.noalias() += b.transpose() * y;
-    out->part[k].yy += y.squaredNorm();
+    AddTransposeTimes(block[k].data(), filled[k], p, p, target[k].data(),
+                      out->part[k].rhs.data());
+    out->part[k].yy += target[k].head(filled[k]).squaredNorm();
     filled[k] = 0;
   };
   for (int64_t n = begin; n < end; ++n) {
@@ -85,6 +86,7 @@ void AccumulateNormalEquations(const LinearRows& rows,
   const int count = static_cast<int>(std::max<int64_t>(
       1, std::min<int64_t>(ResolveThreadCount(threads), s / min_per_thread)));
   std::vector<Partial> partials(count);
+  const SingleThreadedBlas single_threaded_blas;  // our threads, not BLAS'
   std::vector<std::thread> workers;
   for (int t = 0; t < count; ++t) {
     const int64_t begin = s * t / count;

@@ -7,10 +7,14 @@
 #include <thread>
 #include <vector>
 
-#include "solvers/gram_kernel.h"
+#include "solvers/blas.h"
 
 namespace nullspace {
 namespace {
+
+// Dense batches (every parameter touched) are gathered into one block of
+// this many rows per BLAS rank-k update; see solvers/linear_least_squares.cc.
+constexpr int kDenseBlockRows = 512;
 
 struct ThreadSums {
   NormalEquations sums;
@@ -38,6 +42,18 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
   counts.resize(max_samples);
   targets.resize(static_cast<size_t>(max_samples) * max_rows);
   MatrixXd& lhs = out->sums.lhs;
+  // Dense batches wait here (row-major, pending_rows × p) for one update.
+  const int dense_capacity = std::max(kDenseBlockRows, max_samples * max_rows);
+  std::vector<double> pending(static_cast<size_t>(dense_capacity) * p);
+  std::vector<double> pending_targets(dense_capacity);
+  int pending_rows = 0;
+  auto flush_dense = [&]() {
+    if (pending_rows == 0) return;
+    AddLowerGram(pending.data(), pending_rows, p, p, lhs.data(), p);
+    AddTransposeTimes(pending.data(), pending_rows, p, p,
+                      pending_targets.data(), out->sums.rhs.data());
+    pending_rows = 0;
+  };
   for (int64_t first = begin; first < end;) {
     const int64_t last = std::min<int64_t>(end, first + max_samples);
     const int batch = static_cast<int>(last - first);
@@ -65,31 +81,47 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
     std::sort(union_list.begin(), union_list.end());
     const int m = static_cast<int>(union_list.size());
     for (int j = 0; j < m; ++j) position[union_list[j]] = j;
-    // The batch's rows over the union, row-major (total_rows × m).
-    a.assign(static_cast<size_t>(total_rows) * m, 0.0);
+    // The batch's rows over the union, row-major (total_rows × m): for a
+    // dense batch (union = all parameters, in order) straight into the
+    // pending block.
+    const bool dense = m == p;
+    if (dense && pending_rows + total_rows > dense_capacity) flush_dense();
+    double* batch_rows_out;
+    if (dense) {
+      batch_rows_out = pending.data() + static_cast<size_t>(pending_rows) * p;
+      std::fill(batch_rows_out,
+                batch_rows_out + static_cast<size_t>(total_rows) * p, 0.0);
+    } else {
+      a.assign(static_cast<size_t>(total_rows) * m, 0.0);
+      batch_rows_out = a.data();
+    }
     int row = 0;
     for (int i = 0; i < batch; ++i) {
       if (counts[i] == 0) continue;
       const std::vector<int>& near = parameters[i];
       const int local_m = static_cast<int>(near.size());
       for (int r = 0; r < counts[i]; ++r, ++row) {
-        double* out_row = a.data() + static_cast<size_t>(row) * m;
+        double* out_row = batch_rows_out + static_cast<size_t>(row) * m;
         const double* in_row =
             local[i].data() + static_cast<size_t>(r) * local_m;
-        for (int j = 0; j < local_m; ++j)
-          out_row[position[near[j]]] = in_row[j];
+        if (local_m == m) {
+          std::copy(in_row, in_row + m, out_row);
+        } else {
+          for (int j = 0; j < local_m; ++j)
+            out_row[position[near[j]]] = in_row[j];
+        }
       }
     }
-    const Eigen::Map<const RowMatrix> block(a.data(), total_rows, m);
     const Eigen::Map<const VectorXd> y(targets.data(), total_rows);
-    if (m == p) {
-      // Dense batch: straight into the sums (union = all, in order).
-      AddLowerGram(a.data(), total_rows, m, m, lhs.data(), p);
-      out->sums.rhs.noalias() += block.transpose() * y;
+    if (dense) {
+      std::copy(targets.data(), targets.data() + total_rows,
+                pending_targets.data() + pending_rows);
+      pending_rows += total_rows;
     } else {
       gram.assign(static_cast<size_t>(m) * m, 0.0);
       AddLowerGram(a.data(), total_rows, m, m, gram.data(), m);
-      const VectorXd rhs = block.transpose() * y;
+      VectorXd rhs = VectorXd::Zero(m);
+      AddTransposeTimes(a.data(), total_rows, m, m, targets.data(), rhs.data());
       for (int j = 0; j < m; ++j) {
         const int gj = union_list[j];
         double* column = lhs.data() + static_cast<size_t>(gj) * p;
@@ -104,6 +136,7 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
     ++out->stats.batches;
     for (int k : union_list) position[k] = -1;
   }
+  flush_dense();
 }
 
 }  // namespace
@@ -119,6 +152,7 @@ void AccumulateSparseNormalEquations(const LocalLinearRows& rows, int threads,
   const int count = static_cast<int>(std::max<int64_t>(
       1, std::min<int64_t>(ResolveThreadCount(threads), s / 256)));
   std::vector<ThreadSums> partials(count);
+  const SingleThreadedBlas single_threaded_blas;  // our threads, not BLAS'
   std::vector<std::thread> workers;
   for (int t = 0; t < count; ++t) {
     const int64_t begin = s * t / count;

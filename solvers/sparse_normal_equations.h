@@ -5,8 +5,9 @@
 // Samples are taken in batches of consecutive ones (about `batch_rows`
 // scalar rows; consecutive samples of a trajectory are near each other, so
 // they share most of their parameters). A batch's rows are written densely
-// over the union of its parameters, folded in with the AVX2 Gram kernel
-// (solvers/gram_kernel.h) and scattered into the P×P sums. The cost per
+// over the union of its parameters, folded in with a BLAS rank-k update
+// (solvers/blas.h) and scattered into the P×P sums; batches that touch every
+// parameter are gathered into blocks of 512 rows and added directly. The cost per
 // sample is O(rows·m_union²) instead of O(rows·P²), linear in the samples;
 // memory is P² per thread, independent of the samples. Threads split the
 // samples and each keeps its own sums.

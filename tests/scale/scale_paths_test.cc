@@ -1,4 +1,4 @@
-// The scale paths (issue 6): the Gram kernel, the sparse-aware normal
+// The scale paths (issue 6): the BLAS wrappers, the sparse-aware normal
 // equations, the Ceres block-sparse path and the streaming solve must all
 // solve the same least-squares problem as the dense paths.
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/truncated_rbf_rows.h"
-#include "solvers/gram_kernel.h"
+#include "solvers/blas.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/potential_solver.h"
 #include "solvers/solver_path.h"
@@ -49,21 +49,33 @@ double RelativeDifference(const VectorXd& a, const VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
-TEST(GramKernelTest, MatchesNaiveLowerTriangle) {
+TEST(BlasTest, GramAndTransposeTimesMatchNaiveSums) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> normal;
+  const SingleThreadedBlas single_threaded;
   for (int cols : {1, 3, 7, 8, 9, 15, 16, 17, 31, 40, 67}) {
-    for (int rows : {0, 1, 5, 33}) {
+    for (int rows : {0, 1, 5, 33, 600}) {
       const int lda = cols + 3;
       std::vector<double> a(static_cast<size_t>(rows) * lda);
       for (double& v : a) v = normal(rng);
+      std::vector<double> y(rows);
+      for (double& v : y) v = normal(rng);
       MatrixXd c = MatrixXd::Constant(cols, cols, 0.5);
+      VectorXd b = VectorXd::Constant(cols, 0.25);
       AddLowerGram(a.data(), rows, cols, lda, c.data(), cols);
+      AddTransposeTimes(a.data(), rows, cols, lda, y.data(), b.data());
       for (int l = 0; l < cols; ++l) {
-        for (int k = l; k < cols; ++k) {
+        double by = 0.25;
+        for (int r = 0; r < rows; ++r) by += a[r * lda + l] * y[r];
+        ASSERT_NEAR(b(l), by, 1e-12 * (rows + std::abs(by))) << rows;
+        for (int k = 0; k < cols; ++k) {
           double sum = 0.5;
-          for (int r = 0; r < rows; ++r) sum += a[r * lda + k] * a[r * lda + l];
-          ASSERT_NEAR(c(k, l), sum, 1e-12 * (1 + std::abs(sum)))
+          if (k >= l) {
+            for (int r = 0; r < rows; ++r)
+              sum += a[r * lda + k] * a[r * lda + l];
+          }
+          // The lower triangle is summed, the upper one left untouched.
+          ASSERT_NEAR(c(k, l), sum, 1e-12 * (rows + std::abs(sum)))
               << rows << "x" << cols << " at " << k << "," << l;
         }
       }

@@ -1,0 +1,61 @@
+#include "solvers/blas.h"
+
+#include <mutex>
+
+// OpenBLAS' CBLAS interface and thread control, declared here rather than
+// through cblas.h, whose location differs between BLAS packages.
+extern "C" {
+enum CBLAS_ORDER { CblasRowMajor = 101, CblasColMajor = 102 };
+enum CBLAS_TRANSPOSE { CblasNoTrans = 111, CblasTrans = 112 };
+enum CBLAS_UPLO { CblasUpper = 121, CblasLower = 122 };
+void cblas_dsyrk(CBLAS_ORDER order, CBLAS_UPLO uplo, CBLAS_TRANSPOSE trans,
+                 int n, int k, double alpha, const double* a, int lda,
+                 double beta, double* c, int ldc);
+void cblas_dgemv(CBLAS_ORDER order, CBLAS_TRANSPOSE trans, int m, int n,
+                 double alpha, const double* a, int lda, const double* x,
+                 int incx, double beta, double* y, int incy);
+void openblas_set_num_threads(int threads);
+int openblas_get_num_threads(void);
+}
+
+namespace nullspace {
+namespace {
+
+std::mutex blas_threads_mutex;
+int single_threaded_holders = 0;
+int saved_blas_threads = 1;
+
+}  // namespace
+
+void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
+                  int ldc) {
+  if (rows <= 0 || cols <= 0) return;
+  // Row-major A (rows × cols) is the column-major cols × rows matrix Aᵀ:
+  // C += Aᵀ(Aᵀ)ᵀ is the no-transpose rank-k update of order cols.
+  cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, cols, rows, 1.0, a, lda,
+              1.0, c, ldc);
+}
+
+void AddTransposeTimes(const double* a, int rows, int cols, int lda,
+                       const double* y, double* b) {
+  if (rows <= 0 || cols <= 0) return;
+  cblas_dgemv(CblasRowMajor, CblasTrans, rows, cols, 1.0, a, lda, y, 1, 1.0, b,
+              1);
+}
+
+SingleThreadedBlas::SingleThreadedBlas() {
+  std::lock_guard<std::mutex> lock(blas_threads_mutex);
+  if (single_threaded_holders++ == 0) {
+    saved_blas_threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+  }
+}
+
+SingleThreadedBlas::~SingleThreadedBlas() {
+  std::lock_guard<std::mutex> lock(blas_threads_mutex);
+  if (--single_threaded_holders == 0) {
+    openblas_set_num_threads(saved_blas_threads);
+  }
+}
+
+}  // namespace nullspace

@@ -1,0 +1,48 @@
+// The two BLAS operations of every normal-equations accumulation, by
+// OpenBLAS (the `libopenblas-dev` Debian package), and control of OpenBLAS'
+// own threads.
+//
+//   AddLowerGram(a.data(), rows, cols, cols, c.data(), c.rows());  // dsyrk
+//   AddTransposeTimes(a.data(), rows, cols, cols, y.data(), b.data());
+//
+// Threading: the accumulators run their own threads, each with its own
+// partial sums, and call BLAS from each of them on blocks of rows. OpenBLAS
+// would otherwise start its own threads inside every call as well (2
+// threads per call on a 2-core machine → 4 busy threads, and OpenBLAS'
+// pthread build serialises concurrent multi-threaded calls), so the
+// accumulators hold a `SingleThreadedBlas` while their threads run: it sets
+// OpenBLAS to one thread per call and restores the previous count when the
+// last holder goes away (other BLAS users in the process, e.g. CHOLMOD under
+// Ceres, keep OpenBLAS' default multi-threading).
+//
+// Invariant of AddLowerGram's output: entries (k, l) with k >= l of the
+// column-major cols × cols matrix `c` receive Σ_r A(r,k)·A(r,l); entries
+// above the diagonal are left untouched (mirror the lower triangle when
+// done).
+#ifndef NULLSPACE_SOLVERS_BLAS_H_
+#define NULLSPACE_SOLVERS_BLAS_H_
+
+namespace nullspace {
+
+// C += AᵀA (lower triangle). `a`: rows × cols, row-major, row r at a + r·lda
+// (lda >= cols). `c`: column-major, column l at c + l·ldc (ldc >= cols).
+void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
+                  int ldc);
+
+// b += Aᵀy for the same `a`; y has `rows` entries, b has `cols`.
+void AddTransposeTimes(const double* a, int rows, int cols, int lda,
+                       const double* y, double* b);
+
+// While at least one instance is alive, OpenBLAS runs every call on the
+// calling thread only. Thread-safe; instances may overlap.
+class SingleThreadedBlas {
+ public:
+  SingleThreadedBlas();
+  ~SingleThreadedBlas();
+  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
+  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
+};
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_BLAS_H_
