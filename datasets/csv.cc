@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <set>
+#include <thread>
 
 #include "base/atomic_file.h"
 #include "base/error.h"
@@ -219,12 +220,15 @@ bool CsvReader::NextLine(std::string_view* line) {
           path_, line_number_ + 1, 0,
           "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
     }
-    // Make room for one more block: drop the used bytes, then grow.
-    if (begin_ > 0) {
-      std::memmove(buffer_, buffer_ + begin_, end_ - begin_);
-      end_ -= begin_;
-      searched -= begin_;
-      begin_ = 0;
+    // Make room for one more block: drop the used bytes (those before a
+    // batch being collected are kept), then grow.
+    const size_t drop = std::min(begin_, keep_from_);
+    if (drop > 0) {
+      std::memmove(buffer_, buffer_ + drop, end_ - drop);
+      end_ -= drop;
+      searched -= drop;
+      begin_ -= drop;
+      if (keep_from_ != static_cast<size_t>(-1)) keep_from_ -= drop;
     }
     searched = end_;
     if (capacity_ - end_ < kBlock) {
@@ -246,60 +250,121 @@ bool CsvReader::NextLine(std::string_view* line) {
   }
 }
 
+void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
+                           const int64_t* line_numbers, int64_t count,
+                           RowMatrix* values) const {
+  const int64_t width = static_cast<int64_t>(columns_.size());
+  // The first error of a range: its index in the batch, column, message.
+  struct Failure {
+    int64_t index = -1;
+    int64_t column = 0;
+    std::string message;
+  };
+  auto parse = [&](int64_t begin, int64_t end, Failure* failure) {
+    std::string why;
+    for (int64_t i = begin; i < end; ++i) {
+      const std::string_view line(buffer_ + offsets[i], sizes[i]);
+      double* row = values->row(i).data();
+      int64_t column = 0;
+      size_t start = 0;
+      while (true) {
+        const size_t comma = line.find(',', start);
+        const size_t stop =
+            comma == std::string_view::npos ? line.size() : comma;
+        if (column >= width) {
+          *failure = {i, column + 1,
+                      "more fields than the " + std::to_string(width) +
+                          " columns of the header"};
+          return;
+        }
+        if (!ParseCsvNumber(line.substr(start, stop - start), &row[column],
+                            &why)) {
+          *failure = {i, column + 1,
+                      why + " (column '" + columns_[column] + "')"};
+          return;
+        }
+        ++column;
+        if (comma == std::string_view::npos) break;
+        start = comma + 1;
+      }
+      if (column < width) {
+        *failure = {i, column + 1,
+                    "only " + std::to_string(column) +
+                        " fields, the header has " + std::to_string(width) +
+                        " columns"};
+        return;
+      }
+    }
+  };
+  // Enough lines per thread to pay for starting it.
+  const int64_t hardware = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = static_cast<int>(
+      std::max<int64_t>(1, std::min<int64_t>(hardware, count / 2048)));
+  std::vector<Failure> failures(threads);
+  std::vector<std::thread> workers;
+  for (int t = 0; t + 1 < threads; ++t) {
+    workers.emplace_back(parse, count * t / threads, count * (t + 1) / threads,
+                         &failures[t]);
+  }
+  parse(count * (threads - 1) / threads, count, &failures[threads - 1]);
+  for (std::thread& w : workers) w.join();
+  for (const Failure& failure : failures) {
+    if (failure.index >= 0) {
+      ThrowInputError(path_, line_numbers[failure.index], failure.column,
+                      failure.message);
+    }
+  }
+}
+
 int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
                         std::vector<int64_t>* lines) {
   const int64_t width = static_cast<int64_t>(columns_.size());
   max_rows = std::max<int64_t>(max_rows, 0);
-  // Grown as rows arrive, so a small file does not allocate max_rows rows.
-  values->resize(std::min<int64_t>(max_rows, 64), width);
   lines->clear();
-  int64_t rows = 0;
+  // Collect the lines first (finding line ends is fast), then parse them
+  // all at once; the buffer keeps them until then.
+  // Offsets are kept relative to the batch's first byte (keep_from_),
+  // which NextLine moves when it drops bytes or grows the buffer.
+  std::vector<size_t> offsets, sizes;
   std::string_view line;
-  std::string why;
-  while (rows < max_rows && NextLine(&line)) {
-    if (line.empty()) {
-      // Allowed only as the last line of the file.
-      saw_empty_line_ = true;
-      continue;
-    }
-    if (saw_empty_line_) {
-      ThrowInputError(path_, line_number_ - 1, 0,
-                      "empty line inside the data (only a trailing empty "
-                      "line is allowed)");
-    }
-    if (rows == values->rows()) {
-      values->conservativeResize(std::min(max_rows, 2 * rows), width);
-    }
-    double* row = values->row(rows).data();
-    int64_t column = 0;
-    size_t start = 0;
-    while (true) {
-      const size_t comma = line.find(',', start);
-      const size_t stop = comma == std::string_view::npos ? line.size() : comma;
-      if (column >= width) {
-        ThrowInputError(path_, line_number_, column + 1,
-                        "more fields than the " + std::to_string(width) +
-                            " columns of the header");
+  keep_from_ = begin_;
+  bool empty_line_inside = false;
+  try {
+    while (static_cast<int64_t>(lines->size()) < max_rows && NextLine(&line)) {
+      if (line.empty()) {
+        // Allowed only as the last line of the file.
+        saw_empty_line_ = true;
+        continue;
       }
-      if (!ParseCsvNumber(line.substr(start, stop - start), &row[column],
-                          &why)) {
-        ThrowInputError(path_, line_number_, column + 1,
-                        why + " (column '" + columns_[column] + "')");
+      if (saw_empty_line_) {
+        empty_line_inside = true;
+        break;
       }
-      ++column;
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
+      offsets.push_back(static_cast<size_t>(line.data() - buffer_) -
+                        keep_from_);
+      sizes.push_back(line.size());
+      lines->push_back(line_number_);
     }
-    if (column < width) {
-      ThrowInputError(path_, line_number_, column + 1,
-                      "only " + std::to_string(column) +
-                          " fields, the header has " + std::to_string(width) +
-                          " columns");
-    }
-    lines->push_back(line_number_);
-    ++rows;
+  } catch (const InputError&) {
+    // A later line cannot be read: report an earlier bad line first.
+    for (size_t& offset : offsets) offset += keep_from_;
+    keep_from_ = static_cast<size_t>(-1);
+    values->resize(static_cast<int64_t>(lines->size()), width);
+    ParseLines(offsets.data(), sizes.data(), lines->data(),
+               static_cast<int64_t>(lines->size()), values);
+    throw;
   }
-  values->conservativeResize(rows, width);
+  for (size_t& offset : offsets) offset += keep_from_;
+  keep_from_ = static_cast<size_t>(-1);
+  const int64_t rows = static_cast<int64_t>(lines->size());
+  values->resize(rows, width);
+  // Errors in file order: a bad earlier line before the empty line.
+  ParseLines(offsets.data(), sizes.data(), lines->data(), rows, values);
+  if (empty_line_inside) {
+    ThrowInputError(path_, line_number_ - 1, 0,
+                    "empty line inside the data (only a trailing empty "
+                    "line is allowed)");
+  }
   return rows;
 }
 

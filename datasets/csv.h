@@ -63,6 +63,12 @@ class CsvReader {
  private:
   bool NextLine(std::string_view* line);  // false at end of file
   void ReadHeader();
+  // Parses `count` lines (byte offsets from buffer_, lengths, line numbers)
+  // into rows of `values`, on several threads when there are many; throws
+  // the error of the first bad line in file order.
+  void ParseLines(const size_t* offsets, const size_t* sizes,
+                  const int64_t* line_numbers, int64_t count,
+                  RowMatrix* values) const;
 
   std::string path_;
   std::FILE* file_ = nullptr;
@@ -70,6 +76,9 @@ class CsvReader {
   size_t capacity_ = 0;
   size_t begin_ = 0;
   size_t end_ = 0;
+  // While a batch is collected, NextLine keeps the bytes from here on (so
+  // earlier lines of the batch stay in the buffer); npos: none kept.
+  size_t keep_from_ = static_cast<size_t>(-1);
   bool at_eof_ = false;
   int64_t line_number_ = 0;
   int64_t header_line_ = 0;

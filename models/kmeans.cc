@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace nullspace {
@@ -19,6 +20,43 @@ double SquaredDistance(const double* a, const double* b, int dim) {
     s += diff * diff;
   }
   return s;
+}
+
+// Assigns points [begin, end) to their nearest centre (the first of equal
+// ones), the centres given dimension-major (D × k) so that the loop over
+// them vectorises; the distances are summed over d in order, exactly as
+// SquaredDistance. Returns whether an assignment changed.
+bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
+                 int k, int64_t begin, int64_t end, int* assignment) {
+  const int dim = static_cast<int>(points.cols());
+  std::vector<double> distance(k);
+  bool changed = false;
+  for (int64_t i = begin; i < end; ++i) {
+    const double* p = points.row(i).data();
+    std::fill(distance.begin(), distance.end(), 0.0);
+    for (int d = 0; d < dim; ++d) {
+      const double pd = p[d];
+      const double* c = by_dim.data() + static_cast<size_t>(d) * k;
+      double* out = distance.data();
+      for (int j = 0; j < k; ++j) {
+        const double diff = pd - c[j];
+        out[j] += diff * diff;
+      }
+    }
+    int best = 0;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < k; ++j) {
+      if (distance[j] < best_distance) {
+        best_distance = distance[j];
+        best = j;
+      }
+    }
+    if (assignment[i] != best) {
+      assignment[i] = best;
+      changed = true;
+    }
+  }
+  return changed;
 }
 
 }  // namespace
@@ -83,24 +121,31 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   std::vector<int> assignment(n, -1);
   RowMatrix sums(k, dim);
   std::vector<int64_t> sizes(k);
+  const unsigned hardware = std::thread::hardware_concurrency();
+  const int threads = static_cast<int>(std::max<int64_t>(
+      1, std::min<int64_t>(
+             options.threads > 0 ? options.threads : std::max(1u, hardware),
+             n / 1000)));
+  std::vector<double> by_dim(static_cast<size_t>(k) * dim);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
-    bool changed = false;
-    for (int64_t i = 0; i < n; ++i) {
-      const double* p = points.row(i).data();
-      int best = 0;
-      double best_distance = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < k; ++j) {
-        const double s = SquaredDistance(p, centres.row(j).data(), dim);
-        if (s < best_distance) {
-          best_distance = s;
-          best = j;
-        }
-      }
-      if (assignment[i] != best) {
-        assignment[i] = best;
-        changed = true;
+    for (int j = 0; j < k; ++j)
+      for (int d = 0; d < dim; ++d) by_dim[d * k + j] = centres(j, d);
+    std::vector<char> changed_in(threads, 0);
+    std::vector<std::thread> workers;
+    for (int t = 0; t < threads; ++t) {
+      auto work = [&, t]() {
+        changed_in[t] = AssignRange(points, by_dim, k, n * t / threads,
+                                    n * (t + 1) / threads, assignment.data());
+      };
+      if (t + 1 < threads) {
+        workers.emplace_back(work);
+      } else {
+        work();
       }
     }
+    for (std::thread& w : workers) w.join();
+    const bool changed =
+        std::find(changed_in.begin(), changed_in.end(), 1) != changed_in.end();
     if (!changed) break;
     sums.setZero();
     std::fill(sizes.begin(), sizes.end(), 0);

@@ -7,21 +7,9 @@
 #include <vector>
 
 #include "base/error.h"
+#include "problems/projected_gradient_rows.h"
 
 namespace nullspace {
-namespace {
-
-// Basis gradients G (K×D, row k = ∇ψ_k) at x, in thread-local scratch.
-const double* BasisGradients(const GaussianRbf& basis, const double* x) {
-  thread_local std::vector<double> values;
-  thread_local std::vector<double> gradients;
-  values.resize(basis.size());
-  gradients.resize(static_cast<size_t>(basis.size()) * basis.dim());
-  basis.ValuesAndGradients(x, values.data(), gradients.data());
-  return gradients.data();
-}
-
-}  // namespace
 
 KnownProjectionRows::KnownProjectionRows(const GaussianRbf* basis,
                                          const Dataset* data,
@@ -30,6 +18,7 @@ KnownProjectionRows::KnownProjectionRows(const GaussianRbf* basis,
   CHECK(basis_ != nullptr && data_ != nullptr);
   CHECK(data_->has_u() && data_->has_projection());
   CHECK_EQ(basis_->dim(), data_->dim);
+  centres_by_dim_ = CentresByDimension(basis_->centres());
 }
 
 int64_t KnownProjectionRows::num_samples() const {
@@ -41,21 +30,12 @@ void KnownProjectionRows::Rows(int64_t n, double* jacobian,
                                double* target) const {
   const int64_t s = Sample(n);
   const int dim = data_->dim;
-  const int k_count = basis_->size();
-  const double* g = BasisGradients(*basis_, data_->x.row(s).data());
-  const double* projection = data_->projection.row(s).data();  // row-major
-  // B(i, k) = Σ_d N(i, d) G(k, d).
-  for (int i = 0; i < dim; ++i) {
-    const double* n_row = projection + static_cast<ptrdiff_t>(i) * dim;
-    double* b = jacobian + static_cast<ptrdiff_t>(i) * k_count;
-    for (int k = 0; k < k_count; ++k) {
-      const double* gk = g + static_cast<ptrdiff_t>(k) * dim;
-      double sum = 0.0;
-      for (int d = 0; d < dim; ++d) sum += n_row[d] * gk[d];
-      b[k] = sum;
-    }
-    target[i] = data_->u(s, i);
-  }
+  const double width = basis_->width();
+  // B(i, k) = Σ_d N(i, d) ∂ψ_k/∂x_d.
+  ProjectedGradientRows(data_->x.row(s).data(), dim, centres_by_dim_.data(),
+                        basis_->size(), 1.0 / (width * width),
+                        data_->projection.row(s).data(), dim, jacobian);
+  for (int i = 0; i < dim; ++i) target[i] = data_->u(s, i);
 }
 
 UnknownProjectionRows::UnknownProjectionRows(const GaussianRbf* basis,
@@ -65,25 +45,22 @@ UnknownProjectionRows::UnknownProjectionRows(const GaussianRbf* basis,
   CHECK(basis_ != nullptr && data_ != nullptr);
   CHECK(data_->has_u());
   CHECK_EQ(basis_->dim(), data_->dim);
+  centres_by_dim_ = CentresByDimension(basis_->centres());
 }
 
 void UnknownProjectionRows::Rows(int64_t n, double* jacobian,
                                  double* target) const {
   const int64_t s = samples_[n];
   const int dim = data_->dim;
-  const int k_count = basis_->size();
-  const double* g = BasisGradients(*basis_, data_->x.row(s).data());
   const double* u = data_->u.row(s).data();
-  double norm = 0.0;
-  for (int d = 0; d < dim; ++d) norm += u[d] * u[d];
-  norm = std::sqrt(norm);
-  const double inverse = 1.0 / norm;
-  for (int k = 0; k < k_count; ++k) {
-    const double* gk = g + static_cast<ptrdiff_t>(k) * dim;
-    double sum = 0.0;
-    for (int d = 0; d < dim; ++d) sum += u[d] * gk[d];
-    jacobian[k] = sum * inverse;
-  }
+  thread_local std::vector<double> direction;
+  direction.resize(dim);
+  const double norm = UnitDirection(u, dim, direction.data());
+  const double width = basis_->width();
+  // b(k) = ûᵀ∇ψ_k.
+  ProjectedGradientRows(data_->x.row(s).data(), dim, centres_by_dim_.data(),
+                        basis_->size(), 1.0 / (width * width), direction.data(),
+                        1, jacobian);
   target[0] = norm;
 }
 

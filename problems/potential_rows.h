@@ -45,6 +45,7 @@ class KnownProjectionRows : public LinearRows {
   const GaussianRbf* basis_;
   const Dataset* data_;
   std::vector<int64_t> samples_;
+  std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };
 
 class UnknownProjectionRows : public LinearRows {
@@ -66,6 +67,7 @@ class UnknownProjectionRows : public LinearRows {
   const GaussianRbf* basis_;
   const Dataset* data_;
   std::vector<int64_t> samples_;
+  std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };
 
 // The samples whose action carries a direction: ‖u_n‖ > 10⁻¹²·max_m ‖u_m‖.

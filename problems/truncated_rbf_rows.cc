@@ -7,6 +7,8 @@
 #include <nanoflann.hpp>
 #include <utility>
 
+#include "problems/projected_gradient_rows.h"
+
 namespace nullspace {
 
 struct NearCentres::Tree {
@@ -84,6 +86,7 @@ TruncatedPotentialRows::TruncatedPotentialRows(const GaussianRbf* basis,
   CHECK(data_->has_u());
   CHECK(!known_ || data_->has_projection());
   CHECK_EQ(basis_->dim(), data_->dim);
+  centres_by_dim_ = CentresByDimension(basis_->centres());
 }
 
 int64_t TruncatedPotentialRows::num_samples() const {
@@ -99,39 +102,36 @@ void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
   const double* x = data_->x.row(s).data();
   near_.Find(x, parameters);
   const int m = static_cast<int>(parameters->size());
-  const RowMatrix& c = basis_->centres();
+  const int k_count = basis_->size();
+  // The near centres dimension-major: all of them (ascending, so in order)
+  // as stored, a subset gathered.
+  const double* centres = centres_by_dim_.data();
+  thread_local std::vector<double> gathered;
+  if (m < k_count) {
+    gathered.resize(static_cast<size_t>(dim) * m);
+    for (int d = 0; d < dim; ++d) {
+      const double* from =
+          centres_by_dim_.data() + static_cast<size_t>(d) * k_count;
+      double* to = gathered.data() + static_cast<size_t>(d) * m;
+      for (int j = 0; j < m; ++j) to[j] = from[(*parameters)[j]];
+    }
+    centres = gathered.data();
+  }
   const double inverse_variance = 1.0 / (basis_->width() * basis_->width());
   const double* u = data_->u.row(s).data();
-  // coefficient_j = −ψ_j/σ²; ∇ψ_j = coefficient_j (x − c_j). The
-  // differences go in a D×m matrix so the products below vectorise.
-  thread_local MatrixXd dx;
-  thread_local VectorXd coefficient;
-  dx.resize(dim, m);
-  coefficient.resize(m);
-  const Eigen::Map<const VectorXd> xv(x, dim);
-  for (int j = 0; j < m; ++j) {
-    dx.col(j) = xv - c.row((*parameters)[j]).transpose();
-  }
-  coefficient = (dx.colwise().squaredNorm().transpose() *
-                 (-0.5 * inverse_variance))
-                    .array()
-                    .exp() *
-                -inverse_variance;
   if (known_) {
     jacobian->resize(static_cast<size_t>(dim) * m);
-    const Eigen::Map<const RowMatrix> projection(
-        data_->projection.row(s).data(), dim, dim);
-    Eigen::Map<RowMatrix> b(jacobian->data(), dim, m);
-    b.noalias() = projection.lazyProduct(dx);
-    b = b * coefficient.asDiagonal();
+    ProjectedGradientRows(x, dim, centres, m, inverse_variance,
+                          data_->projection.row(s).data(), dim,
+                          jacobian->data());
     for (int i = 0; i < dim; ++i) target[i] = u[i];
   } else {
     jacobian->resize(m);
-    const Eigen::Map<const VectorXd> uv(u, dim);
-    const double norm = uv.norm();
-    Eigen::Map<VectorXd> b(jacobian->data(), m);
-    b.noalias() = dx.transpose() * (uv / norm);
-    b.array() *= coefficient.array();
+    thread_local std::vector<double> direction;
+    direction.resize(dim);
+    const double norm = UnitDirection(u, dim, direction.data());
+    ProjectedGradientRows(x, dim, centres, m, inverse_variance,
+                          direction.data(), 1, jacobian->data());
     target[0] = norm;
   }
 }

@@ -94,6 +94,7 @@ class TruncatedPotentialRows : public LocalLinearRows {
   bool known_;
   std::vector<int64_t> samples_;
   NearCentres near_;
+  std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };
 
 }  // namespace nullspace

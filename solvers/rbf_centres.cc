@@ -24,6 +24,7 @@ RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
   } else {
     KMeansOptions kmeans = options.kmeans;
     kmeans.seed = spec.seed;
+    kmeans.threads = spec.solver.threads;
     placed.requested =
         spec.model.centres
             ? *spec.model.centres

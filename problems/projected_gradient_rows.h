@@ -1,0 +1,42 @@
+// The row builder shared by every Gaussian RBF potential residual
+// (problems/potential_rows.h, problems/truncated_rbf_rows.h): at a state x,
+//
+//     b(i, j) = Σ_d M(i, d) ∂ψ_j/∂x_d(x),   ∂ψ_j/∂x_d = −ψ_j(x)(x_d − c_jd)/σ²,
+//
+// for m centres c_j, with M the projection N (D×D, known projection) or the
+// action's direction ûᵀ (1×D, unknown projection). The centres are stored
+// dimension-major (coordinate d of centre j at centres[d·m + j]) so that
+// every loop runs over the centres, contiguous in memory: the compiler
+// vectorises them, and with GCC on x86-64 the kernel is compiled for
+// AVX-512, AVX2+FMA and the baseline and picked at run time (the library
+// itself is built without -march flags).
+//
+//   const std::vector<double> by_dim = CentresByDimension(basis.centres());
+//   ProjectedGradientRows(x, D, by_dim.data(), K, 1 / (σ·σ), n, D, b);
+//
+// Equals the row-by-row formula up to rounding (operation order).
+#ifndef NULLSPACE_PROBLEMS_PROJECTED_GRADIENT_ROWS_H_
+#define NULLSPACE_PROBLEMS_PROJECTED_GRADIENT_ROWS_H_
+
+#include <vector>
+
+#include "base/matrix.h"
+
+namespace nullspace {
+
+// The rows of `centres` (K × D) dimension-major: D × K, row-major.
+std::vector<double> CentresByDimension(const RowMatrix& centres);
+
+// Writes b (rows × m, row-major). `x`: D values; `centres`: D × m
+// dimension-major; `projection`: rows × D row-major. Thread-safe (scratch
+// is thread-local).
+void ProjectedGradientRows(const double* x, int dim, const double* centres,
+                           int m, double inverse_variance,
+                           const double* projection, int rows, double* b);
+
+// û = u/‖u‖ (dim values) into `direction`; returns ‖u‖ (> 0 required).
+double UnitDirection(const double* u, int dim, double* direction);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_PROBLEMS_PROJECTED_GRADIENT_ROWS_H_
