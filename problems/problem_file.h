@@ -63,7 +63,7 @@ struct ProblemSpec {
   Method method = Method::kPotential;
   ProjectionMode projection = ProjectionMode::kAuto;
   IntegrationRule integration = IntegrationRule::kTrapezoid;
-  double tolerance = 0.0;     // euclid: states this close are one point
+  double tolerance = 0.0;    // euclid: states this close are one point
   std::string reconstructed;  // euclid: resolved path, empty for none
   ModelSpec model;
   SolverSpec solver;

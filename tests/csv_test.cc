@@ -2,12 +2,12 @@
 // file:line, and read → write → read is exact to the last bit.
 #include "datasets/csv.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "base/error.h"
 #include "datasets/dataset.h"
@@ -22,8 +22,8 @@ using testing::WriteTempFile;
 struct MalformedCase {
   const char* name;
   std::string contents;
-  const char* where;    // expected ":line[:field]" after the file name
-  const char* message;  // expected fragment of the message
+  const char* where;     // expected ":line[:field]" after the file name
+  const char* message;   // expected fragment of the message
 };
 
 std::vector<MalformedCase> MalformedCases() {
@@ -43,8 +43,7 @@ std::vector<MalformedCase> MalformedCases() {
       {"only_comments", "# a comment\n# another\n", "", "empty file"},
       {"header_only", "x1,u1\n", "", "no samples"},
       {"duplicate_column", "x1,u1,x1\n1,2,3\n", ":1:3", "appears twice"},
-      {"missing_x_column", "x1,x3,u1,u2,u3\n1,2,3,4,5\n", "",
-       "'x2' is missing"},
+      {"missing_x_column", "x1,x3,u1,u2,u3\n1,2,3,4,5\n", "", "'x2' is missing"},
       {"no_x_columns", "u1,u2\n1,2\n", "", "no state columns"},
       {"u_dimension_mismatch", "x1,x2,u1\n1,2,3\n", "", "'u2' is missing"},
       {"u_too_many", "x1,u1,u2\n1,2,3\n", "", "exceeds the state dimension"},
@@ -67,8 +66,7 @@ TEST(CsvMalformed, LibraryNamesFileLineAndColumn) {
   const auto cases = MalformedCases();
   ASSERT_GE(cases.size(), 20u);
   for (const MalformedCase& c : cases) {
-    const std::string path =
-        WriteTempFile(std::string(c.name) + ".csv", c.contents);
+    const std::string path = WriteTempFile(std::string(c.name) + ".csv", c.contents);
     try {
       ReadDataset(path, DatasetRequirements{.u = true});
       ADD_FAILURE() << c.name << ": accepted";
@@ -93,8 +91,7 @@ TEST(CsvMalformed, AppPrintsOneErrorLineAndExitsWithOne) {
     const testing::AppResult result = RunApp("solve " + problem);
     EXPECT_EQ(result.status, 1) << c.name;
     EXPECT_EQ(result.signal, 0) << c.name;
-    EXPECT_EQ(result.err.rfind("error: " + data, 0), 0u)
-        << c.name << ": " << result.err;
+    EXPECT_EQ(result.err.rfind("error: " + data, 0), 0u) << c.name << ": " << result.err;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1)
         << c.name << ": " << result.err;
     EXPECT_FALSE(testing::FileExists(data + ".model.json")) << c.name;
@@ -106,16 +103,13 @@ TEST(CsvMalformed, MissingFileIsNamed) {
     ReadCsv("/nonexistent/data.csv");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(
-        std::string(e.what()).rfind("/nonexistent/data.csv: cannot open", 0),
-        0u);
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/data.csv: cannot open", 0), 0u);
   }
 }
 
 TEST(Csv, AcceptsCommentsCrLfSpacesAndTrailingEmptyLine) {
   const std::string path = WriteTempFile(
-      "ok.csv",
-      "# recorded 2026\r\nu1, x1 ,extra\r\n 1.5 ,-2e-3,7\r\n+3,.5,1\r\n\r\n");
+      "ok.csv", "# recorded 2026\r\nu1, x1 ,extra\r\n 1.5 ,-2e-3,7\r\n+3,.5,1\r\n\r\n");
   const CsvTable table = ReadCsv(path);
   ASSERT_EQ(table.columns.size(), 3u);
   EXPECT_EQ(table.columns[1], "x1");
@@ -157,9 +151,7 @@ TEST(Csv, RoundTripIsBitExact) {
         const uint64_t bits = random();
         std::memcpy(&v, &bits, sizeof(v));
       } while (!std::isfinite(v));
-      values(r, c) = (r % 3 == 0)
-                         ? std::ldexp(static_cast<double>(random() % 1000), -7)
-                         : v;
+      values(r, c) = (r % 3 == 0) ? std::ldexp(static_cast<double>(random() % 1000), -7) : v;
     }
   }
   values(0, 0) = -0.0;
@@ -173,8 +165,7 @@ TEST(Csv, RoundTripIsBitExact) {
   ASSERT_EQ(table.values.rows(), rows);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
-      ASSERT_EQ(std::memcmp(&table.values(r, c), &values(r, c), sizeof(double)),
-                0)
+      ASSERT_EQ(std::memcmp(&table.values(r, c), &values(r, c), sizeof(double)), 0)
           << r << "," << c;
     }
   }
