@@ -25,7 +25,13 @@ double SquaredDistance(const double* a, const double* b, int dim) {
 // Assigns points [begin, end) to their nearest centre (the first of equal
 // ones), the centres given dimension-major (D × k) so that the loop over
 // them vectorises; the distances are summed over d in order, exactly as
-// SquaredDistance. Returns whether an assignment changed.
+// SquaredDistance. Returns whether an assignment changed. Compiled for
+// AVX-512F, AVX2 and the baseline (GCC's target_clones, picked by CPU
+// feature); none of them has FMA, so every clone rounds exactly alike and
+// the centres do not depend on the CPU.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
 bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
                  int k, int64_t begin, int64_t end, int* assignment) {
   const int dim = static_cast<int>(points.cols());
