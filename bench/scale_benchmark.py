@@ -27,15 +27,21 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-# (N, K, projection, run numpy)
+# (N, K, projection, run numpy): N = 10³ … 10⁶ at K = 200 (numpy where it
+# fits in memory), K = 50 … 1000 at N = 10⁵, both projections.
 DEFAULT_GRID = [
     (1000, 200, "known", True),
     (10000, 200, "known", True),
     (100000, 200, "known", True),
-    (1000000, 200, "known", False),
-    (100000, 50, "known", True),
-    (100000, 1000, "unknown", True),
+    (1000000, 200, "known", True),
+    (1000, 200, "unknown", True),
+    (10000, 200, "unknown", True),
     (100000, 200, "unknown", True),
+    (1000000, 200, "unknown", True),
+    (100000, 50, "known", True),
+    (100000, 1000, "known", True),
+    (100000, 50, "unknown", True),
+    (100000, 1000, "unknown", True),
 ]
 
 
@@ -55,6 +61,7 @@ def run_measured(command, env=None):
                 os._exit(127)
         _, status, usage = os.wait4(pid, 0)
     seconds = time.perf_counter() - start
+    run_measured.cpu_seconds = usage.ru_utime + usage.ru_stime
     return (seconds, usage.ru_maxrss / 1024.0, open(out_path).read(),
             open(err_path).read(), os.waitstatus_to_exitcode(status))
 
@@ -117,7 +124,8 @@ def main():
             print(f"{name}: solve failed: {err}", file=sys.stderr)
             continue
         row = {"samples": samples, "centres": centres, "projection": projection,
-               "seconds": seconds, "peak_mb": peak,
+               "seconds": seconds, "cpu_seconds": run_measured.cpu_seconds,
+               "load_average": os.getloadavg()[0], "peak_mb": peak,
                "nupe": nupe(nullspace, model, test),
                "path": json.load(open(model))["training"].get("path", "?"),
                "report": out}
@@ -136,6 +144,7 @@ def main():
             if n_status == 0:
                 baseline = json.loads(n_out.strip().splitlines()[-1])
                 row.update({"numpy_seconds": baseline["seconds"],
+                            "numpy_load_average": os.getloadavg()[0],
                             "numpy_process_seconds": n_seconds,
                             "numpy_peak_mb": n_peak, "numpy_nupe": baseline["nupe"]})
             else:
@@ -156,16 +165,16 @@ def main():
 
 
 def markdown(results):
-    lines = ["| N | K | projection | path | ours s | ours MiB | ours nUPE | "
-             "numpy fit s | numpy MiB | numpy nUPE | speed-up |",
-             "|---:|---:|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| N | K | projection | path | ours s | ours CPU s | ours MiB | "
+             "ours nUPE | numpy fit s | numpy MiB | numpy nUPE | speed-up |",
+             "|---:|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in sorted(results, key=lambda r: (r["projection"], r["centres"], r["samples"])):
         numpy = ("| %.2f | %.0f | %.3e | %.1f× " % (
             r["numpy_seconds"], r["numpy_peak_mb"], r["numpy_nupe"],
             r["numpy_seconds"] / r["seconds"])) if "numpy_seconds" in r else "| – | – | – | – "
-        lines.append("| %d | %d | %s | %s | %.2f | %.0f | %.3e %s|" % (
+        lines.append("| %d | %d | %s | %s | %.2f | %.2f | %.0f | %.3e %s|" % (
             r["samples"], r["centres"], r["projection"], r["path"], r["seconds"],
-            r["peak_mb"], r["nupe"], numpy))
+            r.get("cpu_seconds", float("nan")), r["peak_mb"], r["nupe"], numpy))
     return "\n".join(lines) + "\n"
 
 
@@ -174,23 +183,29 @@ def plot(results, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    series = [r for r in results if r["centres"] == 200 and r["projection"] == "known"]
-    series.sort(key=lambda r: r["samples"])
-    ns = [r["samples"] for r in series]
-    ax.loglog(ns, [r["seconds"] for r in series], "o-",
-              label="nullspace solve (whole process)")
-    with_numpy = [r for r in series if "numpy_seconds" in r]
-    ax.loglog([r["samples"] for r in with_numpy],
-              [r["numpy_seconds"] for r in with_numpy], "s--",
-              label="numpy fit (loading excluded)")
-    if series:
-        ref = series[-1]
-        ax.loglog(ns, [ref["seconds"] * n / ref["samples"] for n in ns], ":",
-                  color="gray", label="linear in N")
-    ax.set_xlabel("samples N (7-link arm, D = 7, K = 200, projection known)")
+    for projection, marker in (("known", "o"), ("unknown", "^")):
+        series = [r for r in results
+                  if r["centres"] == 200 and r["projection"] == projection]
+        series.sort(key=lambda r: r["samples"])
+        if not series:
+            continue
+        ns = [r["samples"] for r in series]
+        ax.loglog(ns, [r["seconds"] for r in series], marker + "-",
+                  label=f"nullspace solve, projection {projection} "
+                        "(whole process)")
+        with_numpy = [r for r in series if "numpy_seconds" in r]
+        ax.loglog([r["samples"] for r in with_numpy],
+                  [r["numpy_seconds"] for r in with_numpy], marker + "--",
+                  label=f"numpy fit, projection {projection} "
+                        "(loading excluded)")
+        if projection == "known":
+            ref = series[-1]
+            ax.loglog(ns, [ref["seconds"] * n / ref["samples"] for n in ns],
+                      ":", color="gray", label="linear in N")
+    ax.set_xlabel("samples N (7-link arm, D = 7, K = 200)")
     ax.set_ylabel("seconds")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 

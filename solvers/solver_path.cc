@@ -158,7 +158,7 @@ SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
 int64_t SearchSampleBudget(int64_t max_samples, int rows_per_sample,
                            int parameters) {
   const int64_t by_rows = std::max<int64_t>(
-      2000, int64_t{125} * parameters / std::max(rows_per_sample, 1));
+      2000, int64_t{250} * parameters / std::max(rows_per_sample, 1));
   return max_samples > 0 ? std::min(max_samples, by_rows) : by_rows;
 }
 

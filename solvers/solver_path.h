@@ -61,11 +61,9 @@ inline constexpr double kSmallJacobian = 2e6;
 inline constexpr double kRbfCutoff = 1e-8;
 
 // The hyper-parameter search's sample budget: at most `max_samples`, and
-// no more than gives 125 rows per weight (samples of `rows_per_sample`
+// no more than gives 250 rows per weight (samples of `rows_per_sample`
 // rows, `parameters` weights), at least 2000. The many search candidates
-// then cost less than the final fit over all samples. (250 rows per weight
-// chose the same widths on the 7-link arm benchmark at N = 10⁴ and 10⁵,
-// with equal nUPE to 1 %, in twice the time; docs/performance.md.)
+// then cost less than the final fit over all samples.
 int64_t SearchSampleBudget(int64_t max_samples, int rows_per_sample,
                            int parameters);
 
