@@ -110,14 +110,26 @@ void CheckVectorColumns(const CsvTable& table, const VectorColumns& columns,
   }
 }
 
+// The given table columns, in order, row by row (the table is row-major:
+// one pass over it, not one per column).
+RowMatrix GatherColumns(const CsvTable& table,
+                        const std::vector<int>& columns) {
+  const int64_t rows = table.values.rows();
+  const int count = static_cast<int>(columns.size());
+  RowMatrix out(rows, count);
+  for (int64_t n = 0; n < rows; ++n) {
+    const double* from = table.values.row(n).data();
+    double* to = out.row(n).data();
+    for (int i = 0; i < count; ++i) to[i] = from[columns[i]];
+  }
+  return out;
+}
+
 RowMatrix GatherVector(const CsvTable& table, const VectorColumns& columns,
                        int dim) {
-  RowMatrix out(table.values.rows(), dim);
-  // Eigen's col() on a 0-row matrix offsets a null pointer (UB).
-  if (out.rows() == 0) return out;
-  for (int i = 1; i <= dim; ++i)
-    out.col(i - 1) = table.values.col(columns.at(i));
-  return out;
+  std::vector<int> order(dim);
+  for (int i = 1; i <= dim; ++i) order[i - 1] = columns.at(i);
+  return GatherColumns(table, order);
 }
 
 }  // namespace
@@ -173,8 +185,7 @@ Dataset DatasetFromCsv(const CsvTable& table,
                                       std::to_string(dim) + "_" +
                                       std::to_string(dim) + " are needed)");
     }
-    data.projection.resize(table.values.rows(),
-                           static_cast<int64_t>(dim) * dim);
+    std::vector<int> order;
     for (int r = 1; r <= dim; ++r) {
       for (int c = 1; c <= dim; ++c) {
         const auto it = map.projection.find({r, c});
@@ -185,11 +196,10 @@ Dataset DatasetFromCsv(const CsvTable& table,
                                           std::to_string(dim) + "_" +
                                           std::to_string(dim) + " are needed)");
         }
-        if (table.values.rows() == 0) continue;
-        data.projection.col((r - 1) * dim + (c - 1)) =
-            table.values.col(it->second);
+        order.push_back(it->second);
       }
     }
+    data.projection = GatherColumns(table, order);
     if (map.projection.size() != static_cast<size_t>(dim) * dim) {
       ThrowInputError(table.path,
                       "projection columns N{row}_{col} exceed the state "
