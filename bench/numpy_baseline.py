@@ -14,7 +14,8 @@ the projection known, the samples with u ≠ 0 without), λ the model file's
 "regularization". nullspace truncates its Gaussians at ψ < 1e-8 (see
 docs/performance.md); the difference is far below the nUPE reported.
 
-Prints one JSON line: {"seconds": ..., "nupe": ..., "peak_mb": ...}.
+Prints one JSON line: {"seconds": ..., "cpu_seconds": ..., "nupe": ...,
+"peak_mb": ...} (cpu_seconds: of the fit, all threads).
 """
 import argparse
 import json
@@ -72,6 +73,7 @@ def main():
                               axis=1).reshape(n, dim, dim)
 
     start = time.perf_counter()
+    cpu_start = time.process_time()
     gradients = basis_gradients(x, centres, width)  # n × K × D
     if args.projection == "known":
         design = np.einsum("nrd,nkd->nrk", projection, gradients)
@@ -86,6 +88,7 @@ def main():
     normal = design.T @ design + ridge * design.shape[0] * np.eye(design.shape[1])
     weights = np.linalg.solve(normal, design.T @ target)
     seconds = time.perf_counter() - start
+    cpu_seconds = time.process_time() - cpu_start
 
     x_test = columns(test, "x", dim)
     a_test = columns(test, "a", dim)
@@ -94,7 +97,8 @@ def main():
     variance = np.sum(np.var(a_test, axis=0))
     nupe = float(np.mean(np.sum((a_test - predicted) ** 2, axis=1)) / variance)
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(json.dumps({"seconds": seconds, "nupe": nupe, "peak_mb": peak_mb}))
+    print(json.dumps({"seconds": seconds, "cpu_seconds": cpu_seconds,
+                      "nupe": nupe, "peak_mb": peak_mb}))
     return 0
 
 

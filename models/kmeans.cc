@@ -27,10 +27,11 @@ double SquaredDistance(const double* a, const double* b, int dim) {
 // them vectorises; the distances are summed over d in order, exactly as
 // SquaredDistance. Returns whether an assignment changed. Compiled for
 // AVX-512F, AVX2 and the baseline (GCC's target_clones, picked by CPU
-// feature); none of them has FMA, so every clone rounds exactly alike and
-// the centres do not depend on the CPU.
+// feature) with floating-point contraction off (no fused multiply-adds), so
+// every clone rounds exactly alike and the centres do not depend on the CPU.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx512f", "avx2", "default")))
+__attribute__((target_clones("avx512f", "avx2", "default"),
+               optimize("fp-contract=off")))
 #endif
 bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
                  int k, int64_t begin, int64_t end, int* assignment) {
@@ -49,14 +50,22 @@ bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
         out[j] += diff * diff;
       }
     }
-    int best = 0;
-    double best_distance = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < k; ++j) {
-      if (distance[j] < best_distance) {
-        best_distance = distance[j];
-        best = j;
+    // The first of the nearest: the minimum (exact in any order), then its
+    // first position.
+    double lanes[8];
+    for (double& lane : lanes) lane = distance[0];
+    int j = 0;
+    for (; j + 8 <= k; j += 8) {
+      for (int l = 0; l < 8; ++l) {
+        const double v = distance[j + l];
+        lanes[l] = v < lanes[l] ? v : lanes[l];
       }
     }
+    double nearest = lanes[0];
+    for (int l = 1; l < 8; ++l) nearest = std::min(nearest, lanes[l]);
+    for (; j < k; ++j) nearest = std::min(nearest, distance[j]);
+    int best = 0;
+    while (distance[best] != nearest) ++best;
     if (assignment[i] != best) {
       assignment[i] = best;
       changed = true;
