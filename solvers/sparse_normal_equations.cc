@@ -89,8 +89,17 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
     double* batch_rows_out;
     if (dense) {
       batch_rows_out = pending.data() + static_cast<size_t>(pending_rows) * p;
-      std::fill(batch_rows_out,
-                batch_rows_out + static_cast<size_t>(total_rows) * p, 0.0);
+      // Zeros are needed only where a sample misses some parameters.
+      bool every_row_full = true;
+      for (int i = 0; i < batch; ++i) {
+        if (counts[i] > 0 && static_cast<int>(parameters[i].size()) < m) {
+          every_row_full = false;
+        }
+      }
+      if (!every_row_full) {
+        std::fill(batch_rows_out,
+                  batch_rows_out + static_cast<size_t>(total_rows) * p, 0.0);
+      }
     } else {
       a.assign(static_cast<size_t>(total_rows) * m, 0.0);
       batch_rows_out = a.data();
