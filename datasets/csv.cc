@@ -329,6 +329,7 @@ int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
   std::string_view line;
   keep_from_ = begin_;
   bool empty_line_inside = false;
+  size_t batch_bytes = 0;
   try {
     while (static_cast<int64_t>(lines->size()) < max_rows && NextLine(&line)) {
       if (line.empty()) {
@@ -344,6 +345,9 @@ int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
                         keep_from_);
       sizes.push_back(line.size());
       lines->push_back(line_number_);
+      // Bounds the text held for one batch, whatever the line lengths.
+      batch_bytes += line.size() + 1;
+      if (batch_bytes >= kMaxBatchBytes) break;
     }
   } catch (const InputError&) {
     // A later line cannot be read: report an earlier bad line first.

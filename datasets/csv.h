@@ -46,8 +46,10 @@ class CsvReader {
   int64_t header_line() const { return header_line_; }
 
   // Reads up to `max_rows` further rows into `values` (resized to
-  // rows × columns) and their line numbers into `lines`. Returns the number
-  // of rows read; 0 at the end of the file. Throws InputError.
+  // rows × columns) and their line numbers into `lines` (fewer when their
+  // text passes kMaxBatchBytes). Returns the number of rows read; 0 at the
+  // end of the file. Throws InputError. Large batches are parsed on several
+  // threads; an error names the first bad line in file order.
   int64_t Read(int64_t max_rows, RowMatrix* values,
                std::vector<int64_t>* lines);
 
@@ -57,6 +59,9 @@ class CsvReader {
   // Most values (rows × columns) `ReadCsv` holds in memory (2 GiB of
   // doubles); larger files are an error rather than an out-of-memory kill.
   static constexpr int64_t kMaxValues = int64_t{1} << 28;
+  // Text of the rows one Read holds at once (they are split first, then
+  // parsed together).
+  static constexpr size_t kMaxBatchBytes = size_t{64} << 20;
   // Most columns a header may name.
   static constexpr size_t kMaxColumns = size_t{1} << 21;
 
