@@ -46,6 +46,30 @@ std::vector<char> HeldOutMask(const std::vector<int64_t>& groups,
   return mask;
 }
 
+std::vector<int> FoldAssignment(int64_t samples, int folds,
+                                const HyperparameterSearchOptions& options) {
+  std::vector<int> fold(samples, 0);
+  std::vector<int64_t> ids = options.groups;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const bool by_group = ids.size() >= 2;
+  const int64_t units = by_group ? static_cast<int64_t>(ids.size()) : samples;
+  std::vector<int64_t> order(units);
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(options.seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  const int64_t f = std::max<int64_t>(1, std::min<int64_t>(folds, units));
+  std::vector<int> unit_fold(units);
+  for (int64_t i = 0; i < units; ++i) unit_fold[order[i]] = i % f;
+  for (int64_t n = 0; n < samples; ++n) {
+    fold[n] = by_group ? unit_fold[std::lower_bound(ids.begin(), ids.end(),
+                                                    options.groups[n]) -
+                                   ids.begin()]
+                       : unit_fold[n];
+  }
+  return fold;
+}
+
 HyperparameterChoice SearchHyperparameters(
     const RowsForWidth& rows_for_width, double length_scale,
     std::optional<double> fixed_width, std::optional<double> fixed_ridge,
@@ -90,40 +114,76 @@ HyperparameterChoice SearchHyperparameters(
     const int64_t samples = rows->num_samples();
     CHECK(options.groups.empty() ||
           static_cast<int64_t>(options.groups.size()) == samples);
-    std::vector<char> mask =
-        options.groups.empty()
-            ? HeldOutMask(samples, options.validation_fraction, options.seed)
-            : HeldOutMask(options.groups, options.validation_fraction,
-                          options.seed);
+    // Fold of every sample (of its group), and the search's subsample.
+    const int fold_count =
+        rows->num_parameters() <= options.all_folds_max_parameters
+            ? options.folds
+            : std::max(2, static_cast<int>(
+                              std::lround(1.0 / options.validation_fraction)));
+    std::vector<int> fold = FoldAssignment(samples, fold_count, options);
     if (options.max_samples > 0 && samples > options.max_samples) {
       // Keep a random fraction of the samples (of the groups) for the
-      // search; the split stays as it was on the kept ones.
+      // search; the folds stay as they were on the kept ones.
       const double keep = static_cast<double>(options.max_samples) / samples;
       const std::vector<char> skip =
           options.groups.empty()
               ? HeldOutMask(samples, 1.0 - keep, options.seed + 1)
               : HeldOutMask(options.groups, 1.0 - keep, options.seed + 1);
       for (int64_t n = 0; n < samples; ++n) {
-        if (skip[n]) mask[n] = kSkipSample;
+        if (skip[n]) fold[n] = -1;
       }
     }
-    const bool can_validate =
-        std::find(mask.begin(), mask.end(), 1) != mask.end() &&
-        std::find(mask.begin(), mask.end(), 0) != mask.end();
-    if (!can_validate && !fixed_width && width != length_scale) {
-      // Too few samples to hold any out: width = the length scale.
-      width = length_scale;
-      rows = rows_for_width(width);
+    const int folds =
+        fold.empty() ? 0 : *std::max_element(fold.begin(), fold.end()) + 1;
+    // Each fold's sums in one pass over its samples; a fold's training
+    // part is everything else.
+    std::vector<NormalEquations> parts(std::max(folds, 1));
+    NormalEquations total(rows->num_parameters());
+    for (int f = 0; f < folds; ++f) {
+      std::vector<char> mask(samples, kSkipSample);
+      for (int64_t n = 0; n < samples; ++n) {
+        if (fold[n] == f) mask[n] = 1;
+      }
+      NormalEquations unused;
+      AccumulateNormalEquations(*rows, mask, options.threads, &unused,
+                                &parts[f]);
+      total.Add(parts[f]);
     }
-    NormalEquations train, validation;
-    AccumulateNormalEquations(*rows, can_validate ? mask : std::vector<char>{},
-                              options.threads, &train, &validation);
-    choice.train_samples = train.samples;
-    choice.validation_samples = can_validate ? validation.samples : 0;
+    int nonempty = 0;
+    for (int f = 0; f < folds; ++f) nonempty += parts[f].samples > 0;
+    const bool can_validate = nonempty >= 2;
+    if (!can_validate) {
+      if (!fixed_width && width != length_scale) {
+        // Too few samples to hold any out: width = the length scale.
+        width = length_scale;
+        rows = rows_for_width(width);
+      }
+      std::vector<char> all(samples, 0);
+      for (int64_t n = 0; n < samples; ++n) {
+        if (!fold.empty() && fold[n] < 0) all[n] = kSkipSample;
+      }
+      NormalEquations unused;
+      total = NormalEquations();
+      AccumulateNormalEquations(*rows, all, options.threads, &total, &unused);
+    }
+    // Folds whose held-out error is measured: all of them when a solve is
+    // cheap, else the first (one 1/F hold-out, as a plain split).
+    const int evaluated =
+        !can_validate                                                ? 0
+        : rows->num_parameters() <= options.all_folds_max_parameters ? folds
+                                                                     : 1;
+    std::vector<NormalEquations> train(evaluated);
+    for (int f = 0; f < evaluated; ++f) {
+      train[f] = total;
+      train[f].Subtract(parts[f]);
+    }
+    choice.train_samples = can_validate ? train[0].samples : total.samples;
+    choice.validation_samples = can_validate ? parts[0].samples : 0;
+    choice.folds = evaluated;
     const int p = rows->num_parameters();
     const double scale =
-        train.rows > 0
-            ? train.lhs.trace() / (static_cast<double>(p) * train.rows)
+        total.rows > 0
+            ? total.lhs.trace() / (static_cast<double>(p) * total.rows)
             : 0.0;
     std::vector<double> ridges;
     if (fixed_ridge) {
@@ -139,13 +199,26 @@ HyperparameterChoice SearchHyperparameters(
       HyperparameterCandidate candidate;
       candidate.width = width;
       candidate.ridge = ridge;
-      const RidgeSolution solution = SolveRidge(train, ridge);
-      candidate.ok = solution.ok;
-      if (!solution.ok) last_failure = solution.message;
-      if (solution.ok && can_validate) {
-        const double denominator = validation.yy > 0.0 ? validation.yy : 1.0;
+      candidate.ok = true;
+      if (!can_validate) {
+        const RidgeSolution solution = SolveRidge(total, ridge);
+        candidate.ok = solution.ok;
+        if (!solution.ok) last_failure = solution.message;
+      }
+      double squared = 0.0, denominator = 0.0;
+      for (int f = 0; f < evaluated && candidate.ok; ++f) {
+        const RidgeSolution solution = SolveRidge(train[f], ridge);
+        if (!solution.ok) {
+          candidate.ok = false;
+          last_failure = solution.message;
+          break;
+        }
+        squared += SquaredResidual(parts[f], solution.w);
+        denominator += parts[f].yy;
+      }
+      if (candidate.ok && can_validate) {
         candidate.validation_error =
-            SquaredResidual(validation, solution.w) / denominator;
+            squared / (denominator > 0.0 ? denominator : 1.0);
         if (!std::isfinite(candidate.validation_error)) candidate.ok = false;
       }
       choice.candidates.push_back(candidate);
@@ -183,9 +256,10 @@ std::string HyperparameterChoice::Describe() const {
   if (width_searched || ridge_searched) {
     if (validated) {
       std::snprintf(line, sizeof(line),
-                    "held-out validation: %lld train / %lld held-out samples, "
-                    "%zu candidates, best relative error %.6e "
-                    "(length scale %.6g)\n",
+                    "held-out validation: %d fold%s (%lld train / %lld "
+                    "held-out samples in the first), %zu candidates, best "
+                    "relative error %.6e (length scale %.6g)\n",
+                    folds, folds == 1 ? "" : "s",
                     static_cast<long long>(train_samples),
                     static_cast<long long>(validation_samples),
                     candidates.size(), validation_error, length_scale);
@@ -207,6 +281,7 @@ nlohmann::json HyperparameterChoice::ToJson() const {
   if (validated) {
     json["validation_error"] = validation_error;
     json["validation_samples"] = validation_samples;
+    json["validation_folds"] = folds;
   }
   return json;
 }

@@ -42,8 +42,15 @@ struct HyperparameterSearchOptions {
                                        5.6, 8.0, 11.0, 16.0};
   // Candidate ridge weights, as multiples of tr(BᵀB)/(P·R) of the training
   // part.
+  // (A finer grid of either was measured to choose worse on new data.)
   std::vector<double> ridge_factors = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
-  // Fraction of the samples held out for validation.
+  // Folds of the cross-validation: every sample (every group) is held out
+  // once, the error is summed over the folds.
+  int folds = 10;
+  // Above this many parameters a solve is expensive: the samples are split
+  // into 1/validation_fraction folds and only the first is held out.
+  int all_folds_max_parameters = 400;
+  // Fraction of the samples held out when only one fold is evaluated.
   double validation_fraction = 0.2;
   // Seed of the held-out split.
   unsigned seed = 1;
@@ -80,7 +87,8 @@ struct HyperparameterChoice {
   bool validated = false;         // a held-out error was computed
   double validation_error = 0.0;  // of the choice, when validated
   int64_t train_samples = 0;
-  int64_t validation_samples = 0;
+  int64_t validation_samples = 0;  // of the first fold
+  int folds = 0;                   // folds whose held-out error was summed
   std::vector<HyperparameterCandidate> candidates;  // all tried
 
   // Lines for the solve report: the choice, its held-out error and the
@@ -95,6 +103,13 @@ struct HyperparameterChoice {
 // held_out[n] = 1 for a fixed-seed random round(fraction·samples) of the
 // samples (at least 1 and at most samples − 1 when samples >= 2).
 std::vector<char> HeldOutMask(int64_t samples, double fraction, unsigned seed);
+
+// fold[n] in [0, F) for each of `samples` samples, F = min(folds, units):
+// whole groups when options.groups has at least two distinct ids (units are
+// groups), else single samples, dealt round-robin in an order shuffled with
+// options.seed.
+std::vector<int> FoldAssignment(int64_t samples, int folds,
+                                const HyperparameterSearchOptions& options);
 
 // Throws InputError (with `path`) when no candidate can be solved, when the
 // length scale is not finite and positive, or when a fixed width is unusable

@@ -64,6 +64,14 @@ void NormalEquations::Add(const NormalEquations& other) {
   rows += other.rows;
 }
 
+void NormalEquations::Subtract(const NormalEquations& other) {
+  lhs -= other.lhs;
+  rhs -= other.rhs;
+  yy -= other.yy;
+  samples -= other.samples;
+  rows -= other.rows;
+}
+
 int ResolveThreadCount(int threads) {
   if (threads > 0) return threads;
   const unsigned hardware = std::thread::hardware_concurrency();

@@ -39,6 +39,8 @@ struct NormalEquations {
       : lhs(MatrixXd::Zero(p, p)), rhs(VectorXd::Zero(p)) {}
   // Adds another part's sums.
   void Add(const NormalEquations& other);
+  // Removes a part's sums that Add put in (e.g. one cross-validation fold).
+  void Subtract(const NormalEquations& other);
 };
 
 // A held-out mask value that leaves a sample out of both parts.

@@ -11,12 +11,21 @@
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/weighted_rows.h"
+#include "problems/whitened_rows.h"
 #include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
+#include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
 
 namespace nullspace {
+
+bool UseRkhsPenalty(std::optional<double> fixed_ridge, int64_t equations,
+                    int centres) {
+  if (fixed_ridge && *fixed_ridge == 0.0) return false;
+  return centres <= kRkhsMaxCentres &&
+         static_cast<double>(equations) * centres <= kRkhsMaxJacobian;
+}
 
 SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                          ProjectionMode projection,
@@ -74,11 +83,25 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       PlaceRbfCentres(spec, points, equations, options.centres);
   report += centres.Describe();
 
+  // The penalty: λ‖φ‖²_H (solvers/rkhs_penalty.h) unless the problem is too
+  // large to whiten its rows, or has no penalty at all (λ fixed at 0, which
+  // must recover exact weights, so nothing is truncated).
+  const int k = static_cast<int>(centres.centres.rows());
+  const bool rkhs = UseRkhsPenalty(spec.model.regularization, equations, k);
   auto make_rows =
       [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
-    if (known) return std::make_unique<KnownProjectionRows>(basis, &data);
-    return std::make_unique<UnknownProjectionRows>(basis, &data, samples);
+    std::unique_ptr<LinearRows> rows;
+    if (known) {
+      rows = std::make_unique<KnownProjectionRows>(basis, &data);
+    } else {
+      rows = std::make_unique<UnknownProjectionRows>(basis, &data, samples);
+    }
+    if (!rkhs) return rows;
+    return std::make_unique<WhitenedRows>(std::move(rows),
+                                          WhitenRbfBasis(*basis).transform);
   };
+  report += rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
+                 : "penalty: ridge on the weights, λ‖w‖²\n";
   const auto search_start = std::chrono::steady_clock::now();
   // The search builds one basis per width; it must outlive the rows.
   std::vector<std::unique_ptr<GaussianRbf>> bases;
@@ -150,7 +173,15 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   const double final_ridge =
       choice.ridge_searched ? choice.ridge * robust_ridge_factor : choice.ridge;
   FinalLinearFit fit;
-  if (options.ceres_from_zero) {
+  if (rkhs) {
+    const RkhsWhitening white = WhitenRbfBasis(basis);
+    const std::unique_ptr<LinearRows> rows = make_rows(&basis);
+    fit = FitLinearRowsFinal(*rows, final_ridge, spec.solver, data.path,
+                             options.ceres_from_zero);
+    fit.w = white.transform * fit.w;
+    fit.training["whitened_directions"] = white.kept;
+    fit.training["kernel_condition"] = white.condition;
+  } else if (options.ceres_from_zero) {
     const std::unique_ptr<LinearRows> rows = make_rows(&basis);
     fit = FitLinearRowsFinal(*rows, final_ridge, spec.solver, data.path,
                              options.ceres_from_zero);
@@ -181,6 +212,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   hyper["centres"] = centres.centres.rows();
   hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
   hyper["centres_source"] = centres.source;
+  hyper["penalty"] = rkhs ? "rkhs" : "ridge";
   hyper["loss"] = ToString(spec.solver.loss);
   hyper["loss_scale"] = spec.solver.loss_scale;
   hyper["seed"] = spec.seed;

@@ -5,7 +5,12 @@
 //   projection unknown: û_nᵀ ∇φ(x_n) − ‖u_n‖             (1 row / sample;
 //                       samples with u_n = 0 left out and counted)
 //
-// minimising (1/R) Σ ρ(‖r_n‖²) + λ‖w‖² (R scalar rows, ρ the loss).
+// minimising (1/R) Σ ρ(‖r_n‖²) + λ·penalty (R scalar rows, ρ the loss).
+// The penalty is the RKHS norm ‖φ‖²_H = wᵀΨw of the potential
+// (solvers/rkhs_penalty.h) on problems of up to kRkhsMaxCentres centres and
+// kRkhsMaxJacobian Jacobian entries, fitted in whitened coordinates; above
+// (and when λ is fixed at 0) the plain ridge ‖w‖² on the large-data paths
+// (solvers/solver_path.h). The model file records which ("penalty").
 // Steps: centres by k-means++ (solvers/rbf_centres.h); width and ridge by
 // held-out validation on the normal equations (solvers/
 // hyperparameter_search.h) when `auto`; the final fit on all samples through
@@ -16,6 +21,9 @@
 // grid); `SolvePotential` (solvers/method_solvers.h) calls it with defaults.
 #ifndef NULLSPACE_SOLVERS_POTENTIAL_SOLVER_H_
 #define NULLSPACE_SOLVERS_POTENTIAL_SOLVER_H_
+
+#include <cstdint>
+#include <optional>
 
 #include "datasets/dataset.h"
 #include "problems/problem_file.h"
@@ -35,6 +43,15 @@ struct PotentialFitOptions {
   // makes the two paths independent, for tests).
   bool ceres_from_zero = false;
 };
+
+// Limits of the RKHS penalty: whitening costs K² per row and K³ per width.
+inline constexpr int kRkhsMaxCentres = 1000;
+inline constexpr double kRkhsMaxJacobian = 1e7;
+
+// Whether a fit of `equations` scalar rows and `centres` weights uses the
+// RKHS penalty (see above).
+bool UseRkhsPenalty(std::optional<double> fixed_ridge, int64_t equations,
+                    int centres);
 
 // `projection` must be resolved (known or unknown). Throws InputError when
 // the data cannot determine the model.

@@ -18,9 +18,12 @@
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/truncated_rbf_rows.h"
+#include "problems/whitened_rows.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/linear_least_squares.h"
+#include "solvers/potential_solver.h"
 #include "solvers/rbf_centres.h"
+#include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
 #include "solvers/sparse_normal_equations.h"
 
@@ -220,19 +223,28 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       for (int64_t n : sample_active) search.groups.push_back(sample.traj[n]);
     }
   }
+  // The same penalty as FitPotential would use (solvers/potential_solver.h).
+  const bool rkhs = UseRkhsPenalty(spec.model.regularization, equations, p);
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
+        std::unique_ptr<LinearRows> rows;
         if (known) {
-          return std::make_unique<KnownProjectionRows>(bases.back().get(),
+          rows = std::make_unique<KnownProjectionRows>(bases.back().get(),
                                                        &sample);
+        } else {
+          rows = std::make_unique<UnknownProjectionRows>(
+              bases.back().get(), &sample, sample_active);
         }
-        return std::make_unique<UnknownProjectionRows>(bases.back().get(),
-                                                       &sample, sample_active);
+        if (!rkhs) return rows;
+        return std::make_unique<WhitenedRows>(
+            std::move(rows), WhitenRbfBasis(*bases.back()).transform);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       spec.data);
   bases.clear();
+  report += rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
+                 : "penalty: ridge on the weights, λ‖w‖²\n";
   report += choice.Describe();
   const double search_seconds = Seconds(start) - pass1_seconds;
 
@@ -243,7 +255,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   for (int i = 0; i < p; ++i)
     ordered_centres.row(i) = centres.centres.row(order[i]);
   const GaussianRbf ordered(ordered_centres, choice.width);
-  NormalEquations sums(p);
+  const GaussianRbf plain(centres.centres, choice.width);
+  const RkhsWhitening white = rkhs ? WhitenRbfBasis(plain) : RkhsWhitening();
+  NormalEquations sums(rkhs ? white.kept : p);
   SparseAccumulationStats stats;
   int64_t left_out = 0;
   double near_total = 0.0;
@@ -260,6 +274,21 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
       if (!known && active.empty()) continue;
+      if (rkhs) {
+        // The in-memory fit's rows exactly (FitPotential), whitened.
+        std::unique_ptr<LinearRows> raw;
+        if (known) {
+          raw = std::make_unique<KnownProjectionRows>(&plain, chunk.get(),
+                                                      active);
+        } else {
+          raw = std::make_unique<UnknownProjectionRows>(&plain, chunk.get(),
+                                                        active);
+        }
+        const WhitenedRows rows(std::move(raw), white.transform);
+        sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
+        ++chunks;
+        continue;
+      }
       const TruncatedPotentialRows rows(&ordered, chunk.get(), known, active,
                                         kRbfCutoff);
       SparseAccumulationStats chunk_stats;
@@ -303,7 +332,11 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   report += line;
 
   VectorXd w(p);
-  for (int i = 0; i < p; ++i) w(order[i]) = solution.w(i);
+  if (rkhs) {
+    w = white.transform * solution.w;
+  } else {
+    for (int i = 0; i < p; ++i) w(order[i]) = solution.w(i);
+  }
   SolveResult result;
   result.converged = true;
   result.report = report;
@@ -315,6 +348,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   hyper["centres"] = p;
   hyper["centres_auto"] = !spec.model.centres;
   hyper["centres_source"] = centres.source;
+  hyper["penalty"] = rkhs ? "rkhs" : "ridge";
   hyper["loss"] = ToString(spec.solver.loss);
   hyper["loss_scale"] = spec.solver.loss_scale;
   hyper["seed"] = spec.seed;

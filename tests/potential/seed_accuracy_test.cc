@@ -48,22 +48,21 @@ struct SeedCase {
 
 TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
   // The brief asks for ≤ 5·10⁻³ (known), ≤ 10⁻² (unknown) and ≤ 10⁻²
-  // (integrate, quadratic). Measured (seed 1 → test seed 2): quadratic
-  // known 1.8e-6, unknown 4.3e-6, integrate 1.2e-3; sinusoidal known
-  // 1.7e-2, unknown 2.4e-2, integrate 1.9e-2 — the sinusoid misses the
-  // brief's bound (see docs/potential.md), so its thresholds guard the
-  // measured level.
+  // (integrate, quadratic). Measured (seed 1 → test seed 2) with the RKHS
+  // penalty and 10-fold validation: quadratic known 5.4e-9, unknown 2.3e-8,
+  // integrate 2.3e-4; sinusoidal known 3.3e-3, unknown 2.2e-3, integrate
+  // 2.8e-2 (no bound asked; the plain ridge gave 1.7e-2 / 2.4e-2 / 1.9e-2).
   const SeedCase cases[] = {
       {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kKnown,
-       5e-5},
+       1e-7},
       {SeedPotential::kSinusoidal, Method::kPotential, ProjectionMode::kKnown,
-       3e-2},
-      {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kUnknown,
-       5e-5},
-      {SeedPotential::kSinusoidal, Method::kPotential, ProjectionMode::kUnknown,
-       4e-2},
-      {SeedPotential::kQuadratic, Method::kIntegrate, ProjectionMode::kAuto,
        5e-3},
+      {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kUnknown,
+       1e-6},
+      {SeedPotential::kSinusoidal, Method::kPotential, ProjectionMode::kUnknown,
+       5e-3},
+      {SeedPotential::kQuadratic, Method::kIntegrate, ProjectionMode::kAuto,
+       2e-3},
       {SeedPotential::kSinusoidal, Method::kIntegrate, ProjectionMode::kAuto,
        4e-2},
   };
@@ -84,11 +83,10 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
   }
 }
 
-// The sinusoid's test error at 40 trajectories comes from extrapolation: 99%
-// of it at test states more than 0.2 rad from every training state. With
-// twice the trajectories the brief's bounds hold (measured 1.0e-3 known,
-// 2.0e-3 unknown).
-TEST(SeedAccuracyTest, SinusoidMeetsTheBoundsWithTwiceTheTrajectories) {
+// The sinusoid's test error comes from extrapolation: test trajectories
+// pass up to 1.3 rad from every training state. With twice the trajectories
+// it falls 50× (measured 6.3e-5 known, 7.8e-4 unknown).
+TEST(SeedAccuracyTest, SinusoidImprovesWithTwiceTheTrajectories) {
   SeedExperimentOptions options;
   options.potential = SeedPotential::kSinusoidal;
   options.trajectories = 80;

@@ -1,0 +1,26 @@
+#include "problems/whitened_rows.h"
+
+#include <glog/logging.h>
+
+#include <vector>
+
+namespace nullspace {
+
+WhitenedRows::WhitenedRows(std::unique_ptr<LinearRows> rows, MatrixXd transform)
+    : rows_(std::move(rows)), transform_(std::move(transform)) {
+  CHECK(rows_ != nullptr);
+  CHECK_EQ(transform_.rows(), rows_->num_parameters());
+}
+
+void WhitenedRows::Rows(int64_t n, double* jacobian, double* target) const {
+  const int m = rows_->NumRows(n);
+  const int p = rows_->num_parameters();
+  thread_local std::vector<double> raw;
+  raw.resize(static_cast<size_t>(m) * p);
+  rows_->Rows(n, raw.data(), target);
+  Eigen::Map<const RowMatrix> b(raw.data(), m, p);
+  Eigen::Map<RowMatrix> out(jacobian, m, transform_.cols());
+  out.noalias() = b * transform_;
+}
+
+}  // namespace nullspace

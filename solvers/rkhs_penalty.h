@@ -1,0 +1,50 @@
+// The smoothness penalty of a Gaussian RBF potential φ(x) = Σ_k w_k ψ_k(x):
+// its squared norm in the reproducing-kernel Hilbert space of the Gaussian
+// kernel,
+//
+//     ‖φ‖²_H = wᵀ Ψ w,     Ψ_jk = ψ_j(c_k) = exp(−‖c_j − c_k‖² / (2σ²)).
+//
+// Why not the plain ridge ‖w‖²: for the wide widths that smooth potentials
+// need, neighbouring Gaussians are nearly collinear and a good fit has large
+// weights of alternating sign; ‖w‖² punishes exactly those and pulls φ
+// towards 0 away from the data, while ‖φ‖²_H measures φ itself (it is the
+// Gaussian-process prior of kernel ridge regression).
+//
+// The fit is solved in whitened coordinates v = S^½ Vᵀ w (Ψ = V S Vᵀ), in
+// which the penalty is the plain ‖v‖²: each sample's rows B_n become B_n T
+// with T = V S^−½ (problems/whitened_rows.h) and w = T v. Eigen-directions
+// with s < tolerance · s_max are dropped: they are at the rounding level of
+// Ψ (on the seed experiment 10⁻¹³ measurably loses accuracy and 10⁻¹⁶ lets
+// rounding noise in).
+//
+//   const RkhsWhitening white = WhitenRbfBasis(basis);
+//   WhitenedRows rows(std::make_unique<KnownProjectionRows>(...),
+//   white.transform);
+//   ... fit v with ridge λ ...;  w = white.transform * v;
+#ifndef NULLSPACE_SOLVERS_RKHS_PENALTY_H_
+#define NULLSPACE_SOLVERS_RKHS_PENALTY_H_
+
+#include "base/matrix.h"
+#include "models/gaussian_rbf.h"
+
+namespace nullspace {
+
+// Relative eigenvalue floor of the whitening (see above).
+inline constexpr double kRkhsTolerance = 1e-15;
+
+struct RkhsWhitening {
+  MatrixXd transform;    // T: K × kept, TᵀΨT = I
+  int kept = 0;          // eigen-directions kept
+  double condition = 0;  // s_max / smallest kept s
+};
+
+// The kernel matrix Ψ of the basis' centres (K×K, symmetric, unit diagonal).
+MatrixXd RbfKernelMatrix(const GaussianRbf& basis);
+
+// Whitening of Ψ as above. At least one direction is always kept.
+RkhsWhitening WhitenRbfBasis(const GaussianRbf& basis,
+                             double tolerance = kRkhsTolerance);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_RKHS_PENALTY_H_

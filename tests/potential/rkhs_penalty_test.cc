@@ -1,0 +1,200 @@
+// The RKHS penalty of RBF potentials (solvers/rkhs_penalty.h), the whitened
+// rows it is fitted with (problems/whitened_rows.h), the fit it gives
+// against the closed form, and the cross-validation folds of the search.
+#include "solvers/rkhs_penalty.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <set>
+
+#include "models/kmeans.h"
+#include "models/rbf_potential.h"
+#include "problems/linear_rows_cost.h"
+#include "problems/potential_rows.h"
+#include "problems/whitened_rows.h"
+#include "solvers/hyperparameter_search.h"
+#include "solvers/linear_least_squares.h"
+#include "solvers/potential_solver.h"
+#include "tests/potential/synthetic_data.h"
+
+namespace nullspace {
+namespace {
+
+using testing::MakeSyntheticData;
+using testing::SyntheticOptions;
+
+Dataset Data(int64_t samples, unsigned seed) {
+  SyntheticOptions options;
+  options.samples = samples;
+  options.seed = seed;
+  return MakeSyntheticData(testing::SinusoidalPotential, options);
+}
+
+TEST(RkhsPenaltyTest, KernelMatrixIsTheBasisAtTheCentres) {
+  const Dataset data = Data(200, 3);
+  const GaussianRbf basis(KMeansCentres(data.x, 9), 0.6);
+  const MatrixXd kernel = RbfKernelMatrix(basis);
+  for (int j = 0; j < basis.size(); ++j) {
+    VectorXd unit = VectorXd::Zero(basis.size());
+    unit(j) = 1.0;
+    const RbfPotential psi_j(basis, unit);
+    for (int k = 0; k < basis.size(); ++k) {
+      EXPECT_NEAR(kernel(j, k), psi_j.Potential(basis.centres().row(k).data()),
+                  1e-15);
+    }
+  }
+}
+
+// TᵀΨT = I, and for w = T v the penalty wᵀΨw is ‖v‖².
+TEST(RkhsPenaltyTest, WhiteningIsOrthonormalInTheKernelMetric) {
+  const Dataset data = Data(300, 4);
+  for (double width : {0.2, 0.6, 8.0}) {
+    const GaussianRbf basis(KMeansCentres(data.x, 30), width);
+    const MatrixXd kernel = RbfKernelMatrix(basis);
+    const RkhsWhitening white = WhitenRbfBasis(basis);
+    ASSERT_EQ(white.transform.cols(), white.kept);
+    const MatrixXd identity =
+        white.transform.transpose() * kernel * white.transform;
+    // Rounding in the smallest kept directions grows like condition · ε.
+    const double tolerance = 1e-15 * white.condition + 1e-12;
+    EXPECT_LT((identity - MatrixXd::Identity(white.kept, white.kept))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              std::max(tolerance, 1e-9))
+        << "width " << width;
+    EXPECT_LE(white.condition, 1.0 / kRkhsTolerance * (1 + 1e-12));
+    const VectorXd v = VectorXd::Random(white.kept);
+    const VectorXd w = white.transform * v;
+    EXPECT_NEAR(w.dot(kernel * w), v.squaredNorm(),
+                std::max(tolerance, 1e-9) * v.squaredNorm());
+    if (width == 0.2) EXPECT_EQ(white.kept, basis.size());
+  }
+}
+
+// A nearly flat basis has directions below the rounding level: dropped.
+TEST(RkhsPenaltyTest, NearlyFlatBasisDropsDirections) {
+  const Dataset data = Data(400, 4);
+  const GaussianRbf basis(KMeansCentres(data.x, 100), 50.0);
+  const RkhsWhitening white = WhitenRbfBasis(basis);
+  EXPECT_LT(white.kept, basis.size());
+  EXPECT_GE(white.kept, 1);
+  EXPECT_TRUE(white.transform.allFinite());
+}
+
+TEST(WhitenedRowsTest, RowsAreTheRawRowsTimesTheTransform) {
+  const Dataset data = Data(40, 5);
+  const GaussianRbf basis(KMeansCentres(data.x, 8), 0.7);
+  const MatrixXd transform = MatrixXd::Random(8, 5);
+  const KnownProjectionRows raw(&basis, &data);
+  const WhitenedRows rows(std::make_unique<KnownProjectionRows>(&basis, &data),
+                          transform);
+  ASSERT_EQ(rows.num_parameters(), 5);
+  const int d = data.dim;
+  RowMatrix b(d, 8), bt(d, 5);
+  VectorXd y(d), yt(d);
+  for (int64_t n = 0; n < data.size(); ++n) {
+    raw.Rows(n, b.data(), y.data());
+    rows.Rows(n, bt.data(), yt.data());
+    EXPECT_LT((bt - b * transform).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_EQ(y, yt);
+  }
+}
+
+TEST(WhitenedRowsTest, CeresJacobianIsCorrect) {
+  const Dataset data = Data(20, 6);
+  const GaussianRbf basis(KMeansCentres(data.x, 6), 0.7);
+  const WhitenedRows rows(std::make_unique<UnknownProjectionRows>(
+                              &basis, &data, SamplesWithAction(data)),
+                          WhitenRbfBasis(basis).transform);
+  VectorXd v = VectorXd::Random(rows.num_parameters());
+  LinearRowsCost cost(&rows, 0, rows.num_samples());
+  ceres::NumericDiffOptions numeric;
+  const std::vector<const ceres::Manifold*>* manifolds = nullptr;
+  ceres::GradientChecker checker(&cost, manifolds, numeric);
+  ceres::GradientChecker::ProbeResults results;
+  double* parameters[] = {v.data()};
+  EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
+}
+
+// The fit with a given λ minimises (1/R) Σ‖B_n w − y_n‖² + λ wᵀΨw: on a
+// well-conditioned basis it equals the closed form (BᵀB + λRΨ) w = Bᵀy.
+TEST(RkhsPenaltyTest, FitEqualsTheClosedForm) {
+  const Dataset data = Data(400, 7);
+  const RowMatrix centres = KMeansCentres(data.x, 15);
+  const GaussianRbf basis(centres, 0.5);
+  for (ProjectionMode projection :
+       {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
+    const bool known = projection == ProjectionMode::kKnown;
+    std::unique_ptr<LinearRows> raw;
+    if (known) {
+      raw = std::make_unique<KnownProjectionRows>(&basis, &data);
+    } else {
+      raw = std::make_unique<UnknownProjectionRows>(&basis, &data,
+                                                    SamplesWithAction(data));
+    }
+    const double ridge = 1e-3;
+    NormalEquations sums = AccumulateNormalEquations(*raw);
+    const MatrixXd lhs = sums.lhs + ridge * sums.rows * RbfKernelMatrix(basis);
+    const VectorXd expected = lhs.ldlt().solve(sums.rhs);
+
+    ProblemSpec spec;
+    spec.path = "problem.yaml";
+    spec.method = Method::kPotential;
+    spec.projection = projection;
+    spec.model.width = 0.5;
+    spec.model.regularization = ridge;
+    PotentialFitOptions options;
+    options.centres.centres = centres;
+    const SolveResult result = FitPotential(spec, data, projection, options);
+    EXPECT_EQ(result.model.hyperparameters["penalty"], "rkhs");
+    const auto& fitted = static_cast<const RbfPotential&>(*result.model.model);
+    EXPECT_LT((fitted.weights() - expected).cwiseAbs().maxCoeff(),
+              1e-8 * expected.cwiseAbs().maxCoeff())
+        << result.report;
+    // And the plain-ridge minimiser is a different model.
+    const VectorXd ridge_w = SolveRidge(sums, ridge).w;
+    EXPECT_GT((ridge_w - expected).cwiseAbs().maxCoeff(),
+              1e-3 * expected.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(RkhsPenaltyTest, NoPenaltyAndLargeProblemsUseTheRidge) {
+  EXPECT_FALSE(UseRkhsPenalty(0.0, 100, 10));  // nothing to penalise
+  EXPECT_TRUE(UseRkhsPenalty(1e-6, 100, 10));
+  EXPECT_TRUE(UseRkhsPenalty(std::nullopt, 100, 10));
+  EXPECT_FALSE(UseRkhsPenalty(std::nullopt, 100, kRkhsMaxCentres + 1));
+  EXPECT_FALSE(UseRkhsPenalty(std::nullopt, 1000000, 200));
+}
+
+// Every group lands in exactly one fold, whole; folds differ in size by at
+// most one group.
+TEST(FoldAssignmentTest, WholeGroupsRoundRobin) {
+  HyperparameterSearchOptions options;
+  std::vector<int64_t> groups;
+  for (int g = 0; g < 23; ++g)
+    for (int i = 0; i < 5; ++i) groups.push_back(100 + 3 * g);
+  options.groups = groups;
+  const std::vector<int> fold =
+      FoldAssignment(static_cast<int64_t>(groups.size()), 10, options);
+  std::vector<std::set<int64_t>> members(10);
+  for (size_t n = 0; n < groups.size(); ++n) {
+    ASSERT_GE(fold[n], 0);
+    ASSERT_LT(fold[n], 10);
+    members[fold[n]].insert(groups[n]);
+    // Same group, same fold.
+    if (n > 0 && groups[n] == groups[n - 1]) EXPECT_EQ(fold[n], fold[n - 1]);
+  }
+  for (const auto& m : members) {
+    EXPECT_GE(m.size(), 2u);
+    EXPECT_LE(m.size(), 3u);
+  }
+  // Fewer units than folds: one fold per unit.
+  options.groups.clear();
+  const std::vector<int> few = FoldAssignment(3, 10, options);
+  EXPECT_EQ(std::set<int>(few.begin(), few.end()), (std::set<int>{0, 1, 2}));
+}
+
+}  // namespace
+}  // namespace nullspace
