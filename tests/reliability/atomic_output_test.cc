@@ -100,10 +100,16 @@ TEST(AtomicOutput, KilledSolveLeavesTheOldModel) {
     if (done == 0) {
       kill(child, SIGKILL);
       ASSERT_EQ(waitpid(child, &status, 0), child);
-      ++kills;
-      EXPECT_EQ(ReadFile(model), old_model)
-          << "after a kill at " << delay << " s";
       EXPECT_TRUE(OnlyExpectedFiles(dir, inputs)) << "after " << delay << " s";
+      if (ReadFile(model) != old_model) {
+        // Killed after the atomic rename, before exiting: the new model must
+        // then be whole.
+        EXPECT_EQ(ReadModelFile(model).dim(), 2)
+            << "after a kill at " << delay << " s";
+        finished = true;
+        break;
+      }
+      ++kills;
       continue;
     }
     // It finished: either it solved (a new, valid model) or the method is
