@@ -14,11 +14,15 @@
 #include "models/rbf_potential.h"
 #include "problems/ridge_cost.h"
 #include "problems/trajectory_potential.h"
+#include "problems/whitened_cost.h"
+#include "problems/whitened_rows.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/ceres_options.h"
 #include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
+#include "solvers/potential_solver.h"
+#include "solvers/rkhs_penalty.h"
 
 namespace nullspace {
 
@@ -90,11 +94,20 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
         10,
         search.max_samples * static_cast<int64_t>(trajs.size()) / rows_total);
   }
+  // The penalty as for `potential` (solvers/potential_solver.h); the
+  // offsets are not penalised.
+  const bool rkhs = UseRkhsPenalty(spec.model.regularization, rows_total,
+                                   static_cast<int>(centres.centres.rows()));
+  report += rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
+                 : "penalty: ridge on the weights, λ‖w‖²\n";
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
-        return std::make_unique<CentredTrajectoryRows>(bases.back().get(),
-                                                       &data, &values, trajs);
+        auto rows = std::make_unique<CentredTrajectoryRows>(
+            bases.back().get(), &data, &values, trajs);
+        if (!rkhs) return rows;
+        return std::make_unique<WhitenedRows>(
+            std::move(rows), WhitenRbfBasis(*bases.back()).transform);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       data.path);
@@ -105,9 +118,22 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   const GaussianRbf basis(centres.centres, choice.width);
   const int k_count = basis.size();
   const CentredTrajectoryRows centred(&basis, &data, &values, trajs);
-  const NormalEquations all =
-      AccumulateNormalEquations(centred, spec.solver.threads);
-  const RidgeSolution least_squares = SolveRidge(all, choice.ridge);
+  // Fitted coordinates: v with w = T v under the RKHS penalty, else w.
+  const RkhsWhitening white = rkhs ? WhitenRbfBasis(basis) : RkhsWhitening();
+  const int v_count = rkhs ? white.kept : k_count;
+  NormalEquations all;
+  if (rkhs) {
+    const WhitenedRows whitened(
+        std::make_unique<CentredTrajectoryRows>(&basis, &data, &values, trajs),
+        white.transform);
+    all = AccumulateNormalEquations(whitened, spec.solver.threads);
+  } else {
+    all = AccumulateNormalEquations(centred, spec.solver.threads);
+  }
+  const RidgeSolution fitted = SolveRidge(all, choice.ridge);
+  // The same solution in the weights w.
+  RidgeSolution least_squares = fitted;
+  if (rkhs && fitted.ok) least_squares.w = white.transform * fitted.w;
   // With a robust loss the data term shrinks by the IRLS weights; a searched
   // ridge (chosen on plain least squares) is scaled by the largest weight at
   // the least-squares fit, so a tiny loss scale does not let the ridge win.
@@ -149,6 +175,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     // or from zero when asked.
     const bool warm = !options.ceres_from_zero && least_squares.ok;
     w = warm ? least_squares.w : VectorXd::Zero(k_count);
+    VectorXd v = warm ? fitted.w : VectorXd::Zero(v_count);
     std::vector<double> offsets(trajs.size(), 0.0);
     if (warm) {
       // Start each offset at its least-squares value for the starting w.
@@ -172,28 +199,31 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
       for (int64_t begin = trajs[j].begin; begin < trajs[j].end;
            begin += batch) {
         const int64_t end = std::min(begin + batch, trajs[j].end);
-        problem.AddResidualBlock(new TrajectoryPotentialCost(
-                                     &basis, &data, &values, begin, end, scale),
-                                 loss, w.data(), &offsets[j]);
+        ceres::CostFunction* cost = new TrajectoryPotentialCost(
+            &basis, &data, &values, begin, end, scale);
+        if (rkhs) cost = new WhitenedCost(cost, &white.transform);
+        problem.AddResidualBlock(cost, loss, rkhs ? v.data() : w.data(),
+                                 &offsets[j]);
       }
     }
     if (ridge > 0.0) {
       problem.AddResidualBlock(
-          new RidgeCost(k_count, scale * std::sqrt(ridge * static_cast<double>(
+          new RidgeCost(v_count, scale * std::sqrt(ridge * static_cast<double>(
                                                                rows_total))),
-          nullptr, w.data());
+          nullptr, rkhs ? v.data() : w.data());
     }
     const ProblemShape shape{
-        rows_total, k_count + static_cast<int64_t>(trajs.size()), true};
+        rows_total, v_count + static_cast<int64_t>(trajs.size()), true};
     ceres::Solver::Options ceres_options =
         MakeSolverOptions(spec.solver, shape);
     // Offsets first (eliminated by the Schur solvers), then the weights.
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     for (double& offset : offsets) ordering->AddElementToGroup(&offset, 0);
-    ordering->AddElementToGroup(w.data(), 1);
+    ordering->AddElementToGroup(rkhs ? v.data() : w.data(), 1);
     ceres_options.linear_solver_ordering = ordering;
     ceres::Solver::Summary summary;
     ceres::Solve(ceres_options, &problem, &summary);
+    if (rkhs) w = white.transform * v;
     result.converged = Converged(summary) && w.allFinite();
     report += DescribeSummary(summary);
     if (!result.converged && least_squares.ok &&
@@ -271,6 +301,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
   hyper["centres_source"] = centres.source;
   hyper["integration"] = ToString(spec.integration);
+  hyper["penalty"] = rkhs ? "rkhs" : "ridge";
   hyper["loss"] = ToString(spec.solver.loss);
   hyper["loss_scale"] = spec.solver.loss_scale;
   hyper["seed"] = spec.seed;

@@ -154,15 +154,12 @@ TEST(CostFunctionTest, UnknownProjectionJacobianIsCorrect) {
 }
 
 TEST(CostFunctionTest, TrajectoryPotentialJacobianIsCorrect) {
-  testing::TrajectoryOptions options;
-  options.trajectories = 3;
-  options.steps = 6;
-  const Dataset data =
-      testing::MakeTrajectoryData(testing::SinusoidalPotential, options);
-  const GaussianRbf basis(KMeansCentres(data.x, 5), 0.6);
-  const std::vector<TrajectoryRange> trajs = SplitTrajectories(data);
-  const VectorXd values =
-      IntegrateAlongTrajectories(data, trajs, IntegrationRule::kTrapezoid);
+  const testing::SmallTrajectoryProblem problem =
+      testing::MakeSmallTrajectoryProblem();
+  const Dataset& data = problem.data;
+  const GaussianRbf& basis = problem.basis;
+  const std::vector<TrajectoryRange>& trajs = problem.trajs;
+  const VectorXd& values = problem.values;
   VectorXd w = VectorXd::Random(5);
   double offset = 0.3;
   TrajectoryPotentialCost cost(&basis, &data, &values, trajs[1].begin + 1,

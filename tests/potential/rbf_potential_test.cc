@@ -2,11 +2,11 @@
 // a hand computation; model-file round trip.
 #include "models/rbf_potential.h"
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
 #include <memory>
-
-#include <gtest/gtest.h>
 
 #include "base/error.h"
 #include "models/model_file.h"
@@ -37,9 +37,9 @@ TEST(RbfPotentialTest, ValueMatchesTheDefinition) {
 TEST(RbfPotentialTest, GradientAndHessianMatchFiniteDifferences) {
   const RbfPotential phi = Example();
   const double h = 1e-6;
-  for (const auto& point : {std::array<double, 2>{0.3, -0.2},
-                            std::array<double, 2>{1.1, 0.4},
-                            std::array<double, 2>{-2.0, 3.0}}) {
+  for (const auto& point :
+       {std::array<double, 2>{0.3, -0.2}, std::array<double, 2>{1.1, 0.4},
+        std::array<double, 2>{-2.0, 3.0}}) {
     double a[2], hessian[4];
     phi.Evaluate(point.data(), a);
     phi.Hessian(point.data(), hessian);
@@ -47,8 +47,10 @@ TEST(RbfPotentialTest, GradientAndHessianMatchFiniteDifferences) {
       std::array<double, 2> plus = point, minus = point;
       plus[d] += h;
       minus[d] -= h;
-      EXPECT_NEAR(a[d], (phi.Potential(plus.data()) - phi.Potential(minus.data())) / (2 * h),
-                  1e-8);
+      EXPECT_NEAR(
+          a[d],
+          (phi.Potential(plus.data()) - phi.Potential(minus.data())) / (2 * h),
+          1e-8);
       double ap[2], am[2];
       phi.Evaluate(plus.data(), ap);
       phi.Evaluate(minus.data(), am);

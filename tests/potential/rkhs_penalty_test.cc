@@ -13,6 +13,8 @@
 #include "models/rbf_potential.h"
 #include "problems/linear_rows_cost.h"
 #include "problems/potential_rows.h"
+#include "problems/trajectory_potential.h"
+#include "problems/whitened_cost.h"
 #include "problems/whitened_rows.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/linear_least_squares.h"
@@ -116,6 +118,37 @@ TEST(WhitenedRowsTest, CeresJacobianIsCorrect) {
   ceres::GradientChecker::ProbeResults results;
   double* parameters[] = {v.data()};
   EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
+}
+
+// r(T v, c) of the wrapped cost, with the chain-rule Jacobian in v and the
+// other blocks untouched.
+TEST(WhitenedCostTest, IsTheWrappedCostAtTvAndItsJacobianIsCorrect) {
+  const testing::SmallTrajectoryProblem problem =
+      testing::MakeSmallTrajectoryProblem();
+  const TrajectoryRange traj = problem.trajs[1];
+  const MatrixXd transform = MatrixXd::Random(5, 3);
+  WhitenedCost cost(
+      new TrajectoryPotentialCost(&problem.basis, &problem.data,
+                                  &problem.values, traj.begin, traj.end),
+      &transform);
+  ASSERT_EQ(cost.parameter_block_sizes(), (std::vector<int32_t>{3, 1}));
+  VectorXd v = VectorXd::Random(3);
+  double offset = 0.3;
+  const std::vector<const ceres::Manifold*>* manifolds = nullptr;
+  ceres::GradientChecker checker(&cost, manifolds, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults results;
+  double* parameters[] = {v.data(), &offset};
+  EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
+
+  const TrajectoryPotentialCost inner(&problem.basis, &problem.data,
+                                      &problem.values, traj.begin, traj.end);
+  const VectorXd w = transform * v;
+  const double* raw[] = {w.data(), &offset};
+  const double* white[] = {v.data(), &offset};
+  VectorXd expected(cost.num_residuals()), got(cost.num_residuals());
+  ASSERT_TRUE(inner.Evaluate(raw, expected.data(), nullptr));
+  ASSERT_TRUE(cost.Evaluate(white, got.data(), nullptr));
+  EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 // The fit with a given λ minimises (1/R) Σ‖B_n w − y_n‖² + λ wᵀΨw: on a

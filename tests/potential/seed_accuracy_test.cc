@@ -50,8 +50,8 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
   // The brief asks for ≤ 5·10⁻³ (known), ≤ 10⁻² (unknown) and ≤ 10⁻²
   // (integrate, quadratic). Measured (seed 1 → test seed 2) with the RKHS
   // penalty and 10-fold validation: quadratic known 5.4e-9, unknown 2.3e-8,
-  // integrate 2.3e-4; sinusoidal known 3.3e-3, unknown 2.2e-3, integrate
-  // 2.8e-2 (no bound asked; the plain ridge gave 1.7e-2 / 2.4e-2 / 1.9e-2).
+  // integrate 4.5e-4; sinusoidal known 3.3e-3, unknown 2.2e-3, integrate
+  // 1.5e-2 (no bound asked; the plain ridge gave 1.7e-2 / 2.4e-2 / 1.9e-2).
   const SeedCase cases[] = {
       {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kKnown,
        1e-7},
@@ -64,7 +64,7 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
       {SeedPotential::kQuadratic, Method::kIntegrate, ProjectionMode::kAuto,
        2e-3},
       {SeedPotential::kSinusoidal, Method::kIntegrate, ProjectionMode::kAuto,
-       4e-2},
+       3e-2},
   };
   for (const SeedCase& c : cases) {
     const Dataset train = Seed(c.potential, 1);

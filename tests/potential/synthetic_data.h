@@ -10,7 +10,9 @@
 #include <random>
 
 #include "datasets/dataset.h"
+#include "models/kmeans.h"
 #include "models/rbf_potential.h"
+#include "problems/trajectory_potential.h"
 
 namespace nullspace::testing {
 
@@ -151,6 +153,28 @@ inline Dataset MakeTrajectoryData(const PotentialFunction& potential,
     }
   }
   return data;
+}
+
+// Three short sinusoid trajectories, a 5-centre basis and the trapezoid
+// potential values along them: the small integrate problem of cost tests.
+struct SmallTrajectoryProblem {
+  Dataset data;
+  GaussianRbf basis;
+  std::vector<TrajectoryRange> trajs;
+  VectorXd values;
+};
+
+inline SmallTrajectoryProblem MakeSmallTrajectoryProblem() {
+  TrajectoryOptions options;
+  options.trajectories = 3;
+  options.steps = 6;
+  SmallTrajectoryProblem problem;
+  problem.data = MakeTrajectoryData(SinusoidalPotential, options);
+  problem.basis = GaussianRbf(KMeansCentres(problem.data.x, 5), 0.6);
+  problem.trajs = SplitTrajectories(problem.data);
+  problem.values = IntegrateAlongTrajectories(problem.data, problem.trajs,
+                                              IntegrationRule::kTrapezoid);
+  return problem;
 }
 
 }  // namespace nullspace::testing
