@@ -39,6 +39,9 @@ const EnumName<LossKind> kLosses[] = {{LossKind::kNone, "none"},
                                       {LossKind::kCauchy, "cauchy"}};
 const EnumName<ModelType> kModelTypes[] = {
     {ModelType::kRbf, "rbf"}, {ModelType::kLocalLinear, "local_linear"}};
+const EnumName<PenaltyKind> kPenalties[] = {{PenaltyKind::kAuto, "auto"},
+                                            {PenaltyKind::kRkhs, "rkhs"},
+                                            {PenaltyKind::kRidge, "ridge"}};
 const EnumName<LinearSolverKind> kLinearSolvers[] = {
     {LinearSolverKind::kAuto, "auto"},
     {LinearSolverKind::kDenseQr, "dense_qr"},
@@ -197,6 +200,7 @@ const char* ToString(ProjectionMode v) { return NameOf(kProjections, v); }
 const char* ToString(IntegrationRule v) { return NameOf(kRules, v); }
 const char* ToString(LossKind v) { return NameOf(kLosses, v); }
 const char* ToString(ModelType v) { return NameOf(kModelTypes, v); }
+const char* ToString(PenaltyKind v) { return NameOf(kPenalties, v); }
 const char* ToString(LinearSolverKind v) { return NameOf(kLinearSolvers, v); }
 bool FromString(const std::string& s, Method* v) {
   return ValueOf(kMethods, s, v);
@@ -209,6 +213,9 @@ bool FromString(const std::string& s, IntegrationRule* v) {
 }
 bool FromString(const std::string& s, LossKind* v) {
   return ValueOf(kLosses, s, v);
+}
+bool FromString(const std::string& s, PenaltyKind* v) {
+  return ValueOf(kPenalties, s, v);
 }
 bool FromString(const std::string& s, ModelType* v) {
   return ValueOf(kModelTypes, s, v);
@@ -306,12 +313,17 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
                       spec.model.width = width;
                     }
                   }},
-                 {"regularization", [&](const YAML::Node& n) {
+                 {"regularization",
+                  [&](const YAML::Node& n) {
                     if (!in.IsAuto(n)) {
                       spec.model.regularization =
                           in.Number(n, "model.regularization", 0.0, false,
                                     "a weight >= 0 or auto");
                     }
+                  }},
+                 {"penalty", [&](const YAML::Node& n) {
+                    spec.model.penalty =
+                        in.Choice(n, "model.penalty", kPenalties);
                   }}});
           }},
          {"solver", [&](const YAML::Node& solver) {

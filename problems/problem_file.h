@@ -16,6 +16,9 @@ enum class ProjectionMode { kAuto, kKnown, kUnknown };
 enum class IntegrationRule { kEuler, kTrapezoid };
 enum class LossKind { kNone, kHuber, kCauchy };
 enum class ModelType { kRbf, kLocalLinear };
+// The penalty λ weighs (docs/potential.md): kAuto = RKHS norm of the
+// potential when the problem is small enough to whiten, else the ridge.
+enum class PenaltyKind { kAuto, kRkhs, kRidge };
 // How the linear least-squares system is solved; kAuto picks by problem
 // shape and the choice is reported.
 enum class LinearSolverKind {
@@ -31,6 +34,7 @@ const char* ToString(ProjectionMode mode);
 const char* ToString(IntegrationRule rule);
 const char* ToString(LossKind loss);
 const char* ToString(ModelType type);
+const char* ToString(PenaltyKind penalty);
 const char* ToString(LinearSolverKind kind);
 // Each returns false for an unknown name.
 bool FromString(const std::string& name, Method* method);
@@ -38,14 +42,16 @@ bool FromString(const std::string& name, ProjectionMode* mode);
 bool FromString(const std::string& name, IntegrationRule* rule);
 bool FromString(const std::string& name, LossKind* loss);
 bool FromString(const std::string& name, ModelType* type);
+bool FromString(const std::string& name, PenaltyKind* penalty);
 bool FromString(const std::string& name, LinearSolverKind* kind);
 
 // The `model:` section. An empty optional means `auto`.
 struct ModelSpec {
   ModelType type = ModelType::kRbf;
-  std::optional<int> centres;            // number of basis functions
-  std::optional<double> width;           // Gaussian σ, > 0
-  std::optional<double> regularization;  // ridge weight, >= 0
+  std::optional<int> centres;                // number of basis functions
+  std::optional<double> width;               // Gaussian σ, > 0
+  std::optional<double> regularization;      // penalty weight λ, >= 0
+  PenaltyKind penalty = PenaltyKind::kAuto;  // potential and integrate
 };
 
 // The `solver:` section.
@@ -63,7 +69,7 @@ struct ProblemSpec {
   Method method = Method::kPotential;
   ProjectionMode projection = ProjectionMode::kAuto;
   IntegrationRule integration = IntegrationRule::kTrapezoid;
-  double tolerance = 0.0;    // euclid: states this close are one point
+  double tolerance = 0.0;     // euclid: states this close are one point
   std::string reconstructed;  // euclid: resolved path, empty for none
   ModelSpec model;
   SolverSpec solver;

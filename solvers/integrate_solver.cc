@@ -96,7 +96,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   }
   // The penalty as for `potential` (solvers/potential_solver.h); the
   // offsets are not penalised.
-  const bool rkhs = UseRkhsPenalty(spec.model.regularization, rows_total,
+  const bool rkhs = UseRkhsPenalty(spec.model, rows_total,
                                    static_cast<int>(centres.centres.rows()));
   report += rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
                  : "penalty: ridge on the weights, λ‖w‖²\n";

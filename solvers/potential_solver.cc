@@ -20,9 +20,11 @@
 
 namespace nullspace {
 
-bool UseRkhsPenalty(std::optional<double> fixed_ridge, int64_t equations,
-                    int centres) {
-  if (fixed_ridge && *fixed_ridge == 0.0) return false;
+bool UseRkhsPenalty(const ModelSpec& model, int64_t equations, int centres) {
+  if (model.regularization && *model.regularization == 0.0) return false;
+  if (model.penalty != PenaltyKind::kAuto) {
+    return model.penalty == PenaltyKind::kRkhs;
+  }
   return centres <= kRkhsMaxCentres &&
          static_cast<double>(equations) * centres <= kRkhsMaxJacobian;
 }
@@ -87,7 +89,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   // large to whiten its rows, or has no penalty at all (λ fixed at 0, which
   // must recover exact weights, so nothing is truncated).
   const int k = static_cast<int>(centres.centres.rows());
-  const bool rkhs = UseRkhsPenalty(spec.model.regularization, equations, k);
+  const bool rkhs = UseRkhsPenalty(spec.model, equations, k);
   auto make_rows =
       [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
     std::unique_ptr<LinearRows> rows;

@@ -10,7 +10,8 @@
 // (solvers/rkhs_penalty.h) on problems of up to kRkhsMaxCentres centres and
 // kRkhsMaxJacobian Jacobian entries, fitted in whitened coordinates; above
 // (and when λ is fixed at 0) the plain ridge ‖w‖² on the large-data paths
-// (solvers/solver_path.h). The model file records which ("penalty").
+// (solvers/solver_path.h); `model.penalty` forces either. The model file
+// records which ("penalty").
 // Steps: centres by k-means++ (solvers/rbf_centres.h); width and ridge by
 // held-out validation on the normal equations (solvers/
 // hyperparameter_search.h) when `auto`; the final fit on all samples through
@@ -49,9 +50,9 @@ inline constexpr int kRkhsMaxCentres = 1000;
 inline constexpr double kRkhsMaxJacobian = 1e7;
 
 // Whether a fit of `equations` scalar rows and `centres` weights uses the
-// RKHS penalty (see above).
-bool UseRkhsPenalty(std::optional<double> fixed_ridge, int64_t equations,
-                    int centres);
+// RKHS penalty: never with λ fixed at 0 or `penalty: ridge`, always with
+// `penalty: rkhs`, and for `auto` within the limits above.
+bool UseRkhsPenalty(const ModelSpec& model, int64_t equations, int centres);
 
 // `projection` must be resolved (known or unknown). Throws InputError when
 // the data cannot determine the model.

@@ -224,7 +224,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     }
   }
   // The same penalty as FitPotential would use (solvers/potential_solver.h).
-  const bool rkhs = UseRkhsPenalty(spec.model.regularization, equations, p);
+  const bool rkhs = UseRkhsPenalty(spec.model, equations, p);
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));

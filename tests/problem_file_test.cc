@@ -32,6 +32,7 @@ TEST(ProblemFile, ReadsEveryKeyAndResolvesPaths) {
       "  centres: 50\n"
       "  width: 0.25\n"
       "  regularization: 0\n"
+      "  penalty: ridge\n"
       "solver:\n"
       "  loss: huber\n"
       "  loss_scale: 0.5\n"
@@ -50,6 +51,7 @@ TEST(ProblemFile, ReadsEveryKeyAndResolvesPaths) {
   EXPECT_EQ(spec.model.centres, 50);
   EXPECT_EQ(spec.model.width, 0.25);
   EXPECT_EQ(spec.model.regularization, 0.0);
+  EXPECT_EQ(spec.model.penalty, PenaltyKind::kRidge);
   EXPECT_EQ(spec.solver.loss, LossKind::kHuber);
   EXPECT_EQ(spec.solver.loss_scale, 0.5);
   EXPECT_EQ(spec.solver.max_iterations, 20);
@@ -69,6 +71,7 @@ TEST(ProblemFile, DefaultsAndAuto) {
   EXPECT_FALSE(spec.model.centres.has_value());
   EXPECT_FALSE(spec.model.width.has_value());
   EXPECT_FALSE(spec.model.regularization.has_value());
+  EXPECT_EQ(spec.model.penalty, PenaltyKind::kAuto);
   EXPECT_EQ(spec.solver.loss, LossKind::kNone);
   EXPECT_EQ(spec.output, "model.json");
 }
@@ -96,25 +99,30 @@ TEST(ProblemFile, RejectsEveryBadInputNamingKeyAndPlace) {
        "/p/problem.yaml:4:12", "'model.centres' must be a count"},
       {"data: d.csv\nmethod: potential\nmodel:\n  centres: [1, 2]\n",
        "/p/problem.yaml:4:12", "must be a single value"},
+      {"data: d.csv\nmethod: potential\nmodel:\n  penalty: l2\n",
+       "/p/problem.yaml:4:12",
+       "'model.penalty' must be 'auto', 'rkhs' or 'ridge'"},
       {"data: d.csv\nmethod: potential\nsolver:\n  loss: l1\n",
-       "/p/problem.yaml:4:9", "'solver.loss' must be 'none', 'huber' or 'cauchy'"},
+       "/p/problem.yaml:4:9",
+       "'solver.loss' must be 'none', 'huber' or 'cauchy'"},
       {"data: d.csv\nmethod: potential\nsolver:\n  max_iterations: 0\n",
        "/p/problem.yaml:4:19", "'solver.max_iterations'"},
       {"data: d.csv\nmethod: potential\nsolver:\n  threads: -1\n",
        "/p/problem.yaml:4:12", "'solver.threads'"},
       {"data: d.csv\nmethod: potential\nsolver:\n  loss_scale: nan\n",
        "/p/problem.yaml:4:15", "'solver.loss_scale'"},
-      {"data: d.csv\nmethod: potential\ntolerance: -1\n", "/p/problem.yaml:3:12",
-       "'tolerance' must be a number >= 0"},
+      {"data: d.csv\nmethod: potential\ntolerance: -1\n",
+       "/p/problem.yaml:3:12", "'tolerance' must be a number >= 0"},
       {"data: d.csv\nmethod: potential\nprojection: maybe\n",
        "/p/problem.yaml:3:13", "'projection' must be"},
       {"data: d.csv\nmethod: potential\nintegration: rk4\n",
        "/p/problem.yaml:3:14", "'integration' must be"},
       {"data: d.csv\nmethod: potential\nmodel: rbf\n", "/p/problem.yaml:3:8",
        "'model' must be a mapping"},
-      {"data: d.csv\nmethod: potential\nmethod: policy\n", "/p/problem.yaml:3:1",
-       "appears twice"},
-      {"data:\nmethod: potential\n", "/p/problem.yaml:1:1", "'data' has no value"},
+      {"data: d.csv\nmethod: potential\nmethod: policy\n",
+       "/p/problem.yaml:3:1", "appears twice"},
+      {"data:\nmethod: potential\n", "/p/problem.yaml:1:1",
+       "'data' has no value"},
       {"- data\n- method\n", "/p/problem.yaml", "must be a mapping"},
       {"data: [d.csv\n", "/p/problem.yaml:", "not valid YAML"},
       {"", "/p/problem.yaml", "must be a mapping"},
@@ -134,6 +142,12 @@ TEST(ProblemFile, EnumNamesRoundTrip) {
     ASSERT_TRUE(FromString(ToString(m), &back));
     EXPECT_EQ(back, m);
   }
+  for (PenaltyKind p :
+       {PenaltyKind::kAuto, PenaltyKind::kRkhs, PenaltyKind::kRidge}) {
+    PenaltyKind back;
+    ASSERT_TRUE(FromString(ToString(p), &back));
+    EXPECT_EQ(back, p);
+  }
   LossKind loss;
   EXPECT_FALSE(FromString("huberr", &loss));
 }
@@ -143,7 +157,10 @@ TEST(ProblemFile, AppReportsMissingDataFileAndUnknownKey) {
       "missing_data.yaml", "data: nowhere.csv\nmethod: potential\n");
   testing::AppResult result = testing::RunApp("solve " + missing);
   EXPECT_EQ(result.status, 1);
-  EXPECT_EQ(result.err.rfind("error: " + testing::TempDir() + "/nowhere.csv: cannot open", 0), 0u)
+  EXPECT_EQ(
+      result.err.rfind(
+          "error: " + testing::TempDir() + "/nowhere.csv: cannot open", 0),
+      0u)
       << result.err;
   const std::string unknown = testing::WriteTempFile(
       "unknown_key.yaml", "data: d.csv\nmethod: potential\nsovler: {}\n");

@@ -186,19 +186,34 @@ TEST(RkhsPenaltyTest, FitEqualsTheClosedForm) {
     EXPECT_LT((fitted.weights() - expected).cwiseAbs().maxCoeff(),
               1e-8 * expected.cwiseAbs().maxCoeff())
         << result.report;
-    // And the plain-ridge minimiser is a different model.
+    // `penalty: ridge` gives the plain-ridge minimiser, a different model.
     const VectorXd ridge_w = SolveRidge(sums, ridge).w;
     EXPECT_GT((ridge_w - expected).cwiseAbs().maxCoeff(),
               1e-3 * expected.cwiseAbs().maxCoeff());
+    spec.model.penalty = PenaltyKind::kRidge;
+    const SolveResult plain = FitPotential(spec, data, projection, options);
+    EXPECT_EQ(plain.model.hyperparameters["penalty"], "ridge");
+    const auto& plain_fit =
+        static_cast<const RbfPotential&>(*plain.model.model);
+    EXPECT_LT((plain_fit.weights() - ridge_w).cwiseAbs().maxCoeff(),
+              1e-8 * ridge_w.cwiseAbs().maxCoeff())
+        << plain.report;
   }
 }
 
 TEST(RkhsPenaltyTest, NoPenaltyAndLargeProblemsUseTheRidge) {
-  EXPECT_FALSE(UseRkhsPenalty(0.0, 100, 10));  // nothing to penalise
-  EXPECT_TRUE(UseRkhsPenalty(1e-6, 100, 10));
-  EXPECT_TRUE(UseRkhsPenalty(std::nullopt, 100, 10));
-  EXPECT_FALSE(UseRkhsPenalty(std::nullopt, 100, kRkhsMaxCentres + 1));
-  EXPECT_FALSE(UseRkhsPenalty(std::nullopt, 1000000, 200));
+  ModelSpec model;
+  EXPECT_TRUE(UseRkhsPenalty(model, 100, 10));
+  EXPECT_FALSE(UseRkhsPenalty(model, 100, kRkhsMaxCentres + 1));
+  EXPECT_FALSE(UseRkhsPenalty(model, 1000000, 200));
+  model.regularization = 1e-6;
+  EXPECT_TRUE(UseRkhsPenalty(model, 100, 10));
+  model.penalty = PenaltyKind::kRidge;
+  EXPECT_FALSE(UseRkhsPenalty(model, 100, 10));
+  model.penalty = PenaltyKind::kRkhs;
+  EXPECT_TRUE(UseRkhsPenalty(model, 1000000, 200));
+  model.regularization = 0.0;  // nothing to penalise
+  EXPECT_FALSE(UseRkhsPenalty(model, 100, 10));
 }
 
 // Every group lands in exactly one fold, whole; folds differ in size by at

@@ -10,6 +10,7 @@ model:
   centres: auto
   width: 0.5
   regularization: 1e-6
+  penalty: rkhs
 solver:
   loss: huber
   loss_scale: 1.0
