@@ -191,6 +191,34 @@ TEST(Csv, ChunkedReadingSeesEveryRow) {
   EXPECT_EQ(sum, 999.0 * 1000.0 / 2.0);
 }
 
+// Large chunks are parsed on several threads: every row lands in its place,
+// and of several bad lines the first in the file is reported.
+TEST(Csv, ParallelParsingKeepsOrderAndFirstError) {
+  std::string text = "# comment\nx1,u1\n";
+  for (int i = 0; i < 20000; ++i) {
+    text += std::to_string(i) + "," + std::to_string(-i) + "\n";
+  }
+  const CsvTable table = ReadCsv(WriteTempFile("parallel.csv", text));
+  ASSERT_EQ(table.values.rows(), 20000);
+  for (int i = 0; i < 20000; ++i) {
+    ASSERT_EQ(table.values(i, 0), i);
+    ASSERT_EQ(table.values(i, 1), -i);
+    ASSERT_EQ(table.lines[i], i + 3);
+  }
+  std::string bad = "x1,u1\n";
+  for (int i = 0; i < 20000; ++i) {
+    bad += i == 9000 ? "1,x\n" : (i == 15000 ? "1\n" : "1,2\n");
+  }
+  bad += "\n5,5\n";  // an empty line inside the data, after both
+  try {
+    ReadCsv(WriteTempFile("parallel_bad.csv", bad));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":9002:2"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Dataset, WriteReadRoundTripKeepsEveryColumn) {
   Dataset data;
   data.dim = 2;
