@@ -40,11 +40,19 @@ void KnownProjectionRows::Rows(int64_t n, double* jacobian,
 
 UnknownProjectionRows::UnknownProjectionRows(const GaussianRbf* basis,
                                              const Dataset* data,
-                                             std::vector<int64_t> samples)
-    : basis_(basis), data_(data), samples_(std::move(samples)) {
+                                             std::vector<int64_t> samples,
+                                             double action_scale)
+    : basis_(basis),
+      data_(data),
+      samples_(std::move(samples)),
+      action_scale_(action_scale) {
   CHECK(basis_ != nullptr && data_ != nullptr);
   CHECK(data_->has_u());
   CHECK_EQ(basis_->dim(), data_->dim);
+  if (!(action_scale_ > 0.0)) {
+    action_scale_ = LargestActionNorm(data_->u, samples_);
+  }
+  CHECK_GT(action_scale_, 0.0) << "no sample with u != 0";
   centres_by_dim_ = CentresByDimension(basis_->centres());
 }
 
@@ -55,13 +63,14 @@ void UnknownProjectionRows::Rows(int64_t n, double* jacobian,
   const double* u = data_->u.row(s).data();
   thread_local std::vector<double> direction;
   direction.resize(dim);
-  const double norm = UnitDirection(u, dim, direction.data());
+  const double weighted_norm =
+      NormWeightedDirection(u, dim, action_scale_, direction.data());
   const double width = basis_->width();
-  // b(k) = ûᵀ∇ψ_k.
+  // b(k) = c ûᵀ∇ψ_k.
   ProjectedGradientRows(data_->x.row(s).data(), dim, centres_by_dim_.data(),
                         basis_->size(), 1.0 / (width * width), direction.data(),
                         1, jacobian);
-  target[0] = norm;
+  target[0] = weighted_norm;
 }
 
 std::vector<int64_t> SamplesWithAction(const Dataset& data, int64_t* left_out) {

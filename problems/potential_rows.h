@@ -9,7 +9,14 @@
 //   û_n = u_n/‖u_n‖, one row per sample. This assumes orthogonal
 //   projections (N symmetric): then û_nᵀa = aᵀN_n a/‖N_n a‖ = ‖u_n‖ for
 //   the true a. Samples with u_n = 0 carry no direction and are left out
-//   (see SamplesWithAction).
+//   (see SamplesWithAction). The residual is weighted by
+//   c_n = ‖u_n‖ / max_m ‖u_m‖, i.e. the rows are (u_nᵀ∇φ − ‖u_n‖²)/max‖u‖
+//   (Euclid's equation): noise ε in u_n turns û_n by about ε/‖u_n‖, so
+//   unweighted, the residuals of short observations (a nearly along a
+//   constraint) are mostly noise; weighted, the residual noise is uniform.
+//   The same noise model as the policy's inconsistency residual
+//   (docs/policy.md). On the seed sinusoid with noise 0.1 it cut test nUPE
+//   2–5×.
 //
 // As Ceres cost functions: LinearRowsCost (problems/linear_rows_cost.h) over
 // these rows, with the analytic Jacobian B_n.
@@ -52,8 +59,11 @@ class UnknownProjectionRows : public LinearRows {
  public:
   // `samples`: rows of `data` with u_n ≠ 0 (SamplesWithAction). Requires
   // data->has_u() and matching dimensions (CHECKed).
+  // `action_scale`: see the norm weighting above; <= 0 means
+  // max ‖u_n‖ over `samples`.
   UnknownProjectionRows(const GaussianRbf* basis, const Dataset* data,
-                        std::vector<int64_t> samples);
+                        std::vector<int64_t> samples,
+                        double action_scale = 0.0);
 
   int num_parameters() const override { return basis_->size(); }
   int64_t num_samples() const override {
@@ -67,6 +77,7 @@ class UnknownProjectionRows : public LinearRows {
   const GaussianRbf* basis_;
   const Dataset* data_;
   std::vector<int64_t> samples_;
+  double action_scale_;
   std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };
 

@@ -1,5 +1,6 @@
 #include "problems/projected_gradient_rows.h"
 
+#include <algorithm>
 #include <cmath>
 
 // Compiled once per instruction set and dispatched when the program loads
@@ -76,12 +77,24 @@ void ProjectedGradientRows(const double* x, int dim, const double* centres,
              dx.data(), coefficient.data());
 }
 
-double UnitDirection(const double* u, int dim, double* direction) {
-  double norm = 0.0;
-  for (int d = 0; d < dim; ++d) norm += u[d] * u[d];
-  norm = std::sqrt(norm);
-  for (int d = 0; d < dim; ++d) direction[d] = u[d] / norm;
-  return norm;
+double NormWeightedDirection(const double* u, int dim, double scale,
+                             double* direction) {
+  double squared = 0.0;
+  for (int d = 0; d < dim; ++d) squared += u[d] * u[d];
+  for (int d = 0; d < dim; ++d) direction[d] = u[d] / scale;
+  return squared / scale;
+}
+
+double LargestActionNorm(const RowMatrix& u,
+                         const std::vector<int64_t>& samples) {
+  double largest = 0.0;
+  if (samples.empty()) {
+    for (int64_t n = 0; n < u.rows(); ++n)
+      largest = std::max(largest, u.row(n).norm());
+  } else {
+    for (int64_t n : samples) largest = std::max(largest, u.row(n).norm());
+  }
+  return largest;
 }
 
 }  // namespace nullspace

@@ -34,8 +34,15 @@ void ProjectedGradientRows(const double* x, int dim, const double* centres,
                            int m, double inverse_variance,
                            const double* projection, int rows, double* b);
 
-// û = u/‖u‖ (dim values) into `direction`; returns ‖u‖ (> 0 required).
-double UnitDirection(const double* u, int dim, double* direction);
+// The unknown-projection row of one sample, weighted by c = ‖u‖/scale:
+// c·û = u/scale (dim values) into `direction`; returns the target
+// c·‖u‖ = ‖u‖²/scale. scale > 0 (normally max_n ‖u_n‖).
+double NormWeightedDirection(const double* u, int dim, double scale,
+                             double* direction);
+
+// max ‖u_n‖ over the given rows of `u` (all when `samples` is empty).
+double LargestActionNorm(const RowMatrix& u,
+                         const std::vector<int64_t>& samples);
 
 }  // namespace nullspace
 

@@ -77,15 +77,21 @@ double TruncationRadius(double width, double cutoff) {
 TruncatedPotentialRows::TruncatedPotentialRows(const GaussianRbf* basis,
                                                const Dataset* data, bool known,
                                                std::vector<int64_t> samples,
-                                               double cutoff)
+                                               double cutoff,
+                                               double action_scale)
     : basis_(basis),
       data_(data),
       known_(known),
       samples_(std::move(samples)),
+      action_scale_(action_scale),
       near_(basis->centres(), TruncationRadius(basis->width(), cutoff)) {
   CHECK(data_->has_u());
   CHECK(!known_ || data_->has_projection());
   CHECK_EQ(basis_->dim(), data_->dim);
+  if (!known_ && !(action_scale_ > 0.0)) {
+    action_scale_ = LargestActionNorm(data_->u, samples_);
+    CHECK_GT(action_scale_, 0.0) << "no sample with u != 0";
+  }
   centres_by_dim_ = CentresByDimension(basis_->centres());
 }
 
@@ -129,10 +135,9 @@ void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
     jacobian->resize(m);
     thread_local std::vector<double> direction;
     direction.resize(dim);
-    const double norm = UnitDirection(u, dim, direction.data());
+    target[0] = NormWeightedDirection(u, dim, action_scale_, direction.data());
     ProjectedGradientRows(x, dim, centres, m, inverse_variance,
                           direction.data(), 1, jacobian->data());
-    target[0] = norm;
   }
 }
 

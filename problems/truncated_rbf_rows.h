@@ -70,9 +70,11 @@ class TruncatedPotentialRows : public LocalLinearRows {
   // otherwise û_nᵀ∇φ(x_n) − ‖u_n‖ (1 row; `samples` must be those with
   // u ≠ 0). `samples` selects rows of `data`, empty meaning all. 0 < cutoff
   // < 1 (CHECKed).
+  // Unknown rows are norm-weighted as UnknownProjectionRows, with the same
+  // `action_scale` rule.
   TruncatedPotentialRows(const GaussianRbf* basis, const Dataset* data,
                          bool known, std::vector<int64_t> samples,
-                         double cutoff = 1e-8);
+                         double cutoff = 1e-8, double action_scale = 0.0);
 
   int num_parameters() const override { return basis_->size(); }
   int64_t num_samples() const override;
@@ -93,6 +95,7 @@ class TruncatedPotentialRows : public LocalLinearRows {
   const Dataset* data_;
   bool known_;
   std::vector<int64_t> samples_;
+  double action_scale_ = 0.0;  // unknown rows only
   NearCentres near_;
   std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };

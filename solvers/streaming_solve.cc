@@ -234,7 +234,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                                                        &sample);
         } else {
           rows = std::make_unique<UnknownProjectionRows>(
-              bases.back().get(), &sample, sample_active);
+              bases.back().get(), &sample, sample_active, largest_u);
         }
         if (!rkhs) return rows;
         return std::make_unique<WhitenedRows>(
@@ -282,7 +282,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                                                       active);
         } else {
           raw = std::make_unique<UnknownProjectionRows>(&plain, chunk.get(),
-                                                        active);
+                                                        active, largest_u);
         }
         const WhitenedRows rows(std::move(raw), white.transform);
         sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
@@ -290,7 +290,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         continue;
       }
       const TruncatedPotentialRows rows(&ordered, chunk.get(), known, active,
-                                        kRbfCutoff);
+                                        kRbfCutoff, largest_u);
       SparseAccumulationStats chunk_stats;
       AccumulateSparseNormalEquations(rows, spec.solver.threads, &sums,
                                       &chunk_stats);

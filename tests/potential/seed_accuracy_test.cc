@@ -49,8 +49,9 @@ struct SeedCase {
 TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
   // The brief asks for ≤ 5·10⁻³ (known), ≤ 10⁻² (unknown) and ≤ 10⁻²
   // (integrate, quadratic). Measured (seed 1 → test seed 2) with the RKHS
-  // penalty and 10-fold validation: quadratic known 5.4e-9, unknown 2.3e-8,
-  // integrate 4.5e-4; sinusoidal known 3.3e-3, unknown 2.2e-3, integrate
+  // penalty and 10-fold validation: quadratic known 5.4e-9, unknown 4.8e-8,
+  // integrate 4.5e-4; sinusoidal known 3.3e-3, unknown 7.2e-3 (2.2e-3
+  // without the norm weighting, which pays off on noisy data), integrate
   // 1.5e-2 (no bound asked; the plain ridge gave 1.7e-2 / 2.4e-2 / 1.9e-2).
   const SeedCase cases[] = {
       {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kKnown,
@@ -60,7 +61,7 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
       {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kUnknown,
        1e-6},
       {SeedPotential::kSinusoidal, Method::kPotential, ProjectionMode::kUnknown,
-       5e-3},
+       1e-2},
       {SeedPotential::kQuadratic, Method::kIntegrate, ProjectionMode::kAuto,
        2e-3},
       {SeedPotential::kSinusoidal, Method::kIntegrate, ProjectionMode::kAuto,
@@ -83,26 +84,43 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
   }
 }
 
-// The sinusoid's test error comes from extrapolation: test trajectories
-// pass up to 1.3 rad from every training state. With twice the trajectories
-// it falls 50× (measured 6.3e-5 known, 7.8e-4 unknown).
-TEST(SeedAccuracyTest, SinusoidImprovesWithTwiceTheTrajectories) {
-  SeedExperimentOptions options;
+// Fits the sinusoid of `options` with the projection known and unknown and
+// checks the test nUPE (test seed 2) against the two bounds.
+void ExpectSinusoidBounds(SeedExperimentOptions options, const char* label,
+                          double known_bound, double unknown_bound) {
   options.potential = SeedPotential::kSinusoidal;
-  options.trajectories = 80;
   const Dataset train = GenerateSeedExperiment(options);
   const Dataset test = Seed(SeedPotential::kSinusoidal, 2);
   for (const auto& [projection, bound] :
-       {std::pair{ProjectionMode::kKnown, 5e-3},
-        std::pair{ProjectionMode::kUnknown, 1e-2}}) {
+       {std::pair{ProjectionMode::kKnown, known_bound},
+        std::pair{ProjectionMode::kUnknown, unknown_bound}}) {
     const SolveResult result =
         FitPotential(Spec(Method::kPotential, projection), train, projection,
                      PotentialFitOptions());
     const double nupe = TestNupe(result, test);
-    std::printf("[ accuracy ] seed sinusoidal %s, 80 trajectories: %.3e\n",
-                ToString(projection), nupe);
+    std::printf("[ accuracy ] seed sinusoidal %s, %s: %.3e\n",
+                ToString(projection), label, nupe);
     EXPECT_LT(nupe, bound) << result.report;
   }
+}
+
+// The sinusoid's test error comes from extrapolation: test trajectories
+// pass up to 1.3 rad from every training state. With twice the trajectories
+// it falls 10–50× (measured 6.3e-5 known, 2.9e-4 unknown).
+TEST(SeedAccuracyTest, SinusoidImprovesWithTwiceTheTrajectories) {
+  SeedExperimentOptions options;
+  options.trajectories = 80;
+  ExpectSinusoidBounds(options, "80 trajectories", 5e-4, 1e-3);
+}
+
+// Noise on u turns the direction û of short observations: the unknown
+// residual's norm weighting keeps them from dominating. Measured with noise
+// 0.1 (≈ 20% of the RMS action), seed 1 → 2: known 7.6e-2, unknown 1.5e-1
+// (unweighted: 7.8e-1).
+TEST(SeedAccuracyTest, NoisySinusoid) {
+  SeedExperimentOptions options;
+  options.noise = 0.1;
+  ExpectSinusoidBounds(options, "noise 0.1", 0.12, 0.25);
 }
 
 // 10% observation noise, then 5% of the samples replaced by outliers. The
