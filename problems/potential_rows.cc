@@ -49,9 +49,7 @@ UnknownProjectionRows::UnknownProjectionRows(const GaussianRbf* basis,
   CHECK(basis_ != nullptr && data_ != nullptr);
   CHECK(data_->has_u());
   CHECK_EQ(basis_->dim(), data_->dim);
-  if (!(action_scale_ > 0.0)) {
-    action_scale_ = LargestActionNorm(data_->u, samples_);
-  }
+  if (!(action_scale_ > 0.0)) action_scale_ = ActionScale(data_->u);
   CHECK_GT(action_scale_, 0.0) << "no sample with u != 0";
   centres_by_dim_ = CentresByDimension(basis_->centres());
 }

@@ -10,13 +10,14 @@
 //   projections (N symmetric): then û_nᵀa = aᵀN_n a/‖N_n a‖ = ‖u_n‖ for
 //   the true a. Samples with u_n = 0 carry no direction and are left out
 //   (see SamplesWithAction). The residual is weighted by
-//   c_n = ‖u_n‖ / max_m ‖u_m‖, i.e. the rows are (u_nᵀ∇φ − ‖u_n‖²)/max‖u‖
-//   (Euclid's equation): noise ε in u_n turns û_n by about ε/‖u_n‖, so
-//   unweighted, the residuals of short observations (a nearly along a
-//   constraint) are mostly noise; weighted, the residual noise is uniform.
-//   The same noise model as the policy's inconsistency residual
-//   (docs/policy.md). On the seed sinusoid with noise 0.1 it cut test nUPE
-//   2–5×.
+//   c_n = min(1, ‖u_n‖/s), s the RMS of ‖u‖ over the data: below s the rows
+//   are (u_nᵀ∇φ − ‖u_n‖²)/s (Euclid's equation). Noise ε in u_n turns û_n
+//   by about ε/‖u_n‖, so unweighted, the residuals of short observations
+//   (a nearly along a constraint) are mostly noise; weighted, the residual
+//   noise is uniform. The cap keeps outliers (huge u) at the plain residual,
+//   linear in ‖u‖, so that a robust loss can still bound them. The same
+//   noise model as the policy's inconsistency residual (docs/policy.md). On
+//   the seed sinusoid with noise 0.1 it cut test nUPE 2–5×.
 //
 // As Ceres cost functions: LinearRowsCost (problems/linear_rows_cost.h) over
 // these rows, with the analytic Jacobian B_n.
@@ -59,8 +60,8 @@ class UnknownProjectionRows : public LinearRows {
  public:
   // `samples`: rows of `data` with u_n ≠ 0 (SamplesWithAction). Requires
   // data->has_u() and matching dimensions (CHECKed).
-  // `action_scale`: see the norm weighting above; <= 0 means
-  // max ‖u_n‖ over `samples`.
+  // `action_scale`: s of the norm weighting above; <= 0 means
+  // ActionScale(data->u) (problems/projected_gradient_rows.h).
   UnknownProjectionRows(const GaussianRbf* basis, const Dataset* data,
                         std::vector<int64_t> samples,
                         double action_scale = 0.0);

@@ -81,20 +81,15 @@ double NormWeightedDirection(const double* u, int dim, double scale,
                              double* direction) {
   double squared = 0.0;
   for (int d = 0; d < dim; ++d) squared += u[d] * u[d];
-  for (int d = 0; d < dim; ++d) direction[d] = u[d] / scale;
-  return squared / scale;
+  const double norm = std::sqrt(squared);
+  const double weight = std::min(1.0, norm / scale);
+  for (int d = 0; d < dim; ++d) direction[d] = weight * (u[d] / norm);
+  return weight * norm;
 }
 
-double LargestActionNorm(const RowMatrix& u,
-                         const std::vector<int64_t>& samples) {
-  double largest = 0.0;
-  if (samples.empty()) {
-    for (int64_t n = 0; n < u.rows(); ++n)
-      largest = std::max(largest, u.row(n).norm());
-  } else {
-    for (int64_t n : samples) largest = std::max(largest, u.row(n).norm());
-  }
-  return largest;
+double ActionScale(const RowMatrix& u) {
+  if (u.rows() == 0) return 0.0;
+  return std::sqrt(u.squaredNorm() / static_cast<double>(u.rows()));
 }
 
 }  // namespace nullspace

@@ -34,15 +34,15 @@ void ProjectedGradientRows(const double* x, int dim, const double* centres,
                            int m, double inverse_variance,
                            const double* projection, int rows, double* b);
 
-// The unknown-projection row of one sample, weighted by c = ‖u‖/scale:
-// c·û = u/scale (dim values) into `direction`; returns the target
-// c·‖u‖ = ‖u‖²/scale. scale > 0 (normally max_n ‖u_n‖).
+// The unknown-projection row of one sample (‖u‖ > 0), weighted by
+// c = min(1, ‖u‖/scale): c·û into `direction` (dim values); returns the
+// target c·‖u‖. scale > 0 (ActionScale).
 double NormWeightedDirection(const double* u, int dim, double scale,
                              double* direction);
 
-// max ‖u_n‖ over the given rows of `u` (all when `samples` is empty).
-double LargestActionNorm(const RowMatrix& u,
-                         const std::vector<int64_t>& samples);
+// The RMS action norm sqrt(Σ_n ‖u_n‖² / rows) over all rows of `u`: the
+// scale of the norm weighting. 0 when every u is zero.
+double ActionScale(const RowMatrix& u);
 
 }  // namespace nullspace
 

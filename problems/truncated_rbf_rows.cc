@@ -89,7 +89,7 @@ TruncatedPotentialRows::TruncatedPotentialRows(const GaussianRbf* basis,
   CHECK(!known_ || data_->has_projection());
   CHECK_EQ(basis_->dim(), data_->dim);
   if (!known_ && !(action_scale_ > 0.0)) {
-    action_scale_ = LargestActionNorm(data_->u, samples_);
+    action_scale_ = ActionScale(data_->u);
     CHECK_GT(action_scale_, 0.0) << "no sample with u != 0";
   }
   centres_by_dim_ = CentresByDimension(basis_->centres());

@@ -96,6 +96,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   int64_t total = 0;
   double traces = 0.0;
   double largest_u = 0.0;
+  double squared_u = 0.0;  // Σ‖u‖², for ActionScale
   int dim = 0;
   {
     CsvTable table;
@@ -111,6 +112,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       }
       if (chunk.has_u()) {
         largest_u = std::max(largest_u, chunk.u.rowwise().norm().maxCoeff());
+        squared_u += chunk.u.squaredNorm();
       }
       for (int64_t r = 0; r < table.values.rows(); ++r, ++total) {
         if (total < options.reservoir) {
@@ -171,6 +173,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                     "about the policy");
   }
   const double threshold = 1e-12 * largest_u;
+  // The unknown residual's weight scale over the whole file, as ActionScale
+  // gives in memory (problems/potential_rows.h).
+  const double action_scale = std::sqrt(squared_u / static_cast<double>(total));
   if (known) required.projection = true;
 
   std::string report;
@@ -234,7 +239,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                                                        &sample);
         } else {
           rows = std::make_unique<UnknownProjectionRows>(
-              bases.back().get(), &sample, sample_active, largest_u);
+              bases.back().get(), &sample, sample_active, action_scale);
         }
         if (!rkhs) return rows;
         return std::make_unique<WhitenedRows>(
@@ -282,7 +287,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                                                       active);
         } else {
           raw = std::make_unique<UnknownProjectionRows>(&plain, chunk.get(),
-                                                        active, largest_u);
+                                                        active, action_scale);
         }
         const WhitenedRows rows(std::move(raw), white.transform);
         sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
@@ -290,7 +295,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         continue;
       }
       const TruncatedPotentialRows rows(&ordered, chunk.get(), known, active,
-                                        kRbfCutoff, largest_u);
+                                        kRbfCutoff, action_scale);
       SparseAccumulationStats chunk_stats;
       AccumulateSparseNormalEquations(rows, spec.solver.threads, &sums,
                                       &chunk_stats);
