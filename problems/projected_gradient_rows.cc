@@ -1,5 +1,6 @@
 #include "problems/projected_gradient_rows.h"
 
+#include <algorithm>
 #include <cmath>
 
 // Compiled once per instruction set and dispatched when the program loads
@@ -76,12 +77,19 @@ void ProjectedGradientRows(const double* x, int dim, const double* centres,
              dx.data(), coefficient.data());
 }
 
-double UnitDirection(const double* u, int dim, double* direction) {
-  double norm = 0.0;
-  for (int d = 0; d < dim; ++d) norm += u[d] * u[d];
-  norm = std::sqrt(norm);
-  for (int d = 0; d < dim; ++d) direction[d] = u[d] / norm;
-  return norm;
+double NormWeightedDirection(const double* u, int dim, double scale,
+                             double* direction) {
+  double squared = 0.0;
+  for (int d = 0; d < dim; ++d) squared += u[d] * u[d];
+  const double norm = std::sqrt(squared);
+  const double weight = std::min(1.0, norm / scale);
+  for (int d = 0; d < dim; ++d) direction[d] = weight * (u[d] / norm);
+  return weight * norm;
+}
+
+double ActionScale(const RowMatrix& u) {
+  if (u.rows() == 0) return 0.0;
+  return std::sqrt(u.squaredNorm() / static_cast<double>(u.rows()));
 }
 
 }  // namespace nullspace

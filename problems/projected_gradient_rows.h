@@ -34,8 +34,15 @@ void ProjectedGradientRows(const double* x, int dim, const double* centres,
                            int m, double inverse_variance,
                            const double* projection, int rows, double* b);
 
-// û = u/‖u‖ (dim values) into `direction`; returns ‖u‖ (> 0 required).
-double UnitDirection(const double* u, int dim, double* direction);
+// The unknown-projection row of one sample (‖u‖ > 0), weighted by
+// c = min(1, ‖u‖/scale): c·û into `direction` (dim values); returns the
+// target c·‖u‖. scale > 0 (ActionScale).
+double NormWeightedDirection(const double* u, int dim, double scale,
+                             double* direction);
+
+// The RMS action norm sqrt(Σ_n ‖u_n‖² / rows) over all rows of `u`: the
+// scale of the norm weighting. 0 when every u is zero.
+double ActionScale(const RowMatrix& u);
 
 }  // namespace nullspace
 
