@@ -136,11 +136,15 @@ TEST(SeedAccuracyTest, HuberLossResistsOutliers) {
     ProjectionMode projection;
     double huber_bound;  // × the reference
   };
-  for (const auto& [potential, projection, huber_bound] :
+  for (const Case& c :
        {Case{SeedPotential::kQuadratic, ProjectionMode::kKnown, 2.0},
         Case{SeedPotential::kSinusoidal, ProjectionMode::kKnown, 2.0},
         Case{SeedPotential::kQuadratic, ProjectionMode::kUnknown, 2.0},
         Case{SeedPotential::kSinusoidal, ProjectionMode::kUnknown, 3.0}}) {
+    // Plain copies: a lambda cannot capture structured bindings in C++17.
+    const SeedPotential potential = c.potential;
+    const ProjectionMode projection = c.projection;
+    const double huber_bound = c.huber_bound;
     const Dataset clean = Seed(potential, 1);
     const Dataset test = Seed(potential, 2);
     std::mt19937_64 rng(17);
