@@ -71,6 +71,18 @@ void UnknownProjectionRows::Rows(int64_t n, double* jacobian,
   target[0] = weighted_norm;
 }
 
+std::unique_ptr<LinearRows> MakePotentialRows(const GaussianRbf* basis,
+                                              const Dataset* data, bool known,
+                                              std::vector<int64_t> samples,
+                                              double action_scale) {
+  if (known) {
+    return std::make_unique<KnownProjectionRows>(basis, data,
+                                                 std::move(samples));
+  }
+  return std::make_unique<UnknownProjectionRows>(
+      basis, data, std::move(samples), action_scale);
+}
+
 std::vector<int64_t> SamplesWithAction(const Dataset& data, int64_t* left_out) {
   CHECK(data.has_u());
   const VectorXd norms = data.u.rowwise().norm();

@@ -27,6 +27,7 @@
 #define NULLSPACE_PROBLEMS_POTENTIAL_ROWS_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "datasets/dataset.h"
@@ -81,6 +82,13 @@ class UnknownProjectionRows : public LinearRows {
   double action_scale_;
   std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };
+
+// The known or unknown residual's rows (`samples` and `action_scale` as
+// for the classes above).
+std::unique_ptr<LinearRows> MakePotentialRows(const GaussianRbf* basis,
+                                              const Dataset* data, bool known,
+                                              std::vector<int64_t> samples,
+                                              double action_scale = 0.0);
 
 // The samples whose action carries a direction: ‖u_n‖ > 10⁻¹²·max_m ‖u_m‖.
 // `*left_out` (optional) receives the number of the others. Throws

@@ -21,7 +21,6 @@
 #include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
-#include "solvers/potential_solver.h"
 #include "solvers/rkhs_penalty.h"
 
 namespace nullspace {
@@ -94,20 +93,18 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
         10,
         search.max_samples * static_cast<int64_t>(trajs.size()) / rows_total);
   }
-  // The penalty as for `potential` (solvers/potential_solver.h); the
+  // The penalty as for `potential` (solvers/rkhs_penalty.h); the
   // offsets are not penalised.
   const bool rkhs = UseRkhsPenalty(spec.model, rows_total,
                                    static_cast<int>(centres.centres.rows()));
-  report += rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
-                 : "penalty: ridge on the weights, λ‖w‖²\n";
+  report += DescribePenalty(rkhs);
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
-        auto rows = std::make_unique<CentredTrajectoryRows>(
-            bases.back().get(), &data, &values, trajs);
-        if (!rkhs) return rows;
-        return std::make_unique<WhitenedRows>(
-            std::move(rows), WhitenRbfBasis(*bases.back()).transform);
+        return InPenaltyCoordinates(
+            std::make_unique<CentredTrajectoryRows>(bases.back().get(), &data,
+                                                    &values, trajs),
+            *bases.back(), rkhs);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       data.path);
@@ -301,7 +298,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
   hyper["centres_source"] = centres.source;
   hyper["integration"] = ToString(spec.integration);
-  hyper["penalty"] = rkhs ? "rkhs" : "ridge";
+  hyper["penalty"] = PenaltyName(rkhs);
   hyper["loss"] = ToString(spec.solver.loss);
   hyper["loss_scale"] = spec.solver.loss_scale;
   hyper["seed"] = spec.seed;

@@ -20,15 +20,6 @@
 
 namespace nullspace {
 
-bool UseRkhsPenalty(const ModelSpec& model, int64_t equations, int centres) {
-  if (model.regularization && *model.regularization == 0.0) return false;
-  if (model.penalty != PenaltyKind::kAuto) {
-    return model.penalty == PenaltyKind::kRkhs;
-  }
-  return centres <= kRkhsMaxCentres &&
-         static_cast<double>(equations) * centres <= kRkhsMaxJacobian;
-}
-
 SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                          ProjectionMode projection,
                          const PotentialFitOptions& options) {
@@ -90,20 +81,13 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   // must recover exact weights, so nothing is truncated).
   const int k = static_cast<int>(centres.centres.rows());
   const bool rkhs = UseRkhsPenalty(spec.model, equations, k);
+  // (`samples` is empty for the known residual: every sample counts.)
   auto make_rows =
       [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
-    std::unique_ptr<LinearRows> rows;
-    if (known) {
-      rows = std::make_unique<KnownProjectionRows>(basis, &data);
-    } else {
-      rows = std::make_unique<UnknownProjectionRows>(basis, &data, samples);
-    }
-    if (!rkhs) return rows;
-    return std::make_unique<WhitenedRows>(std::move(rows),
-                                          WhitenRbfBasis(*basis).transform);
+    return InPenaltyCoordinates(MakePotentialRows(basis, &data, known, samples),
+                                *basis, rkhs);
   };
-  report += rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
-                 : "penalty: ridge on the weights, λ‖w‖²\n";
+  report += DescribePenalty(rkhs);
   const auto search_start = std::chrono::steady_clock::now();
   // The search builds one basis per width; it must outlive the rows.
   std::vector<std::unique_ptr<GaussianRbf>> bases;
@@ -177,8 +161,9 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   FinalLinearFit fit;
   if (rkhs) {
     const RkhsWhitening white = WhitenRbfBasis(basis);
-    const std::unique_ptr<LinearRows> rows = make_rows(&basis);
-    fit = FitLinearRowsFinal(*rows, final_ridge, spec.solver, data.path,
+    const WhitenedRows rows(MakePotentialRows(&basis, &data, known, samples),
+                            white.transform);
+    fit = FitLinearRowsFinal(rows, final_ridge, spec.solver, data.path,
                              options.ceres_from_zero);
     fit.w = white.transform * fit.w;
     fit.training["whitened_directions"] = white.kept;
@@ -214,7 +199,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   hyper["centres"] = centres.centres.rows();
   hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
   hyper["centres_source"] = centres.source;
-  hyper["penalty"] = rkhs ? "rkhs" : "ridge";
+  hyper["penalty"] = PenaltyName(rkhs);
   hyper["loss"] = ToString(spec.solver.loss);
   hyper["loss_scale"] = spec.solver.loss_scale;
   hyper["seed"] = spec.seed;

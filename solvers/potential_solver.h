@@ -8,7 +8,8 @@
 // minimising (1/R) Σ ρ(‖r_n‖²) + λ·penalty (R scalar rows, ρ the loss).
 // The penalty is the RKHS norm ‖φ‖²_H = wᵀΨw of the potential
 // (solvers/rkhs_penalty.h) on problems of up to kRkhsMaxCentres centres and
-// kRkhsMaxJacobian Jacobian entries, fitted in whitened coordinates; above
+// kRkhsMaxJacobian Jacobian entries (UseRkhsPenalty), fitted in whitened
+// coordinates; above
 // (and when λ is fixed at 0) the plain ridge ‖w‖² on the large-data paths
 // (solvers/solver_path.h); `model.penalty` forces either. The model file
 // records which ("penalty").
@@ -22,9 +23,6 @@
 // grid); `SolvePotential` (solvers/method_solvers.h) calls it with defaults.
 #ifndef NULLSPACE_SOLVERS_POTENTIAL_SOLVER_H_
 #define NULLSPACE_SOLVERS_POTENTIAL_SOLVER_H_
-
-#include <cstdint>
-#include <optional>
 
 #include "datasets/dataset.h"
 #include "problems/problem_file.h"
@@ -44,15 +42,6 @@ struct PotentialFitOptions {
   // makes the two paths independent, for tests).
   bool ceres_from_zero = false;
 };
-
-// Limits of the RKHS penalty: whitening costs K² per row and K³ per width.
-inline constexpr int kRkhsMaxCentres = 1000;
-inline constexpr double kRkhsMaxJacobian = 1e7;
-
-// Whether a fit of `equations` scalar rows and `centres` weights uses the
-// RKHS penalty: never with λ fixed at 0 or `penalty: ridge`, always with
-// `penalty: rkhs`, and for `auto` within the limits above.
-bool UseRkhsPenalty(const ModelSpec& model, int64_t equations, int centres);
 
 // `projection` must be resolved (known or unknown). Throws InputError when
 // the data cannot determine the model.

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "models/gaussian_rbf.h"
+#include "problems/whitened_rows.h"
 
 namespace nullspace {
 
@@ -38,6 +39,29 @@ RkhsWhitening WhitenRbfBasis(const GaussianRbf& basis, double tolerance) {
   white.transform = eigen.eigenvectors().rightCols(white.kept) *
                     s.tail(white.kept).cwiseSqrt().cwiseInverse().asDiagonal();
   return white;
+}
+
+bool UseRkhsPenalty(const ModelSpec& model, int64_t equations, int centres) {
+  if (model.regularization && *model.regularization == 0.0) return false;
+  if (model.penalty != PenaltyKind::kAuto) {
+    return model.penalty == PenaltyKind::kRkhs;
+  }
+  return centres <= kRkhsMaxCentres &&
+         static_cast<double>(equations) * centres <= kRkhsMaxJacobian;
+}
+
+const char* PenaltyName(bool rkhs) { return rkhs ? "rkhs" : "ridge"; }
+
+std::string DescribePenalty(bool rkhs) {
+  return rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
+              : "penalty: ridge on the weights, λ‖w‖²\n";
+}
+
+std::unique_ptr<LinearRows> InPenaltyCoordinates(
+    std::unique_ptr<LinearRows> rows, const GaussianRbf& basis, bool rkhs) {
+  if (!rkhs) return rows;
+  return std::make_unique<WhitenedRows>(std::move(rows),
+                                        WhitenRbfBasis(basis).transform);
 }
 
 }  // namespace nullspace

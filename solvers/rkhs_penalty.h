@@ -24,8 +24,14 @@
 #ifndef NULLSPACE_SOLVERS_RKHS_PENALTY_H_
 #define NULLSPACE_SOLVERS_RKHS_PENALTY_H_
 
+#include <cstdint>
+#include <memory>
+#include <string>
+
 #include "base/matrix.h"
 #include "models/gaussian_rbf.h"
+#include "problems/linear_rows.h"
+#include "problems/problem_file.h"
 
 namespace nullspace {
 
@@ -44,6 +50,29 @@ MatrixXd RbfKernelMatrix(const GaussianRbf& basis);
 // Whitening of Ψ as above. At least one direction is always kept.
 RkhsWhitening WhitenRbfBasis(const GaussianRbf& basis,
                              double tolerance = kRkhsTolerance);
+
+// Limits of the automatic choice: whitening costs K² per row and K³ per
+// width.
+inline constexpr int kRkhsMaxCentres = 1000;
+inline constexpr double kRkhsMaxJacobian = 1e7;
+
+// Whether a fit of `equations` scalar rows and `centres` weights uses the
+// RKHS penalty: never with λ fixed at 0 (exact recovery: nothing may be
+// truncated) or `penalty: ridge`, always with `penalty: rkhs`, and for
+// `auto` up to kRkhsMaxCentres centres and kRkhsMaxJacobian Jacobian
+// entries (above, the plain ridge ‖w‖² on the large-data paths).
+bool UseRkhsPenalty(const ModelSpec& model, int64_t equations, int centres);
+
+// "rkhs" or "ridge", the model file's "penalty".
+const char* PenaltyName(bool rkhs);
+// The solve report's line naming the penalty.
+std::string DescribePenalty(bool rkhs);
+
+// `rows` over the weights of `basis` in the coordinates the fit solves for:
+// whitened (WhitenedRows, v with w = T v) under the RKHS penalty, else as
+// they are.
+std::unique_ptr<LinearRows> InPenaltyCoordinates(
+    std::unique_ptr<LinearRows> rows, const GaussianRbf& basis, bool rkhs);
 
 }  // namespace nullspace
 

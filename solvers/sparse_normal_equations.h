@@ -7,8 +7,8 @@
 // they share most of their parameters). A batch's rows are written densely
 // over the union of its parameters, folded in with a BLAS rank-k update
 // (solvers/blas.h) and scattered into the P×P sums; batches that touch every
-// parameter are gathered into blocks of 512 rows and added directly. The cost per
-// sample is O(rows·m_union²) instead of O(rows·P²), linear in the samples;
+// parameter are gathered into blocks of 512 rows and added directly. The cost
+// per sample is O(rows·m_union²) instead of O(rows·P²), linear in the samples;
 // memory is P² per thread, independent of the samples. Threads split the
 // samples and each keeps its own sums.
 //

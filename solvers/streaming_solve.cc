@@ -21,7 +21,6 @@
 #include "problems/whitened_rows.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/linear_least_squares.h"
-#include "solvers/potential_solver.h"
 #include "solvers/rbf_centres.h"
 #include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
@@ -228,28 +227,21 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       for (int64_t n : sample_active) search.groups.push_back(sample.traj[n]);
     }
   }
-  // The same penalty as FitPotential would use (solvers/potential_solver.h).
+  // The same penalty as FitPotential would use (solvers/rkhs_penalty.h).
   const bool rkhs = UseRkhsPenalty(spec.model, equations, p);
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
-        std::unique_ptr<LinearRows> rows;
-        if (known) {
-          rows = std::make_unique<KnownProjectionRows>(bases.back().get(),
-                                                       &sample);
-        } else {
-          rows = std::make_unique<UnknownProjectionRows>(
-              bases.back().get(), &sample, sample_active, action_scale);
-        }
-        if (!rkhs) return rows;
-        return std::make_unique<WhitenedRows>(
-            std::move(rows), WhitenRbfBasis(*bases.back()).transform);
+        return InPenaltyCoordinates(
+            MakePotentialRows(bases.back().get(), &sample, known,
+                              known ? std::vector<int64_t>{} : sample_active,
+                              action_scale),
+            *bases.back(), rkhs);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       spec.data);
   bases.clear();
-  report += rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"
-                 : "penalty: ridge on the weights, λ‖w‖²\n";
+  report += DescribePenalty(rkhs);
   report += choice.Describe();
   const double search_seconds = Seconds(start) - pass1_seconds;
 
@@ -281,15 +273,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       if (!known && active.empty()) continue;
       if (rkhs) {
         // The in-memory fit's rows exactly (FitPotential), whitened.
-        std::unique_ptr<LinearRows> raw;
-        if (known) {
-          raw = std::make_unique<KnownProjectionRows>(&plain, chunk.get(),
-                                                      active);
-        } else {
-          raw = std::make_unique<UnknownProjectionRows>(&plain, chunk.get(),
-                                                        active, action_scale);
-        }
-        const WhitenedRows rows(std::move(raw), white.transform);
+        const WhitenedRows rows(
+            MakePotentialRows(&plain, chunk.get(), known, active, action_scale),
+            white.transform);
         sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
         ++chunks;
         continue;
@@ -353,7 +339,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   hyper["centres"] = p;
   hyper["centres_auto"] = !spec.model.centres;
   hyper["centres_source"] = centres.source;
-  hyper["penalty"] = rkhs ? "rkhs" : "ridge";
+  hyper["penalty"] = PenaltyName(rkhs);
   hyper["loss"] = ToString(spec.solver.loss);
   hyper["loss_scale"] = spec.solver.loss_scale;
   hyper["seed"] = spec.seed;
