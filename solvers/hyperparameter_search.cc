@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -100,6 +101,7 @@ HyperparameterChoice SearchHyperparameters(
     for (double f : options.width_factors) {
       if (usable(f * length_scale)) widths.push_back(f * length_scale);
     }
+    std::sort(widths.begin(), widths.end(), std::greater<double>());
     if (widths.empty()) {
       ThrowInputError(path, "the states' scale gives no usable Gaussian width");
     }
@@ -108,7 +110,9 @@ HyperparameterChoice SearchHyperparameters(
   double best_error = std::numeric_limits<double>::infinity();
   bool found = false;
   std::string last_failure;
+  int widths_without_gain = 0;
   for (double width : widths) {
+    const double best_before = best_error;
     std::unique_ptr<LinearRows> rows = rows_for_width(width);
     CHECK(rows != nullptr);
     const int64_t samples = rows->num_samples();
@@ -236,6 +240,17 @@ HyperparameterChoice SearchHyperparameters(
       if (!can_validate) break;  // nothing to compare against
     }
     if (!can_validate) break;
+    // Validation error is close to unimodal in the width: stop once it has
+    // stopped improving.
+    // (Nothing counts before the first candidate that could be fitted.)
+    if (found) {
+      widths_without_gain =
+          best_error < best_before ? 0 : widths_without_gain + 1;
+    }
+    if (options.width_patience > 0 &&
+        widths_without_gain >= options.width_patience) {
+      break;
+    }
   }
   if (!found) {
     ThrowInputError(

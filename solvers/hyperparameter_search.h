@@ -37,13 +37,17 @@
 namespace nullspace {
 
 struct HyperparameterSearchOptions {
-  // Candidate widths, as multiples of the length scale.
+  // Candidate widths, as multiples of the length scale. They are tried from
+  // the widest down (wide Gaussians are the smooth end, and the cheap end of
+  // the grid is last) until `width_patience` widths in a row have not
+  // improved on the best held-out error so far; 0 tries them all.
   std::vector<double> width_factors = {0.5, 1.0, 2.0,  2.8, 4.0,
                                        5.6, 8.0, 11.0, 16.0};
   // Candidate ridge weights, as multiples of tr(BᵀB)/(P·R) of the training
   // part.
   // (A finer grid of either was measured to choose worse on new data.)
   std::vector<double> ridge_factors = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
+  int width_patience = 2;
   // Folds of the cross-validation: every sample (every group) is held out
   // once, the error is summed over the folds.
   int folds = 10;

@@ -376,6 +376,9 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
     HyperparameterSearchOptions search;
     search.width_factors = kWidthFactors;
     search.ridge_factors = kRidgeFactors;
+    // Every width: with this fine grid the policies' held-out error has
+    // local minima (the sinusoid toy stops at a bad one).
+    search.width_patience = 0;
     search.validation_fraction = options.validation_fraction;
     search.seed = options.seed;
     search.threads = options.solver.threads;

@@ -6,6 +6,8 @@
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <memory>
 
 #include "models/kmeans.h"
@@ -223,6 +225,7 @@ TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
     return std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data);
   };
   HyperparameterSearchOptions options;
+  options.width_patience = 0;  // every width
   const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
   const HyperparameterChoice choice = SearchHyperparameters(
       rows_for_width, scale, std::nullopt, std::nullopt, options, "test");
@@ -248,6 +251,47 @@ TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
   EXPECT_EQ(fixed.ridge, 1e-3);
   EXPECT_EQ(fixed.candidates.size(), 1u);
   EXPECT_FALSE(fixed.width_searched);
+}
+
+TEST(HyperparameterSearchTest, StopsWhenWiderWidthsNoLongerImprove) {
+  Fixture f = MakeFixture(600, 30, 1.0, 9);
+  std::vector<std::unique_ptr<GaussianRbf>> bases;
+  auto rows_for_width = [&](double width) -> std::unique_ptr<LinearRows> {
+    bases.push_back(std::make_unique<GaussianRbf>(f.basis.centres(), width));
+    return std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data);
+  };
+  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
+  HyperparameterSearchOptions every;
+  every.width_patience = 0;
+  const HyperparameterChoice all = SearchHyperparameters(
+      rows_for_width, scale, std::nullopt, std::nullopt, every, "test");
+  HyperparameterSearchOptions early;
+  early.width_patience = 2;
+  const HyperparameterChoice stopped = SearchHyperparameters(
+      rows_for_width, scale, std::nullopt, std::nullopt, early, "test");
+  // This fixture's error is unimodal in the width: the same choice from
+  // fewer candidates.
+  EXPECT_EQ(stopped.width, all.width);
+  EXPECT_EQ(stopped.ridge, all.ridge);
+  const size_t per_width = early.ridge_factors.size();
+  ASSERT_LT(stopped.candidates.size(), all.candidates.size());
+  ASSERT_EQ(stopped.candidates.size() % per_width, 0u);
+  // Widest first; the search ended with two widths that did not improve on
+  // the best before them.
+  const size_t tried = stopped.candidates.size() / per_width;
+  ASSERT_GE(tried, 3u);
+  std::vector<double> best(tried, std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < stopped.candidates.size(); ++i) {
+    const HyperparameterCandidate& c = stopped.candidates[i];
+    if (i % per_width == 0 && i > 0) {
+      EXPECT_LT(c.width, stopped.candidates[i - 1].width);
+    }
+    if (c.ok)
+      best[i / per_width] = std::min(best[i / per_width], c.validation_error);
+  }
+  const double before = *std::min_element(best.begin(), best.end() - 2);
+  EXPECT_GE(best[tried - 2], before);
+  EXPECT_GE(best[tried - 1], before);
 }
 
 }  // namespace
