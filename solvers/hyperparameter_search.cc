@@ -9,6 +9,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <thread>
 
 #include "base/error.h"
 #include "solvers/linear_least_squares.h"
@@ -70,6 +71,48 @@ std::vector<int> FoldAssignment(int64_t samples, int folds,
   }
   return fold;
 }
+
+namespace {
+
+// The held-out squared error of one fold's fit at one ridge.
+struct HeldOutScore {
+  bool ok = false;
+  double squared = 0.0;
+  std::string failure;  // SolveRidge's message when !ok
+};
+
+// scores[f][r]: fold f's training sums solved at ridges[r], scored on its
+// held-out sums. The folds are independent: they are shared among threads.
+std::vector<std::vector<HeldOutScore>> ScoreFolds(
+    const std::vector<NormalEquations>& train,
+    const std::vector<NormalEquations>& held_out,
+    const std::vector<double>& ridges, int threads) {
+  const int folds = static_cast<int>(train.size());
+  std::vector<std::vector<HeldOutScore>> scores(
+      folds, std::vector<HeldOutScore>(ridges.size()));
+  auto work = [&](int first, int stride) {
+    for (int f = first; f < folds; f += stride) {
+      for (size_t r = 0; r < ridges.size(); ++r) {
+        const RidgeSolution solution = SolveRidge(train[f], ridges[r]);
+        HeldOutScore& score = scores[f][r];
+        score.ok = solution.ok;
+        if (solution.ok) {
+          score.squared = SquaredResidual(held_out[f], solution.w);
+        } else {
+          score.failure = solution.message;
+        }
+      }
+    }
+  };
+  const int count = std::max(1, std::min(ResolveThreadCount(threads), folds));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < count; ++t) workers.emplace_back(work, t, count);
+  work(0, count);
+  for (std::thread& w : workers) w.join();
+  return scores;
+}
+
+}  // namespace
 
 HyperparameterChoice SearchHyperparameters(
     const RowsForWidth& rows_for_width, double length_scale,
@@ -199,7 +242,10 @@ HyperparameterChoice SearchHyperparameters(
     } else {
       for (double f : options.ridge_factors) ridges.push_back(f * scale);
     }
-    for (double ridge : ridges) {
+    const std::vector<std::vector<HeldOutScore>> scores =
+        ScoreFolds(train, parts, ridges, options.threads);
+    for (size_t r = 0; r < ridges.size(); ++r) {
+      const double ridge = ridges[r];
       HyperparameterCandidate candidate;
       candidate.width = width;
       candidate.ridge = ridge;
@@ -211,13 +257,13 @@ HyperparameterChoice SearchHyperparameters(
       }
       double squared = 0.0, denominator = 0.0;
       for (int f = 0; f < evaluated && candidate.ok; ++f) {
-        const RidgeSolution solution = SolveRidge(train[f], ridge);
-        if (!solution.ok) {
+        const HeldOutScore& score = scores[f][r];
+        if (!score.ok) {
           candidate.ok = false;
-          last_failure = solution.message;
+          last_failure = score.failure;
           break;
         }
-        squared += SquaredResidual(parts[f], solution.w);
+        squared += score.squared;
         denominator += parts[f].yy;
       }
       if (candidate.ok && can_validate) {
