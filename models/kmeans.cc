@@ -25,8 +25,11 @@ double SquaredDistance(const double* a, const double* b, int dim) {
 // Assigns points [begin, end) to their nearest centre (the first of equal
 // ones), the centres given dimension-major (D × k) so that the loop over
 // them vectorises; the distances are summed over d in order, exactly as
-// SquaredDistance. Returns whether an assignment changed. Compiled for
-// AVX-512F, AVX2 and the baseline (GCC's target_clones, picked by CPU
+// SquaredDistance. When `bounds` is set, also writes for each point i
+// bounds[2i] = the distance to its centre and bounds[2i+1] = the distance
+// to the nearest other one (∞ with one centre). Points with skip[i] set are
+// left alone (null: none). Returns whether an assignment changed. Compiled
+// for AVX-512F, AVX2 and the baseline (GCC's target_clones, picked by CPU
 // feature) with floating-point contraction off (no fused multiply-adds), so
 // every clone rounds exactly alike and the centres do not depend on the CPU.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
@@ -34,11 +37,13 @@ __attribute__((target_clones("avx512f", "avx2", "default"),
                optimize("fp-contract=off")))
 #endif
 bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
-                 int k, int64_t begin, int64_t end, int* assignment) {
+                 int k, int64_t begin, int64_t end, const char* skip,
+                 int* assignment, double* bounds) {
   const int dim = static_cast<int>(points.cols());
   std::vector<double> distance(k);
   bool changed = false;
   for (int64_t i = begin; i < end; ++i) {
+    if (skip != nullptr && skip[i]) continue;
     const double* p = points.row(i).data();
     std::fill(distance.begin(), distance.end(), 0.0);
     for (int d = 0; d < dim; ++d) {
@@ -70,8 +75,60 @@ bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
       assignment[i] = best;
       changed = true;
     }
+    if (bounds != nullptr) {
+      double second = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < k; ++c) {
+        if (c != best) second = std::min(second, distance[c]);
+      }
+      bounds[2 * i] = std::sqrt(nearest);
+      bounds[2 * i + 1] = std::sqrt(second);
+    }
   }
   return changed;
+}
+
+// Hamerly's bounds (Hamerly 2010, "Making k-means even faster"): after the
+// centres moved by `moved`, a point whose distance to its centre (upper
+// bound, grown by that centre's move) is below both half the distance from
+// its centre to the nearest other centre and the distance to every other
+// centre (lower bound, shrunk by the largest other move) cannot change its
+// assignment, and its distances are not recomputed. `margin` keeps near
+// ties (within rounding of the bounds) on the exact computation, so the
+// assignments are those of plain Lloyd iterations. Marks in skip[i] the
+// points that keep their centre.
+void PruneWithBounds(const RowMatrix& centres, const std::vector<double>& moved,
+                     int64_t n, double margin, const int* assignment,
+                     double* bounds, char* skip) {
+  const int k = static_cast<int>(centres.rows());
+  const int dim = static_cast<int>(centres.cols());
+  // Half the distance from each centre to its nearest other one.
+  std::vector<double> half(k, std::numeric_limits<double>::infinity());
+  for (int a = 0; a < k; ++a) {
+    for (int b = a + 1; b < k; ++b) {
+      const double d = std::sqrt(SquaredDistance(
+                           centres.row(a).data(), centres.row(b).data(), dim)) /
+                       2.0;
+      half[a] = std::min(half[a], d);
+      half[b] = std::min(half[b], d);
+    }
+  }
+  // The largest move, and the largest among the others for its centre.
+  int largest = 0;
+  for (int j = 1; j < k; ++j) {
+    if (moved[j] > moved[largest]) largest = j;
+  }
+  double runner_up = 0.0;
+  for (int j = 0; j < k; ++j) {
+    if (j != largest) runner_up = std::max(runner_up, moved[j]);
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    const int a = assignment[i];
+    double& upper = bounds[2 * i];
+    double& lower = bounds[2 * i + 1];
+    upper += moved[a];
+    lower -= a == largest ? runner_up : moved[largest];
+    skip[i] = upper + margin < std::max(half[a], lower);
+  }
 }
 
 }  // namespace
@@ -142,15 +199,33 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
              options.threads > 0 ? options.threads : std::max(1u, hardware),
              n / 1000)));
   std::vector<double> by_dim(static_cast<size_t>(k) * dim);
+  // Distance bounds per point (Hamerly), and how far each centre moved.
+  std::vector<double> bounds;
+  std::vector<char> skip;
+  std::vector<double> moved(k, 0.0);
+  double margin = 0.0;
+  if (options.bounds) {
+    bounds.assign(2 * static_cast<size_t>(n), 0.0);
+    skip.assign(n, 0);
+    // Rounding in the distances and their bounds is relative to the
+    // coordinates' size.
+    margin = 1e-9 * (points.cwiseAbs().maxCoeff() + 1e-300);
+  }
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     for (int j = 0; j < k; ++j)
       for (int d = 0; d < dim; ++d) by_dim[d * k + j] = centres(j, d);
+    if (options.bounds && iteration > 0) {
+      PruneWithBounds(centres, moved, n, margin, assignment.data(),
+                      bounds.data(), skip.data());
+    }
     std::vector<char> changed_in(threads, 0);
     std::vector<std::thread> workers;
     for (int t = 0; t < threads; ++t) {
       auto work = [&, t]() {
-        changed_in[t] = AssignRange(points, by_dim, k, n * t / threads,
-                                    n * (t + 1) / threads, assignment.data());
+        changed_in[t] = AssignRange(
+            points, by_dim, k, n * t / threads, n * (t + 1) / threads,
+            skip.empty() ? nullptr : skip.data(), assignment.data(),
+            bounds.empty() ? nullptr : bounds.data());
       };
       if (t + 1 < threads) {
         workers.emplace_back(work);
@@ -170,8 +245,15 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
     }
     for (int j = 0; j < k; ++j) {
       // An empty cluster keeps its centre (a data point, distinct).
-      if (sizes[j] > 0)
-        centres.row(j) = sums.row(j) / static_cast<double>(sizes[j]);
+      if (sizes[j] > 0) {
+        const Eigen::RowVectorXd updated =
+            sums.row(j) / static_cast<double>(sizes[j]);
+        moved[j] = std::sqrt(SquaredDistance(updated.data(),
+                                             centres.row(j).data(), dim));
+        centres.row(j) = updated;
+      } else {
+        moved[j] = 0.0;
+      }
     }
   }
   return centres;

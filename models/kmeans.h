@@ -31,6 +31,9 @@ struct KMeansOptions {
   // At most this many points (a fixed random subset) are clustered; bounds
   // the cost on large data sets. 0: all points.
   int64_t max_points = 20000;
+  // Skip the distances of points that provably keep their centre
+  // (Hamerly's bounds); the centres are the same either way.
+  bool bounds = true;
   // Threads for the assignment step (0: all cores). The result does not
   // depend on it.
   int threads = 0;

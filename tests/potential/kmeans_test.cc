@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <tuple>
+#include <vector>
 
 namespace nullspace {
 namespace {
@@ -38,6 +40,33 @@ TEST(KMeansTest, IsDeterministicForASeed) {
   KMeansOptions b;
   b.seed = 6;
   EXPECT_NE(KMeansCentres(points, 10, a), KMeansCentres(points, 10, b));
+}
+
+TEST(KMeansTest, BoundsSkipWorkButNotTheResult) {
+  // Hamerly's bounds only skip distances that cannot change an assignment:
+  // the centres equal plain Lloyd's, bit for bit, in low and high dimension,
+  // for clustered data and far from the origin (rounding of the bounds).
+  for (const auto& [n, dim, k, offset] :
+       std::vector<std::tuple<int, int, int, double>>{
+           {3000, 2, 40, 0.0}, {5000, 7, 200, 0.0}, {2000, 3, 60, 1e4}}) {
+    RowMatrix points = RowMatrix::Random(n, dim);
+    for (int i = 0; i < n; ++i) points.row(i) *= 1.0 + (i % 5);  // clusters
+    points.array() += offset;
+    KMeansOptions bounded;
+    bounded.bounds = true;
+    bounded.iterations = 40;
+    KMeansOptions plain = bounded;
+    plain.bounds = false;
+    const RowMatrix a = KMeansCentres(points, k, bounded);
+    const RowMatrix b = KMeansCentres(points, k, plain);
+    EXPECT_EQ(a, b) << n << " points, D = " << dim << ", " << k << " centres";
+    // Still a k-means: the centres moved away from the seeding's data points.
+    int at_points = 0;
+    for (int j = 0; j < a.rows(); ++j) {
+      for (int i = 0; i < n; ++i) at_points += a.row(j) == points.row(i);
+    }
+    EXPECT_LT(at_points, k / 4);
+  }
 }
 
 TEST(KMeansTest, NeverReturnsDuplicateCentres) {
