@@ -1,5 +1,6 @@
 #include "datasets/csv.h"
 
+#include <glog/logging.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -252,7 +253,7 @@ bool CsvReader::NextLine(std::string_view* line) {
 
 void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
                            const int64_t* line_numbers, int64_t count,
-                           RowMatrix* values) const {
+                           double* rows) const {
   const int64_t width = static_cast<int64_t>(columns_.size());
   // The first error of a range: its index in the batch, column, message.
   struct Failure {
@@ -264,7 +265,7 @@ void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
     std::string why;
     for (int64_t i = begin; i < end; ++i) {
       const std::string_view line(buffer_ + offsets[i], sizes[i]);
-      double* row = values->row(i).data();
+      double* row = rows + i * width;
       int64_t column = 0;
       size_t start = 0;
       while (true) {
@@ -318,7 +319,30 @@ void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
 
 int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
                         std::vector<int64_t>* lines) {
+  return ReadRows(max_rows, values, 0, false, lines);
+}
+
+int64_t CsvReader::Append(int64_t max_rows, RowMatrix* values, int64_t at,
+                          std::vector<int64_t>* lines) {
+  CHECK_EQ(values->cols(), static_cast<int64_t>(columns_.size()));
+  CHECK(at >= 0 && at <= values->rows());
+  return ReadRows(max_rows, values, at, true, lines);
+}
+
+int64_t CsvReader::ReadRows(int64_t max_rows, RowMatrix* values, int64_t at,
+                            bool append, std::vector<int64_t>* lines) {
   const int64_t width = static_cast<int64_t>(columns_.size());
+  // Room for `rows` rows from `at`; their first value.
+  auto destination = [&](int64_t rows) -> double* {
+    if (!append) {
+      values->resize(rows, width);
+    } else if (values->rows() < at + rows) {
+      // Row-major with unchanged columns: Eigen reallocates in place.
+      values->conservativeResize(std::max(at + rows, 2 * values->rows()),
+                                 width);
+    }
+    return values->data() + at * width;
+  };
   max_rows = std::max<int64_t>(max_rows, 0);
   lines->clear();
   // Collect the lines first (finding line ends is fast), then parse them
@@ -353,17 +377,17 @@ int64_t CsvReader::Read(int64_t max_rows, RowMatrix* values,
     // A later line cannot be read: report an earlier bad line first.
     for (size_t& offset : offsets) offset += keep_from_;
     keep_from_ = static_cast<size_t>(-1);
-    values->resize(static_cast<int64_t>(lines->size()), width);
-    ParseLines(offsets.data(), sizes.data(), lines->data(),
-               static_cast<int64_t>(lines->size()), values);
+    const int64_t rows = static_cast<int64_t>(lines->size());
+    ParseLines(offsets.data(), sizes.data(), lines->data(), rows,
+               destination(rows));
     throw;
   }
   for (size_t& offset : offsets) offset += keep_from_;
   keep_from_ = static_cast<size_t>(-1);
   const int64_t rows = static_cast<int64_t>(lines->size());
-  values->resize(rows, width);
   // Errors in file order: a bad earlier line before the empty line.
-  ParseLines(offsets.data(), sizes.data(), lines->data(), rows, values);
+  ParseLines(offsets.data(), sizes.data(), lines->data(), rows,
+             destination(rows));
   if (empty_line_inside) {
     ThrowInputError(path_, line_number_ - 1, 0,
                     "empty line inside the data (only a trailing empty "
@@ -378,14 +402,17 @@ CsvTable ReadCsv(const std::string& path) {
   table.path = path;
   table.columns = reader.columns();
   table.header_line = reader.header_line();
-  std::vector<RowMatrix> chunks;
   std::vector<int64_t> lines;
   int64_t total = 0;
-  const int64_t chunk_rows = std::max<int64_t>(
-      1, (int64_t{1} << 20) / std::max<int64_t>(1, table.columns.size()));
+  const int64_t width = static_cast<int64_t>(table.columns.size());
+  const int64_t chunk_rows =
+      std::max<int64_t>(1, (int64_t{1} << 20) / std::max<int64_t>(1, width));
+  // Parsed in place: the table grows by doubling (a realloc, which moves
+  // no data for large blocks) and is trimmed at the end.
+  table.values.resize(0, width);
   while (true) {
-    RowMatrix chunk;
-    const int64_t rows = reader.Read(chunk_rows, &chunk, &lines);
+    const int64_t rows =
+        reader.Append(chunk_rows, &table.values, total, &lines);
     if (rows == 0) break;
     total += rows;
     if (total >
@@ -397,14 +424,8 @@ CsvTable ReadCsv(const std::string& path) {
                           "drop unused columns");
     }
     table.lines.insert(table.lines.end(), lines.begin(), lines.end());
-    chunks.push_back(std::move(chunk));
   }
-  table.values.resize(total, static_cast<int64_t>(table.columns.size()));
-  int64_t at = 0;
-  for (const RowMatrix& chunk : chunks) {
-    table.values.middleRows(at, chunk.rows()) = chunk;
-    at += chunk.rows();
-  }
+  table.values.conservativeResize(total, width);
   return table;
 }
 

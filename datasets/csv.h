@@ -52,6 +52,12 @@ class CsvReader {
   // threads; an error names the first bad line in file order.
   int64_t Read(int64_t max_rows, RowMatrix* values,
                std::vector<int64_t>* lines);
+  // As Read, but the rows go to `values` from row `at` on (its columns must
+  // be the header's); `values` keeps rows below `at` and grows, by at least
+  // doubling, when it has too few. Lets ReadCsv parse straight into one
+  // table.
+  int64_t Append(int64_t max_rows, RowMatrix* values, int64_t at,
+                 std::vector<int64_t>* lines);
 
   // Longest line accepted (bytes); longer lines are an error, so a file
   // without line breaks cannot exhaust memory.
@@ -69,11 +75,16 @@ class CsvReader {
   bool NextLine(std::string_view* line);  // false at end of file
   void ReadHeader();
   // Parses `count` lines (byte offsets from buffer_, lengths, line numbers)
-  // into rows of `values`, on several threads when there are many; throws
-  // the error of the first bad line in file order.
+  // into consecutive rows of the header's width from `rows` on, on several
+  // threads when there are many; throws the error of the first bad line in file
+  // order.
   void ParseLines(const size_t* offsets, const size_t* sizes,
                   const int64_t* line_numbers, int64_t count,
-                  RowMatrix* values) const;
+                  double* rows) const;
+  // Read and Append: `values` is resized to the rows read (append false) or
+  // grown to hold them from row `at` (append true).
+  int64_t ReadRows(int64_t max_rows, RowMatrix* values, int64_t at, bool append,
+                   std::vector<int64_t>* lines);
 
   std::string path_;
   std::FILE* file_ = nullptr;
