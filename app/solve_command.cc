@@ -1,7 +1,8 @@
 // nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]
-#include <cstdio>
-
 #include <gflags/gflags.h>
+
+#include <chrono>
+#include <cstdio>
 
 #include "app/commands.h"
 #include "base/error.h"
@@ -30,7 +31,8 @@ const char kSolveUsage[] =
 
 int RunSolve(const std::vector<std::string>& positional) {
   if (positional.size() != 1) {
-    throw InputError("solve takes one problem file (see nullspace solve --help)");
+    throw InputError(
+        "solve takes one problem file (see nullspace solve --help)");
   }
   ProblemSpec spec = ReadProblemFile(positional[0]);
   if (!FLAGS_output.empty()) spec.output = FLAGS_output;
@@ -38,10 +40,15 @@ int RunSolve(const std::vector<std::string>& positional) {
   // Large files for method potential without a robust loss are streamed
   // (solvers/streaming_solve.h); everything else is read whole.
   SolveResult result;
+  double read_seconds = -1.0;  // not measured when streamed
   if (ShouldStream(spec)) {
     result = SolvePotentialStreaming(spec);
   } else {
+    const auto start = std::chrono::steady_clock::now();
     const Dataset data = ReadDataset(spec.data, RequirementsFor(spec));
+    read_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
     result = Solve(spec, data);
   }
   if (!spec.reconstructed.empty() && result.reconstruction.rows() > 0) {
@@ -49,6 +56,9 @@ int RunSolve(const std::vector<std::string>& positional) {
              result.reconstruction);
   }
   WriteModelFile(spec.output, result.model);
+  if (read_seconds >= 0.0) {
+    std::printf("data: %s read in %.3f s\n", spec.data.c_str(), read_seconds);
+  }
   std::fputs(result.report.c_str(), stdout);
   std::printf("model written to %s\n", spec.output.c_str());
   if (!spec.reconstructed.empty() && result.reconstruction.rows() > 0) {

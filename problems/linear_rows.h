@@ -40,6 +40,14 @@ class LinearRows {
   // Writes B_n (NumRows(n) × P, row-major) to `jacobian` and y_n to
   // `target`.
   virtual void Rows(int64_t n, double* jacobian, double* target) const = 0;
+
+  // A problem may give a shorter equivalent of a sample's residual
+  // (problems/projection_factors.h): ‖r_n(w)‖² = ‖B_n w − y_n‖² +
+  // ResidualOffset(n) for every w, with B_n of NumRows(n) rows standing
+  // for EquationCount(n) residual rows. R (the ridge's scale) counts
+  // EquationCount, and reported residuals include the offset.
+  virtual int EquationCount(int64_t n) const { return NumRows(n); }
+  virtual double ResidualOffset(int64_t) const { return 0.0; }
 };
 
 }  // namespace nullspace

@@ -13,11 +13,17 @@ namespace nullspace {
 
 KnownProjectionRows::KnownProjectionRows(const GaussianRbf* basis,
                                          const Dataset* data,
-                                         std::vector<int64_t> samples)
-    : basis_(basis), data_(data), samples_(std::move(samples)) {
+                                         std::vector<int64_t> samples,
+                                         const ProjectionFactors* factors)
+    : basis_(basis),
+      data_(data),
+      samples_(std::move(samples)),
+      factors_(factors),
+      max_rows_(factors ? factors->max_rank : data->dim) {
   CHECK(basis_ != nullptr && data_ != nullptr);
   CHECK(data_->has_u() && data_->has_projection());
   CHECK_EQ(basis_->dim(), data_->dim);
+  CHECK(factors_ == nullptr || factors_->num_samples() == data_->size());
   centres_by_dim_ = CentresByDimension(basis_->centres());
 }
 
@@ -31,7 +37,15 @@ void KnownProjectionRows::Rows(int64_t n, double* jacobian,
   const int64_t s = Sample(n);
   const int dim = data_->dim;
   const double width = basis_->width();
-  // B(i, k) = Σ_d N(i, d) ∂ψ_k/∂x_d.
+  // B(i, k) = Σ_d N(i, d) ∂ψ_k/∂x_d, or M_n in place of N_n.
+  if (factors_ != nullptr) {
+    const int rank = factors_->rank(s);
+    ProjectedGradientRows(data_->x.row(s).data(), dim, centres_by_dim_.data(),
+                          basis_->size(), 1.0 / (width * width),
+                          factors_->rows(s), rank, jacobian);
+    std::copy(factors_->targets(s), factors_->targets(s) + rank, target);
+    return;
+  }
   ProjectedGradientRows(data_->x.row(s).data(), dim, centres_by_dim_.data(),
                         basis_->size(), 1.0 / (width * width),
                         data_->projection.row(s).data(), dim, jacobian);
@@ -71,13 +85,13 @@ void UnknownProjectionRows::Rows(int64_t n, double* jacobian,
   target[0] = weighted_norm;
 }
 
-std::unique_ptr<LinearRows> MakePotentialRows(const GaussianRbf* basis,
-                                              const Dataset* data, bool known,
-                                              std::vector<int64_t> samples,
-                                              double action_scale) {
+std::unique_ptr<LinearRows> MakePotentialRows(
+    const GaussianRbf* basis, const Dataset* data, bool known,
+    std::vector<int64_t> samples, double action_scale,
+    const ProjectionFactors* factors) {
   if (known) {
     return std::make_unique<KnownProjectionRows>(basis, data,
-                                                 std::move(samples));
+                                                 std::move(samples), factors);
   }
   return std::make_unique<UnknownProjectionRows>(
       basis, data, std::move(samples), action_scale);

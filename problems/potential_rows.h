@@ -33,20 +33,30 @@
 #include "datasets/dataset.h"
 #include "models/gaussian_rbf.h"
 #include "problems/linear_rows.h"
+#include "problems/projection_factors.h"
 
 namespace nullspace {
 
 class KnownProjectionRows : public LinearRows {
  public:
   // Requires data->has_u(), data->has_projection() and matching dimensions
-  // (CHECKed). `samples` selects rows of `data`; empty means all.
+  // (CHECKed). `samples` selects rows of `data`; empty means all. With
+  // `factors` (of all of `data`, problems/projection_factors.h; must
+  // outlive the rows) a sample gives rank(N_n) equivalent rows.
   KnownProjectionRows(const GaussianRbf* basis, const Dataset* data,
-                      std::vector<int64_t> samples = {});
+                      std::vector<int64_t> samples = {},
+                      const ProjectionFactors* factors = nullptr);
 
   int num_parameters() const override { return basis_->size(); }
   int64_t num_samples() const override;
-  int max_rows() const override { return data_->dim; }
-  int NumRows(int64_t) const override { return data_->dim; }
+  int max_rows() const override { return max_rows_; }
+  int NumRows(int64_t n) const override {
+    return factors_ ? factors_->rank(Sample(n)) : data_->dim;
+  }
+  int EquationCount(int64_t) const override { return data_->dim; }
+  double ResidualOffset(int64_t n) const override {
+    return factors_ ? factors_->omitted[Sample(n)] : 0.0;
+  }
   void Rows(int64_t n, double* jacobian, double* target) const override;
 
  private:
@@ -54,6 +64,8 @@ class KnownProjectionRows : public LinearRows {
   const GaussianRbf* basis_;
   const Dataset* data_;
   std::vector<int64_t> samples_;
+  const ProjectionFactors* factors_;
+  int max_rows_;
   std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };
 
@@ -85,10 +97,10 @@ class UnknownProjectionRows : public LinearRows {
 
 // The known or unknown residual's rows (`samples` and `action_scale` as
 // for the classes above).
-std::unique_ptr<LinearRows> MakePotentialRows(const GaussianRbf* basis,
-                                              const Dataset* data, bool known,
-                                              std::vector<int64_t> samples,
-                                              double action_scale = 0.0);
+std::unique_ptr<LinearRows> MakePotentialRows(
+    const GaussianRbf* basis, const Dataset* data, bool known,
+    std::vector<int64_t> samples, double action_scale = 0.0,
+    const ProjectionFactors* factors = nullptr);
 
 // The samples whose action carries a direction: ‖u_n‖ > 10⁻¹²·max_m ‖u_m‖.
 // `*left_out` (optional) receives the number of the others. Throws

@@ -78,15 +78,21 @@ TruncatedPotentialRows::TruncatedPotentialRows(const GaussianRbf* basis,
                                                const Dataset* data, bool known,
                                                std::vector<int64_t> samples,
                                                double cutoff,
-                                               double action_scale)
+                                               double action_scale,
+                                               const ProjectionFactors* factors)
     : basis_(basis),
       data_(data),
       known_(known),
       samples_(std::move(samples)),
       action_scale_(action_scale),
+      factors_(known ? factors : nullptr),
+      max_rows_(!known     ? 1
+                : factors_ ? factors_->max_rank
+                           : data->dim),
       near_(basis->centres(), TruncationRadius(basis->width(), cutoff)) {
   CHECK(data_->has_u());
   CHECK(!known_ || data_->has_projection());
+  CHECK(factors_ == nullptr || factors_->num_samples() == data_->size());
   CHECK_EQ(basis_->dim(), data_->dim);
   if (!known_ && !(action_scale_ > 0.0)) {
     action_scale_ = ActionScale(data_->u);
@@ -125,7 +131,13 @@ void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
   }
   const double inverse_variance = 1.0 / (basis_->width() * basis_->width());
   const double* u = data_->u.row(s).data();
-  if (known_) {
+  if (known_ && factors_ != nullptr) {
+    const int rank = factors_->rank(s);
+    jacobian->resize(static_cast<size_t>(rank) * m);
+    ProjectedGradientRows(x, dim, centres, m, inverse_variance,
+                          factors_->rows(s), rank, jacobian->data());
+    std::copy(factors_->targets(s), factors_->targets(s) + rank, target);
+  } else if (known_) {
     jacobian->resize(static_cast<size_t>(dim) * m);
     ProjectedGradientRows(x, dim, centres, m, inverse_variance,
                           data_->projection.row(s).data(), dim,
@@ -147,7 +159,7 @@ void TruncatedPotentialRows::Rows(int64_t n, double* jacobian,
   thread_local std::vector<double> local;
   LocalRows(n, &parameters, &local, target);
   const int k_count = basis_->size();
-  const int rows = max_rows();
+  const int rows = NumRows(n);
   const int m = static_cast<int>(parameters.size());
   std::fill(jacobian, jacobian + static_cast<size_t>(rows) * k_count, 0.0);
   for (int i = 0; i < rows; ++i) {

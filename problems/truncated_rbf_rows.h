@@ -30,6 +30,7 @@
 #include "datasets/dataset.h"
 #include "models/gaussian_rbf.h"
 #include "problems/linear_rows.h"
+#include "problems/projection_factors.h"
 
 namespace nullspace {
 
@@ -72,14 +73,23 @@ class TruncatedPotentialRows : public LocalLinearRows {
   // < 1 (CHECKed).
   // Unknown rows are norm-weighted as UnknownProjectionRows, with the same
   // `action_scale` rule.
+  // Known rows with `factors` (of all of `data`; must outlive the rows):
+  // rank(N_n) equivalent rows per sample (problems/projection_factors.h).
   TruncatedPotentialRows(const GaussianRbf* basis, const Dataset* data,
                          bool known, std::vector<int64_t> samples,
-                         double cutoff = 1e-8, double action_scale = 0.0);
+                         double cutoff = 1e-8, double action_scale = 0.0,
+                         const ProjectionFactors* factors = nullptr);
 
   int num_parameters() const override { return basis_->size(); }
   int64_t num_samples() const override;
-  int max_rows() const override { return known_ ? data_->dim : 1; }
-  int NumRows(int64_t) const override { return max_rows(); }
+  int max_rows() const override { return max_rows_; }
+  int NumRows(int64_t n) const override {
+    return factors_ ? factors_->rank(Sample(n)) : max_rows_;
+  }
+  int EquationCount(int64_t) const override { return known_ ? data_->dim : 1; }
+  double ResidualOffset(int64_t n) const override {
+    return factors_ ? factors_->omitted[Sample(n)] : 0.0;
+  }
   void Rows(int64_t n, double* jacobian, double* target) const override;
   void LocalRows(int64_t n, std::vector<int>* parameters,
                  std::vector<double>* jacobian, double* target) const override;
@@ -95,7 +105,9 @@ class TruncatedPotentialRows : public LocalLinearRows {
   const Dataset* data_;
   bool known_;
   std::vector<int64_t> samples_;
-  double action_scale_ = 0.0;  // unknown rows only
+  double action_scale_ = 0.0;         // unknown rows only
+  const ProjectionFactors* factors_;  // known rows only; may be null
+  int max_rows_;
   NearCentres near_;
   std::vector<double> centres_by_dim_;  // problems/projected_gradient_rows.h
 };

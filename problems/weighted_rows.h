@@ -33,6 +33,12 @@ class WeightedRows : public LinearRows {
   int64_t num_samples() const override { return rows_->num_samples(); }
   int max_rows() const override { return rows_->max_rows(); }
   int NumRows(int64_t n) const override { return rows_->NumRows(n); }
+  int EquationCount(int64_t n) const override {
+    return rows_->EquationCount(n);
+  }
+  double ResidualOffset(int64_t n) const override {
+    return roots_[n] * roots_[n] * rows_->ResidualOffset(n);
+  }
   void Rows(int64_t n, double* jacobian, double* target) const override {
     rows_->Rows(n, jacobian, target);
     const int m = rows_->NumRows(n);

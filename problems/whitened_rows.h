@@ -25,6 +25,12 @@ class WhitenedRows : public LinearRows {
   int64_t num_samples() const override { return rows_->num_samples(); }
   int max_rows() const override { return rows_->max_rows(); }
   int NumRows(int64_t n) const override { return rows_->NumRows(n); }
+  int EquationCount(int64_t n) const override {
+    return rows_->EquationCount(n);
+  }
+  double ResidualOffset(int64_t n) const override {
+    return rows_->ResidualOffset(n);
+  }
   void Rows(int64_t n, double* jacobian, double* target) const override;
 
   const MatrixXd& transform() const { return transform_; }

@@ -19,7 +19,7 @@ CeresLinearFit FitLinearRowsWithCeres(const LinearRows& rows, double ridge,
   fit.w = initial.size() == p ? initial : VectorXd::Zero(p);
   int64_t total_rows = 0;
   for (int64_t n = 0; n < rows.num_samples(); ++n)
-    total_rows += rows.NumRows(n);
+    total_rows += rows.EquationCount(n);
   CHECK_GT(total_rows, 0);
 
   ceres::Problem::Options problem_options;

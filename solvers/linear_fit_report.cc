@@ -144,8 +144,9 @@ std::vector<double> RobustSampleWeights(const LinearRows& rows,
     const int m = rows.NumRows(n);
     if (m == 0) continue;
     rows.Rows(n, b.data(), y.data());
-    weights[n] =
-        RobustWeight((b.topRows(m) * w - y.head(m)).squaredNorm(), solver);
+    weights[n] = RobustWeight(
+        (b.topRows(m) * w - y.head(m)).squaredNorm() + rows.ResidualOffset(n),
+        solver);
   }
   // Only relative weights matter (the ridge grid follows the data's scale);
   // normalising keeps them far from underflow for tiny loss scales.

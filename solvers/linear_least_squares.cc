@@ -45,11 +45,12 @@ void AccumulateRange(const LinearRows& rows, const std::vector<char>& held_out,
     const int k = part != 0 ? 1 : 0;
     const int m = rows.NumRows(n);
     ++out->part[k].samples;
+    out->part[k].rows += rows.EquationCount(n);
+    out->part[k].yy += rows.ResidualOffset(n);
     if (m == 0) continue;
     if (filled[k] + m > capacity) flush(k);
     rows.Rows(n, block[k].row(filled[k]).data(), target[k].data() + filled[k]);
     filled[k] += m;
-    out->part[k].rows += m;
   }
   flush(0);
   flush(1);
@@ -188,6 +189,7 @@ double SquaredResidual(const LinearRows& rows, const VectorXd& w, int threads) {
     double sum = 0.0;
     for (int64_t n = begin; n < end; ++n) {
       const int m = rows.NumRows(n);
+      sum += rows.ResidualOffset(n);
       if (m == 0) continue;
       rows.Rows(n, b.data(), y.data());
       sum += (b.topRows(m) * w - y.head(m)).squaredNorm();

@@ -6,10 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "base/error.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
+#include "problems/projection_factors.h"
 #include "problems/weighted_rows.h"
 #include "problems/whitened_rows.h"
 #include "solvers/linear_fit_report.h"
@@ -72,6 +74,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
     for (size_t i = 0; i < samples.size(); ++i)
       points.row(i) = data.x.row(samples[i]);
   }
+  const auto centres_start = std::chrono::steady_clock::now();
   const RbfCentres centres =
       PlaceRbfCentres(spec, points, equations, options.centres);
   report += centres.Describe();
@@ -82,10 +85,18 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   const int k = static_cast<int>(centres.centres.rows());
   const bool rkhs = UseRkhsPenalty(spec.model, equations, k);
   // (`samples` is empty for the known residual: every sample counts.)
+  // Known projections in rank(N_n) rows each (problems/projection_factors.h);
+  // least squares only.
+  std::optional<ProjectionFactors> factors;
+  if (known && spec.solver.loss == LossKind::kNone) {
+    factors = FactorProjections(data, spec.solver.threads);
+  }
+  const ProjectionFactors* factors_used = factors ? &*factors : nullptr;
   auto make_rows =
       [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
-    return InPenaltyCoordinates(MakePotentialRows(basis, &data, known, samples),
-                                *basis, rkhs);
+    return InPenaltyCoordinates(
+        MakePotentialRows(basis, &data, known, samples, 0.0, factors_used),
+        *basis, rkhs);
   };
   report += DescribePenalty(rkhs);
   const auto search_start = std::chrono::steady_clock::now();
@@ -161,8 +172,9 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   FinalLinearFit fit;
   if (rkhs) {
     const RkhsWhitening white = WhitenRbfBasis(basis);
-    const WhitenedRows rows(MakePotentialRows(&basis, &data, known, samples),
-                            white.transform);
+    const WhitenedRows rows(
+        MakePotentialRows(&basis, &data, known, samples, 0.0, factors_used),
+        white.transform);
     fit = FitLinearRowsFinal(rows, final_ridge, spec.solver, data.path,
                              options.ceres_from_zero);
     fit.w = white.transform * fit.w;
@@ -174,19 +186,21 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                              options.ceres_from_zero);
   } else {
     fit = FitPotentialWeights(basis, data, known, samples, final_ridge,
-                              spec.solver, data.path);
+                              spec.solver, data.path, factors_used);
   }
   report += fit.report;
 
   const auto fit_end = std::chrono::steady_clock::now();
   {
-    const double search_seconds =
-        std::chrono::duration<double>(fit_start - search_start).count();
-    const double fit_seconds =
-        std::chrono::duration<double>(fit_end - fit_start).count();
+    auto seconds = [](auto from, auto to) {
+      return std::chrono::duration<double>(to - from).count();
+    };
     std::snprintf(line, sizeof(line),
-                  "time: hyper-parameter search %.3f s, final fit %.3f s\n",
-                  search_seconds, fit_seconds);
+                  "time: centres %.3f s, hyper-parameter search %.3f s, final "
+                  "fit %.3f s\n",
+                  seconds(centres_start, search_start),
+                  seconds(search_start, fit_start),
+                  seconds(fit_start, fit_end));
     report += line;
   }
   SolveResult result;

@@ -173,7 +173,8 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
                                    const Dataset& data, bool known,
                                    const std::vector<int64_t>& samples,
                                    double ridge, const SolverSpec& solver,
-                                   const std::string& path) {
+                                   const std::string& path,
+                                   const ProjectionFactors* factors) {
   const auto start = std::chrono::steady_clock::now();
   const int p = basis.size();
   const std::vector<int> order = SpatialOrder(basis.centres());
@@ -181,9 +182,11 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
   for (int i = 0; i < p; ++i)
     ordered_centres.row(i) = basis.centres().row(order[i]);
   const GaussianRbf ordered(ordered_centres, basis.width());
-  const TruncatedPotentialRows rows(&ordered, &data, known,
-                                    known ? std::vector<int64_t>{} : samples,
-                                    kRbfCutoff);
+  // Shorter equivalent rows are only for least squares (a robust loss
+  // sees each sample's whole squared residual).
+  const TruncatedPotentialRows rows(
+      &ordered, &data, known, known ? std::vector<int64_t>{} : samples,
+      kRbfCutoff, 0.0, solver.loss == LossKind::kNone ? factors : nullptr);
   const double near_fraction = rows.NearFraction();
   const int64_t total_rows = rows.num_samples() * rows.max_rows();
   const SolverPathChoice choice =

@@ -36,6 +36,7 @@
 #include "datasets/dataset.h"
 #include "models/gaussian_rbf.h"
 #include "problems/problem_file.h"
+#include "problems/projection_factors.h"
 #include "solvers/linear_fit_report.h"
 
 namespace nullspace {
@@ -89,7 +90,8 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
                                    const Dataset& data, bool known,
                                    const std::vector<int64_t>& samples,
                                    double ridge, const SolverSpec& solver,
-                                   const std::string& path);
+                                   const std::string& path,
+                                   const ProjectionFactors* factors = nullptr);
 
 }  // namespace nullspace
 

@@ -63,6 +63,8 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
       const int64_t n = first + i;
       counts[i] = rows.NumRows(n);
       ++out->sums.samples;
+      out->sums.rows += rows.EquationCount(n);
+      out->sums.yy += rows.ResidualOffset(n);
       if (counts[i] == 0) continue;
       rows.LocalRows(n, &parameters[i], &local[i], targets.data() + total_rows);
       total_rows += counts[i];
@@ -140,7 +142,6 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
       }
     }
     out->sums.yy += y.squaredNorm();
-    out->sums.rows += total_rows;
     out->union_total += m;
     ++out->stats.batches;
     for (int k : union_list) position[k] = -1;

@@ -17,6 +17,7 @@
 #include "datasets/dataset.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
+#include "problems/projection_factors.h"
 #include "problems/truncated_rbf_rows.h"
 #include "problems/whitened_rows.h"
 #include "solvers/hyperparameter_search.h"
@@ -229,13 +230,18 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   }
   // The same penalty as FitPotential would use (solvers/rkhs_penalty.h).
   const bool rkhs = UseRkhsPenalty(spec.model, equations, p);
+  // Known projections in rank(N_n) rows (problems/projection_factors.h), as
+  // FitPotential does.
+  const ProjectionFactors sample_factors =
+      known ? FactorProjections(sample, spec.solver.threads)
+            : ProjectionFactors();
   const HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
         return InPenaltyCoordinates(
             MakePotentialRows(bases.back().get(), &sample, known,
                               known ? std::vector<int64_t>{} : sample_active,
-                              action_scale),
+                              action_scale, known ? &sample_factors : nullptr),
             *bases.back(), rkhs);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
@@ -271,17 +277,23 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
       if (!known && active.empty()) continue;
+      const ProjectionFactors factors =
+          known ? FactorProjections(*chunk, spec.solver.threads)
+                : ProjectionFactors();
+      const ProjectionFactors* chunk_factors = known ? &factors : nullptr;
       if (rkhs) {
         // The in-memory fit's rows exactly (FitPotential), whitened.
         const WhitenedRows rows(
-            MakePotentialRows(&plain, chunk.get(), known, active, action_scale),
+            MakePotentialRows(&plain, chunk.get(), known, active, action_scale,
+                              chunk_factors),
             white.transform);
         sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
         ++chunks;
         continue;
       }
       const TruncatedPotentialRows rows(&ordered, chunk.get(), known, active,
-                                        kRbfCutoff, action_scale);
+                                        kRbfCutoff, action_scale,
+                                        chunk_factors);
       SparseAccumulationStats chunk_stats;
       AccumulateSparseNormalEquations(rows, spec.solver.threads, &sums,
                                       &chunk_stats);
