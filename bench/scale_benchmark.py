@@ -28,7 +28,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 # (N, K, projection, run numpy): N = 10³ … 10⁶ at K = 200 (numpy where it
-# fits in memory), K = 50 … 1000 at N = 10⁵, both projections.
+# fits in memory), K = 50 … 1000 at N = 10⁵, both projections, and K = 5000
+# at N = 10⁴ (numpy would need 8 GiB there).
 DEFAULT_GRID = [
     (1000, 200, "known", True),
     (10000, 200, "known", True),
@@ -42,6 +43,7 @@ DEFAULT_GRID = [
     (100000, 1000, "known", True),
     (100000, 50, "unknown", True),
     (100000, 1000, "unknown", True),
+    (10000, 5000, "known", True),
 ]
 
 
