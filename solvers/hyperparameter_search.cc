@@ -154,7 +154,9 @@ HyperparameterChoice SearchHyperparameters(
   bool found = false;
   std::string last_failure;
   int widths_without_gain = 0;
-  for (double width : widths) {
+  int wider_left = fixed_width ? 0 : options.wider_widths;
+  for (size_t i = 0; i < widths.size(); ++i) {
+    double width = widths[i];
     const double best_before = best_error;
     std::unique_ptr<LinearRows> rows = rows_for_width(width);
     CHECK(rows != nullptr);
@@ -293,10 +295,24 @@ HyperparameterChoice SearchHyperparameters(
       widths_without_gain =
           best_error < best_before ? 0 : widths_without_gain + 1;
     }
-    if (options.width_patience > 0 &&
-        widths_without_gain >= options.width_patience) {
-      break;
+    const bool stop = i + 1 == widths.size() ||
+                      (options.width_patience > 0 &&
+                       widths_without_gain >= options.width_patience);
+    if (!stop) continue;
+    // The widest width tried is the best: the grid (relative to the centre
+    // spacing, which says little when centres crowd along trajectories)
+    // may end too early, so go on doubling while that improves.
+    const double widest =
+        *std::max_element(widths.begin(), widths.begin() + i + 1);
+    if (found && choice.width == widest && wider_left > 0 &&
+        usable(2.0 * widest)) {
+      widths.resize(i + 1);
+      widths.push_back(2.0 * widest);
+      --wider_left;
+      widths_without_gain = 0;
+      continue;
     }
+    break;
   }
   if (!found) {
     ThrowInputError(

@@ -48,6 +48,9 @@ struct HyperparameterSearchOptions {
   // (A finer grid of either was measured to choose worse on new data.)
   std::vector<double> ridge_factors = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
   int width_patience = 2;
+  // When the widest width tried is the best, up to this many more are tried,
+  // each twice the last, while they improve.
+  int wider_widths = 4;
   // Folds of the cross-validation: every sample (every group) is held out
   // once, the error is summed over the folds.
   int folds = 10;

@@ -117,13 +117,20 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
       for (int64_t n : samples) search.groups.push_back(data.traj[n]);
     }
   }
+  // With a robust loss this least-squares search only gives the fit at
+  // which outliers are weighed (below). Its held-out error, dominated by the
+  // outliers, favours ever smoother fits, which hide them: it stays on the
+  // grid (measured: seed sinusoid, unknown projection, 5% outliers: test
+  // nUPE 0.47 with wider widths here, 0.12 without).
+  HyperparameterSearchOptions first_search = search;
+  if (spec.solver.loss != LossKind::kNone) first_search.wider_widths = 0;
   HyperparameterChoice choice = SearchHyperparameters(
       [&](double width) {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
         return make_rows(bases.back().get());
       },
-      centres.length_scale, spec.model.width, spec.model.regularization, search,
-      data.path);
+      centres.length_scale, spec.model.width, spec.model.regularization,
+      first_search, data.path);
   bases.clear();
   report += choice.Describe();
   // A searched ridge was chosen against normalised robust weights; the

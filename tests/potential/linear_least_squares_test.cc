@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 
@@ -251,6 +252,36 @@ TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
   EXPECT_EQ(fixed.ridge, 1e-3);
   EXPECT_EQ(fixed.candidates.size(), 1u);
   EXPECT_FALSE(fixed.width_searched);
+}
+
+TEST(HyperparameterSearchTest, GoesPastTheGridWhenTheWidestIsBest) {
+  Fixture f = MakeFixture(600, 30, 1.0, 9);
+  std::vector<std::unique_ptr<GaussianRbf>> bases;
+  auto rows_for_width = [&](double width) -> std::unique_ptr<LinearRows> {
+    bases.push_back(std::make_unique<GaussianRbf>(f.basis.centres(), width));
+    return std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data);
+  };
+  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
+  // A length scale far too small: every grid width is too narrow.
+  const double small = scale / 64.0;
+  HyperparameterSearchOptions grid_only;
+  grid_only.wider_widths = 0;
+  const HyperparameterChoice on_grid = SearchHyperparameters(
+      rows_for_width, small, std::nullopt, std::nullopt, grid_only, "test");
+  EXPECT_DOUBLE_EQ(on_grid.width, 16.0 * small);
+  const HyperparameterChoice wider =
+      SearchHyperparameters(rows_for_width, small, std::nullopt, std::nullopt,
+                            HyperparameterSearchOptions(), "test");
+  EXPECT_GT(wider.width, 16.0 * small);
+  EXPECT_LE(wider.width, 256.0 * small);
+  EXPECT_LT(wider.validation_error, on_grid.validation_error);
+  // Every width tried past the grid doubled the last.
+  for (const HyperparameterCandidate& c : wider.candidates) {
+    if (c.width > 16.0 * small) {
+      const double steps = std::log2(c.width / (16.0 * small));
+      EXPECT_NEAR(steps, std::round(steps), 1e-9);
+    }
+  }
 }
 
 TEST(HyperparameterSearchTest, StopsWhenWiderWidthsNoLongerImprove) {

@@ -49,21 +49,23 @@ struct SeedCase {
 TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
   // The brief asks for ≤ 5·10⁻³ (known), ≤ 10⁻² (unknown) and ≤ 10⁻²
   // (integrate, quadratic). Measured (seed 1 → test seed 2) with the RKHS
-  // penalty and 10-fold validation: quadratic known 5.4e-9, unknown 3.9e-8,
-  // integrate 4.5e-4; sinusoidal known 3.3e-3, unknown 3.1e-3 (2.2e-3
-  // without the norm weighting, which pays off on noisy data), integrate
-  // 1.5e-2 (no bound asked; the plain ridge gave 1.7e-2 / 2.4e-2 / 1.9e-2).
+  // penalty, 10-fold validation and widths past the grid's widest when that
+  // is best: quadratic known 2.0e-10, unknown 4.2e-12, integrate 6.9e-6
+  // (on the grid alone 5.4e-9, 3.9e-8, 4.5e-4); sinusoidal known 3.3e-3,
+  // unknown 3.1e-3 (2.2e-3 without the norm weighting, which pays off on
+  // noisy data), integrate 1.5e-2 (no bound asked; the plain ridge gave
+  // 1.7e-2 / 2.4e-2 / 1.9e-2).
   const SeedCase cases[] = {
       {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kKnown,
-       1e-7},
+       2e-9},
       {SeedPotential::kSinusoidal, Method::kPotential, ProjectionMode::kKnown,
        5e-3},
       {SeedPotential::kQuadratic, Method::kPotential, ProjectionMode::kUnknown,
-       1e-6},
+       1e-10},
       {SeedPotential::kSinusoidal, Method::kPotential, ProjectionMode::kUnknown,
        5e-3},
       {SeedPotential::kQuadratic, Method::kIntegrate, ProjectionMode::kAuto,
-       2e-3},
+       1e-4},
       {SeedPotential::kSinusoidal, Method::kIntegrate, ProjectionMode::kAuto,
        3e-2},
   };
@@ -127,9 +129,9 @@ TEST(SeedAccuracyTest, NoisySinusoid) {
 // reference is the plain least-squares fit of the noisy data without
 // outliers; Huber must stay within 2× of it, plain least squares must not.
 //
-// Measured (Huber with outliers / plain without): quadratic known 1.2×,
-// sinusoid known 0.55×, quadratic unknown 1.6×; sinusoid unknown 2.6× —
-// over the 2× target, guarded at 3× (plain least squares: 13×–170×).
+// Measured (Huber with outliers / plain without): quadratic known 1.3×,
+// sinusoid known 0.55×, quadratic unknown 0.63×; sinusoid unknown 2.6× —
+// over the 2× target, guarded at 3× (plain least squares: 9×–1600×).
 TEST(SeedAccuracyTest, HuberLossResistsOutliers) {
   struct Case {
     SeedPotential potential;
