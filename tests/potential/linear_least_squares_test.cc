@@ -218,13 +218,21 @@ TEST(HyperparameterSearchTest, HeldOutMaskIsFixedAndSized) {
   EXPECT_TRUE(HeldOutMask(1, 0.5, 3) == std::vector<char>(1, 0));
 }
 
-TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
+// The search's problem: known-projection rows of one fixture for any width.
+struct SearchFixture {
   Fixture f = MakeFixture(600, 30, 1.0, 9);
   std::vector<std::unique_ptr<GaussianRbf>> bases;
-  auto rows_for_width = [&](double width) -> std::unique_ptr<LinearRows> {
+  RowsForWidth rows_for_width = [this](double width) {
     bases.push_back(std::make_unique<GaussianRbf>(f.basis.centres(), width));
-    return std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data);
+    return std::unique_ptr<LinearRows>(
+        std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data));
   };
+};
+
+TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
+  SearchFixture search;
+  const Fixture& f = search.f;
+  const RowsForWidth& rows_for_width = search.rows_for_width;
   HyperparameterSearchOptions options;
   options.width_patience = 0;  // every width
   const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
@@ -255,12 +263,9 @@ TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
 }
 
 TEST(HyperparameterSearchTest, GoesPastTheGridWhenTheWidestIsBest) {
-  Fixture f = MakeFixture(600, 30, 1.0, 9);
-  std::vector<std::unique_ptr<GaussianRbf>> bases;
-  auto rows_for_width = [&](double width) -> std::unique_ptr<LinearRows> {
-    bases.push_back(std::make_unique<GaussianRbf>(f.basis.centres(), width));
-    return std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data);
-  };
+  SearchFixture search;
+  const Fixture& f = search.f;
+  const RowsForWidth& rows_for_width = search.rows_for_width;
   const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
   // A length scale far too small: every grid width is too narrow.
   const double small = scale / 64.0;
@@ -285,12 +290,9 @@ TEST(HyperparameterSearchTest, GoesPastTheGridWhenTheWidestIsBest) {
 }
 
 TEST(HyperparameterSearchTest, StopsWhenWiderWidthsNoLongerImprove) {
-  Fixture f = MakeFixture(600, 30, 1.0, 9);
-  std::vector<std::unique_ptr<GaussianRbf>> bases;
-  auto rows_for_width = [&](double width) -> std::unique_ptr<LinearRows> {
-    bases.push_back(std::make_unique<GaussianRbf>(f.basis.centres(), width));
-    return std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data);
-  };
+  SearchFixture search;
+  const Fixture& f = search.f;
+  const RowsForWidth& rows_for_width = search.rows_for_width;
   const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
   HyperparameterSearchOptions every;
   every.width_patience = 0;
