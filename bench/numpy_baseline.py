@@ -4,14 +4,16 @@
 Fits the same Gaussian RBF potential as nullspace (the centres and width
 taken from a nullspace model file, so both fit the same model) through the
 known-projection residual N_n ∇φ(x_n) − u_n, or the unknown-projection
-residual û_nᵀ∇φ(x_n) − ‖u_n‖, by building the dense design matrix and
+residual c_n(û_nᵀ∇φ(x_n) − ‖u_n‖) (c_n = min(1, ‖u_n‖/RMS ‖u‖), as nullspace
+weighs it), by building the dense design matrix and
 solving the ridge normal equations with numpy.linalg.solve. The data is
 loaded first and not timed: the timed part works on in-memory arrays.
 
 Ridge convention, checked against solvers/linear_least_squares.h: both
-solve (BᵀB + λ·R·I) w = Bᵀy with R the number of residual rows (N·D with
-the projection known, the samples with u ≠ 0 without), λ the model file's
-"regularization". nullspace truncates its Gaussians at ψ < 1e-8 (see
+solve (BᵀB + λ·R·P) w = Bᵀy, P = I or, when the model file's "penalty" is
+"rkhs", the kernel matrix Ψ_jk = ψ_j(c_k) (solvers/rkhs_penalty.h), with
+R the number of residual rows (N·D with the projection known, the samples
+with u ≠ 0 without), λ the model file's "regularization". nullspace truncates its Gaussians at ψ < 1e-8 (see
 docs/performance.md); the difference is far below the nUPE reported.
 
 Prints one JSON line: {"seconds": ..., "cpu_seconds": ..., "nupe": ...,
@@ -61,6 +63,7 @@ def main():
     centres = np.array(model["model"]["centres"])
     width = float(model["model"]["width"])
     ridge = float(model["hyperparameters"].get("regularization", 1e-8))
+    penalty = model["hyperparameters"].get("penalty", "ridge")
     dim = centres.shape[1]
     train = load(args.train)
     test = load(args.test)
@@ -80,12 +83,22 @@ def main():
         design = design.reshape(n * dim, -1)
         target = u.reshape(-1)
     else:
+        # As problems/potential_rows.h: samples with u ≠ 0, each row weighted
+        # by c = min(1, ‖u‖/s), s the RMS of ‖u‖ over all samples.
         norms = np.linalg.norm(u, axis=1)
-        keep = norms > 0
-        directions = u[keep] / norms[keep, None]
+        keep = norms > 1e-12 * norms.max()
+        scale = np.sqrt(np.sum(norms**2) / n)
+        weight = np.minimum(1.0, norms[keep] / scale)
+        directions = weight[:, None] * u[keep] / norms[keep, None]
         design = np.einsum("nd,nkd->nk", directions, gradients[keep])
-        target = norms[keep]
-    normal = design.T @ design + ridge * design.shape[0] * np.eye(design.shape[1])
+        target = weight * norms[keep]
+    if penalty == "rkhs":
+        # λ‖φ‖²_H = λ wᵀΨw, Ψ the Gaussian kernel at the centres.
+        diff = centres[:, None, :] - centres[None, :, :]
+        penalty_matrix = np.exp(-0.5 * np.sum(diff * diff, axis=2) / width**2)
+    else:
+        penalty_matrix = np.eye(design.shape[1])
+    normal = design.T @ design + ridge * design.shape[0] * penalty_matrix
     weights = np.linalg.solve(normal, design.T @ target)
     seconds = time.perf_counter() - start
     cpu_seconds = time.process_time() - cpu_start
