@@ -16,6 +16,11 @@ void cblas_dgemv(CBLAS_ORDER order, CBLAS_TRANSPOSE trans, int m, int n,
                  int incx, double beta, double* y, int incy);
 void openblas_set_num_threads(int threads);
 int openblas_get_num_threads(void);
+// LAPACK (OpenBLAS ships it).
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda,
+             int* info);
+void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a,
+             const int* lda, double* b, const int* ldb, int* info);
 }
 
 namespace nullspace {
@@ -41,6 +46,20 @@ void AddTransposeTimes(const double* a, int rows, int cols, int lda,
   if (rows <= 0 || cols <= 0) return;
   cblas_dgemv(CblasRowMajor, CblasTrans, rows, cols, 1.0, a, lda, y, 1, 1.0, b,
               1);
+}
+
+bool FactorCholeskyLower(double* a, int n, int lda) {
+  if (n <= 0) return true;
+  int info = 0;
+  dpotrf_("L", &n, a, &lda, &info);
+  return info == 0;
+}
+
+void SolveCholeskyLower(const double* l, int n, int lda, double* b) {
+  if (n <= 0) return;
+  const int one = 1;
+  int info = 0;
+  dpotrs_("L", &n, &one, l, &lda, b, &n, &info);
 }
 
 SingleThreadedBlas::SingleThreadedBlas() {

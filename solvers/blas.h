@@ -1,6 +1,6 @@
 // The two BLAS operations of every normal-equations accumulation, by
-// OpenBLAS (the `libopenblas-dev` Debian package), and control of OpenBLAS'
-// own threads.
+// OpenBLAS (the `libopenblas-dev` Debian package), the Cholesky solve of the
+// ridge systems (its LAPACK), and control of OpenBLAS' own threads.
 //
 //   AddLowerGram(a.data(), rows, cols, cols, c.data(), c.rows());  // dsyrk
 //   AddTransposeTimes(a.data(), rows, cols, cols, y.data(), b.data());
@@ -32,6 +32,16 @@ void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
 // b += Aᵀy for the same `a`; y has `rows` entries, b has `cols`.
 void AddTransposeTimes(const double* a, int rows, int cols, int lda,
                        const double* y, double* b);
+
+// Cholesky factorisation A = L Lᵀ of a symmetric positive definite n × n
+// matrix (column-major, lower triangle read and overwritten by L; LAPACK
+// dpotrf, blocked and multi-threaded unless a SingleThreadedBlas is held).
+// Returns false when A is not (numerically) positive definite.
+bool FactorCholeskyLower(double* a, int n, int lda);
+
+// Solves L Lᵀ x = b in place for one right-hand side of n values (dpotrs),
+// L from FactorCholeskyLower.
+void SolveCholeskyLower(const double* l, int n, int lda, double* b);
 
 // While at least one instance is alive, OpenBLAS runs every call on the
 // calling thread only. Thread-safe; instances may overlap.

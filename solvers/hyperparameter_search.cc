@@ -8,10 +8,12 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <thread>
 
 #include "base/error.h"
+#include "solvers/blas.h"
 #include "solvers/linear_least_squares.h"
 
 namespace nullspace {
@@ -105,6 +107,10 @@ std::vector<std::vector<HeldOutScore>> ScoreFolds(
     }
   };
   const int count = std::max(1, std::min(ResolveThreadCount(threads), folds));
+  // Several folds at once: each solve on its own thread; one fold: LAPACK
+  // may use every core.
+  std::optional<SingleThreadedBlas> single_threaded_blas;
+  if (count > 1) single_threaded_blas.emplace();
   std::vector<std::thread> workers;
   for (int t = 1; t < count; ++t) workers.emplace_back(work, t, count);
   work(0, count);

@@ -138,9 +138,11 @@ RidgeSolution SolveRidge(const NormalEquations& equations, double ridge) {
   MatrixXd lhs = equations.lhs;
   lhs.diagonal().array() += ridge * static_cast<double>(equations.rows);
   if (ridge > 0.0) {
-    Eigen::LLT<MatrixXd> llt(lhs);
-    if (llt.info() == Eigen::Success) {
-      solution.w = llt.solve(equations.rhs);
+    // LAPACK's blocked Cholesky: several times Eigen's LLT from K ~ 1000.
+    MatrixXd factor = lhs;
+    if (FactorCholeskyLower(factor.data(), p, p)) {
+      solution.w = equations.rhs;
+      SolveCholeskyLower(factor.data(), p, p, solution.w.data());
     }
   }
   if (solution.w.size() != p) {

@@ -49,6 +49,29 @@ double RelativeDifference(const VectorXd& a, const VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
+TEST(BlasTest, CholeskySolvesMatchEigenAndRejectIndefiniteMatrices) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  for (int n : {1, 7, 200, 700}) {
+    const MatrixXd b =
+        MatrixXd::NullaryExpr(n + 5, n, [&] { return normal(rng); });
+    const MatrixXd a = b.transpose() * b + 1e-3 * MatrixXd::Identity(n, n);
+    const VectorXd y = VectorXd::NullaryExpr(n, [&] { return normal(rng); });
+    MatrixXd factor = a;
+    ASSERT_TRUE(FactorCholeskyLower(factor.data(), n, n)) << n;
+    VectorXd x = y;
+    SolveCholeskyLower(factor.data(), n, n, x.data());
+    const VectorXd expected = a.llt().solve(y);
+    EXPECT_LT((x - expected).cwiseAbs().maxCoeff(),
+              1e-8 * expected.cwiseAbs().maxCoeff())
+        << n;
+    EXPECT_LT((a * x - y).norm(), 1e-8 * y.norm()) << n;
+  }
+  MatrixXd indefinite = MatrixXd::Identity(3, 3);
+  indefinite(2, 2) = -1.0;
+  EXPECT_FALSE(FactorCholeskyLower(indefinite.data(), 3, 3));
+}
+
 TEST(BlasTest, GramAndTransposeTimesMatchNaiveSums) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> normal;
