@@ -64,6 +64,9 @@ target_link_libraries(nullspace
   PRIVATE yaml-cpp glog::glog nanoflann::nanoflann Threads::Threads
           BLAS::BLAS)
 target_compile_options(nullspace PRIVATE -Wall -Wextra)
+# The row builder's exp loop calls libmvec's vector exp (see the file).
+set_source_files_properties(problems/projected_gradient_rows.cc PROPERTIES
+  COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 set_target_properties(nullspace PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command-line app.

@@ -13,6 +13,13 @@
 #define NULLSPACE_VECTOR_CLONES
 #endif
 
+// exp has vector variants in glibc's libmvec (linked through libm): with
+// this declaration, -fopenmp-simd and -fno-math-errno (CMakeLists.txt) the
+// `omp simd` loop below calls them, 2, 4 or 8 values at a time by clone
+// (accurate to 4 ulp).
+#pragma omp declare simd notinbranch
+extern "C" double exp(double) noexcept;
+
 namespace nullspace {
 namespace {
 
@@ -36,8 +43,9 @@ void RowsKernel(const double* __restrict x, int dim,
   }
   // ∂ψ_j/∂x = −ψ_j/σ² (x − c_j).
   const double half = -0.5 * inverse_variance;
+#pragma omp simd
   for (int j = 0; j < m; ++j) {
-    coefficient[j] = -inverse_variance * std::exp(half * coefficient[j]);
+    coefficient[j] = -inverse_variance * ::exp(half * coefficient[j]);
   }
   for (int d = 0; d < dim; ++d) {
     double* __restrict g = dx + static_cast<long>(d) * m;
