@@ -4,8 +4,9 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <cstring>
+#include <cmath>
 #include <thread>
+#include <vector>
 
 namespace nullspace {
 namespace {

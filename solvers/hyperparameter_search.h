@@ -5,13 +5,15 @@
 // The caller supplies the problem as a function of the width (the basis
 // changes with σ, the samples and residual do not) and a length scale of the
 // data, normally the mean nearest-centre distance (models/kmeans.h). Widths
-// are tried at `width_factors` × length scale; for each, the training and
-// held-out normal equations are accumulated in one pass and every ridge
-// candidate — `ridge_factors` × the mean diagonal of the training normal
-// matrix per row, tr(BᵀB)/(P·R), so the grid follows the data's scale — is
-// solved by Cholesky and scored on the held-out samples with the same
-// residual as training: relative error Σ‖B w − y‖² / Σ‖y‖². The lowest
-// wins; on ties the larger ridge. The split is a fixed-seed random subset of
+// are tried at `width_factors` × length scale, from the widest down until
+// `width_patience` widths bring no better held-out error, and past the
+// widest (doubling, `wider_widths` times at most) while it is the best; for
+// each, the folds' normal equations are accumulated in one pass and every
+// ridge candidate — `ridge_factors` × the mean diagonal of the training
+// normal matrix per row, tr(BᵀB)/(P·R), so the grid follows the data's
+// scale — is solved by Cholesky and scored on the held-out samples with the
+// same residual as training: relative error Σ‖B w − y‖² / Σ‖y‖². The
+// lowest wins; on ties the larger ridge. The split is a fixed-seed random subset of
 // the samples, or of groups of samples (options.groups: trajectories) so
 // that held-out samples are not neighbours of training ones.
 //
