@@ -16,9 +16,13 @@
 // exp has vector variants in glibc's libmvec (linked through libm): with
 // this declaration, -fopenmp-simd and -fno-math-errno (CMakeLists.txt) the
 // `omp simd` loop below calls them, 2, 4 or 8 values at a time by clone
-// (accurate to 4 ulp).
+// (accurate to 4 ulp). GCC only, as the clones; elsewhere the scalar exp.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+extern "C" {
 #pragma omp declare simd notinbranch
-extern "C" double exp(double) noexcept;
+double exp(double) noexcept;
+}
+#endif
 
 namespace nullspace {
 namespace {
