@@ -65,11 +65,15 @@ void FactorRange(const Dataset& data, int64_t begin, int64_t end,
       check.noalias() =
           m_matrix.topRows(rank).transpose() * m_matrix.topRows(rank);
       if ((check - n_matrix).cwiseAbs().maxCoeff() <= tolerance) {
-        gram.resize(rank, rank);
-        gram.noalias() =
-            m_matrix.topRows(rank) * m_matrix.topRows(rank).transpose();
-        gram.diagonal().array() -= 1.0;
-        factored = gram.cwiseAbs().maxCoeff() <= kCheckTolerance;
+        if (rank == 0) {
+          factored = true;  // N = 0: the sample only adds ‖u‖²
+        } else {
+          gram.resize(rank, rank);
+          gram.noalias() =
+              m_matrix.topRows(rank) * m_matrix.topRows(rank).transpose();
+          gram.diagonal().array() -= 1.0;
+          factored = gram.cwiseAbs().maxCoeff() <= kCheckTolerance;
+        }
       }
     }
     double* rows = factors->factor.data() + s * dim * dim;

@@ -78,6 +78,7 @@ TEST(ProjectionFactorsTest, ReproduceTheProjectionAndEveryResidualNorm) {
 TEST(ProjectionFactorsTest, OtherProjectionsAreKeptWhole) {
   Dataset data = Data(3, 30, 5);
   // Sample 0: oblique (N² = N, N ≠ Nᵀ); 1: orthogonal but noisy; 2: I.
+  // Their rows stay N and u.
   const Eigen::Vector3d a(1.0, 0.0, 0.0), b(1.0, 1.0, 0.0);
   const Eigen::Matrix3d oblique =
       Eigen::Matrix3d::Identity() - a * b.transpose() / b.dot(a);
@@ -88,7 +89,11 @@ TEST(ProjectionFactorsTest, OtherProjectionsAreKeptWhole) {
   data.Projection(0) = oblique;
   data.Projection(1) = noisy;
   data.Projection(2).setIdentity();
+  // Sample 3: N = 0 (every direction constrained): no rows, only ‖u‖².
+  data.Projection(3).setZero();
   const ProjectionFactors factors = FactorProjections(data, 1);
+  EXPECT_EQ(factors.rank(3), 0);
+  EXPECT_DOUBLE_EQ(factors.omitted[3], data.u.row(3).squaredNorm());
   for (int64_t n = 0; n < 3; ++n) {
     ASSERT_EQ(factors.rank(n), 3) << n;
     const Eigen::Map<const RowMatrix> m(factors.rows(n), 3, 3);
@@ -99,7 +104,9 @@ TEST(ProjectionFactorsTest, OtherProjectionsAreKeptWhole) {
 }
 
 TEST(ProjectionFactorsTest, SameNormalEquationsAndFit) {
-  const Dataset data = Data(3, 3000, 6);
+  Dataset data = Data(3, 3000, 6);
+  // Some fully constrained samples (N = 0): rank 0, no rows at all.
+  for (int64_t n = 0; n < data.size(); n += 50) data.Projection(n).setZero();
   const ProjectionFactors factors = FactorProjections(data, 2);
   const GaussianRbf basis(GridCentres3d(), 0.6);
   const KnownProjectionRows full(&basis, &data);
