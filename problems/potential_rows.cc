@@ -38,18 +38,11 @@ void KnownProjectionRows::Rows(int64_t n, double* jacobian,
   const int dim = data_->dim;
   const double width = basis_->width();
   // B(i, k) = Σ_d N(i, d) ∂ψ_k/∂x_d, or M_n in place of N_n.
-  if (factors_ != nullptr) {
-    const int rank = factors_->rank(s);
-    ProjectedGradientRows(data_->x.row(s).data(), dim, centres_by_dim_.data(),
-                          basis_->size(), 1.0 / (width * width),
-                          factors_->rows(s), rank, jacobian);
-    std::copy(factors_->targets(s), factors_->targets(s) + rank, target);
-    return;
-  }
+  const KnownResidualRows known = KnownRowsOf(*data_, factors_, s);
   ProjectedGradientRows(data_->x.row(s).data(), dim, centres_by_dim_.data(),
-                        basis_->size(), 1.0 / (width * width),
-                        data_->projection.row(s).data(), dim, jacobian);
-  for (int i = 0; i < dim; ++i) target[i] = data_->u(s, i);
+                        basis_->size(), 1.0 / (width * width), known.projection,
+                        known.rows, jacobian);
+  std::copy(known.target, known.target + known.rows, target);
 }
 
 UnknownProjectionRows::UnknownProjectionRows(const GaussianRbf* basis,

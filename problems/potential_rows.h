@@ -96,7 +96,8 @@ class UnknownProjectionRows : public LinearRows {
 };
 
 // The known or unknown residual's rows (`samples` and `action_scale` as
-// for the classes above).
+// for the classes above; `factors` as for KnownProjectionRows, ignored by
+// the unknown residual).
 std::unique_ptr<LinearRows> MakePotentialRows(
     const GaussianRbf* basis, const Dataset* data, bool known,
     std::vector<int64_t> samples, double action_scale = 0.0,

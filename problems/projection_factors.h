@@ -56,6 +56,22 @@ struct ProjectionFactors {
   const double* targets(int64_t n) const { return target.data() + n * dim; }
 };
 
+// The known-projection residual rows of sample s: M_s and M_s u_s from
+// `factors`, or N_s and u_s (D rows) when `factors` is null.
+struct KnownResidualRows {
+  const double* projection;  // rows × D, row-major
+  const double* target;      // rows values
+  int rows;
+};
+inline KnownResidualRows KnownRowsOf(const Dataset& data,
+                                     const ProjectionFactors* factors,
+                                     int64_t s) {
+  if (factors != nullptr) {
+    return {factors->rows(s), factors->targets(s), factors->rank(s)};
+  }
+  return {data.projection.row(s).data(), data.u.row(s).data(), data.dim};
+}
+
 // Factors every sample of `data` (needs the projection and u; CHECKed) on
 // `threads` threads (0: all cores).
 ProjectionFactors FactorProjections(const Dataset& data, int threads);

@@ -131,18 +131,12 @@ void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
   }
   const double inverse_variance = 1.0 / (basis_->width() * basis_->width());
   const double* u = data_->u.row(s).data();
-  if (known_ && factors_ != nullptr) {
-    const int rank = factors_->rank(s);
-    jacobian->resize(static_cast<size_t>(rank) * m);
+  if (known_) {
+    const KnownResidualRows known = KnownRowsOf(*data_, factors_, s);
+    jacobian->resize(static_cast<size_t>(known.rows) * m);
     ProjectedGradientRows(x, dim, centres, m, inverse_variance,
-                          factors_->rows(s), rank, jacobian->data());
-    std::copy(factors_->targets(s), factors_->targets(s) + rank, target);
-  } else if (known_) {
-    jacobian->resize(static_cast<size_t>(dim) * m);
-    ProjectedGradientRows(x, dim, centres, m, inverse_variance,
-                          data_->projection.row(s).data(), dim,
-                          jacobian->data());
-    for (int i = 0; i < dim; ++i) target[i] = u[i];
+                          known.projection, known.rows, jacobian->data());
+    std::copy(known.target, known.target + known.rows, target);
   } else {
     jacobian->resize(m);
     thread_local std::vector<double> direction;

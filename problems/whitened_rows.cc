@@ -7,17 +7,16 @@
 namespace nullspace {
 
 WhitenedRows::WhitenedRows(std::unique_ptr<LinearRows> rows, MatrixXd transform)
-    : rows_(std::move(rows)), transform_(std::move(transform)) {
-  CHECK(rows_ != nullptr);
-  CHECK_EQ(transform_.rows(), rows_->num_parameters());
+    : ForwardingRows(std::move(rows)), transform_(std::move(transform)) {
+  CHECK_EQ(transform_.rows(), wrapped().num_parameters());
 }
 
 void WhitenedRows::Rows(int64_t n, double* jacobian, double* target) const {
-  const int m = rows_->NumRows(n);
-  const int p = rows_->num_parameters();
+  const int m = wrapped().NumRows(n);
+  const int p = wrapped().num_parameters();
   thread_local std::vector<double> raw;
   raw.resize(static_cast<size_t>(m) * p);
-  rows_->Rows(n, raw.data(), target);
+  wrapped().Rows(n, raw.data(), target);
   Eigen::Map<const RowMatrix> b(raw.data(), m, p);
   Eigen::Map<RowMatrix> out(jacobian, m, transform_.cols());
   out.noalias() = b * transform_;

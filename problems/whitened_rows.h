@@ -10,11 +10,11 @@
 #include <memory>
 
 #include "base/matrix.h"
-#include "problems/linear_rows.h"
+#include "problems/forwarding_rows.h"
 
 namespace nullspace {
 
-class WhitenedRows : public LinearRows {
+class WhitenedRows : public ForwardingRows {
  public:
   // Requires transform.rows() == rows->num_parameters() (CHECKed).
   WhitenedRows(std::unique_ptr<LinearRows> rows, MatrixXd transform);
@@ -22,21 +22,11 @@ class WhitenedRows : public LinearRows {
   int num_parameters() const override {
     return static_cast<int>(transform_.cols());
   }
-  int64_t num_samples() const override { return rows_->num_samples(); }
-  int max_rows() const override { return rows_->max_rows(); }
-  int NumRows(int64_t n) const override { return rows_->NumRows(n); }
-  int EquationCount(int64_t n) const override {
-    return rows_->EquationCount(n);
-  }
-  double ResidualOffset(int64_t n) const override {
-    return rows_->ResidualOffset(n);
-  }
   void Rows(int64_t n, double* jacobian, double* target) const override;
 
   const MatrixXd& transform() const { return transform_; }
 
  private:
-  std::unique_ptr<LinearRows> rows_;
   MatrixXd transform_;  // T: P × Q
 };
 

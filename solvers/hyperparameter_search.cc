@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -75,6 +76,41 @@ std::vector<int> FoldAssignment(int64_t samples, int folds,
 }
 
 namespace {
+
+// The folds of the search's samples: fold[n] in [0, F), or −1 for samples
+// left out of the search's subsample, and masks[f] marking fold f's samples
+// (1) among the others (kSkipSample), as AccumulateNormalEquations takes it.
+struct FoldPlan {
+  std::vector<int> fold;
+  std::vector<std::vector<char>> masks;
+};
+
+FoldPlan PlanFolds(int64_t samples, int fold_count,
+                   const HyperparameterSearchOptions& options) {
+  FoldPlan plan;
+  plan.fold = FoldAssignment(samples, fold_count, options);
+  if (options.max_samples > 0 && samples > options.max_samples) {
+    // Keep a random fraction of the samples (of the groups) for the
+    // search; the folds stay as they were on the kept ones.
+    const double keep = static_cast<double>(options.max_samples) / samples;
+    const std::vector<char> skip =
+        options.groups.empty()
+            ? HeldOutMask(samples, 1.0 - keep, options.seed + 1)
+            : HeldOutMask(options.groups, 1.0 - keep, options.seed + 1);
+    for (int64_t n = 0; n < samples; ++n) {
+      if (skip[n]) plan.fold[n] = -1;
+    }
+  }
+  const int folds =
+      plan.fold.empty()
+          ? 0
+          : *std::max_element(plan.fold.begin(), plan.fold.end()) + 1;
+  plan.masks.assign(folds, std::vector<char>(samples, kSkipSample));
+  for (int64_t n = 0; n < samples; ++n) {
+    if (plan.fold[n] >= 0) plan.masks[plan.fold[n]][n] = 1;
+  }
+  return plan;
+}
 
 // The held-out squared error of one fold's fit at one ridge.
 struct HeldOutScore {
@@ -161,6 +197,7 @@ HyperparameterChoice SearchHyperparameters(
   std::string last_failure;
   int widths_without_gain = 0;
   int wider_left = fixed_width ? 0 : options.wider_widths;
+  std::map<int, FoldPlan> plans;  // by fold count
   for (size_t i = 0; i < widths.size(); ++i) {
     double width = widths[i];
     const double best_before = best_error;
@@ -175,32 +212,23 @@ HyperparameterChoice SearchHyperparameters(
             ? options.folds
             : std::max(2, static_cast<int>(
                               std::lround(1.0 / options.validation_fraction)));
-    std::vector<int> fold = FoldAssignment(samples, fold_count, options);
-    if (options.max_samples > 0 && samples > options.max_samples) {
-      // Keep a random fraction of the samples (of the groups) for the
-      // search; the folds stay as they were on the kept ones.
-      const double keep = static_cast<double>(options.max_samples) / samples;
-      const std::vector<char> skip =
-          options.groups.empty()
-              ? HeldOutMask(samples, 1.0 - keep, options.seed + 1)
-              : HeldOutMask(options.groups, 1.0 - keep, options.seed + 1);
-      for (int64_t n = 0; n < samples; ++n) {
-        if (skip[n]) fold[n] = -1;
-      }
+    // The samples are the same for every width: the folds are too.
+    auto cached = plans.find(fold_count);
+    if (cached == plans.end()) {
+      cached =
+          plans.emplace(fold_count, PlanFolds(samples, fold_count, options))
+              .first;
     }
-    const int folds =
-        fold.empty() ? 0 : *std::max_element(fold.begin(), fold.end()) + 1;
+    const FoldPlan& plan = cached->second;
+    const std::vector<int>& fold = plan.fold;
+    const int folds = static_cast<int>(plan.masks.size());
     // Each fold's sums in one pass over its samples; a fold's training
     // part is everything else.
     std::vector<NormalEquations> parts(std::max(folds, 1));
     NormalEquations total(rows->num_parameters());
     for (int f = 0; f < folds; ++f) {
-      std::vector<char> mask(samples, kSkipSample);
-      for (int64_t n = 0; n < samples; ++n) {
-        if (fold[n] == f) mask[n] = 1;
-      }
       NormalEquations unused;
-      AccumulateNormalEquations(*rows, mask, options.threads, &unused,
+      AccumulateNormalEquations(*rows, plan.masks[f], options.threads, &unused,
                                 &parts[f]);
       total.Add(parts[f]);
     }

@@ -135,14 +135,20 @@ RidgeSolution SolveRidge(const NormalEquations& equations, double ridge) {
     solution.message = "no equations";
     return solution;
   }
-  MatrixXd lhs = equations.lhs;
-  lhs.diagonal().array() += ridge * static_cast<double>(equations.rows);
+  auto regularised = [&]() {
+    MatrixXd lhs = equations.lhs;
+    lhs.diagonal().array() += ridge * static_cast<double>(equations.rows);
+    return lhs;
+  };
+  MatrixXd lhs = regularised();
   if (ridge > 0.0) {
-    // LAPACK's blocked Cholesky: several times Eigen's LLT from K ~ 1000.
-    MatrixXd factor = lhs;
-    if (FactorCholeskyLower(factor.data(), p, p)) {
+    // LAPACK's blocked Cholesky (several times Eigen's LLT from K ~ 1000),
+    // in place; the rare fallback below rebuilds the matrix.
+    if (FactorCholeskyLower(lhs.data(), p, p)) {
       solution.w = equations.rhs;
-      SolveCholeskyLower(factor.data(), p, p, solution.w.data());
+      SolveCholeskyLower(lhs.data(), p, p, solution.w.data());
+    } else {
+      lhs = regularised();
     }
   }
   if (solution.w.size() != p) {

@@ -241,7 +241,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         return InPenaltyCoordinates(
             MakePotentialRows(bases.back().get(), &sample, known,
                               known ? std::vector<int64_t>{} : sample_active,
-                              action_scale, known ? &sample_factors : nullptr),
+                              action_scale, &sample_factors),
             *bases.back(), rkhs);
       },
       centres.length_scale, spec.model.width, spec.model.regularization, search,
@@ -280,20 +280,18 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       const ProjectionFactors factors =
           known ? FactorProjections(*chunk, spec.solver.threads)
                 : ProjectionFactors();
-      const ProjectionFactors* chunk_factors = known ? &factors : nullptr;
       if (rkhs) {
         // The in-memory fit's rows exactly (FitPotential), whitened.
         const WhitenedRows rows(
             MakePotentialRows(&plain, chunk.get(), known, active, action_scale,
-                              chunk_factors),
+                              &factors),
             white.transform);
         sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
         ++chunks;
         continue;
       }
       const TruncatedPotentialRows rows(&ordered, chunk.get(), known, active,
-                                        kRbfCutoff, action_scale,
-                                        chunk_factors);
+                                        kRbfCutoff, action_scale, &factors);
       SparseAccumulationStats chunk_stats;
       AccumulateSparseNormalEquations(rows, spec.solver.threads, &sums,
                                       &chunk_stats);
