@@ -14,6 +14,7 @@
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "solvers/blas.h"
 
 // Flags shared by several commands.
 DEFINE_string(output, "", "Output file (solve: the model; predict: the CSV).");
@@ -151,6 +152,7 @@ int Main(int argc, char** argv) {
 }  // namespace nullspace
 
 int main(int argc, char** argv) {
+  nullspace::LimitBlasIdleSpinning();
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 1;  // warnings and errors only, unless -v / GLOG_v
   google::InitGoogleLogging(argv[0]);

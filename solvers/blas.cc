@@ -1,5 +1,6 @@
 #include "solvers/blas.h"
 
+#include <cstdlib>
 #include <mutex>
 
 // OpenBLAS' CBLAS interface and thread control, declared here rather than
@@ -16,6 +17,11 @@ void cblas_dgemv(CBLAS_ORDER order, CBLAS_TRANSPOSE trans, int m, int n,
                  int incx, double beta, double* y, int incy);
 void openblas_set_num_threads(int threads);
 int openblas_get_num_threads(void);
+// OpenBLAS internals (exported by its pthread build, used by its own fork
+// handling): re-read the OPENBLAS_* environment; stop the thread pool, which
+// the next multi-threaded call starts again.
+void openblas_read_env(void);
+int blas_thread_shutdown_(void);
 // LAPACK (OpenBLAS ships it).
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda,
              int* info);
@@ -75,6 +81,13 @@ SingleThreadedBlas::~SingleThreadedBlas() {
   if (--single_threaded_holders == 0) {
     openblas_set_num_threads(saved_blas_threads);
   }
+}
+
+void LimitBlasIdleSpinning() {
+  if (std::getenv("OPENBLAS_THREAD_TIMEOUT") != nullptr) return;
+  setenv("OPENBLAS_THREAD_TIMEOUT", "20", /*overwrite=*/0);
+  openblas_read_env();
+  blas_thread_shutdown_();
 }
 
 }  // namespace nullspace

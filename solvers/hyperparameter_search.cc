@@ -77,18 +77,11 @@ std::vector<int> FoldAssignment(int64_t samples, int folds,
 
 namespace {
 
-// The folds of the search's samples: fold[n] in [0, F), or −1 for samples
-// left out of the search's subsample, and masks[f] marking fold f's samples
-// (1) among the others (kSkipSample), as AccumulateNormalEquations takes it.
-struct FoldPlan {
-  std::vector<int> fold;
-  std::vector<std::vector<char>> masks;
-};
-
-FoldPlan PlanFolds(int64_t samples, int fold_count,
-                   const HyperparameterSearchOptions& options) {
-  FoldPlan plan;
-  plan.fold = FoldAssignment(samples, fold_count, options);
+// The fold of each of the search's samples, in [0, F), or −1 for samples
+// left out of the search's subsample.
+std::vector<int> PlanFolds(int64_t samples, int fold_count,
+                           const HyperparameterSearchOptions& options) {
+  std::vector<int> fold = FoldAssignment(samples, fold_count, options);
   if (options.max_samples > 0 && samples > options.max_samples) {
     // Keep a random fraction of the samples (of the groups) for the
     // search; the folds stay as they were on the kept ones.
@@ -98,18 +91,10 @@ FoldPlan PlanFolds(int64_t samples, int fold_count,
             ? HeldOutMask(samples, 1.0 - keep, options.seed + 1)
             : HeldOutMask(options.groups, 1.0 - keep, options.seed + 1);
     for (int64_t n = 0; n < samples; ++n) {
-      if (skip[n]) plan.fold[n] = -1;
+      if (skip[n]) fold[n] = -1;
     }
   }
-  const int folds =
-      plan.fold.empty()
-          ? 0
-          : *std::max_element(plan.fold.begin(), plan.fold.end()) + 1;
-  plan.masks.assign(folds, std::vector<char>(samples, kSkipSample));
-  for (int64_t n = 0; n < samples; ++n) {
-    if (plan.fold[n] >= 0) plan.masks[plan.fold[n]][n] = 1;
-  }
-  return plan;
+  return fold;
 }
 
 // The held-out squared error of one fold's fit at one ridge.
@@ -197,7 +182,7 @@ HyperparameterChoice SearchHyperparameters(
   std::string last_failure;
   int widths_without_gain = 0;
   int wider_left = fixed_width ? 0 : options.wider_widths;
-  std::map<int, FoldPlan> plans;  // by fold count
+  std::map<int, std::vector<int>> plans;  // folds by fold count
   for (size_t i = 0; i < widths.size(); ++i) {
     double width = widths[i];
     const double best_before = best_error;
@@ -219,19 +204,17 @@ HyperparameterChoice SearchHyperparameters(
           plans.emplace(fold_count, PlanFolds(samples, fold_count, options))
               .first;
     }
-    const FoldPlan& plan = cached->second;
-    const std::vector<int>& fold = plan.fold;
-    const int folds = static_cast<int>(plan.masks.size());
-    // Each fold's sums in one pass over its samples; a fold's training
+    const std::vector<int>& fold = cached->second;
+    const int folds =
+        fold.empty() ? 0 : *std::max_element(fold.begin(), fold.end()) + 1;
+    // Each fold's sums in one pass over the samples; a fold's training
     // part is everything else.
-    std::vector<NormalEquations> parts(std::max(folds, 1));
+    std::vector<NormalEquations> parts =
+        folds > 0
+            ? AccumulatePartNormalEquations(*rows, fold, folds, options.threads)
+            : std::vector<NormalEquations>(1);
     NormalEquations total(rows->num_parameters());
-    for (int f = 0; f < folds; ++f) {
-      NormalEquations unused;
-      AccumulateNormalEquations(*rows, plan.masks[f], options.threads, &unused,
-                                &parts[f]);
-      total.Add(parts[f]);
-    }
+    for (int f = 0; f < folds; ++f) total.Add(parts[f]);
     int nonempty = 0;
     for (int f = 0; f < folds; ++f) nonempty += parts[f].samples > 0;
     const bool can_validate = nonempty >= 2;
@@ -241,13 +224,12 @@ HyperparameterChoice SearchHyperparameters(
         width = length_scale;
         rows = rows_for_width(width);
       }
-      std::vector<char> all(samples, 0);
+      std::vector<int> all(samples, 0);
       for (int64_t n = 0; n < samples; ++n) {
-        if (!fold.empty() && fold[n] < 0) all[n] = kSkipSample;
+        if (!fold.empty() && fold[n] < 0) all[n] = -1;
       }
-      NormalEquations unused;
-      total = NormalEquations();
-      AccumulateNormalEquations(*rows, all, options.threads, &total, &unused);
+      total = std::move(
+          AccumulatePartNormalEquations(*rows, all, 1, options.threads)[0]);
     }
     // Folds whose held-out error is measured: all of them when a solve is
     // cheap, else the first (one 1/F hold-out, as a plain split).

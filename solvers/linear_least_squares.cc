@@ -5,6 +5,9 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <numeric>
 #include <thread>
 
 #include "solvers/blas.h"
@@ -17,44 +20,51 @@ namespace {
 // long enough for OpenBLAS to run near its peak (bench/blas_benchmark.cc).
 constexpr int kBlockRows = 512;
 
-struct Partial {
-  NormalEquations part[2];
-};
+// One thread's share of the samples of every part: part k's samples
+// slices[k] (ascending). Rows are gathered into blocks, each folded in by one
+// rank-k update into the lower triangle of `*sums`.
+class BlockAccumulator {
+ public:
+  explicit BlockAccumulator(const LinearRows& rows)
+      : rows_(rows),
+        p_(rows.num_parameters()),
+        capacity_(std::max(kBlockRows, std::max(rows.max_rows(), 1))),
+        block_(capacity_, p_),
+        target_(capacity_) {}
 
-void AccumulateRange(const LinearRows& rows, const std::vector<char>& held_out,
-                     int64_t begin, int64_t end, Partial* out) {
-  const int p = rows.num_parameters();
-  const int max_rows = std::max(rows.max_rows(), 1);
-  // Blocks for the two parts: rows gathered, then one rank-k update.
-  const int capacity = std::max(kBlockRows, max_rows);
-  RowMatrix block[2] = {RowMatrix(capacity, p), RowMatrix(capacity, p)};
-  VectorXd target[2] = {VectorXd(capacity), VectorXd(capacity)};
-  int filled[2] = {0, 0};
-  for (int k = 0; k < 2; ++k) out->part[k] = NormalEquations(p);
-  auto flush = [&](int k) {
-    if (filled[k] == 0) return;
-    AddLowerGram(block[k].data(), filled[k], p, p, out->part[k].lhs.data(), p);
-    AddTransposeTimes(block[k].data(), filled[k], p, p, target[k].data(),
-                      out->part[k].rhs.data());
-    out->part[k].yy += target[k].head(filled[k]).squaredNorm();
-    filled[k] = 0;
-  };
-  for (int64_t n = begin; n < end; ++n) {
-    const char part = held_out.empty() ? 0 : held_out[n];
-    if (part == kSkipSample) continue;
-    const int k = part != 0 ? 1 : 0;
-    const int m = rows.NumRows(n);
-    ++out->part[k].samples;
-    out->part[k].rows += rows.EquationCount(n);
-    out->part[k].yy += rows.ResidualOffset(n);
-    if (m == 0) continue;
-    if (filled[k] + m > capacity) flush(k);
-    rows.Rows(n, block[k].row(filled[k]).data(), target[k].data() + filled[k]);
-    filled[k] += m;
+  // Adds the samples `begin`…`end` (indices into the rows) to `*sums`.
+  void Add(const int64_t* begin, const int64_t* end, NormalEquations* sums) {
+    for (const int64_t* it = begin; it != end; ++it) {
+      const int64_t n = *it;
+      const int m = rows_.NumRows(n);
+      ++sums->samples;
+      sums->rows += rows_.EquationCount(n);
+      sums->yy += rows_.ResidualOffset(n);
+      if (m == 0) continue;
+      if (filled_ + m > capacity_) Flush(sums);
+      rows_.Rows(n, block_.row(filled_).data(), target_.data() + filled_);
+      filled_ += m;
+    }
+    Flush(sums);
   }
-  flush(0);
-  flush(1);
-}
+
+ private:
+  void Flush(NormalEquations* sums) {
+    if (filled_ == 0) return;
+    AddLowerGram(block_.data(), filled_, p_, p_, sums->lhs.data(), p_);
+    AddTransposeTimes(block_.data(), filled_, p_, p_, target_.data(),
+                      sums->rhs.data());
+    sums->yy += target_.head(filled_).squaredNorm();
+    filled_ = 0;
+  }
+
+  const LinearRows& rows_;
+  const int p_;
+  const int capacity_;
+  RowMatrix block_;
+  VectorXd target_;
+  int filled_ = 0;
+};
 
 }  // namespace
 
@@ -80,6 +90,78 @@ int ResolveThreadCount(int threads) {
   return hardware > 0 ? static_cast<int>(hardware) : 1;
 }
 
+std::vector<NormalEquations> AccumulatePartNormalEquations(
+    const LinearRows& rows, const std::vector<int>& part, int parts,
+    int threads) {
+  const int64_t s = rows.num_samples();
+  const int p = rows.num_parameters();
+  CHECK(part.empty() || static_cast<int64_t>(part.size()) == s);
+  CHECK_GE(parts, 1);
+  // Each part's samples, ascending.
+  std::vector<std::vector<int64_t>> members(parts);
+  if (part.empty()) {
+    members[0].resize(s);
+    std::iota(members[0].begin(), members[0].end(), int64_t{0});
+  } else {
+    for (int64_t n = 0; n < s; ++n) {
+      CHECK_LT(part[n], parts);
+      if (part[n] >= 0) members[part[n]].push_back(n);
+    }
+  }
+  int64_t used = 0;
+  for (const auto& m : members) used += static_cast<int64_t>(m.size());
+  // Enough work per thread to pay for its P×P sums.
+  const int64_t min_per_thread = 256;
+  const int count = static_cast<int>(std::max<int64_t>(
+      1,
+      std::min<int64_t>(ResolveThreadCount(threads), used / min_per_thread)));
+  std::vector<NormalEquations> sums(parts, NormalEquations(p));
+  // Thread t sums slice t of every part, part after part: the threads stay
+  // balanced whatever the parts' sizes, and each needs one P×P scratch.
+  // Thread 0 sums straight into the result; the others add theirs in
+  // thread order, so the rounding does not depend on timing.
+  std::mutex mutex;
+  std::condition_variable turn;
+  std::vector<int> merged(parts, 0);  // threads whose slice part k holds
+  auto work = [&](int t) {
+    BlockAccumulator accumulator(rows);
+    NormalEquations scratch(t == 0 ? 0 : p);
+    for (int k = 0; k < parts; ++k) {
+      const std::vector<int64_t>& m = members[k];
+      const int64_t size = static_cast<int64_t>(m.size());
+      const int64_t* begin = m.data() + size * t / count;
+      const int64_t* end = m.data() + size * (t + 1) / count;
+      if (t == 0) {
+        accumulator.Add(begin, end, &sums[k]);
+        std::lock_guard<std::mutex> lock(mutex);
+        merged[k] = 1;
+        turn.notify_all();
+        continue;
+      }
+      scratch.lhs.setZero();
+      scratch.rhs.setZero();
+      scratch.yy = 0.0;
+      scratch.samples = scratch.rows = 0;
+      accumulator.Add(begin, end, &scratch);
+      std::unique_lock<std::mutex> lock(mutex);
+      turn.wait(lock, [&] { return merged[k] == t; });
+      sums[k].Add(scratch);
+      ++merged[k];
+      turn.notify_all();
+    }
+  };
+  const SingleThreadedBlas single_threaded_blas;  // our threads, not BLAS'
+  std::vector<std::thread> workers;
+  for (int t = 1; t < count; ++t) workers.emplace_back(work, t);
+  work(0);
+  for (std::thread& w : workers) w.join();
+  // Only the lower triangles were updated: mirror them.
+  for (NormalEquations& part_sums : sums) {
+    part_sums.lhs = part_sums.lhs.selfadjointView<Eigen::Lower>();
+  }
+  return sums;
+}
+
 void AccumulateNormalEquations(const LinearRows& rows,
                                const std::vector<char>& held_out, int threads,
                                NormalEquations* train,
@@ -88,37 +170,14 @@ void AccumulateNormalEquations(const LinearRows& rows,
   CHECK(held_out.empty() || validation != nullptr);
   CHECK(held_out.empty() ||
         static_cast<int64_t>(held_out.size()) == rows.num_samples());
-  const int64_t s = rows.num_samples();
-  const int p = rows.num_parameters();
-  // Enough work per thread to pay for its P×P sums.
-  const int64_t min_per_thread = 256;
-  const int count = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(ResolveThreadCount(threads), s / min_per_thread)));
-  std::vector<Partial> partials(count);
-  const SingleThreadedBlas single_threaded_blas;  // our threads, not BLAS'
-  std::vector<std::thread> workers;
-  for (int t = 0; t < count; ++t) {
-    const int64_t begin = s * t / count;
-    const int64_t end = s * (t + 1) / count;
-    if (t + 1 == count) {
-      AccumulateRange(rows, held_out, begin, end, &partials[t]);
-    } else {
-      workers.emplace_back(AccumulateRange, std::cref(rows),
-                           std::cref(held_out), begin, end, &partials[t]);
-    }
+  std::vector<int> part(held_out.size());
+  for (size_t n = 0; n < held_out.size(); ++n) {
+    part[n] = held_out[n] == kSkipSample ? -1 : held_out[n] != 0 ? 1 : 0;
   }
-  for (std::thread& w : workers) w.join();
-  *train = NormalEquations(p);
-  if (validation != nullptr) *validation = NormalEquations(p);
-  for (const Partial& partial : partials) {
-    train->Add(partial.part[0]);
-    if (validation != nullptr) validation->Add(partial.part[1]);
-  }
-  // Only the lower triangle was updated: mirror it.
-  train->lhs = train->lhs.selfadjointView<Eigen::Lower>();
-  if (validation != nullptr) {
-    validation->lhs = validation->lhs.selfadjointView<Eigen::Lower>();
-  }
+  std::vector<NormalEquations> sums =
+      AccumulatePartNormalEquations(rows, part, 2, threads);
+  *train = std::move(sums[0]);
+  if (validation != nullptr) *validation = std::move(sums[1]);
 }
 
 NormalEquations AccumulateNormalEquations(const LinearRows& rows, int threads) {

@@ -58,6 +58,13 @@ void AccumulateNormalEquations(const LinearRows& rows,
                                const std::vector<char>& held_out, int threads,
                                NormalEquations* train,
                                NormalEquations* validation);
+// One pass over the samples of `rows`, split into `parts` parts: sample n
+// goes to part[n] in [0, parts), or nowhere when part[n] < 0 (an empty
+// `part`: everything to part 0). Returns each part's sums; a sample's rows
+// and their rounding do not depend on the thread count's timing.
+std::vector<NormalEquations> AccumulatePartNormalEquations(
+    const LinearRows& rows, const std::vector<int>& part, int parts,
+    int threads);
 // Convenience: all samples.
 NormalEquations AccumulateNormalEquations(const LinearRows& rows,
                                           int threads = 0);

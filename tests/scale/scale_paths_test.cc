@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "base/error.h"
@@ -70,6 +71,35 @@ TEST(BlasTest, CholeskySolvesMatchEigenAndRejectIndefiniteMatrices) {
   MatrixXd indefinite = MatrixXd::Identity(3, 3);
   indefinite(2, 2) = -1.0;
   EXPECT_FALSE(FactorCholeskyLower(indefinite.data(), 3, 3));
+}
+
+TEST(BlasTest, ThreadPoolRestartsAfterSpinningIsLimited) {
+  LimitBlasIdleSpinning();
+  ASSERT_NE(std::getenv("OPENBLAS_THREAD_TIMEOUT"), nullptr);
+  // Large enough for OpenBLAS to split the factorisation over its threads,
+  // which must come back after the pool was stopped.
+  const int n = 1500;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  const MatrixXd b =
+      MatrixXd::NullaryExpr(n + 5, n, [&] { return normal(rng); });
+  const MatrixXd a = b.transpose() * b + 1e-3 * MatrixXd::Identity(n, n);
+  MatrixXd factor = a;
+  ASSERT_TRUE(FactorCholeskyLower(factor.data(), n, n));
+  const MatrixXd l = factor.triangularView<Eigen::Lower>();
+  EXPECT_LT((l * l.transpose() - a).cwiseAbs().maxCoeff(),
+            1e-10 * a.cwiseAbs().maxCoeff());
+  {
+    const SingleThreadedBlas single;  // and back to the pool afterwards
+    factor = a;
+    ASSERT_TRUE(FactorCholeskyLower(factor.data(), n, n));
+  }
+  factor = a;
+  ASSERT_TRUE(FactorCholeskyLower(factor.data(), n, n));
+  EXPECT_LT((MatrixXd(factor.triangularView<Eigen::Lower>()) - l)
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12 * l.cwiseAbs().maxCoeff());
 }
 
 TEST(BlasTest, GramAndTransposeTimesMatchNaiveSums) {
