@@ -77,6 +77,58 @@ TEST(LinearLeastSquaresTest, NormalEquationsMatchDirectSums) {
               1e-10 * (b * w - y).squaredNorm());
 }
 
+TEST(LinearLeastSquaresTest, PartSumsEqualDirectSumsOverEachPart) {
+  Fixture f = MakeFixture(2000, 12, 0.6, 4);
+  KnownProjectionRows rows(&f.basis, &f.data);
+  const int p = rows.num_parameters();
+  // Five parts of uneven size, part 3 empty (n² mod 7 is 0, 1, 2 or 4), and
+  // every 11th sample in none.
+  std::vector<int> part(rows.num_samples());
+  for (int64_t n = 0; n < rows.num_samples(); ++n) {
+    part[n] = n % 11 == 0 ? -1 : static_cast<int>((n * n) % 7) % 5;
+  }
+  std::vector<NormalEquations> expected(5, NormalEquations(p));
+  RowMatrix b(3, p);
+  VectorXd y(3);
+  for (int64_t n = 0; n < rows.num_samples(); ++n) {
+    if (part[n] < 0) continue;
+    rows.Rows(n, b.data(), y.data());
+    NormalEquations& e = expected[part[n]];
+    e.lhs += b.transpose() * b;
+    e.rhs += b.transpose() * y;
+    e.yy += y.squaredNorm();
+    e.samples += 1;
+    e.rows += 3;
+  }
+  std::vector<NormalEquations> first;
+  for (int threads : {1, 2, 3, 8}) {
+    const std::vector<NormalEquations> sums =
+        AccumulatePartNormalEquations(rows, part, 5, threads);
+    ASSERT_EQ(sums.size(), 5u);
+    for (int k = 0; k < 5; ++k) {
+      EXPECT_EQ(sums[k].samples, expected[k].samples) << k;
+      EXPECT_EQ(sums[k].rows, expected[k].rows) << k;
+      EXPECT_LE((sums[k].lhs - expected[k].lhs).norm(),
+                1e-10 * expected[k].lhs.norm())
+          << k << " threads " << threads;
+      EXPECT_LE((sums[k].rhs - expected[k].rhs).norm(),
+                1e-10 * expected[k].rhs.norm());
+      EXPECT_NEAR(sums[k].yy, expected[k].yy, 1e-10 * expected[k].yy);
+      // Both triangles.
+      EXPECT_EQ(sums[k].lhs, MatrixXd(sums[k].lhs.transpose()));
+    }
+    if (threads == 2) first = sums;
+  }
+  EXPECT_EQ(first[3].samples, 0);
+  // The same thread count gives the same rounding, run after run.
+  const std::vector<NormalEquations> again =
+      AccumulatePartNormalEquations(rows, part, 5, 2);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(again[k].lhs, first[k].lhs);
+    EXPECT_EQ(again[k].rhs, first[k].rhs);
+  }
+}
+
 TEST(LinearLeastSquaresTest, RidgeSolutionMinimisesTheObjective) {
   Fixture f = MakeFixture(200, 10, 0.7, 5);
   UnknownProjectionRows rows(&f.basis, &f.data, SamplesWithAction(f.data));
