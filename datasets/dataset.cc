@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <thread>
+#include <vector>
 
 #include "base/error.h"
 
@@ -110,26 +112,54 @@ void CheckVectorColumns(const CsvTable& table, const VectorColumns& columns,
   }
 }
 
-// The given table columns, in order, row by row (the table is row-major:
-// one pass over it, not one per column).
-RowMatrix GatherColumns(const CsvTable& table,
-                        const std::vector<int>& columns) {
-  const int64_t rows = table.values.rows();
-  const int count = static_cast<int>(columns.size());
-  RowMatrix out(rows, count);
-  for (int64_t n = 0; n < rows; ++n) {
-    const double* from = table.values.row(n).data();
-    double* to = out.row(n).data();
-    for (int i = 0; i < count; ++i) to[i] = from[columns[i]];
-  }
-  return out;
-}
+// Table columns copied, in the given order, into a data set's matrix.
+struct Gather {
+  RowMatrix* to;
+  std::vector<int> columns;
+};
 
-RowMatrix GatherVector(const CsvTable& table, const VectorColumns& columns,
-                       int dim) {
+// The columns 1…dim of a vector quantity, in order.
+std::vector<int> VectorOrder(const VectorColumns& columns, int dim) {
   std::vector<int> order(dim);
   for (int i = 1; i <= dim; ++i) order[i - 1] = columns.at(i);
-  return GatherColumns(table, order);
+  return order;
+}
+
+// Fills every destination in one pass over the (row-major) table, its rows
+// split among threads: the copy and the first touch of the new pages run in
+// parallel.
+void GatherColumns(const CsvTable& table, const std::vector<Gather>& gathers) {
+  const int64_t rows = table.values.rows();
+  for (const Gather& g : gathers) {
+    g.to->resize(rows, static_cast<int64_t>(g.columns.size()));
+  }
+  auto work = [&](int64_t begin, int64_t end) {
+    for (int64_t n = begin; n < end; ++n) {
+      const double* from = table.values.row(n).data();
+      for (const Gather& g : gathers) {
+        double* to = g.to->row(n).data();
+        const int count = static_cast<int>(g.columns.size());
+        for (int i = 0; i < count; ++i) to[i] = from[g.columns[i]];
+      }
+    }
+  };
+  const int64_t min_rows_per_thread = 20000;
+  const int threads = static_cast<int>(
+      std::clamp<int64_t>(rows / min_rows_per_thread, 1,
+                          std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) {
+    workers.emplace_back(work, rows * t / threads, rows * (t + 1) / threads);
+  }
+  work(0, rows / threads);
+  for (std::thread& w : workers) w.join();
+}
+
+// Every entry finite: v·0 is 0 for finite v and NaN otherwise, and Eigen
+// sums them vectorised (allFinite() compares entry by entry, ~5× slower).
+template <typename Matrix>
+bool AllFinite(const Matrix& m) {
+  return m.size() == 0 || (m.array() * 0.0).sum() == 0.0;
 }
 
 }  // namespace
@@ -147,17 +177,18 @@ Dataset DatasetFromCsv(const CsvTable& table,
   data.path = table.path;
   data.dim = dim;
   data.lines = table.lines;
-  data.x = GatherVector(table, map.x, dim);
+  // Copied at the end, once every column is known to be there.
+  std::vector<Gather> gathers = {{&data.x, VectorOrder(map.x, dim)}};
   if (!map.u.empty()) {
     CheckVectorColumns(table, map.u, "u", dim);
-    data.u = GatherVector(table, map.u, dim);
+    gathers.push_back({&data.u, VectorOrder(map.u, dim)});
   } else if (required.u) {
     ThrowInputError(table.path, "no action columns u1…u" + std::to_string(dim) +
                                     " (needed for training)");
   }
   if (!map.a.empty()) {
     CheckVectorColumns(table, map.a, "a", dim);
-    data.a = GatherVector(table, map.a, dim);
+    gathers.push_back({&data.a, VectorOrder(map.a, dim)});
   } else if (required.a) {
     ThrowInputError(table.path, "no true-policy columns a1…a" +
                                     std::to_string(dim) +
@@ -199,7 +230,7 @@ Dataset DatasetFromCsv(const CsvTable& table,
         order.push_back(it->second);
       }
     }
-    data.projection = GatherColumns(table, order);
+    gathers.push_back({&data.projection, order});
     if (map.projection.size() != static_cast<size_t>(dim) * dim) {
       ThrowInputError(table.path,
                       "projection columns N{row}_{col} exceed the state "
@@ -226,6 +257,7 @@ Dataset DatasetFromCsv(const CsvTable& table,
   } else if (required.traj) {
     ThrowInputError(table.path, "no 'traj' column (needed for 'integrate')");
   }
+  GatherColumns(table, gathers);
   if (table.values.rows() > 0 && map.t >= 0) data.t = table.values.col(map.t);
   if (table.values.rows() > 0 && map.phi >= 0) {
     data.phi = table.values.col(map.phi);
@@ -287,10 +319,8 @@ void Dataset::Validate() const {
         "traj must have N entries");
   check(!has_t() || t.size() == n, "t must have N entries");
   check(!has_phi() || phi.size() == n, "phi must have N entries");
-  check(x.allFinite() && (!has_u() || u.allFinite()) &&
-            (!has_projection() || projection.allFinite()) &&
-            (!has_a() || a.allFinite()) && (!has_t() || t.allFinite()) &&
-            (!has_phi() || phi.allFinite()),
+  check(AllFinite(x) && AllFinite(u) && AllFinite(projection) && AllFinite(a) &&
+            AllFinite(t) && AllFinite(phi),
         "values must be finite");
 }
 
