@@ -22,23 +22,46 @@ double SquaredDistance(const double* a, const double* b, int dim) {
   return s;
 }
 
+// Compiled for AVX-512F, AVX2 and the baseline (GCC's target_clones, picked
+// by CPU feature) with floating-point contraction off (no fused
+// multiply-adds), so every clone rounds exactly alike and the centres do not
+// depend on the CPU.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define NULLSPACE_KMEANS_CLONES                               \
+  __attribute__((target_clones("avx512f", "avx2", "default"), \
+                 optimize("fp-contract=off")))
+#else
+#define NULLSPACE_KMEANS_CLONES
+#endif
+
+// The smallest of v[0…n) (n >= 1), in eight lanes so that it vectorises.
+NULLSPACE_KMEANS_CLONES double Minimum(const double* v, int n) {
+  double lanes[8];
+  for (double& lane : lanes) lane = v[0];
+  int j = 0;
+  for (; j + 8 <= n; j += 8) {
+    for (int l = 0; l < 8; ++l) {
+      lanes[l] = v[j + l] < lanes[l] ? v[j + l] : lanes[l];
+    }
+  }
+  double smallest = lanes[0];
+  for (int l = 1; l < 8; ++l) smallest = std::min(smallest, lanes[l]);
+  for (; j < n; ++j) smallest = std::min(smallest, v[j]);
+  return smallest;
+}
+
 // Assigns points [begin, end) to their nearest centre (the first of equal
 // ones), the centres given dimension-major (D × k) so that the loop over
 // them vectorises; the distances are summed over d in order, exactly as
 // SquaredDistance. When `bounds` is set, also writes for each point i
 // bounds[2i] = the distance to its centre and bounds[2i+1] = the distance
 // to the nearest other one (∞ with one centre). Points with skip[i] set are
-// left alone (null: none). Returns whether an assignment changed. Compiled
-// for AVX-512F, AVX2 and the baseline (GCC's target_clones, picked by CPU
-// feature) with floating-point contraction off (no fused multiply-adds), so
-// every clone rounds exactly alike and the centres do not depend on the CPU.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx512f", "avx2", "default"),
-               optimize("fp-contract=off")))
-#endif
-bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
-                 int k, int64_t begin, int64_t end, const char* skip,
-                 int* assignment, double* bounds) {
+// left alone (null: none). Returns whether an assignment changed.
+NULLSPACE_KMEANS_CLONES bool AssignRange(const RowMatrix& points,
+                                         const std::vector<double>& by_dim,
+                                         int k, int64_t begin, int64_t end,
+                                         const char* skip, int* assignment,
+                                         double* bounds) {
   const int dim = static_cast<int>(points.cols());
   std::vector<double> distance(k);
   bool changed = false;
@@ -57,18 +80,7 @@ bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
     }
     // The first of the nearest: the minimum (exact in any order), then its
     // first position.
-    double lanes[8];
-    for (double& lane : lanes) lane = distance[0];
-    int j = 0;
-    for (; j + 8 <= k; j += 8) {
-      for (int l = 0; l < 8; ++l) {
-        const double v = distance[j + l];
-        lanes[l] = v < lanes[l] ? v : lanes[l];
-      }
-    }
-    double nearest = lanes[0];
-    for (int l = 1; l < 8; ++l) nearest = std::min(nearest, lanes[l]);
-    for (; j < k; ++j) nearest = std::min(nearest, distance[j]);
+    const double nearest = Minimum(distance.data(), k);
     int best = 0;
     while (distance[best] != nearest) ++best;
     if (assignment[i] != best) {
@@ -76,10 +88,8 @@ bool AssignRange(const RowMatrix& points, const std::vector<double>& by_dim,
       changed = true;
     }
     if (bounds != nullptr) {
-      double second = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < k; ++c) {
-        if (c != best) second = std::min(second, distance[c]);
-      }
+      distance[best] = std::numeric_limits<double>::infinity();
+      const double second = Minimum(distance.data(), k);
       bounds[2 * i] = std::sqrt(nearest);
       bounds[2 * i + 1] = std::sqrt(second);
     }
