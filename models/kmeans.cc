@@ -50,6 +50,28 @@ NULLSPACE_KMEANS_CLONES double Minimum(const double* v, int n) {
   return smallest;
 }
 
+// nearest[i] = min(nearest[i], squared distance from point i to c), the n
+// points given dimension-major (dim × n) so that the loops run over them;
+// the distance is summed over d in order, exactly as SquaredDistance.
+NULLSPACE_KMEANS_CLONES void LowerNearest(const double* by_dim, int64_t n,
+                                          int dim, const double* c,
+                                          double* distance, double* nearest) {
+  for (int64_t i = 0; i < n; ++i) {
+    const double diff = by_dim[i] - c[0];
+    distance[i] = diff * diff;  // = 0 + diff², as SquaredDistance starts
+  }
+  for (int d = 1; d < dim; ++d) {
+    const double* coordinate = by_dim + static_cast<size_t>(d) * n;
+    for (int64_t i = 0; i < n; ++i) {
+      const double diff = coordinate[i] - c[d];
+      distance[i] += diff * diff;
+    }
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    nearest[i] = distance[i] < nearest[i] ? distance[i] : nearest[i];
+  }
+}
+
 // Assigns points [begin, end) to their nearest centre (the first of equal
 // ones), the centres given dimension-major (D × k) so that the loop over
 // them vectorises; the distances are summed over d in order, exactly as
@@ -169,6 +191,11 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   const int64_t n = points.rows();
 
   // k-means++ seeding.
+  std::vector<double> points_by_dim(static_cast<size_t>(n) * dim);
+  for (int64_t i = 0; i < n; ++i) {
+    for (int d = 0; d < dim; ++d) points_by_dim[d * n + i] = points(i, d);
+  }
+  std::vector<double> scratch(n);
   std::vector<int64_t> chosen;
   chosen.reserve(count);
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
@@ -176,13 +203,11 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   chosen.push_back(first(rng));
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   while (static_cast<int>(chosen.size()) < count) {
-    const double* c = points.row(chosen.back()).data();
+    LowerNearest(points_by_dim.data(), n, dim,
+                 points.row(chosen.back()).data(), scratch.data(),
+                 nearest.data());
     double total = 0.0;
-    for (int64_t i = 0; i < n; ++i) {
-      nearest[i] =
-          std::min(nearest[i], SquaredDistance(points.row(i).data(), c, dim));
-      total += nearest[i];
-    }
+    for (int64_t i = 0; i < n; ++i) total += nearest[i];
     if (!(total > 0.0)) break;  // every point coincides with a centre
     double target = uniform(rng) * total;
     int64_t pick = -1;
