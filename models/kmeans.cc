@@ -203,9 +203,8 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   chosen.push_back(first(rng));
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   while (static_cast<int>(chosen.size()) < count) {
-    LowerNearest(points_by_dim.data(), n, dim,
-                 points.row(chosen.back()).data(), scratch.data(),
-                 nearest.data());
+    LowerNearest(points_by_dim.data(), n, dim, points.row(chosen.back()).data(),
+                 scratch.data(), nearest.data());
     double total = 0.0;
     for (int64_t i = 0; i < n; ++i) total += nearest[i];
     if (!(total > 0.0)) break;  // every point coincides with a centre
