@@ -49,7 +49,8 @@ bool BlockSparseRowsCost::Evaluate(double const* const* parameters,
   for (int64_t n = begin_; n < end_; ++n) {
     const int m = rows_->NumRows(n);
     if (m == 0) continue;
-    rows_->LocalRows(n, &near, &local, residuals + offset);
+    local.resize(static_cast<size_t>(m) * rows_->num_parameters());
+    rows_->LocalRows(n, &near, local.data(), residuals + offset);
     const int local_m = static_cast<int>(near.size());
     for (int r = 0; r < m; ++r) {
       double value = -residuals[offset + r];
@@ -94,7 +95,8 @@ int64_t AddBlockSparseResiduals(const LocalLinearRows& rows, double* w,
       const int m = rows.NumRows(n);
       if (m == 0) continue;
       total += m;
-      rows.LocalRows(n, &near, &local, target.data());
+      local.resize(static_cast<size_t>(m) * p);
+      rows.LocalRows(n, &near, local.data(), target.data());
       for (int k : near) {
         const int b = k / block_size;
         if (!touched[b]) {

@@ -107,8 +107,7 @@ int64_t TruncatedPotentialRows::num_samples() const {
 }
 
 void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
-                                       std::vector<double>* jacobian,
-                                       double* target) const {
+                                       double* jacobian, double* target) const {
   const int64_t s = Sample(n);
   const int dim = data_->dim;
   const double* x = data_->x.row(s).data();
@@ -133,17 +132,15 @@ void TruncatedPotentialRows::LocalRows(int64_t n, std::vector<int>* parameters,
   const double* u = data_->u.row(s).data();
   if (known_) {
     const KnownResidualRows known = KnownRowsOf(*data_, factors_, s);
-    jacobian->resize(static_cast<size_t>(known.rows) * m);
     ProjectedGradientRows(x, dim, centres, m, inverse_variance,
-                          known.projection, known.rows, jacobian->data());
+                          known.projection, known.rows, jacobian);
     std::copy(known.target, known.target + known.rows, target);
   } else {
-    jacobian->resize(m);
     thread_local std::vector<double> direction;
     direction.resize(dim);
     target[0] = NormWeightedDirection(u, dim, action_scale_, direction.data());
     ProjectedGradientRows(x, dim, centres, m, inverse_variance,
-                          direction.data(), 1, jacobian->data());
+                          direction.data(), 1, jacobian);
   }
 }
 
@@ -151,9 +148,10 @@ void TruncatedPotentialRows::Rows(int64_t n, double* jacobian,
                                   double* target) const {
   thread_local std::vector<int> parameters;
   thread_local std::vector<double> local;
-  LocalRows(n, &parameters, &local, target);
   const int k_count = basis_->size();
   const int rows = NumRows(n);
+  local.resize(static_cast<size_t>(rows) * k_count);
+  LocalRows(n, &parameters, local.data(), target);
   const int m = static_cast<int>(parameters.size());
   std::fill(jacobian, jacobian + static_cast<size_t>(rows) * k_count, 0.0);
   for (int i = 0; i < rows; ++i) {

@@ -10,7 +10,7 @@
 // with a k-d tree (nanoflann) over the centres.
 //
 //   TruncatedPotentialRows rows(&basis, &data, /*known=*/true, {}, 1e-8);
-//   rows.LocalRows(n, &centres, &jacobian, target);  // sparse form
+//   rows.LocalRows(n, &centres, jacobian, target);   // sparse form
 //   rows.Rows(n, dense_jacobian, target);            // LinearRows form
 //
 // Both forms describe exactly the same least-squares problem, so the dense
@@ -39,10 +39,11 @@ class LocalLinearRows : public LinearRows {
  public:
   // The parameters sample n touches (ascending) into `*parameters`, its
   // rows restricted to them (NumRows(n) × parameters->size(), row-major)
-  // into `*jacobian` (resized), and y_n into `target`.
+  // into `jacobian`, which has room for NumRows(n) × num_parameters()
+  // values (so a sample that touches every parameter writes its dense rows
+  // straight into a block of them), and y_n into `target`.
   virtual void LocalRows(int64_t n, std::vector<int>* parameters,
-                         std::vector<double>* jacobian,
-                         double* target) const = 0;
+                         double* jacobian, double* target) const = 0;
   // Parameters are ordered so that neighbouring indices are near in space
   // (used to group them into Ceres parameter blocks). Default: as given.
 };
@@ -91,8 +92,8 @@ class TruncatedPotentialRows : public LocalLinearRows {
     return factors_ ? factors_->omitted[Sample(n)] : 0.0;
   }
   void Rows(int64_t n, double* jacobian, double* target) const override;
-  void LocalRows(int64_t n, std::vector<int>* parameters,
-                 std::vector<double>* jacobian, double* target) const override;
+  void LocalRows(int64_t n, std::vector<int>* parameters, double* jacobian,
+                 double* target) const override;
 
   double radius() const { return near_.radius(); }
   // Mean fraction of the centres a sample touches, over up to `max_samples`

@@ -28,24 +28,28 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
   const int p = rows.num_parameters();
   const int max_rows = std::max(rows.max_rows(), 1);
   out->sums = NormalEquations(p);
-  // Per batch: each sample's parameters and local rows, then the union.
+  // Per batch: each sample's parameters, its local rows' place, the union.
   std::vector<std::vector<int>> parameters;
-  std::vector<std::vector<double>> local;
   std::vector<int> counts;
+  std::vector<size_t> offsets;
   std::vector<double> targets;
   std::vector<int> position(p, -1);
   std::vector<int> union_list;
-  std::vector<double> a, gram;
+  std::vector<double> a, gram, spread;
   const int max_samples = std::max(1, batch_rows / max_rows);
   parameters.resize(max_samples);
-  local.resize(max_samples);
   counts.resize(max_samples);
+  offsets.resize(max_samples);
   targets.resize(static_cast<size_t>(max_samples) * max_rows);
   MatrixXd& lhs = out->sums.lhs;
-  // Dense batches wait here (row-major, pending_rows × p) for one update.
-  const int dense_capacity = std::max(kDenseBlockRows, max_samples * max_rows);
-  std::vector<double> pending(static_cast<size_t>(dense_capacity) * p);
-  std::vector<double> pending_targets(dense_capacity);
+  // Dense batches wait here (row-major, pending_rows × p) for one update. A
+  // batch's samples write their local rows in their slots after the pending
+  // ones; a dense batch's rows then stay where they are.
+  const int batch_capacity = max_samples * max_rows;
+  std::vector<double> pending(static_cast<size_t>(kDenseBlockRows +
+                                                  batch_capacity) *
+                              p);
+  std::vector<double> pending_targets(kDenseBlockRows + batch_capacity);
   int pending_rows = 0;
   auto flush_dense = [&]() {
     if (pending_rows == 0) return;
@@ -55,6 +59,8 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
     pending_rows = 0;
   };
   for (int64_t first = begin; first < end;) {
+    if (pending_rows >= kDenseBlockRows) flush_dense();
+    double* slots = pending.data() + static_cast<size_t>(pending_rows) * p;
     const int64_t last = std::min<int64_t>(end, first + max_samples);
     const int batch = static_cast<int>(last - first);
     int total_rows = 0;
@@ -66,7 +72,9 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
       out->sums.rows += rows.EquationCount(n);
       out->sums.yy += rows.ResidualOffset(n);
       if (counts[i] == 0) continue;
-      rows.LocalRows(n, &parameters[i], &local[i], targets.data() + total_rows);
+      offsets[i] = static_cast<size_t>(total_rows) * p;
+      rows.LocalRows(n, &parameters[i], slots + offsets[i],
+                     targets.data() + total_rows);
       total_rows += counts[i];
       out->near_total += static_cast<double>(parameters[i].size());
       out->stats.jacobian_nonzeros +=
@@ -83,52 +91,43 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
     std::sort(union_list.begin(), union_list.end());
     const int m = static_cast<int>(union_list.size());
     for (int j = 0; j < m; ++j) position[union_list[j]] = j;
-    // The batch's rows over the union, row-major (total_rows × m): for a
-    // dense batch (union = all parameters, in order) straight into the
-    // pending block.
-    const bool dense = m == p;
-    if (dense && pending_rows + total_rows > dense_capacity) flush_dense();
-    double* batch_rows_out;
-    if (dense) {
-      batch_rows_out = pending.data() + static_cast<size_t>(pending_rows) * p;
-      // Zeros are needed only where a sample misses some parameters.
-      bool every_row_full = true;
-      for (int i = 0; i < batch; ++i) {
-        if (counts[i] > 0 && static_cast<int>(parameters[i].size()) < m) {
-          every_row_full = false;
-        }
-      }
-      if (!every_row_full) {
-        std::fill(batch_rows_out,
-                  batch_rows_out + static_cast<size_t>(total_rows) * p, 0.0);
-      }
-    } else {
-      a.assign(static_cast<size_t>(total_rows) * m, 0.0);
-      batch_rows_out = a.data();
-    }
-    int row = 0;
-    for (int i = 0; i < batch; ++i) {
-      if (counts[i] == 0) continue;
-      const std::vector<int>& near = parameters[i];
-      const int local_m = static_cast<int>(near.size());
-      for (int r = 0; r < counts[i]; ++r, ++row) {
-        double* out_row = batch_rows_out + static_cast<size_t>(row) * m;
-        const double* in_row =
-            local[i].data() + static_cast<size_t>(r) * local_m;
-        if (local_m == m) {
-          std::copy(in_row, in_row + m, out_row);
-        } else {
-          for (int j = 0; j < local_m; ++j)
-            out_row[position[near[j]]] = in_row[j];
-        }
-      }
-    }
     const Eigen::Map<const VectorXd> y(targets.data(), total_rows);
-    if (dense) {
+    if (m == p) {
+      // Dense: rows of samples that touch every parameter are in place;
+      // the others are spread over their slot's full width.
+      for (int i = 0; i < batch; ++i) {
+        const int local_m = static_cast<int>(parameters[i].size());
+        if (counts[i] == 0 || local_m == p) continue;
+        double* slot = slots + offsets[i];
+        spread.assign(slot, slot + static_cast<size_t>(counts[i]) * local_m);
+        std::fill(slot, slot + static_cast<size_t>(counts[i]) * p, 0.0);
+        for (int r = 0; r < counts[i]; ++r) {
+          for (int j = 0; j < local_m; ++j) {
+            slot[static_cast<size_t>(r) * p + parameters[i][j]] =
+                spread[static_cast<size_t>(r) * local_m + j];
+          }
+        }
+      }
       std::copy(targets.data(), targets.data() + total_rows,
                 pending_targets.data() + pending_rows);
       pending_rows += total_rows;
     } else {
+      // Sparse: the batch's rows over the union (total_rows × m), one
+      // rank-k update, scattered into the P×P sums.
+      a.assign(static_cast<size_t>(total_rows) * m, 0.0);
+      int row = 0;
+      for (int i = 0; i < batch; ++i) {
+        if (counts[i] == 0) continue;
+        const std::vector<int>& near = parameters[i];
+        const int local_m = static_cast<int>(near.size());
+        const double* local = slots + offsets[i];
+        for (int r = 0; r < counts[i]; ++r, ++row) {
+          double* out_row = a.data() + static_cast<size_t>(row) * m;
+          const double* in_row = local + static_cast<size_t>(r) * local_m;
+          for (int j = 0; j < local_m; ++j)
+            out_row[position[near[j]]] = in_row[j];
+        }
+      }
       gram.assign(static_cast<size_t>(m) * m, 0.0);
       AddLowerGram(a.data(), total_rows, m, m, gram.data(), m);
       VectorXd rhs = VectorXd::Zero(m);

@@ -153,9 +153,9 @@ TEST(TruncatedRbfRowsTest, DenseFormMatchesPotentialRowsNearTheCentres) {
   // With a cut-off, a sample touches only centres within the radius.
   const TruncatedPotentialRows sparse(&basis, &data, true, {}, 1e-3);
   std::vector<int> near;
-  std::vector<double> local;
+  std::vector<double> local(sparse.max_rows() * sparse.num_parameters());
   for (int64_t n = 0; n < data.size(); ++n) {
-    sparse.LocalRows(n, &near, &local, ya);
+    sparse.LocalRows(n, &near, local.data(), ya);
     for (int k = 0; k < 25; ++k) {
       const double distance = (data.x.row(n) - basis.centres().row(k)).norm();
       const bool inside = std::find(near.begin(), near.end(), k) != near.end();
@@ -174,17 +174,24 @@ TEST(SparseNormalEquationsTest, EqualDenseAccumulation) {
     const TruncatedPotentialRows rows(&basis, &data, known, samples, 1e-8);
     ASSERT_LT(rows.NearFraction(), 0.6);
     const NormalEquations dense = AccumulateNormalEquations(rows, 2);
-    NormalEquations sparse(basis.size());
-    SparseAccumulationStats stats;
-    AccumulateSparseNormalEquations(rows, 2, &sparse, &stats, 64);
-    EXPECT_EQ(sparse.rows, dense.rows);
-    EXPECT_EQ(sparse.samples, dense.samples);
-    EXPECT_LT((sparse.lhs - dense.lhs).cwiseAbs().maxCoeff(),
-              1e-12 * dense.lhs.cwiseAbs().maxCoeff());
-    EXPECT_LT((sparse.rhs - dense.rhs).cwiseAbs().maxCoeff(),
-              1e-12 * dense.rhs.cwiseAbs().maxCoeff());
-    EXPECT_NEAR(sparse.yy, dense.yy, 1e-12 * dense.yy);
-    EXPECT_LT(stats.mean_near, 0.6 * basis.size());
+    // One sample per batch: its few centres (sparse); batches of many
+    // samples touch all centres (dense) while each sample touches few.
+    for (int batch_rows : {2, 64, 4096}) {
+      NormalEquations sparse(basis.size());
+      SparseAccumulationStats stats;
+      AccumulateSparseNormalEquations(rows, 2, &sparse, &stats, batch_rows);
+      EXPECT_EQ(sparse.rows, dense.rows);
+      EXPECT_EQ(sparse.samples, dense.samples);
+      EXPECT_LT((sparse.lhs - dense.lhs).cwiseAbs().maxCoeff(),
+                1e-12 * dense.lhs.cwiseAbs().maxCoeff())
+          << batch_rows;
+      EXPECT_LT((sparse.rhs - dense.rhs).cwiseAbs().maxCoeff(),
+                1e-12 * dense.rhs.cwiseAbs().maxCoeff());
+      EXPECT_NEAR(sparse.yy, dense.yy, 1e-12 * dense.yy);
+      EXPECT_LT(stats.mean_near, 0.6 * basis.size());
+      if (batch_rows == 2) EXPECT_LT(stats.mean_union, 0.6 * basis.size());
+      if (batch_rows == 4096) EXPECT_EQ(stats.mean_union, basis.size());
+    }
   }
 }
 
