@@ -106,6 +106,32 @@ bool ParseCsvNumber(std::string_view field, double* value, std::string* why) {
   return true;
 }
 
+namespace {
+
+// The common field, a plain number directly followed by ',' or the line's
+// end: parsed from `*start` on in one pass (from_chars stops at the comma),
+// `*start` moved to that comma or end. Anything else (spaces, '+', nan,
+// out of range, errors) returns false and is left to ParseCsvNumber, which
+// gives the same value wherever this one accepts.
+bool FastNumber(std::string_view line, size_t* start, double* value) {
+  const char* begin = line.data() + *start;
+  const char* end = line.data() + line.size();
+  if (begin == end) return false;
+  const char* digits = *begin == '-' ? begin + 1 : begin;
+  if (digits == end || !((*digits >= '0' && *digits <= '9') || *digits == '.')) {
+    return false;
+  }
+  const auto result = std::from_chars(begin, end, *value);
+  if (result.ec != std::errc() || (result.ptr != end && *result.ptr != ',') ||
+      !std::isfinite(*value)) {
+    return false;
+  }
+  *start = static_cast<size_t>(result.ptr - line.data());
+  return true;
+}
+
+}  // namespace
+
 void AppendCsvNumber(double value, std::string* out) {
   char text[64];
   const auto result = std::to_chars(text, text + sizeof(text), value);
@@ -269,6 +295,12 @@ void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
       int64_t column = 0;
       size_t start = 0;
       while (true) {
+        if (column < width && FastNumber(line, &start, &row[column])) {
+          ++column;
+          if (start == line.size()) break;
+          ++start;  // past the comma
+          continue;
+        }
         const size_t comma = line.find(',', start);
         const size_t stop =
             comma == std::string_view::npos ? line.size() : comma;

@@ -140,6 +140,36 @@ TEST(Csv, ParsesSubnormalsAndExtremes) {
   EXPECT_FALSE(ParseCsvNumber("", &value, &why));
 }
 
+// The reader's one-pass path for plain numbers must give exactly what
+// ParseCsvNumber gives for the field, and leave everything else to it.
+TEST(Csv, FieldsReadAsParseCsvNumberParsesThem) {
+  const std::vector<std::string> fields = {
+      "1.5", "-0.25", "0", "-0", "7", "5.", ".5", "-.5", "1e5", "1E-5",
+      "2.2250738585072014e-308", "4.9406564584124654e-324", "1e-400",
+      "-1e-400", "1.7976931348623157e308", "1e999", "+3", " 2", "2 ",
+      "nan", "-inf", "inf", "1.0x", "0x10", "1e", "-", ".", "--1", "1..2",
+      "0.30000000000000004"};
+  for (const std::string& field : fields) {
+    double expected = 0.0;
+    std::string why;
+    const bool ok = ParseCsvNumber(field, &expected, &why);
+    // The field in the middle of a line (before a comma) and at its end.
+    const std::string path = WriteTempFile(
+        "fields.csv", "a,b\n" + field + "," + field + "\n");
+    if (!ok) {
+      EXPECT_THROW(ReadCsv(path), InputError) << field;
+      continue;
+    }
+    const CsvTable table = ReadCsv(path);
+    ASSERT_EQ(table.values.rows(), 1) << field;
+    for (int c = 0; c < 2; ++c) {
+      const double v = table.values(0, c);
+      EXPECT_TRUE(v == expected && std::signbit(v) == std::signbit(expected))
+          << field << " read as " << v << ", parsed as " << expected;
+    }
+  }
+}
+
 TEST(Csv, RoundTripIsBitExact) {
   std::mt19937_64 random(42);
   const int rows = 2000, cols = 5;
