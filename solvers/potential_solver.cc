@@ -66,14 +66,13 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   }
 
   // Centres over the states that take part.
-  RowMatrix points;
-  if (known) {
-    points = data.x;
-  } else {
-    points.resize(static_cast<int64_t>(samples.size()), data.dim);
+  RowMatrix taking_part;  // the unknown residual's samples only
+  if (!known) {
+    taking_part.resize(static_cast<int64_t>(samples.size()), data.dim);
     for (size_t i = 0; i < samples.size(); ++i)
-      points.row(i) = data.x.row(samples[i]);
+      taking_part.row(i) = data.x.row(samples[i]);
   }
+  const RowMatrix& points = known ? data.x : taking_part;
   const auto centres_start = std::chrono::steady_clock::now();
   const RbfCentres centres =
       PlaceRbfCentres(spec, points, equations, options.centres);
