@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <optional>
 
@@ -74,6 +75,15 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   }
   const RowMatrix& points = known ? data.x : taking_part;
   const auto centres_start = std::chrono::steady_clock::now();
+  // Known projections in rank(N_n) rows each (problems/projection_factors.h;
+  // least squares only), factored while the centres are placed: k-means'
+  // serial steps leave a core free.
+  std::future<ProjectionFactors> factoring;
+  if (known && spec.solver.loss == LossKind::kNone) {
+    factoring = std::async(std::launch::async, [&data, &spec] {
+      return FactorProjections(data, spec.solver.threads);
+    });
+  }
   const RbfCentres centres =
       PlaceRbfCentres(spec, points, equations, options.centres);
   report += centres.Describe();
@@ -84,12 +94,8 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   const int k = static_cast<int>(centres.centres.rows());
   const bool rkhs = UseRkhsPenalty(spec.model, equations, k);
   // (`samples` is empty for the known residual: every sample counts.)
-  // Known projections in rank(N_n) rows each (problems/projection_factors.h);
-  // least squares only.
   std::optional<ProjectionFactors> factors;
-  if (known && spec.solver.loss == LossKind::kNone) {
-    factors = FactorProjections(data, spec.solver.threads);
-  }
+  if (factoring.valid()) factors = factoring.get();
   const ProjectionFactors* factors_used = factors ? &*factors : nullptr;
   auto make_rows =
       [&](const GaussianRbf* basis) -> std::unique_ptr<LinearRows> {
