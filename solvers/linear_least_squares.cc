@@ -20,9 +20,8 @@ namespace {
 // long enough for OpenBLAS to run near its peak (bench/blas_benchmark.cc).
 constexpr int kBlockRows = 512;
 
-// One thread's share of the samples of every part: part k's samples
-// slices[k] (ascending). Rows are gathered into blocks, each folded in by one
-// rank-k update into the lower triangle of `*sums`.
+// The rows of a list of samples, gathered into blocks of kBlockRows rows,
+// each folded in by one rank-k update into the lower triangle of `*sums`.
 class BlockAccumulator {
  public:
   explicit BlockAccumulator(const LinearRows& rows)

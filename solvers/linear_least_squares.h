@@ -6,8 +6,10 @@
 // `AccumulateNormalEquations` forms BᵀB, Bᵀy and yᵀy in one pass over the
 // samples, in parallel (each thread its own partial sums, blocks of rows
 // folded in with a rank update), optionally split into a training and a
-// held-out part by a per-sample mask. `SolveRidge` solves the ridge system
-// by Cholesky (LDLT when λ = 0 and the system is only semi-definite);
+// held-out part by a per-sample mask, or into any number of parts (the
+// search's cross-validation folds) by `AccumulatePartNormalEquations`.
+// `SolveRidge` solves the ridge system by Cholesky (LDLT when λ = 0 and the
+// system is only semi-definite);
 // `SquaredResidual` gives Σ‖B w − y‖² of a part from its normal equations in
 // O(P²), which makes held-out validation of many candidates cheap.
 //
@@ -60,8 +62,9 @@ void AccumulateNormalEquations(const LinearRows& rows,
                                NormalEquations* validation);
 // One pass over the samples of `rows`, split into `parts` parts: sample n
 // goes to part[n] in [0, parts), or nowhere when part[n] < 0 (an empty
-// `part`: everything to part 0). Returns each part's sums; a sample's rows
-// and their rounding do not depend on the thread count's timing.
+// `part`: everything to part 0). Returns each part's sums (empty parts
+// too). For a given thread count they are the same bit for bit run after
+// run: the threads add their slices in a fixed order.
 std::vector<NormalEquations> AccumulatePartNormalEquations(
     const LinearRows& rows, const std::vector<int>& part, int parts,
     int threads);
