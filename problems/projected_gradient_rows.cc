@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 // Compiled once per instruction set and dispatched when the program loads
 // (GCC's target_clones, by CPU features: x86-64-v4 = AVX-512, v3 = AVX2 +
@@ -26,6 +27,13 @@ double exp(double) noexcept;
 
 namespace nullspace {
 namespace {
+
+// Eight doubles as one value (GCC/clang vector extension): one AVX-512
+// register in the x86-64-v4 clone, two AVX2 or four SSE2 ones in the
+// others. Read and written in place through LANES (any 8-byte alignment).
+typedef double Lanes __attribute__((vector_size(64), aligned(8), may_alias));
+#define LANES(pointer) (*reinterpret_cast<Lanes*>(pointer))
+#define CONST_LANES(pointer) (*reinterpret_cast<const Lanes*>(pointer))
 
 // dx (D × m) and coefficient (m) are scratch.
 NULLSPACE_VECTOR_CLONES
@@ -55,15 +63,42 @@ void RowsKernel(const double* __restrict x, int dim,
     double* __restrict g = dx + static_cast<long>(d) * m;
     for (int j = 0; j < m; ++j) g[j] *= coefficient[j];
   }
+  // b(i, ·) = Σ_d M(i, d) g(d, ·), 32 centres at a time with the sums in
+  // four vectors over every d (one store per entry rather than one per d:
+  // this loop was most of the kernel's time).
   for (int i = 0; i < rows; ++i) {
     const double* __restrict p = projection + static_cast<long>(i) * dim;
     double* __restrict out = b + static_cast<long>(i) * m;
     const double p0 = p[0];
-    for (int j = 0; j < m; ++j) out[j] = p0 * dx[j];
-    for (int d = 1; d < dim; ++d) {
-      const double pd = p[d];
-      const double* __restrict g = dx + static_cast<long>(d) * m;
-      for (int j = 0; j < m; ++j) out[j] += pd * g[j];
+    int j = 0;
+    for (; j + 32 <= m; j += 32) {
+      Lanes s0 = p0 * CONST_LANES(dx + j), s1 = p0 * CONST_LANES(dx + j + 8);
+      Lanes s2 = p0 * CONST_LANES(dx + j + 16);
+      Lanes s3 = p0 * CONST_LANES(dx + j + 24);
+      for (int d = 1; d < dim; ++d) {
+        const double pd = p[d];
+        const double* g = dx + static_cast<long>(d) * m + j;
+        s0 += pd * CONST_LANES(g);
+        s1 += pd * CONST_LANES(g + 8);
+        s2 += pd * CONST_LANES(g + 16);
+        s3 += pd * CONST_LANES(g + 24);
+      }
+      LANES(out + j) = s0;
+      LANES(out + j + 8) = s1;
+      LANES(out + j + 16) = s2;
+      LANES(out + j + 24) = s3;
+    }
+    for (; j + 8 <= m; j += 8) {
+      Lanes s = p0 * CONST_LANES(dx + j);
+      for (int d = 1; d < dim; ++d) {
+        s += p[d] * CONST_LANES(dx + static_cast<long>(d) * m + j);
+      }
+      LANES(out + j) = s;
+    }
+    for (; j < m; ++j) {
+      double s = p0 * dx[j];
+      for (int d = 1; d < dim; ++d) s += p[d] * dx[static_cast<long>(d) * m + j];
+      out[j] = s;
     }
   }
 }
@@ -82,11 +117,13 @@ std::vector<double> CentresByDimension(const RowMatrix& centres) {
 void ProjectedGradientRows(const double* x, int dim, const double* centres,
                            int m, double inverse_variance,
                            const double* projection, int rows, double* b) {
-  thread_local std::vector<double> dx, coefficient;
-  dx.resize(static_cast<size_t>(dim) * m);
-  coefficient.resize(m);
-  RowsKernel(x, dim, centres, m, inverse_variance, projection, rows, b,
-             dx.data(), coefficient.data());
+  // Scratch on 64-byte boundaries (a cache line; whole AVX-512 loads).
+  thread_local std::vector<double> scratch;
+  scratch.resize(static_cast<size_t>(dim + 1) * m + 8);
+  double* dx = scratch.data();
+  while (reinterpret_cast<uintptr_t>(dx) % 64 != 0) ++dx;
+  RowsKernel(x, dim, centres, m, inverse_variance, projection, rows, b, dx,
+             dx + static_cast<size_t>(dim) * m);
 }
 
 double NormWeightedDirection(const double* u, int dim, double scale,
