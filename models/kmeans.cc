@@ -34,20 +34,59 @@ double SquaredDistance(const double* a, const double* b, int dim) {
 #define NULLSPACE_KMEANS_CLONES
 #endif
 
-// The smallest of v[0…n) (n >= 1), in eight lanes so that it vectorises.
-NULLSPACE_KMEANS_CLONES double Minimum(const double* v, int n) {
-  double lanes[8];
-  for (double& lane : lanes) lane = v[0];
+// The nearest of n >= 1 distances: the first index of the smallest, the
+// smallest and the second smallest (the smallest of the others; ∞ when
+// n = 1), in one pass of eight lanes so that it vectorises. Each lane keeps
+// its two smallest and the first index of its smallest.
+struct Nearest {
+  int index;
+  double first, second;
+};
+
+NULLSPACE_KMEANS_CLONES Nearest FindNearest(const double* v, int n) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double first[8], second[8], index[8];  // indices as doubles: one width
+  for (int l = 0; l < 8; ++l) {
+    first[l] = second[l] = kInf;
+    index[l] = 0.0;
+  }
   int j = 0;
   for (; j + 8 <= n; j += 8) {
     for (int l = 0; l < 8; ++l) {
-      lanes[l] = v[j + l] < lanes[l] ? v[j + l] : lanes[l];
+      const double x = v[j + l];
+      const bool smaller = x < first[l];
+      second[l] = smaller ? first[l] : (x < second[l] ? x : second[l]);
+      index[l] = smaller ? static_cast<double>(j + l) : index[l];
+      first[l] = smaller ? x : first[l];
     }
   }
-  double smallest = lanes[0];
-  for (int l = 1; l < 8; ++l) smallest = std::min(smallest, lanes[l]);
-  for (; j < n; ++j) smallest = std::min(smallest, v[j]);
-  return smallest;
+  // Across the lanes: the smallest, first by index among equal ones; the
+  // second is the smallest of all the rest.
+  Nearest out{-1, kInf, kInf};
+  int lane = -1;
+  for (int l = 0; l < 8; ++l) {
+    if (first[l] == kInf) continue;
+    if (lane < 0 || first[l] < out.first ||
+        (first[l] == out.first && index[l] < index[lane])) {
+      lane = l;
+      out.first = first[l];
+    }
+  }
+  if (lane >= 0) out.index = static_cast<int>(index[lane]);
+  for (int l = 0; l < 8; ++l) {
+    out.second = std::min(out.second, second[l]);
+    if (l != lane) out.second = std::min(out.second, first[l]);
+  }
+  for (; j < n; ++j) {  // the rest, after every lane's indices
+    if (out.index < 0 || v[j] < out.first) {
+      out.second = std::min(out.second, out.first);
+      out.first = v[j];
+      out.index = j;
+    } else {
+      out.second = std::min(out.second, v[j]);
+    }
+  }
+  return out;
 }
 
 // nearest[i] = min(nearest[i], squared distance from point i to c), the n
@@ -100,20 +139,15 @@ NULLSPACE_KMEANS_CLONES bool AssignRange(const RowMatrix& points,
         out[j] += diff * diff;
       }
     }
-    // The first of the nearest: the minimum (exact in any order), then its
-    // first position.
-    const double nearest = Minimum(distance.data(), k);
-    int best = 0;
-    while (distance[best] != nearest) ++best;
-    if (assignment[i] != best) {
-      assignment[i] = best;
+    // The first of the nearest (the minimum is exact in any order).
+    const Nearest nearest = FindNearest(distance.data(), k);
+    if (assignment[i] != nearest.index) {
+      assignment[i] = nearest.index;
       changed = true;
     }
     if (bounds != nullptr) {
-      distance[best] = std::numeric_limits<double>::infinity();
-      const double second = Minimum(distance.data(), k);
-      bounds[2 * i] = std::sqrt(nearest);
-      bounds[2 * i + 1] = std::sqrt(second);
+      bounds[2 * i] = std::sqrt(nearest.first);
+      bounds[2 * i + 1] = std::sqrt(nearest.second);
     }
   }
   return changed;

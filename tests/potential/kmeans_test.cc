@@ -69,6 +69,47 @@ TEST(KMeansTest, BoundsSkipWorkButNotTheResult) {
   }
 }
 
+TEST(KMeansTest, LloydStepSendsTiesToTheFirstNearest) {
+  // Integer grid points and seeds at grid points: many points are exactly
+  // as far from two centres, and go to the first (lowest index); k = 29 is
+  // not a multiple of the assignment's eight lanes.
+  RowMatrix points(400, 2);
+  for (int i = 0; i < 400; ++i) {
+    points(i, 0) = i % 20;
+    points(i, 1) = (i / 20) % 7;  // rows repeated: duplicate points too
+  }
+  for (bool bounds : {true, false}) {
+    KMeansOptions options;
+    options.bounds = bounds;
+    options.iterations = 0;
+    const RowMatrix seeds = KMeansCentres(points, 29, options);
+    options.iterations = 1;
+    const RowMatrix step = KMeansCentres(points, 29, options);
+    // One Lloyd step from the seeds, summed in the same order.
+    RowMatrix sums = RowMatrix::Zero(seeds.rows(), 2);
+    std::vector<int> sizes(seeds.rows(), 0);
+    int ties = 0;
+    for (int i = 0; i < points.rows(); ++i) {
+      int best = 0;
+      double nearest = (points.row(i) - seeds.row(0)).squaredNorm();
+      for (int j = 1; j < seeds.rows(); ++j) {
+        const double d = (points.row(i) - seeds.row(j)).squaredNorm();
+        ties += d == nearest;
+        if (d < nearest) nearest = d, best = j;
+      }
+      sums.row(best) += points.row(i);
+      ++sizes[best];
+    }
+    EXPECT_GT(ties, 20);
+    for (int j = 0; j < seeds.rows(); ++j) {
+      const RowMatrix expected =
+          sizes[j] > 0 ? RowMatrix(sums.row(j) / sizes[j]) : seeds.row(j);
+      EXPECT_EQ(expected, RowMatrix(step.row(j)))
+          << "centre " << j << (bounds ? " (bounds)" : "");
+    }
+  }
+}
+
 TEST(KMeansTest, NeverReturnsDuplicateCentres) {
   RowMatrix points(50, 2);
   for (int i = 0; i < 50; ++i) {
