@@ -45,6 +45,14 @@ std::string Quote(std::string_view field) {
   return out + "'";
 }
 
+// A number's first characters: a digit or '.', after an optional '-'
+// (from_chars also accepts "nan" and "inf" spellings; the format does not).
+bool StartsLikeNumber(std::string_view text) {
+  if (!text.empty() && text.front() == '-') text.remove_prefix(1);
+  return !text.empty() &&
+         ((text.front() >= '0' && text.front() <= '9') || text.front() == '.');
+}
+
 bool IsBinary(std::string_view line) {
   for (const char ch : line) {
     const unsigned char c = static_cast<unsigned char>(ch);
@@ -69,13 +77,7 @@ bool ParseCsvNumber(std::string_view field, double* value, std::string* why) {
     return false;
   }
   if (field.front() == '+') field.remove_prefix(1);
-  // from_chars accepts "nan" and "inf" spellings; the interface does not.
-  const char first = field.empty() ? '\0' : field.front();
-  const char second = field.size() > 1 ? field[1] : '\0';
-  const bool starts_like_number =
-      (first >= '0' && first <= '9') || first == '.' ||
-      (first == '-' && ((second >= '0' && second <= '9') || second == '.'));
-  if (!starts_like_number) {
+  if (!StartsLikeNumber(field)) {
     *why = Quote(field) + " is not a number";
     return false;
   }
@@ -114,13 +116,9 @@ namespace {
 // out of range, errors) returns false and is left to ParseCsvNumber, which
 // gives the same value wherever this one accepts.
 bool FastNumber(std::string_view line, size_t* start, double* value) {
+  if (!StartsLikeNumber(line.substr(*start))) return false;
   const char* begin = line.data() + *start;
   const char* end = line.data() + line.size();
-  if (begin == end) return false;
-  const char* digits = *begin == '-' ? begin + 1 : begin;
-  if (digits == end || !((*digits >= '0' && *digits <= '9') || *digits == '.')) {
-    return false;
-  }
   const auto result = std::from_chars(begin, end, *value);
   if (result.ec != std::errc() || (result.ptr != end && *result.ptr != ',') ||
       !std::isfinite(*value)) {

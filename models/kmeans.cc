@@ -89,12 +89,12 @@ NULLSPACE_KMEANS_CLONES Nearest FindNearest(const double* v, int n) {
   return out;
 }
 
-// nearest[i] = min(nearest[i], squared distance from point i to c), the n
-// points given dimension-major (dim × n) so that the loops run over them;
-// the distance is summed over d in order, exactly as SquaredDistance.
-NULLSPACE_KMEANS_CLONES void LowerNearest(const double* by_dim, int64_t n,
-                                          int dim, const double* c,
-                                          double* distance, double* nearest) {
+// distance[i] = squared distance from c to point i, the n points given
+// dimension-major (dim × n) so that the loops run over them; summed over d
+// in order, exactly as SquaredDistance.
+NULLSPACE_KMEANS_CLONES void SquaredDistances(const double* by_dim, int64_t n,
+                                              int dim, const double* c,
+                                              double* distance) {
   for (int64_t i = 0; i < n; ++i) {
     const double diff = by_dim[i] - c[0];
     distance[i] = diff * diff;  // = 0 + diff², as SquaredDistance starts
@@ -105,9 +105,6 @@ NULLSPACE_KMEANS_CLONES void LowerNearest(const double* by_dim, int64_t n,
       const double diff = coordinate[i] - c[d];
       distance[i] += diff * diff;
     }
-  }
-  for (int64_t i = 0; i < n; ++i) {
-    nearest[i] = distance[i] < nearest[i] ? distance[i] : nearest[i];
   }
 }
 
@@ -128,17 +125,8 @@ NULLSPACE_KMEANS_CLONES bool AssignRange(const RowMatrix& points,
   bool changed = false;
   for (int64_t i = begin; i < end; ++i) {
     if (skip != nullptr && skip[i]) continue;
-    const double* p = points.row(i).data();
-    std::fill(distance.begin(), distance.end(), 0.0);
-    for (int d = 0; d < dim; ++d) {
-      const double pd = p[d];
-      const double* c = by_dim.data() + static_cast<size_t>(d) * k;
-      double* out = distance.data();
-      for (int j = 0; j < k; ++j) {
-        const double diff = pd - c[j];
-        out[j] += diff * diff;
-      }
-    }
+    SquaredDistances(by_dim.data(), k, dim, points.row(i).data(),
+                     distance.data());
     // The first of the nearest (the minimum is exact in any order).
     const Nearest nearest = FindNearest(distance.data(), k);
     if (assignment[i] != nearest.index) {
@@ -237,10 +225,13 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   chosen.push_back(first(rng));
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   while (static_cast<int>(chosen.size()) < count) {
-    LowerNearest(points_by_dim.data(), n, dim, points.row(chosen.back()).data(),
-                 scratch.data(), nearest.data());
+    SquaredDistances(points_by_dim.data(), n, dim,
+                     points.row(chosen.back()).data(), scratch.data());
     double total = 0.0;
-    for (int64_t i = 0; i < n; ++i) total += nearest[i];
+    for (int64_t i = 0; i < n; ++i) {
+      nearest[i] = std::min(nearest[i], scratch[i]);
+      total += nearest[i];
+    }
     if (!(total > 0.0)) break;  // every point coincides with a centre
     double target = uniform(rng) * total;
     int64_t pick = -1;

@@ -25,7 +25,7 @@ using SmallMatrix =
 // D up to kSmall.
 template <typename Matrix>
 void FactorRange(const Dataset& data, int64_t begin, int64_t end,
-                 ProjectionFactors* factors, int64_t* reduced) {
+                 ProjectionFactors* factors) {
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0,
                                Matrix::MaxRowsAtCompileTime, 1>;
   const int dim = data.dim;
@@ -86,7 +86,6 @@ void FactorRange(const Dataset& data, int64_t begin, int64_t end,
       }
       factors->omitted(s) =
           std::max(0.0, u.squaredNorm() - mu.head(rank).squaredNorm());
-      ++*reduced;
     } else {
       rank = dim;
       std::copy(data.Projection(s).data(),
@@ -113,23 +112,20 @@ ProjectionFactors FactorProjections(const Dataset& data, int threads) {
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
   const int count = static_cast<int>(std::max<int64_t>(
       1, std::min<int64_t>(threads > 0 ? threads : hardware, samples / 2000)));
-  std::vector<int64_t> reduced(count, 0);
   auto work = [&](int t) {
     const int64_t begin = samples * t / count, end = samples * (t + 1) / count;
     if (dim <= kSmall) {
-      FactorRange<SmallMatrix>(data, begin, end, &factors, &reduced[t]);
+      FactorRange<SmallMatrix>(data, begin, end, &factors);
     } else {
-      FactorRange<MatrixXd>(data, begin, end, &factors, &reduced[t]);
+      FactorRange<MatrixXd>(data, begin, end, &factors);
     }
   };
   std::vector<std::thread> workers;
   for (int t = 1; t < count; ++t) workers.emplace_back(work, t);
   work(0);
   for (std::thread& w : workers) w.join();
-  for (int64_t r : reduced) factors.reduced += r;
   for (int rank : factors.ranks) {
     factors.max_rank = std::max(factors.max_rank, rank);
-    factors.total_rows += rank;
   }
   return factors;
 }

@@ -26,7 +26,9 @@
 #ifndef NULLSPACE_PROBLEMS_PROJECTION_FACTORS_H_
 #define NULLSPACE_PROBLEMS_PROJECTION_FACTORS_H_
 
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 #include "base/matrix.h"
@@ -45,12 +47,18 @@ struct ProjectionFactors {
   VectorXd target;
   // ‖u_n‖² − ‖M_n u_n‖² per sample (0 when N_n is kept whole).
   VectorXd omitted;
-  // Samples whose N was replaced by a shorter factor.
-  int64_t reduced = 0;
   int max_rank = 0;
-  int64_t total_rows = 0;  // Σ ranks, against D per sample unreduced
 
   int64_t num_samples() const { return static_cast<int64_t>(ranks.size()); }
+  // Samples whose N was replaced by a shorter factor.
+  int64_t reduced() const {
+    return std::count_if(ranks.begin(), ranks.end(),
+                         [&](int r) { return r < dim; });
+  }
+  // Σ ranks, against D per sample unreduced.
+  int64_t total_rows() const {
+    return std::accumulate(ranks.begin(), ranks.end(), int64_t{0});
+  }
   int rank(int64_t n) const { return ranks[n]; }
   const double* rows(int64_t n) const { return factor.data() + n * dim * dim; }
   const double* targets(int64_t n) const { return target.data() + n * dim; }

@@ -152,11 +152,16 @@ void TruncatedPotentialRows::Rows(int64_t n, double* jacobian,
   const int rows = NumRows(n);
   local.resize(static_cast<size_t>(rows) * k_count);
   LocalRows(n, &parameters, local.data(), target);
+  SpreadLocalRows(local.data(), parameters, rows, k_count, jacobian);
+}
+
+void SpreadLocalRows(const double* local, const std::vector<int>& parameters,
+                     int rows, int p, double* dense) {
   const int m = static_cast<int>(parameters.size());
-  std::fill(jacobian, jacobian + static_cast<size_t>(rows) * k_count, 0.0);
+  std::fill(dense, dense + static_cast<size_t>(rows) * p, 0.0);
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < m; ++j) {
-      jacobian[static_cast<size_t>(i) * k_count + parameters[j]] =
+      dense[static_cast<size_t>(i) * p + parameters[j]] =
           local[static_cast<size_t>(i) * m + j];
     }
   }

@@ -48,6 +48,12 @@ class LocalLinearRows : public LinearRows {
   // (used to group them into Ceres parameter blocks). Default: as given.
 };
 
+// Local rows (rows × parameters.size(), row-major) spread over all p
+// parameters: dense (rows × p, row-major) gets them at their parameters and
+// zeros elsewhere. The two buffers must not overlap.
+void SpreadLocalRows(const double* local, const std::vector<int>& parameters,
+                     int rows, int p, double* dense);
+
 // Radius searches over a fixed set of centres.
 class NearCentres {
  public:

@@ -218,18 +218,17 @@ HyperparameterChoice SearchHyperparameters(
     int nonempty = 0;
     for (int f = 0; f < folds; ++f) nonempty += parts[f].samples > 0;
     const bool can_validate = nonempty >= 2;
-    if (!can_validate) {
-      if (!fixed_width && width != length_scale) {
-        // Too few samples to hold any out: width = the length scale.
-        width = length_scale;
-        rows = rows_for_width(width);
-      }
-      std::vector<int> all(samples, 0);
-      for (int64_t n = 0; n < samples; ++n) {
-        if (!fold.empty() && fold[n] < 0) all[n] = -1;
+    if (!can_validate && !fixed_width && width != length_scale) {
+      // Too few samples to hold any out: width = the length scale, on the
+      // same samples.
+      width = length_scale;
+      rows = rows_for_width(width);
+      std::vector<int> kept(fold.size(), 0);
+      for (size_t n = 0; n < fold.size(); ++n) {
+        if (fold[n] < 0) kept[n] = -1;
       }
       total = std::move(
-          AccumulatePartNormalEquations(*rows, all, 1, options.threads)[0]);
+          AccumulatePartNormalEquations(*rows, kept, 1, options.threads)[0]);
     }
     // Folds whose held-out error is measured: all of them when a solve is
     // cheap, else the first (one 1/F hold-out, as a plain split).

@@ -180,9 +180,7 @@ void AccumulateNormalEquations(const LinearRows& rows,
 }
 
 NormalEquations AccumulateNormalEquations(const LinearRows& rows, int threads) {
-  NormalEquations all;
-  AccumulateNormalEquations(rows, {}, threads, &all, nullptr);
-  return all;
+  return std::move(AccumulatePartNormalEquations(rows, {}, 1, threads)[0]);
 }
 
 RidgeSolution SolveRidge(const NormalEquations& equations, double ridge) {

@@ -35,7 +35,7 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
   std::vector<double> targets;
   std::vector<int> position(p, -1);
   std::vector<int> union_list;
-  std::vector<double> a, gram, spread;
+  std::vector<double> a, gram, unspread;
   const int max_samples = std::max(1, batch_rows / max_rows);
   parameters.resize(max_samples);
   counts.resize(max_samples);
@@ -99,14 +99,9 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
         const int local_m = static_cast<int>(parameters[i].size());
         if (counts[i] == 0 || local_m == p) continue;
         double* slot = slots + offsets[i];
-        spread.assign(slot, slot + static_cast<size_t>(counts[i]) * local_m);
-        std::fill(slot, slot + static_cast<size_t>(counts[i]) * p, 0.0);
-        for (int r = 0; r < counts[i]; ++r) {
-          for (int j = 0; j < local_m; ++j) {
-            slot[static_cast<size_t>(r) * p + parameters[i][j]] =
-                spread[static_cast<size_t>(r) * local_m + j];
-          }
-        }
+        unspread.assign(slot,
+                        slot + static_cast<size_t>(counts[i]) * local_m);
+        SpreadLocalRows(unspread.data(), parameters[i], counts[i], p, slot);
       }
       std::copy(targets.data(), targets.data() + total_rows,
                 pending_targets.data() + pending_rows);

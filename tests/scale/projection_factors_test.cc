@@ -69,10 +69,10 @@ TEST(ProjectionFactorsTest, ReproduceTheProjectionAndEveryResidualNorm) {
     const double reduced = (m * g - t).squaredNorm() + factors.omitted[n];
     EXPECT_NEAR(reduced, full, 1e-12 * (1.0 + full)) << n;
   }
-  EXPECT_EQ(factors.total_rows, rows);
+  EXPECT_EQ(factors.total_rows(), rows);
   EXPECT_GT(factors.omitted.sum(), 1e-4 * data.u.squaredNorm());
   EXPECT_LT(rows, data.size() * data.dim);
-  EXPECT_GT(factors.reduced, data.size() / 2);
+  EXPECT_GT(factors.reduced(), data.size() / 2);
 }
 
 TEST(ProjectionFactorsTest, OtherProjectionsAreKeptWhole) {
