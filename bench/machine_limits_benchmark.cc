@@ -2,9 +2,11 @@
 // measured against (docs/performance.md, "Where the time goes"):
 //
 //   BM_Dgemm        OpenBLAS dgemm, n × n × n, one thread: the flop limit
-//   BM_Syrk         AddLowerGram (solvers/blas.h: dsyrk, one thread) on a
-//                   block of `rows` rows × 200 columns, as the accumulators
-//                   call it
+//   BM_SyrkBlas     OpenBLAS dsyrk (AddLowerGramBlas, solvers/blas.h, one
+//                   thread) on a block of `rows` rows × `cols` columns, as
+//                   the accumulators call it
+//   BM_SyrkKernel   the same by the AVX-512 kernel
+//                   (solvers/lower_gram_kernel.h), skipped without AVX-512
 //   BM_Copy         a stream-like copy of 256 MiB (read + write): the
 //                   memory-bandwidth limit of one thread
 //
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "solvers/blas.h"
+#include "solvers/lower_gram_kernel.h"
 
 extern "C" void cblas_dgemm(int order, int trans_a, int trans_b, int m, int n,
                             int k, double alpha, const double* a, int lda,
@@ -52,14 +55,16 @@ void BM_Dgemm(benchmark::State& state) {
 }
 BENCHMARK(BM_Dgemm)->Arg(1000)->Arg(2000);
 
-void BM_Syrk(benchmark::State& state) {
+using LowerGram = void (*)(const double*, int, int, int, double*, int);
+
+void Syrk(benchmark::State& state, LowerGram lower_gram) {
   const SingleThreadedBlas single_threaded;
   const int rows = static_cast<int>(state.range(0));
   const int cols = static_cast<int>(state.range(1));
   const std::vector<double> a = RandomValues(static_cast<size_t>(rows) * cols);
   std::vector<double> c(static_cast<size_t>(cols) * cols, 0.0);
   for (auto _ : state) {
-    AddLowerGram(a.data(), rows, cols, cols, c.data(), cols);
+    lower_gram(a.data(), rows, cols, cols, c.data(), cols);
     benchmark::ClobberMemory();
   }
   // The lower triangle with the diagonal: rows · cols(cols+1)/2 FMAs.
@@ -67,16 +72,26 @@ void BM_Syrk(benchmark::State& state) {
       static_cast<double>(rows) * cols * (cols + 1) * state.iterations(),
       benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Syrk)
-    ->Args({128, 200})
-    ->Args({256, 200})
-    ->Args({512, 200})
-    ->Args({1024, 200})
-    ->Args({2048, 200})
-    ->Args({4096, 200})
-    ->Args({8192, 200})
-    ->Args({512, 1000})
-    ->Args({512, 50});
+
+void BM_SyrkBlas(benchmark::State& state) { Syrk(state, AddLowerGramBlas); }
+
+void BM_SyrkKernel(benchmark::State& state) {
+  if (!LowerGramKernelAvailable()) {
+    state.SkipWithError("no AVX-512 on this CPU");
+    return;
+  }
+  Syrk(state, AddLowerGramAvx512);
+}
+
+// Rows per call as the accumulators use them (512), and weights around the
+// kernel's limit (kMaxKernelWeights).
+void SyrkShapes(benchmark::internal::Benchmark* b) {
+  for (int rows : {128, 512, 1024, 2048, 8192}) b->Args({rows, 200});
+  for (int cols : {50, 100, 320, 400, 600, 1000, 1500, 2000})
+    b->Args({512, cols});
+}
+BENCHMARK(BM_SyrkBlas)->Apply(SyrkShapes);
+BENCHMARK(BM_SyrkKernel)->Apply(SyrkShapes);
 
 void BM_Copy(benchmark::State& state) {
   const size_t count = size_t{32} << 20;  // 256 MiB of doubles

@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <mutex>
 
+#include "solvers/lower_gram_kernel.h"
+
 // OpenBLAS' CBLAS interface and thread control, declared here rather than
 // through cblas.h, whose location differs between BLAS packages.
 extern "C" {
@@ -40,6 +42,16 @@ int saved_blas_threads = 1;
 
 void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
                   int ldc) {
+  static const bool kernel = LowerGramKernelAvailable();
+  if (kernel && cols <= kMaxKernelWeights) {
+    AddLowerGramAvx512(a, rows, cols, lda, c, ldc);
+  } else {
+    AddLowerGramBlas(a, rows, cols, lda, c, ldc);
+  }
+}
+
+void AddLowerGramBlas(const double* a, int rows, int cols, int lda, double* c,
+                      int ldc) {
   if (rows <= 0 || cols <= 0) return;
   // Row-major A (rows × cols) is the column-major cols × rows matrix Aᵀ:
   // C += Aᵀ(Aᵀ)ᵀ is the no-transpose rank-k update of order cols.

@@ -26,8 +26,14 @@ namespace nullspace {
 
 // C += AᵀA (lower triangle). `a`: rows × cols, row-major, row r at a + r·lda
 // (lda >= cols). `c`: column-major, column l at c + l·ldc (ldc >= cols).
+// Up to kMaxKernelWeights columns on CPUs with AVX-512 by the kernel of
+// solvers/lower_gram_kernel.h (faster there), otherwise by dsyrk.
 void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
                   int ldc);
+
+// The same by OpenBLAS' dsyrk, whatever the CPU.
+void AddLowerGramBlas(const double* a, int rows, int cols, int lda, double* c,
+                      int ldc);
 
 // b += Aᵀy for the same `a`; y has `rows` entries, b has `cols`.
 void AddTransposeTimes(const double* a, int rows, int cols, int lda,

@@ -14,6 +14,7 @@
 #include "problems/truncated_rbf_rows.h"
 #include "solvers/blas.h"
 #include "solvers/linear_least_squares.h"
+#include "solvers/lower_gram_kernel.h"
 #include "solvers/potential_solver.h"
 #include "solvers/solver_path.h"
 #include "solvers/sparse_normal_equations.h"
@@ -102,38 +103,93 @@ TEST(BlasTest, ThreadPoolRestartsAfterSpinningIsLimited) {
             1e-12 * l.cwiseAbs().maxCoeff());
 }
 
-TEST(BlasTest, GramAndTransposeTimesMatchNaiveSums) {
+// Checks C += AᵀA by `lower_gram` against naive sums: the lower triangle of
+// the cols × cols block (column stride ldc > cols) is summed, the upper one
+// and the rows between the block and the next column are left untouched.
+void ExpectLowerGramMatchesNaiveSums(void (*lower_gram)(const double*, int, int,
+                                                        int, double*, int),
+                                     const std::vector<int>& cols_list,
+                                     const std::vector<int>& rows_list) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> normal;
-  const SingleThreadedBlas single_threaded;
-  for (int cols : {1, 3, 7, 8, 9, 15, 16, 17, 31, 40, 67}) {
-    for (int rows : {0, 1, 5, 33, 600}) {
+  for (int cols : cols_list) {
+    for (int rows : rows_list) {
       const int lda = cols + 3;
+      const int ldc = cols + 2;
       std::vector<double> a(static_cast<size_t>(rows) * lda);
       for (double& v : a) v = normal(rng);
-      std::vector<double> y(rows);
-      for (double& v : y) v = normal(rng);
-      MatrixXd c = MatrixXd::Constant(cols, cols, 0.5);
-      VectorXd b = VectorXd::Constant(cols, 0.25);
-      AddLowerGram(a.data(), rows, cols, lda, c.data(), cols);
-      AddTransposeTimes(a.data(), rows, cols, lda, y.data(), b.data());
+      MatrixXd c = MatrixXd::Constant(ldc, cols, 0.5);
+      lower_gram(a.data(), rows, cols, lda, c.data(), ldc);
       for (int l = 0; l < cols; ++l) {
-        double by = 0.25;
-        for (int r = 0; r < rows; ++r) by += a[r * lda + l] * y[r];
-        ASSERT_NEAR(b(l), by, 1e-12 * (rows + std::abs(by))) << rows;
-        for (int k = 0; k < cols; ++k) {
+        for (int k = 0; k < ldc; ++k) {
           double sum = 0.5;
-          if (k >= l) {
+          if (k >= l && k < cols) {
             for (int r = 0; r < rows; ++r)
               sum += a[r * lda + k] * a[r * lda + l];
           }
-          // The lower triangle is summed, the upper one left untouched.
           ASSERT_NEAR(c(k, l), sum, 1e-12 * (rows + std::abs(sum)))
               << rows << "x" << cols << " at " << k << "," << l;
         }
       }
     }
   }
+}
+
+TEST(BlasTest, GramAndTransposeTimesMatchNaiveSums) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  const SingleThreadedBlas single_threaded;
+  const std::vector<int> cols_list = {1, 3, 7, 8, 9, 15, 16, 17, 31, 40, 67};
+  const std::vector<int> rows_list = {0, 1, 5, 33, 600};
+  ExpectLowerGramMatchesNaiveSums(AddLowerGram, cols_list, rows_list);
+  ExpectLowerGramMatchesNaiveSums(AddLowerGramBlas, cols_list, rows_list);
+  for (int cols : cols_list) {
+    for (int rows : rows_list) {
+      const int lda = cols + 3;
+      std::vector<double> a(static_cast<size_t>(rows) * lda);
+      for (double& v : a) v = normal(rng);
+      std::vector<double> y(rows);
+      for (double& v : y) v = normal(rng);
+      VectorXd b = VectorXd::Constant(cols, 0.25);
+      AddTransposeTimes(a.data(), rows, cols, lda, y.data(), b.data());
+      for (int l = 0; l < cols; ++l) {
+        double by = 0.25;
+        for (int r = 0; r < rows; ++r) by += a[r * lda + l] * y[r];
+        ASSERT_NEAR(b(l), by, 1e-12 * (rows + std::abs(by))) << rows;
+      }
+    }
+  }
+}
+
+// The AVX-512 kernel: every tile shape (3, 2 and 1 row panels), partial
+// last panels (cols not a multiple of 8) and several packing passes (more
+// rows than fit in one: 1 MiB of packed rows is 655 rows of 200 weights).
+TEST(LowerGramKernelTest, MatchesNaiveSums) {
+  if (!LowerGramKernelAvailable()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  ExpectLowerGramMatchesNaiveSums(
+      AddLowerGramAvx512, {1, 2, 7, 8, 9, 16, 17, 23, 24, 25, 33, 47, 49, 200},
+      {0, 1, 2, 9, 100});
+  ExpectLowerGramMatchesNaiveSums(AddLowerGramAvx512, {200}, {1400});
+  ExpectLowerGramMatchesNaiveSums(AddLowerGramAvx512, {1000}, {300});
+}
+
+// Each entry is summed over the rows in order, so the same rows give the
+// same bits whatever the block they come in.
+TEST(LowerGramKernelTest, SumsRowsInOrder) {
+  if (!LowerGramKernelAvailable()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  const int rows = 900, cols = 37;
+  std::vector<double> a(static_cast<size_t>(rows) * cols);
+  for (double& v : a) v = normal(rng);
+  MatrixXd whole = MatrixXd::Zero(cols, cols);
+  AddLowerGramAvx512(a.data(), rows, cols, cols, whole.data(), cols);
+  MatrixXd rowwise = MatrixXd::Zero(cols, cols);
+  for (int r = 0; r < rows; ++r) {
+    AddLowerGramAvx512(a.data() + r * cols, 1, cols, cols, rowwise.data(),
+                       cols);
+  }
+  EXPECT_EQ((whole - rowwise).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(TruncatedRbfRowsTest, DenseFormMatchesPotentialRowsNearTheCentres) {
