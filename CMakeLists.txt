@@ -35,6 +35,8 @@ find_package(glog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(nanoflann REQUIRED)
+# fast_float (libfast-float-dev, header-only): the CSV reader's number parsing.
+find_package(FastFloat REQUIRED)
 find_package(Threads REQUIRED)
 # OpenBLAS (libopenblas-dev) for the normal-equations accumulation
 # (solvers/blas.h); the library calls openblas_set_num_threads, so it must be
@@ -61,7 +63,8 @@ target_include_directories(nullspace PUBLIC
   $<INSTALL_INTERFACE:include/nullspace>)
 target_link_libraries(nullspace
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp glog::glog nanoflann::nanoflann Threads::Threads
+  PRIVATE yaml-cpp glog::glog nanoflann::nanoflann FastFloat::fast_float
+          Threads::Threads
           BLAS::BLAS)
 target_compile_options(nullspace PRIVATE -Wall -Wextra)
 # The row builder's exp loop calls libmvec's vector exp (see the file).
