@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -34,58 +35,127 @@ double SquaredDistance(const double* a, const double* b, int dim) {
 #define NULLSPACE_KMEANS_CLONES
 #endif
 
-// The nearest of n >= 1 distances: the first index of the smallest, the
-// smallest and the second smallest (the smallest of the others; ∞ when
-// n = 1), in one pass of eight lanes so that it vectorises. Each lane keeps
-// its two smallest and the first index of its smallest.
+// The nearest centre to a point: the first index of the smallest squared
+// distance, the smallest and the second smallest (the smallest of the
+// others; ∞ with one centre).
 struct Nearest {
   int index;
   double first, second;
 };
 
-NULLSPACE_KMEANS_CLONES Nearest FindNearest(const double* v, int n) {
+// Eight doubles (GCC's vector extension): one AVX-512 register, two AVX2
+// ones or four SSE2 ones, whatever the clone.
+typedef double Lanes __attribute__((vector_size(64)));
+
+// Centres per block of NearestCentre: four vectors of distances stay in
+// registers while they are summed over the dimensions.
+constexpr int kBlockCentres = 32;
+
+// The centres' coordinates dimension-major with a row stride that is a
+// multiple of 8, the padding centres at +∞ (their distances are +∞, so they
+// are never the nearest nor the second nearest).
+int CentreStride(int k) { return (k + 7) / 8 * 8; }
+
+// Folds eight distances of centres j … j+7 into one lane group's smallest,
+// its first index (as doubles: one width) and second smallest.
+// (Inlined into every clone of NearestCentre, not cloned itself: a clone
+// would be called through the CPU dispatch.)
+inline __attribute__((always_inline)) void FoldLanes(const Lanes& distance,
+                                                     double j, Lanes* first,
+                                                     Lanes* second,
+                                                     Lanes* index) {
+  const Lanes offsets = {0, 1, 2, 3, 4, 5, 6, 7};
+  const auto smaller = distance < *first;
+  *second = smaller ? *first : (distance < *second ? distance : *second);
+  *index = smaller ? offsets + j : *index;
+  *first = smaller ? distance : *first;
+}
+
+// Lane by lane minimum into `a`, and the smallest lane (inlined like
+// FoldLanes).
+inline __attribute__((always_inline)) void KeepSmaller(Lanes* a,
+                                                       const Lanes& b) {
+  *a = b < *a ? b : *a;
+}
+inline __attribute__((always_inline)) double LowestLane(const Lanes& a) {
+  double m = a[0];
+  for (int l = 1; l < 8; ++l) m = a[l] < m ? a[l] : m;
+  return m;
+}
+
+// The nearest of k >= 1 centres (by_dim: dim × stride, see CentreStride) to
+// point x. The distances are summed over d in order, exactly as
+// SquaredDistance, in registers, 32 centres at a time; each lane keeps its
+// two smallest and the first index of its smallest, and the lanes are
+// merged at the end (the minimum and the first index among equal minima do
+// not depend on the lane count).
+NULLSPACE_KMEANS_CLONES Nearest NearestCentre(const double* by_dim, int k,
+                                              int dim, const double* x) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  double first[8], second[8], index[8];  // indices as doubles: one width
-  for (int l = 0; l < 8; ++l) {
-    first[l] = second[l] = kInf;
-    index[l] = 0.0;
+  constexpr int kGroups = kBlockCentres / 8;
+  const int stride = CentreStride(k);
+  Lanes first[kGroups], second[kGroups], index[kGroups];
+  for (int g = 0; g < kGroups; ++g) {
+    for (int l = 0; l < 8; ++l) {
+      first[g][l] = second[g][l] = kInf;
+      index[g][l] = 0.0;
+    }
   }
   int j = 0;
-  for (; j + 8 <= n; j += 8) {
-    for (int l = 0; l < 8; ++l) {
-      const double x = v[j + l];
-      const bool smaller = x < first[l];
-      second[l] = smaller ? first[l] : (x < second[l] ? x : second[l]);
-      index[l] = smaller ? static_cast<double>(j + l) : index[l];
-      first[l] = smaller ? x : first[l];
+  for (; j + kBlockCentres <= stride; j += kBlockCentres) {
+    Lanes sum[kGroups];
+    for (int g = 0; g < kGroups; ++g) {
+      Lanes c;
+      std::memcpy(&c, by_dim + j + 8 * g, sizeof(c));
+      const Lanes diff = c - x[0];
+      sum[g] = diff * diff;  // = 0 + diff², as SquaredDistance starts
     }
+    for (int d = 1; d < dim; ++d) {
+      const double* row = by_dim + static_cast<size_t>(d) * stride + j;
+      for (int g = 0; g < kGroups; ++g) {
+        Lanes c;
+        std::memcpy(&c, row + 8 * g, sizeof(c));
+        const Lanes diff = c - x[d];
+        sum[g] += diff * diff;
+      }
+    }
+    for (int g = 0; g < kGroups; ++g) {
+      FoldLanes(sum[g], j + 8 * g, &first[g], &second[g], &index[g]);
+    }
+  }
+  for (; j < stride; j += 8) {  // the last 8-centre groups
+    Lanes c;
+    std::memcpy(&c, by_dim + j, sizeof(c));
+    Lanes diff = c - x[0];
+    Lanes sum = diff * diff;
+    for (int d = 1; d < dim; ++d) {
+      std::memcpy(&c, by_dim + static_cast<size_t>(d) * stride + j, sizeof(c));
+      diff = c - x[d];
+      sum += diff * diff;
+    }
+    FoldLanes(sum, j, &first[0], &second[0], &index[0]);
   }
   // Across the lanes: the smallest, first by index among equal ones; the
   // second is the smallest of all the rest.
-  Nearest out{-1, kInf, kInf};
-  int lane = -1;
-  for (int l = 0; l < 8; ++l) {
-    if (first[l] == kInf) continue;
-    if (lane < 0 || first[l] < out.first ||
-        (first[l] == out.first && index[l] < index[lane])) {
-      lane = l;
-      out.first = first[l];
-    }
+  Lanes smallest = first[0];
+  for (int g = 1; g < kGroups; ++g) KeepSmaller(&smallest, first[g]);
+  // When every distance is +∞ (overflow) or NaN, no lane took one: every
+  // lane is still at +∞ with index 0, and centre 0 is the nearest.
+  Nearest out{0, LowestLane(smallest), kInf};
+  const Lanes none = kInf - Lanes{};
+  Lanes at = none;
+  for (int g = 0; g < kGroups; ++g) {
+    KeepSmaller(&at, first[g] == out.first ? index[g] : none);
   }
-  if (lane >= 0) out.index = static_cast<int>(index[lane]);
-  for (int l = 0; l < 8; ++l) {
-    out.second = std::min(out.second, second[l]);
-    if (l != lane) out.second = std::min(out.second, first[l]);
+  const double chosen = LowestLane(at);
+  out.index = static_cast<int>(chosen);
+  Lanes rest = none;
+  for (int g = 0; g < kGroups; ++g) {
+    const auto is_chosen = (first[g] == out.first) & (index[g] == chosen);
+    KeepSmaller(&rest, second[g]);
+    KeepSmaller(&rest, is_chosen ? none : first[g]);
   }
-  for (; j < n; ++j) {  // the rest, after every lane's indices
-    if (out.index < 0 || v[j] < out.first) {
-      out.second = std::min(out.second, out.first);
-      out.first = v[j];
-      out.index = j;
-    } else {
-      out.second = std::min(out.second, v[j]);
-    }
-  }
+  out.second = LowestLane(rest);
   return out;
 }
 
@@ -109,26 +179,23 @@ NULLSPACE_KMEANS_CLONES void SquaredDistances(const double* by_dim, int64_t n,
 }
 
 // Assigns points [begin, end) to their nearest centre (the first of equal
-// ones), the centres given dimension-major (D × k) so that the loop over
-// them vectorises; the distances are summed over d in order, exactly as
-// SquaredDistance. When `bounds` is set, also writes for each point i
-// bounds[2i] = the distance to its centre and bounds[2i+1] = the distance
-// to the nearest other one (∞ with one centre). Points with skip[i] set are
-// left alone (null: none). Returns whether an assignment changed.
+// ones), the centres given dimension-major (D × CentreStride(k), padded with
+// +∞) so that the loop over them vectorises; the distances are summed over d
+// in order, exactly as SquaredDistance. When `bounds` is set, also writes for
+// each point i bounds[2i] = the distance to its centre and bounds[2i+1] = the
+// distance to the nearest other one (∞ with one centre). Points with skip[i]
+// set are left alone (null: none). Returns whether an assignment changed.
 NULLSPACE_KMEANS_CLONES bool AssignRange(const RowMatrix& points,
                                          const std::vector<double>& by_dim,
                                          int k, int64_t begin, int64_t end,
                                          const char* skip, int* assignment,
                                          double* bounds) {
   const int dim = static_cast<int>(points.cols());
-  std::vector<double> distance(k);
   bool changed = false;
   for (int64_t i = begin; i < end; ++i) {
     if (skip != nullptr && skip[i]) continue;
-    SquaredDistances(by_dim.data(), k, dim, points.row(i).data(),
-                     distance.data());
-    // The first of the nearest (the minimum is exact in any order).
-    const Nearest nearest = FindNearest(distance.data(), k);
+    const Nearest nearest =
+        NearestCentre(by_dim.data(), k, dim, points.row(i).data());
     if (assignment[i] != nearest.index) {
       assignment[i] = nearest.index;
       changed = true;
@@ -257,7 +324,9 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
       1, std::min<int64_t>(
              options.threads > 0 ? options.threads : std::max(1u, hardware),
              n / 1000)));
-  std::vector<double> by_dim(static_cast<size_t>(k) * dim);
+  const int stride = CentreStride(k);
+  std::vector<double> by_dim(static_cast<size_t>(stride) * dim,
+                             std::numeric_limits<double>::infinity());
   // Distance bounds per point (Hamerly), and how far each centre moved.
   std::vector<double> bounds;
   std::vector<char> skip;
@@ -272,7 +341,7 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   }
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     for (int j = 0; j < k; ++j)
-      for (int d = 0; d < dim; ++d) by_dim[d * k + j] = centres(j, d);
+      for (int d = 0; d < dim; ++d) by_dim[d * stride + j] = centres(j, d);
     if (options.bounds && iteration > 0) {
       PruneWithBounds(centres, moved, n, margin, assignment.data(),
                       bounds.data(), skip.data());

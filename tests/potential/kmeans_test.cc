@@ -72,19 +72,21 @@ TEST(KMeansTest, BoundsSkipWorkButNotTheResult) {
 TEST(KMeansTest, LloydStepSendsTiesToTheFirstNearest) {
   // Integer grid points and seeds at grid points: many points are exactly
   // as far from two centres, and go to the first (lowest index); k = 29 is
-  // not a multiple of the assignment's eight lanes.
+  // one block of 32 lanes with 3 padding lanes, k = 45 one block and two
+  // groups of eight.
   RowMatrix points(400, 2);
   for (int i = 0; i < 400; ++i) {
     points(i, 0) = i % 20;
     points(i, 1) = (i / 20) % 7;  // rows repeated: duplicate points too
   }
-  for (bool bounds : {true, false}) {
+  for (const auto& [k, bounds] : std::vector<std::pair<int, bool>>{
+           {29, true}, {29, false}, {45, true}, {45, false}}) {
     KMeansOptions options;
     options.bounds = bounds;
     options.iterations = 0;
-    const RowMatrix seeds = KMeansCentres(points, 29, options);
+    const RowMatrix seeds = KMeansCentres(points, k, options);
     options.iterations = 1;
-    const RowMatrix step = KMeansCentres(points, 29, options);
+    const RowMatrix step = KMeansCentres(points, k, options);
     // One Lloyd step from the seeds, summed in the same order.
     RowMatrix sums = RowMatrix::Zero(seeds.rows(), 2);
     std::vector<int> sizes(seeds.rows(), 0);
@@ -107,6 +109,17 @@ TEST(KMeansTest, LloydStepSendsTiesToTheFirstNearest) {
       EXPECT_EQ(expected, RowMatrix(step.row(j)))
           << "centre " << j << (bounds ? " (bounds)" : "");
     }
+  }
+}
+
+TEST(KMeansTest, OverflowingDistancesStillAssignEveryPoint) {
+  // Coordinates of 1e300: every squared distance is +∞; each point still
+  // goes to a centre (the first), and the centres stay finite.
+  const RowMatrix points = RowMatrix::Random(60, 3) * 1e300;
+  for (int k : {3, 9, 40}) {
+    const RowMatrix centres = KMeansCentres(points, k);
+    EXPECT_GE(centres.rows(), 1);
+    EXPECT_TRUE(centres.allFinite()) << k;
   }
 }
 
