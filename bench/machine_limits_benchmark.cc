@@ -7,6 +7,9 @@
 //                   the accumulators call it
 //   BM_SyrkKernel   the same by the AVX-512 kernel
 //                   (solvers/lower_gram_kernel.h), skipped without AVX-512
+//   BM_BlockBlas    a block's share of the normal equations, AᵀA and Aᵀy,
+//                   by dsyrk and dgemv
+//   BM_BlockKernel  the same by the kernel (Aᵀy summed while packing)
 //   BM_Copy         a stream-like copy of 256 MiB (read + write): the
 //                   memory-bandwidth limit of one thread
 //
@@ -92,6 +95,41 @@ void SyrkShapes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_SyrkBlas)->Apply(SyrkShapes);
 BENCHMARK(BM_SyrkKernel)->Apply(SyrkShapes);
+
+void Block(benchmark::State& state, bool kernel) {
+  const SingleThreadedBlas single_threaded;
+  const int rows = static_cast<int>(state.range(0));
+  const int cols = static_cast<int>(state.range(1));
+  const std::vector<double> a = RandomValues(static_cast<size_t>(rows) * cols);
+  const std::vector<double> y = RandomValues(static_cast<size_t>(rows));
+  std::vector<double> c(static_cast<size_t>(cols) * cols, 0.0);
+  std::vector<double> b(cols, 0.0);
+  for (auto _ : state) {
+    if (kernel) {
+      AddNormalEquationsAvx512(a.data(), rows, cols, cols, y.data(), c.data(),
+                               cols, b.data());
+    } else {
+      AddLowerGramBlas(a.data(), rows, cols, cols, c.data(), cols);
+      AddTransposeTimes(a.data(), rows, cols, cols, y.data(), b.data());
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["flops"] = benchmark::Counter(
+      static_cast<double>(rows) * cols * (cols + 3) * state.iterations(),
+      benchmark::Counter::kIsRate);
+}
+
+void BM_BlockBlas(benchmark::State& state) { Block(state, false); }
+
+void BM_BlockKernel(benchmark::State& state) {
+  if (!LowerGramKernelAvailable()) {
+    state.SkipWithError("no AVX-512 on this CPU");
+    return;
+  }
+  Block(state, true);
+}
+BENCHMARK(BM_BlockBlas)->Args({512, 200})->Args({512, 50});
+BENCHMARK(BM_BlockKernel)->Args({512, 200})->Args({512, 50});
 
 void BM_Copy(benchmark::State& state) {
   const size_t count = size_t{32} << 20;  // 256 MiB of doubles

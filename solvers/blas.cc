@@ -40,13 +40,31 @@ int saved_blas_threads = 1;
 
 }  // namespace
 
+namespace {
+
+bool UseKernel(int cols) {
+  static const bool available = LowerGramKernelAvailable();
+  return available && cols <= kMaxKernelWeights;
+}
+
+}  // namespace
+
 void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
                   int ldc) {
-  static const bool kernel = LowerGramKernelAvailable();
-  if (kernel && cols <= kMaxKernelWeights) {
+  if (UseKernel(cols)) {
     AddLowerGramAvx512(a, rows, cols, lda, c, ldc);
   } else {
     AddLowerGramBlas(a, rows, cols, lda, c, ldc);
+  }
+}
+
+void AddNormalEquationsBlock(const double* a, int rows, int cols, int lda,
+                             const double* y, double* c, int ldc, double* b) {
+  if (UseKernel(cols)) {
+    AddNormalEquationsAvx512(a, rows, cols, lda, y, c, ldc, b);
+  } else {
+    AddLowerGramBlas(a, rows, cols, lda, c, ldc);
+    AddTransposeTimes(a, rows, cols, lda, y, b);
   }
 }
 

@@ -4,6 +4,9 @@
 //
 //   AddLowerGram(a.data(), rows, cols, cols, c.data(), c.rows());  // dsyrk
 //   AddTransposeTimes(a.data(), rows, cols, cols, y.data(), b.data());
+//   // both: a block of rows' share of the normal equations
+//   AddNormalEquationsBlock(a.data(), rows, cols, cols, y.data(), c.data(),
+//                           c.rows(), b.data());
 //
 // Threading: the accumulators run their own threads, each with its own
 // partial sums, and call BLAS from each of them on blocks of rows. OpenBLAS
@@ -38,6 +41,12 @@ void AddLowerGramBlas(const double* a, int rows, int cols, int lda, double* c,
 // b += Aᵀy for the same `a`; y has `rows` entries, b has `cols`.
 void AddTransposeTimes(const double* a, int rows, int cols, int lda,
                        const double* y, double* b);
+
+// AddLowerGram and AddTransposeTimes of one block: by the AVX-512 kernel in
+// one pass over the rows where AddLowerGram would use it, otherwise by
+// dsyrk and dgemv.
+void AddNormalEquationsBlock(const double* a, int rows, int cols, int lda,
+                             const double* y, double* c, int ldc, double* b);
 
 // Cholesky factorisation A = L Lᵀ of a symmetric positive definite n × n
 // matrix (column-major, lower triangle read and overwritten by L; LAPACK

@@ -50,9 +50,8 @@ class BlockAccumulator {
  private:
   void Flush(NormalEquations* sums) {
     if (filled_ == 0) return;
-    AddLowerGram(block_.data(), filled_, p_, p_, sums->lhs.data(), p_);
-    AddTransposeTimes(block_.data(), filled_, p_, p_, target_.data(),
-                      sums->rhs.data());
+    AddNormalEquationsBlock(block_.data(), filled_, p_, p_, target_.data(),
+                            sums->lhs.data(), p_, sums->rhs.data());
     sums->yy += target_.head(filled_).squaredNorm();
     filled_ = 0;
   }

@@ -59,20 +59,30 @@ inline __mmask8 LowerLanes(int i0, int j, int cols) {
 
 // Copies rows 0 … m−1 of A into panels of 8 columns: panel q holds columns
 // 8q … 8q+7 (zeros past the last column), its row k at out + (q·m + k)·8.
+// With `y`, also adds Aᵀy to b on the way (b += Σ_k y_k·row k, in row
+// order), so that the right-hand side costs no second pass over the rows.
 __attribute__((target("avx512f"))) void PackRows(const double* a, int m,
                                                  int cols, int lda,
-                                                 double* out) {
+                                                 const double* y, double* out,
+                                                 double* b) {
   const int panels = (cols + kLanes - 1) / kLanes;
-  const int last = cols - (panels - 1) * kLanes;
-  const __mmask8 tail = static_cast<__mmask8>((1u << last) - 1);
-  for (int k = 0; k < m; ++k) {
-    const double* row = a + static_cast<int64_t>(k) * lda;
-    for (int q = 0; q + 1 < panels; ++q) {
-      _mm512_store_pd(out + (static_cast<int64_t>(q) * m + k) * kLanes,
-                      _mm512_loadu_pd(row + q * kLanes));
+  for (int q = 0; q < panels; ++q) {
+    const int width = std::min(kLanes, cols - q * kLanes);
+    const __mmask8 lanes = static_cast<__mmask8>((1u << width) - 1);
+    const double* column = a + q * kLanes;
+    double* panel = out + static_cast<int64_t>(q) * m * kLanes;
+    __m512d sum = _mm512_setzero_pd();
+    for (int k = 0; k < m; ++k) {
+      const __m512d row =
+          _mm512_maskz_loadu_pd(lanes, column + static_cast<int64_t>(k) * lda);
+      _mm512_store_pd(panel + static_cast<int64_t>(k) * kLanes, row);
+      if (y != nullptr) sum = _mm512_fmadd_pd(_mm512_set1_pd(y[k]), row, sum);
     }
-    _mm512_store_pd(out + (static_cast<int64_t>(panels - 1) * m + k) * kLanes,
-                    _mm512_maskz_loadu_pd(tail, row + (panels - 1) * kLanes));
+    if (y != nullptr) {
+      double* bq = b + q * kLanes;
+      _mm512_mask_storeu_pd(
+          bq, lanes, _mm512_add_pd(_mm512_maskz_loadu_pd(lanes, bq), sum));
+    }
   }
 }
 
@@ -129,10 +139,9 @@ bool LowerGramKernelAvailable() {
   return __builtin_cpu_supports("avx512f");
 }
 
-__attribute__((target("avx512f"))) void AddLowerGramAvx512(const double* a,
-                                                           int rows, int cols,
-                                                           int lda, double* c,
-                                                           int ldc) {
+__attribute__((target("avx512f"))) void AddNormalEquationsAvx512(
+    const double* a, int rows, int cols, int lda, const double* y, double* c,
+    int ldc, double* b) {
   if (rows <= 0 || cols <= 0) return;
   const int panels = (cols + kLanes - 1) / kLanes;
   const int pass_rows = static_cast<int>(std::max<int64_t>(
@@ -141,7 +150,8 @@ __attribute__((target("avx512f"))) void AddLowerGramAvx512(const double* a,
   double* packed = pack_buffer.Get(int64_t{pass_rows} * panels * kLanes);
   for (int k0 = 0; k0 < rows; k0 += pass_rows) {
     const int m = std::min(pass_rows, rows - k0);
-    PackRows(a + static_cast<int64_t>(k0) * lda, m, cols, lda, packed);
+    PackRows(a + static_cast<int64_t>(k0) * lda, m, cols, lda,
+             y != nullptr ? y + k0 : nullptr, packed, b);
     // Lower triangle: row panels from the diagonal panel down, three at a
     // time.
     for (int jp = 0; jp < panels; ++jp) {
@@ -159,8 +169,9 @@ __attribute__((target("avx512f"))) void AddLowerGramAvx512(const double* a,
 
 bool LowerGramKernelAvailable() { return false; }
 
-void AddLowerGramAvx512(const double*, int, int, int, double*, int) {
-  LOG(FATAL) << "AddLowerGramAvx512 called on a CPU without AVX-512";
+void AddNormalEquationsAvx512(const double*, int, int, int, const double*,
+                              double*, int, double*) {
+  LOG(FATAL) << "AddNormalEquationsAvx512 called on a CPU without AVX-512";
 }
 
 #endif

@@ -27,11 +27,19 @@ inline constexpr int kMaxKernelWeights = 1000;
 // True when the CPU and the operating system run AVX-512F code.
 bool LowerGramKernelAvailable();
 
-// C += AᵀA as AddLowerGram (same layouts and invariant: entries above the
-// diagonal of C are not touched), by the AVX-512 kernel. Requires
-// LowerGramKernelAvailable(); any rows ≥ 0 and cols ≥ 1.
-void AddLowerGramAvx512(const double* a, int rows, int cols, int lda, double* c,
-                        int ldc);
+// C += AᵀA and b += Aᵀy as AddNormalEquationsBlock (solvers/blas.h: same
+// layouts and invariant, entries above the diagonal of C are not touched),
+// by the AVX-512 kernel; b is summed while the rows are packed. y and b may
+// be null (C only). Requires LowerGramKernelAvailable(); any rows ≥ 0 and
+// cols ≥ 1.
+void AddNormalEquationsAvx512(const double* a, int rows, int cols, int lda,
+                              const double* y, double* c, int ldc, double* b);
+
+// C += AᵀA alone, as AddLowerGram.
+inline void AddLowerGramAvx512(const double* a, int rows, int cols, int lda,
+                               double* c, int ldc) {
+  AddNormalEquationsAvx512(a, rows, cols, lda, nullptr, c, ldc, nullptr);
+}
 
 }  // namespace nullspace
 

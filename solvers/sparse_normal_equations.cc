@@ -53,9 +53,9 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
   int pending_rows = 0;
   auto flush_dense = [&]() {
     if (pending_rows == 0) return;
-    AddLowerGram(pending.data(), pending_rows, p, p, lhs.data(), p);
-    AddTransposeTimes(pending.data(), pending_rows, p, p,
-                      pending_targets.data(), out->sums.rhs.data());
+    AddNormalEquationsBlock(pending.data(), pending_rows, p, p,
+                            pending_targets.data(), lhs.data(), p,
+                            out->sums.rhs.data());
     pending_rows = 0;
   };
   for (int64_t first = begin; first < end;) {
@@ -124,9 +124,9 @@ void AccumulateRange(const LocalLinearRows& rows, int64_t begin, int64_t end,
         }
       }
       gram.assign(static_cast<size_t>(m) * m, 0.0);
-      AddLowerGram(a.data(), total_rows, m, m, gram.data(), m);
       VectorXd rhs = VectorXd::Zero(m);
-      AddTransposeTimes(a.data(), total_rows, m, m, targets.data(), rhs.data());
+      AddNormalEquationsBlock(a.data(), total_rows, m, m, targets.data(),
+                              gram.data(), m, rhs.data());
       for (int j = 0; j < m; ++j) {
         const int gj = union_list[j];
         double* column = lhs.data() + static_cast<size_t>(gj) * p;

@@ -103,13 +103,19 @@ TEST(BlasTest, ThreadPoolRestartsAfterSpinningIsLimited) {
             1e-12 * l.cwiseAbs().maxCoeff());
 }
 
-// Checks C += AᵀA by `lower_gram` against naive sums: the lower triangle of
-// the cols × cols block (column stride ldc > cols) is summed, the upper one
-// and the rows between the block and the next column are left untouched.
-void ExpectLowerGramMatchesNaiveSums(void (*lower_gram)(const double*, int, int,
-                                                        int, double*, int),
-                                     const std::vector<int>& cols_list,
-                                     const std::vector<int>& rows_list) {
+using NormalEquationsBlockFunction = void (*)(const double*, int, int, int,
+                                              const double*, double*, int,
+                                              double*);
+
+// Checks C += AᵀA and b += Aᵀy by `add` against naive sums: the lower
+// triangle of the cols × cols block (column stride ldc > cols) is summed,
+// the upper one and the rows between the block and the next column are left
+// untouched. With `lower_only`, `add` is AddLowerGram-like and b is not
+// checked.
+void ExpectNormalEquationsMatchNaiveSums(NormalEquationsBlockFunction add,
+                                         const std::vector<int>& cols_list,
+                                         const std::vector<int>& rows_list,
+                                         bool lower_only = false) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> normal;
   for (int cols : cols_list) {
@@ -118,9 +124,18 @@ void ExpectLowerGramMatchesNaiveSums(void (*lower_gram)(const double*, int, int,
       const int ldc = cols + 2;
       std::vector<double> a(static_cast<size_t>(rows) * lda);
       for (double& v : a) v = normal(rng);
+      std::vector<double> y(rows);
+      for (double& v : y) v = normal(rng);
       MatrixXd c = MatrixXd::Constant(ldc, cols, 0.5);
-      lower_gram(a.data(), rows, cols, lda, c.data(), ldc);
+      VectorXd b = VectorXd::Constant(cols, 0.25);
+      add(a.data(), rows, cols, lda, y.data(), c.data(), ldc, b.data());
       for (int l = 0; l < cols; ++l) {
+        if (!lower_only) {
+          double by = 0.25;
+          for (int r = 0; r < rows; ++r) by += a[r * lda + l] * y[r];
+          ASSERT_NEAR(b(l), by, 1e-12 * (rows + std::abs(by)))
+              << rows << "x" << cols << " at " << l;
+        }
         for (int k = 0; k < ldc; ++k) {
           double sum = 0.5;
           if (k >= l && k < cols) {
@@ -136,41 +151,37 @@ void ExpectLowerGramMatchesNaiveSums(void (*lower_gram)(const double*, int, int,
 }
 
 TEST(BlasTest, GramAndTransposeTimesMatchNaiveSums) {
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> normal;
   const SingleThreadedBlas single_threaded;
   const std::vector<int> cols_list = {1, 3, 7, 8, 9, 15, 16, 17, 31, 40, 67};
   const std::vector<int> rows_list = {0, 1, 5, 33, 600};
-  ExpectLowerGramMatchesNaiveSums(AddLowerGram, cols_list, rows_list);
-  ExpectLowerGramMatchesNaiveSums(AddLowerGramBlas, cols_list, rows_list);
-  for (int cols : cols_list) {
-    for (int rows : rows_list) {
-      const int lda = cols + 3;
-      std::vector<double> a(static_cast<size_t>(rows) * lda);
-      for (double& v : a) v = normal(rng);
-      std::vector<double> y(rows);
-      for (double& v : y) v = normal(rng);
-      VectorXd b = VectorXd::Constant(cols, 0.25);
-      AddTransposeTimes(a.data(), rows, cols, lda, y.data(), b.data());
-      for (int l = 0; l < cols; ++l) {
-        double by = 0.25;
-        for (int r = 0; r < rows; ++r) by += a[r * lda + l] * y[r];
-        ASSERT_NEAR(b(l), by, 1e-12 * (rows + std::abs(by))) << rows;
-      }
-    }
-  }
+  ExpectNormalEquationsMatchNaiveSums(
+      [](const double* a, int rows, int cols, int lda, const double*, double* c,
+         int ldc, double*) { AddLowerGram(a, rows, cols, lda, c, ldc); },
+      cols_list, rows_list, /*lower_only=*/true);
+  // dsyrk and dgemv, whatever the CPU.
+  ExpectNormalEquationsMatchNaiveSums(
+      [](const double* a, int rows, int cols, int lda, const double* y,
+         double* c, int ldc, double* b) {
+        AddLowerGramBlas(a, rows, cols, lda, c, ldc);
+        AddTransposeTimes(a, rows, cols, lda, y, b);
+      },
+      cols_list, rows_list);
+  ExpectNormalEquationsMatchNaiveSums(AddNormalEquationsBlock, cols_list,
+                                      rows_list);
 }
 
-// The AVX-512 kernel: every tile shape (3, 2 and 1 row panels), partial
-// last panels (cols not a multiple of 8) and several packing passes (more
-// rows than fit in one: 1 MiB of packed rows is 655 rows of 200 weights).
 TEST(LowerGramKernelTest, MatchesNaiveSums) {
   if (!LowerGramKernelAvailable()) GTEST_SKIP() << "no AVX-512 on this CPU";
-  ExpectLowerGramMatchesNaiveSums(
-      AddLowerGramAvx512, {1, 2, 7, 8, 9, 16, 17, 23, 24, 25, 33, 47, 49, 200},
-      {0, 1, 2, 9, 100});
-  ExpectLowerGramMatchesNaiveSums(AddLowerGramAvx512, {200}, {1400});
-  ExpectLowerGramMatchesNaiveSums(AddLowerGramAvx512, {1000}, {300});
+  ExpectNormalEquationsMatchNaiveSums(
+      AddNormalEquationsAvx512,
+      {1, 2, 7, 8, 9, 16, 17, 23, 24, 25, 33, 47, 49, 200}, {0, 1, 2, 9, 100});
+  ExpectNormalEquationsMatchNaiveSums(AddNormalEquationsAvx512, {200}, {1400});
+  ExpectNormalEquationsMatchNaiveSums(AddNormalEquationsAvx512, {1000}, {300});
+  // C alone (no y, b).
+  ExpectNormalEquationsMatchNaiveSums(
+      [](const double* a, int rows, int cols, int lda, const double*, double* c,
+         int ldc, double*) { AddLowerGramAvx512(a, rows, cols, lda, c, ldc); },
+      {7, 200}, {0, 33}, /*lower_only=*/true);
 }
 
 // Each entry is summed over the rows in order, so the same rows give the
