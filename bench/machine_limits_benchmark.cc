@@ -58,32 +58,71 @@ void BM_Dgemm(benchmark::State& state) {
 }
 BENCHMARK(BM_Dgemm)->Arg(1000)->Arg(2000);
 
-using LowerGram = void (*)(const double*, int, int, int, double*, int);
+// One block's share of the normal equations, C += AᵀA (lower) and, when
+// `with_rhs`, b += Aᵀy, as the accumulators call it.
+using BlockUpdate = void (*)(const double* a, int rows, int cols,
+                             const double* y, double* c, double* b);
 
-void Syrk(benchmark::State& state, LowerGram lower_gram) {
+void MeasureBlock(benchmark::State& state, BlockUpdate update, bool with_rhs,
+                  bool needs_kernel) {
+  if (needs_kernel && !LowerGramKernelAvailable()) {
+    state.SkipWithError("no AVX-512 on this CPU");
+    return;
+  }
   const SingleThreadedBlas single_threaded;
   const int rows = static_cast<int>(state.range(0));
   const int cols = static_cast<int>(state.range(1));
   const std::vector<double> a = RandomValues(static_cast<size_t>(rows) * cols);
+  const std::vector<double> y = RandomValues(static_cast<size_t>(rows));
   std::vector<double> c(static_cast<size_t>(cols) * cols, 0.0);
+  std::vector<double> b(cols, 0.0);
   for (auto _ : state) {
-    lower_gram(a.data(), rows, cols, cols, c.data(), cols);
+    update(a.data(), rows, cols, y.data(), c.data(), b.data());
     benchmark::ClobberMemory();
   }
-  // The lower triangle with the diagonal: rows · cols(cols+1)/2 FMAs.
-  state.counters["flops"] = benchmark::Counter(
-      static_cast<double>(rows) * cols * (cols + 1) * state.iterations(),
-      benchmark::Counter::kIsRate);
+  // The lower triangle with the diagonal: rows · cols(cols+1)/2 FMAs, and
+  // rows · cols for Aᵀy.
+  state.counters["flops"] =
+      benchmark::Counter(static_cast<double>(rows) * cols *
+                             (cols + (with_rhs ? 3 : 1)) * state.iterations(),
+                         benchmark::Counter::kIsRate);
 }
 
-void BM_SyrkBlas(benchmark::State& state) { Syrk(state, AddLowerGramBlas); }
+void BM_SyrkBlas(benchmark::State& state) {
+  MeasureBlock(
+      state,
+      [](const double* a, int rows, int cols, const double*, double* c,
+         double*) { AddLowerGramBlas(a, rows, cols, cols, c, cols); },
+      false, false);
+}
 
 void BM_SyrkKernel(benchmark::State& state) {
-  if (!LowerGramKernelAvailable()) {
-    state.SkipWithError("no AVX-512 on this CPU");
-    return;
-  }
-  Syrk(state, AddLowerGramAvx512);
+  MeasureBlock(
+      state,
+      [](const double* a, int rows, int cols, const double*, double* c,
+         double*) { AddLowerGramAvx512(a, rows, cols, cols, c, cols); },
+      false, true);
+}
+
+void BM_BlockBlas(benchmark::State& state) {
+  MeasureBlock(
+      state,
+      [](const double* a, int rows, int cols, const double* y, double* c,
+         double* b) {
+        AddLowerGramBlas(a, rows, cols, cols, c, cols);
+        AddTransposeTimes(a, rows, cols, cols, y, b);
+      },
+      true, false);
+}
+
+void BM_BlockKernel(benchmark::State& state) {
+  MeasureBlock(
+      state,
+      [](const double* a, int rows, int cols, const double* y, double* c,
+         double* b) {
+        AddNormalEquationsAvx512(a, rows, cols, cols, y, c, cols, b);
+      },
+      true, true);
 }
 
 // Rows per call as the accumulators use them (512), and weights around the
@@ -95,39 +134,6 @@ void SyrkShapes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_SyrkBlas)->Apply(SyrkShapes);
 BENCHMARK(BM_SyrkKernel)->Apply(SyrkShapes);
-
-void Block(benchmark::State& state, bool kernel) {
-  const SingleThreadedBlas single_threaded;
-  const int rows = static_cast<int>(state.range(0));
-  const int cols = static_cast<int>(state.range(1));
-  const std::vector<double> a = RandomValues(static_cast<size_t>(rows) * cols);
-  const std::vector<double> y = RandomValues(static_cast<size_t>(rows));
-  std::vector<double> c(static_cast<size_t>(cols) * cols, 0.0);
-  std::vector<double> b(cols, 0.0);
-  for (auto _ : state) {
-    if (kernel) {
-      AddNormalEquationsAvx512(a.data(), rows, cols, cols, y.data(), c.data(),
-                               cols, b.data());
-    } else {
-      AddLowerGramBlas(a.data(), rows, cols, cols, c.data(), cols);
-      AddTransposeTimes(a.data(), rows, cols, cols, y.data(), b.data());
-    }
-    benchmark::ClobberMemory();
-  }
-  state.counters["flops"] = benchmark::Counter(
-      static_cast<double>(rows) * cols * (cols + 3) * state.iterations(),
-      benchmark::Counter::kIsRate);
-}
-
-void BM_BlockBlas(benchmark::State& state) { Block(state, false); }
-
-void BM_BlockKernel(benchmark::State& state) {
-  if (!LowerGramKernelAvailable()) {
-    state.SkipWithError("no AVX-512 on this CPU");
-    return;
-  }
-  Block(state, true);
-}
 BENCHMARK(BM_BlockBlas)->Args({512, 200})->Args({512, 50});
 BENCHMARK(BM_BlockKernel)->Args({512, 200})->Args({512, 50});
 
