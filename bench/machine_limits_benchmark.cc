@@ -1,7 +1,11 @@
 // The limits of this machine that the normal-equations accumulation is
 // measured against (docs/performance.md, "Where the time goes"):
 //
-//   BM_Dgemm        OpenBLAS dgemm, n × n × n, one thread: the flop limit
+//   BM_FmaPeak      16 independent chains of AVX-512 fused multiply-adds
+//                   in registers, one thread: the core's peak flop rate
+//                   (skipped without AVX-512)
+//   BM_Dgemm        OpenBLAS dgemm, n × n × n, one thread: what a tuned
+//                   BLAS reaches of it
 //   BM_SyrkBlas     OpenBLAS dsyrk (AddLowerGramBlas, solvers/blas.h, one
 //                   thread) on a block of `rows` rows × `cols` columns, as
 //                   the accumulators call it
@@ -17,6 +21,10 @@
 // as "bytes_per_second". Run with --benchmark_counters_tabular=true; pass
 // --benchmark_filter=Dgemm etc. for one of them.
 #include <benchmark/benchmark.h>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <cstring>
 #include <random>
@@ -40,6 +48,52 @@ std::vector<double> RandomValues(size_t count) {
   for (double& x : v) x = normal(rng);
   return v;
 }
+
+#if defined(__x86_64__)
+// 16 chains of 8-wide FMAs, each dependent on itself only: enough in flight
+// to cover the FMA latency on both FMA ports.
+__attribute__((target("avx512f"), noinline)) double FmaChains(int64_t steps) {
+  __m512d chain[16];
+  for (int i = 0; i < 16; ++i) chain[i] = _mm512_set1_pd(i);
+  const __m512d scale = _mm512_set1_pd(1.0 - 1e-9);
+  const __m512d shift = _mm512_set1_pd(1e-9);
+  for (int64_t s = 0; s < steps; ++s) {
+    // Unrolled by hand: an array of vectors is kept in registers only when
+    // every index is a constant.
+#define NULLSPACE_FMA(i) chain[i] = _mm512_fmadd_pd(chain[i], scale, shift);
+    NULLSPACE_FMA(0)
+    NULLSPACE_FMA(1) NULLSPACE_FMA(2) NULLSPACE_FMA(3) NULLSPACE_FMA(4)
+        NULLSPACE_FMA(5) NULLSPACE_FMA(6) NULLSPACE_FMA(7) NULLSPACE_FMA(8)
+            NULLSPACE_FMA(9) NULLSPACE_FMA(10) NULLSPACE_FMA(11)
+                NULLSPACE_FMA(12) NULLSPACE_FMA(13) NULLSPACE_FMA(14)
+                    NULLSPACE_FMA(15)
+#undef NULLSPACE_FMA
+  }
+  __m512d sum = chain[0];
+  for (int i = 1; i < 16; ++i) sum = _mm512_add_pd(sum, chain[i]);
+  return _mm512_reduce_add_pd(sum);
+}
+#endif
+
+void BM_FmaPeak(benchmark::State& state) {
+#if defined(__x86_64__)
+  if (!LowerGramKernelAvailable()) {
+    state.SkipWithError("no AVX-512 on this CPU");
+    return;
+  }
+  int64_t steps = 1 << 20;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(steps);  // opaque: the call is not hoisted
+    benchmark::DoNotOptimize(FmaChains(steps));
+  }
+  // 16 chains × 8 lanes × 2 flops per step.
+  state.counters["flops"] = benchmark::Counter(
+      256.0 * steps * state.iterations(), benchmark::Counter::kIsRate);
+#else
+  state.SkipWithError("x86-64 only");
+#endif
+}
+BENCHMARK(BM_FmaPeak);
 
 void BM_Dgemm(benchmark::State& state) {
   const SingleThreadedBlas single_threaded;
