@@ -142,7 +142,7 @@ NULLSPACE_KMEANS_CLONES Nearest NearestCentre(const double* by_dim, int k,
   // When every distance is +∞ (overflow) or NaN, no lane took one: every
   // lane is still at +∞ with index 0, and centre 0 is the nearest.
   Nearest out{0, LowestLane(smallest), kInf};
-  const Lanes none = kInf - Lanes{};
+  const Lanes none = kInf - Lanes{};  // +∞ in every lane
   Lanes at = none;
   for (int g = 0; g < kGroups; ++g) {
     KeepSmaller(&at, first[g] == out.first ? index[g] : none);

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <mutex>
+#include <string>
 
 #include "solvers/lower_gram_kernel.h"
 
@@ -38,12 +39,17 @@ std::mutex blas_threads_mutex;
 int single_threaded_holders = 0;
 int saved_blas_threads = 1;
 
-}  // namespace
-
-namespace {
-
+// Whether the rank-k updates of `cols` columns go to the AVX-512 kernel.
+// NULLSPACE_BLAS_ONLY=1 in the environment sends every block to OpenBLAS
+// (to compare the two, and so that CI runs the fallback on an AVX-512
+// machine too).
 bool UseKernel(int cols) {
-  static const bool available = LowerGramKernelAvailable();
+  static const bool available = [] {
+    const char* blas_only = std::getenv("NULLSPACE_BLAS_ONLY");
+    const bool refused = blas_only != nullptr && blas_only[0] != '\0' &&
+                         std::string(blas_only) != "0";
+    return !refused && LowerGramKernelAvailable();
+  }();
   return available && cols <= kMaxKernelWeights;
 }
 

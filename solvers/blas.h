@@ -30,7 +30,8 @@ namespace nullspace {
 // C += AᵀA (lower triangle). `a`: rows × cols, row-major, row r at a + r·lda
 // (lda >= cols). `c`: column-major, column l at c + l·ldc (ldc >= cols).
 // Up to kMaxKernelWeights columns on CPUs with AVX-512 by the kernel of
-// solvers/lower_gram_kernel.h (faster there), otherwise by dsyrk.
+// solvers/lower_gram_kernel.h (faster there), otherwise by dsyrk;
+// NULLSPACE_BLAS_ONLY=1 in the environment makes it dsyrk always.
 void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
                   int ldc);
 
