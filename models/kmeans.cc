@@ -71,6 +71,30 @@ inline __attribute__((always_inline)) void FoldLanes(const Lanes& distance,
   *first = smaller ? distance : *first;
 }
 
+// sum[g] = squared distances from x to centres j + 8g … j + 8g + 7 for
+// g < G (by_dim: dim × stride), summed over d in order, exactly as
+// SquaredDistance (inlined like FoldLanes).
+template <int G>
+inline __attribute__((always_inline)) void SumSquaredDistances(
+    const double* by_dim, int stride, int j, int dim, const double* x,
+    Lanes* sum) {
+  for (int g = 0; g < G; ++g) {
+    Lanes c;
+    std::memcpy(&c, by_dim + j + 8 * g, sizeof(c));
+    const Lanes diff = c - x[0];
+    sum[g] = diff * diff;  // = 0 + diff², as SquaredDistance starts
+  }
+  for (int d = 1; d < dim; ++d) {
+    const double* row = by_dim + static_cast<size_t>(d) * stride + j;
+    for (int g = 0; g < G; ++g) {
+      Lanes c;
+      std::memcpy(&c, row + 8 * g, sizeof(c));
+      const Lanes diff = c - x[d];
+      sum[g] += diff * diff;
+    }
+  }
+}
+
 // Lane by lane minimum into `a`, and the smallest lane (inlined like
 // FoldLanes).
 inline __attribute__((always_inline)) void KeepSmaller(Lanes* a,
@@ -104,35 +128,14 @@ NULLSPACE_KMEANS_CLONES Nearest NearestCentre(const double* by_dim, int k,
   int j = 0;
   for (; j + kBlockCentres <= stride; j += kBlockCentres) {
     Lanes sum[kGroups];
-    for (int g = 0; g < kGroups; ++g) {
-      Lanes c;
-      std::memcpy(&c, by_dim + j + 8 * g, sizeof(c));
-      const Lanes diff = c - x[0];
-      sum[g] = diff * diff;  // = 0 + diff², as SquaredDistance starts
-    }
-    for (int d = 1; d < dim; ++d) {
-      const double* row = by_dim + static_cast<size_t>(d) * stride + j;
-      for (int g = 0; g < kGroups; ++g) {
-        Lanes c;
-        std::memcpy(&c, row + 8 * g, sizeof(c));
-        const Lanes diff = c - x[d];
-        sum[g] += diff * diff;
-      }
-    }
+    SumSquaredDistances<kGroups>(by_dim, stride, j, dim, x, sum);
     for (int g = 0; g < kGroups; ++g) {
       FoldLanes(sum[g], j + 8 * g, &first[g], &second[g], &index[g]);
     }
   }
   for (; j < stride; j += 8) {  // the last 8-centre groups
-    Lanes c;
-    std::memcpy(&c, by_dim + j, sizeof(c));
-    Lanes diff = c - x[0];
-    Lanes sum = diff * diff;
-    for (int d = 1; d < dim; ++d) {
-      std::memcpy(&c, by_dim + static_cast<size_t>(d) * stride + j, sizeof(c));
-      diff = c - x[d];
-      sum += diff * diff;
-    }
+    Lanes sum;
+    SumSquaredDistances<1>(by_dim, stride, j, dim, x, &sum);
     FoldLanes(sum, j, &first[0], &second[0], &index[0]);
   }
   // Across the lanes: the smallest, first by index among equal ones; the

@@ -55,15 +55,6 @@ bool UseKernel(int cols) {
 
 }  // namespace
 
-void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
-                  int ldc) {
-  if (UseKernel(cols)) {
-    AddLowerGramAvx512(a, rows, cols, lda, c, ldc);
-  } else {
-    AddLowerGramBlas(a, rows, cols, lda, c, ldc);
-  }
-}
-
 void AddNormalEquationsBlock(const double* a, int rows, int cols, int lda,
                              const double* y, double* c, int ldc, double* b) {
   if (UseKernel(cols)) {

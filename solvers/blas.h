@@ -1,12 +1,10 @@
-// The two BLAS operations of every normal-equations accumulation, by
-// OpenBLAS (the `libopenblas-dev` Debian package), the Cholesky solve of the
-// ridge systems (its LAPACK), and control of OpenBLAS' own threads.
+// A block of rows' share of every normal-equations accumulation (by our
+// AVX-512 kernel, solvers/lower_gram_kernel.h, or by OpenBLAS — the
+// `libopenblas-dev` Debian package), the Cholesky solve of the ridge systems
+// (OpenBLAS' LAPACK), and control of OpenBLAS' own threads.
 //
-//   AddLowerGram(a.data(), rows, cols, cols, c.data(), c.rows());  // dsyrk
-//   AddTransposeTimes(a.data(), rows, cols, cols, y.data(), b.data());
-//   // both: a block of rows' share of the normal equations
 //   AddNormalEquationsBlock(a.data(), rows, cols, cols, y.data(), c.data(),
-//                           c.rows(), b.data());
+//                           c.rows(), b.data());  // C += AᵀA, b += Aᵀy
 //
 // Threading: the accumulators run their own threads, each with its own
 // partial sums, and call BLAS from each of them on blocks of rows. OpenBLAS
@@ -18,7 +16,7 @@
 // last holder goes away (other BLAS users in the process, e.g. CHOLMOD under
 // Ceres, keep OpenBLAS' default multi-threading).
 //
-// Invariant of AddLowerGram's output: entries (k, l) with k >= l of the
+// Invariant of the AᵀA output: entries (k, l) with k >= l of the
 // column-major cols × cols matrix `c` receive Σ_r A(r,k)·A(r,l); entries
 // above the diagonal are left untouched (mirror the lower triangle when
 // done).
@@ -27,27 +25,23 @@
 
 namespace nullspace {
 
-// C += AᵀA (lower triangle). `a`: rows × cols, row-major, row r at a + r·lda
-// (lda >= cols). `c`: column-major, column l at c + l·ldc (ldc >= cols).
-// Up to kMaxKernelWeights columns on CPUs with AVX-512 by the kernel of
-// solvers/lower_gram_kernel.h (faster there), otherwise by dsyrk;
-// NULLSPACE_BLAS_ONLY=1 in the environment makes it dsyrk always.
-void AddLowerGram(const double* a, int rows, int cols, int lda, double* c,
-                  int ldc);
+// C += AᵀA (lower triangle) and b += Aᵀy. `a`: rows × cols, row-major, row
+// r at a + r·lda (lda >= cols). `c`: column-major, column l at c + l·ldc
+// (ldc >= cols). y has `rows` entries, b has `cols`. Up to
+// kMaxKernelWeights columns on CPUs with AVX-512 by the kernel of
+// solvers/lower_gram_kernel.h in one pass over the rows (faster there),
+// otherwise by AddLowerGramBlas and AddTransposeTimes;
+// NULLSPACE_BLAS_ONLY=1 in the environment makes it OpenBLAS always.
+void AddNormalEquationsBlock(const double* a, int rows, int cols, int lda,
+                             const double* y, double* c, int ldc, double* b);
 
-// The same by OpenBLAS' dsyrk, whatever the CPU.
+// C += AᵀA alone by OpenBLAS' dsyrk, whatever the CPU (same layouts).
 void AddLowerGramBlas(const double* a, int rows, int cols, int lda, double* c,
                       int ldc);
 
-// b += Aᵀy for the same `a`; y has `rows` entries, b has `cols`.
+// b += Aᵀy alone by OpenBLAS' dgemv (same layouts).
 void AddTransposeTimes(const double* a, int rows, int cols, int lda,
                        const double* y, double* b);
-
-// AddLowerGram and AddTransposeTimes of one block: by the AVX-512 kernel in
-// one pass over the rows where AddLowerGram would use it, otherwise by
-// dsyrk and dgemv.
-void AddNormalEquationsBlock(const double* a, int rows, int cols, int lda,
-                             const double* y, double* c, int ldc, double* b);
 
 // Cholesky factorisation A = L Lᵀ of a symmetric positive definite n × n
 // matrix (column-major, lower triangle read and overwritten by L; LAPACK

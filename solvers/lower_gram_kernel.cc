@@ -165,7 +165,7 @@ __attribute__((target("avx512f"))) void AddNormalEquationsAvx512(
   }
 }
 
-#else  // not x86-64: AddLowerGram always calls dsyrk.
+#else  // not x86-64: AddNormalEquationsBlock always calls OpenBLAS.
 
 bool LowerGramKernelAvailable() { return false; }
 

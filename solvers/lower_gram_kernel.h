@@ -13,15 +13,15 @@
 // the result does not depend on how the rows are split into calls). Beyond
 // kMaxKernelWeights weights fewer rows fit in one packing pass and
 // OpenBLAS' blocked dsyrk is as fast or faster (1500 weights: 66 vs 63,
-// 2000: 66 vs 54 GFlop/s); there, and on CPUs without AVX-512, AddLowerGram
-// (solvers/blas.h) calls dsyrk.
+// 2000: 66 vs 54 GFlop/s); there, and on CPUs without AVX-512,
+// AddNormalEquationsBlock (solvers/blas.h) calls dsyrk and dgemv.
 #ifndef NULLSPACE_SOLVERS_LOWER_GRAM_KERNEL_H_
 #define NULLSPACE_SOLVERS_LOWER_GRAM_KERNEL_H_
 
 namespace nullspace {
 
-// The widest C that AddLowerGram gives this kernel (the measured crossover
-// with dsyrk, see above).
+// The widest C that AddNormalEquationsBlock gives this kernel (the measured
+// crossover with dsyrk, see above).
 inline constexpr int kMaxKernelWeights = 1000;
 
 // True when the CPU and the operating system run AVX-512F code.
@@ -35,7 +35,7 @@ bool LowerGramKernelAvailable();
 void AddNormalEquationsAvx512(const double* a, int rows, int cols, int lda,
                               const double* y, double* c, int ldc, double* b);
 
-// C += AᵀA alone, as AddLowerGram.
+// C += AᵀA alone (benchmarks, tests).
 inline void AddLowerGramAvx512(const double* a, int rows, int cols, int lda,
                                double* c, int ldc) {
   AddNormalEquationsAvx512(a, rows, cols, lda, nullptr, c, ldc, nullptr);

@@ -110,7 +110,7 @@ using NormalEquationsBlockFunction = void (*)(const double*, int, int, int,
 // Checks C += AᵀA and b += Aᵀy by `add` against naive sums: the lower
 // triangle of the cols × cols block (column stride ldc > cols) is summed,
 // the upper one and the rows between the block and the next column are left
-// untouched. With `lower_only`, `add` is AddLowerGram-like and b is not
+// untouched. With `lower_only`, `add` sums C alone and b is not
 // checked.
 void ExpectNormalEquationsMatchNaiveSums(NormalEquationsBlockFunction add,
                                          const std::vector<int>& cols_list,
@@ -154,10 +154,6 @@ TEST(BlasTest, GramAndTransposeTimesMatchNaiveSums) {
   const SingleThreadedBlas single_threaded;
   const std::vector<int> cols_list = {1, 3, 7, 8, 9, 15, 16, 17, 31, 40, 67};
   const std::vector<int> rows_list = {0, 1, 5, 33, 600};
-  ExpectNormalEquationsMatchNaiveSums(
-      [](const double* a, int rows, int cols, int lda, const double*, double* c,
-         int ldc, double*) { AddLowerGram(a, rows, cols, lda, c, ldc); },
-      cols_list, rows_list, /*lower_only=*/true);
   // dsyrk and dgemv, whatever the CPU.
   ExpectNormalEquationsMatchNaiveSums(
       [](const double* a, int rows, int cols, int lda, const double* y,
