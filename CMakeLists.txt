@@ -16,6 +16,15 @@ option(NULLSPACE_BUILD_TESTS "Build the tests" ON)
 option(NULLSPACE_BUILD_BENCH "Build the benchmarks" ON)
 option(NULLSPACE_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
 set(NULLSPACE_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+# The Python module (python/) needs pybind11; a sanitized or fuzzing build
+# cannot be loaded into a plain interpreter, so it is off there by default.
+if(NULLSPACE_SANITIZE OR NULLSPACE_BUILD_FUZZERS)
+  set(python_default OFF)
+else()
+  set(python_default ON)
+endif()
+option(NULLSPACE_BUILD_PYTHON "Build the Python module (when pybind11 is found)"
+       ${python_default})
 
 if(NULLSPACE_SANITIZE)
   add_compile_options(-fsanitize=${NULLSPACE_SANITIZE} -fno-omit-frame-pointer
@@ -103,6 +112,23 @@ if(NULLSPACE_BUILD_TESTS)
   include(GoogleTest)
   gtest_discover_tests(nullspace_tests DISCOVERY_TIMEOUT 120
                        PROPERTIES TIMEOUT 900)
+endif()
+
+# The Python module, built against Debian's interpreter (/usr/bin/python3,
+# the one python3-numpy belongs to) unless Python3_EXECUTABLE says otherwise.
+if(NULLSPACE_BUILD_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "nullspace: pybind11 or Python 3 not found, no Python module")
+  endif()
 endif()
 
 if(NULLSPACE_BUILD_BENCH)

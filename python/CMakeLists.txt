@@ -1,0 +1,48 @@
+# The Python module `nullspace` (pybind11): a compiled core,
+# nullspace._nullspace (bindings.cc), and the pure-Python package around it
+# (python/nullspace/: fit's options, logging, scikit-learn estimators).
+# The package is assembled in ${CMAKE_BINARY_DIR}/python, so that
+# PYTHONPATH=build/python makes `import nullspace` work from the build tree.
+
+set(NULLSPACE_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/nullspace)
+
+# NO_EXTRAS: no link-time optimisation (the library it links is not built
+# with it; LTO only slows the link).
+pybind11_add_module(nullspace_python MODULE NO_EXTRAS bindings.cc)
+set_target_properties(nullspace_python PROPERTIES
+  OUTPUT_NAME _nullspace
+  LIBRARY_OUTPUT_DIRECTORY ${NULLSPACE_PYTHON_PACKAGE_DIR})
+target_link_libraries(nullspace_python PRIVATE nullspace)
+target_compile_options(nullspace_python PRIVATE -Wall -Wextra)
+
+# The pure-Python files, copied next to the compiled core on every build.
+file(GLOB NULLSPACE_PYTHON_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/nullspace/*.py)
+set(copied)
+foreach(src ${NULLSPACE_PYTHON_SOURCES})
+  get_filename_component(name ${src} NAME)
+  add_custom_command(OUTPUT ${NULLSPACE_PYTHON_PACKAGE_DIR}/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src}
+            ${NULLSPACE_PYTHON_PACKAGE_DIR}/${name}
+    DEPENDS ${src})
+  list(APPEND copied ${NULLSPACE_PYTHON_PACKAGE_DIR}/${name})
+endforeach()
+add_custom_target(nullspace_python_files ALL DEPENDS ${copied})
+add_dependencies(nullspace_python nullspace_python_files)
+
+# `cmake --install` puts the package into the interpreter's site-packages
+# (override with -DNULLSPACE_PYTHON_INSTALL_DIR=...).
+set(NULLSPACE_PYTHON_INSTALL_DIR ${Python3_SITEARCH} CACHE PATH
+    "Where cmake --install puts the Python package nullspace")
+install(TARGETS nullspace_python
+        LIBRARY DESTINATION ${NULLSPACE_PYTHON_INSTALL_DIR}/nullspace)
+install(FILES ${NULLSPACE_PYTHON_SOURCES}
+        DESTINATION ${NULLSPACE_PYTHON_INSTALL_DIR}/nullspace)
+
+if(NULLSPACE_BUILD_TESTS)
+  add_test(NAME python_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NULLSPACE_APP=$<TARGET_FILE:nullspace_app>;NULLSPACE_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
+endif()

@@ -1,0 +1,598 @@
+// The compiled core of the Python module `nullspace` (nullspace._nullspace);
+// python/nullspace/ is the package around it (fit's options as a problem
+// document, logging, the scikit-learn estimators).
+//
+// Every binding to the C++ library is in this file, so that a change of the
+// library's API is adapted in one place. What crosses the boundary:
+//
+//   - Input arrays are copied once into the library's Dataset (which owns
+//     Eigen matrices), converting dtype and layout in that same pass
+//     (numpy.copyto into the Dataset's memory); points to evaluate are read
+//     in place when they are float64 and C-contiguous.
+//   - Arrays returned (predictions, generated data sets) are numpy arrays
+//     over memory allocated for them, never copied again.
+//   - Solves, evaluations and simulations run with the GIL released. Models
+//     are immutable after fit or load: evaluating one model from several
+//     Python threads at once is safe.
+//   - InputError (bad input, base/error.h) becomes ValueError with the same
+//     message the command line prints after "error: ".
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "base/error.h"
+#include "base/matrix.h"
+#include "datasets/csv.h"
+#include "datasets/dataset.h"
+#include "datasets/metrics.h"
+#include "models/model_file.h"
+#include "problems/problem_file.h"
+#include "solvers/solve.h"
+
+namespace py = pybind11;
+
+namespace nullspace {
+namespace {
+
+// The names errors give to fit's options (the problem document built from
+// them) and to its arrays (the data set).
+constexpr char kOptionsPath[] = "options";
+constexpr char kDataPath[] = "data";
+
+[[noreturn]] void ArgumentError(const std::string& name,
+                                const std::string& what) {
+  throw py::value_error(name + ": " + what);
+}
+
+std::string ShapeText(const std::vector<py::ssize_t>& shape) {
+  std::string text = "(";
+  for (size_t i = 0; i < shape.size(); ++i) {
+    text += (i > 0 ? ", " : "") + std::to_string(shape[i]);
+  }
+  return text + (shape.size() == 1 ? ",)" : ")");
+}
+
+std::vector<py::ssize_t> ShapeOf(const py::array& array) {
+  return std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim());
+}
+
+// `object` as a numpy array (no copy when it is one) of real numbers.
+py::array RealArray(py::handle object, const std::string& name) {
+  py::array array = py::module_::import("numpy").attr("asarray")(object);
+  const char kind = array.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b') {
+    ArgumentError(name, "must be an array of real numbers, not of dtype " +
+                            py::str(array.dtype()).cast<std::string>());
+  }
+  if (kind == 'f' && array.dtype().itemsize() > 8) {
+    ArgumentError(name,
+                  "must be float64 (or convertible to it without loss), "
+                  "not " +
+                      py::str(array.dtype()).cast<std::string>());
+  }
+  return array;
+}
+
+// Checks the shape; -1 in `expected` matches any length. `described` names
+// the dimensions, e.g. "(n, D)".
+void CheckShape(const py::array& array, const std::string& name,
+                const std::vector<py::ssize_t>& expected,
+                const std::string& described) {
+  bool ok = array.ndim() == static_cast<py::ssize_t>(expected.size());
+  for (size_t i = 0; ok && i < expected.size(); ++i) {
+    ok = expected[i] < 0 ||
+         array.shape(static_cast<py::ssize_t>(i)) == expected[i];
+  }
+  if (!ok) {
+    std::string want = described;
+    bool known = false;
+    for (const py::ssize_t e : expected) known = known || e >= 0;
+    if (known) {
+      std::vector<py::ssize_t> shown;
+      for (size_t i = 0; i < expected.size(); ++i) {
+        shown.push_back(expected[i] >= 0 ? expected[i] : -1);
+      }
+      std::string numbers = "(";
+      for (size_t i = 0; i < shown.size(); ++i) {
+        numbers += (i > 0 ? ", " : "") +
+                   (shown[i] >= 0 ? std::to_string(shown[i]) : "…");
+      }
+      want += " = " + numbers + (shown.size() == 1 ? ",)" : ")");
+    }
+    ArgumentError(
+        name, "must have shape " + want + ", not " + ShapeText(ShapeOf(array)));
+  }
+}
+
+// Copies `array` into `out` (as many doubles as it has elements, row-major):
+// numpy converts the dtype and layout in the same pass, so this is the one
+// copy of the input.
+void CopyInto(const py::array& array, double* out) {
+  py::array_t<double> view(ShapeOf(array), out, py::capsule(out, [](void*) {}));
+  py::module_::import("numpy").attr("copyto")(view, array,
+                                              py::arg("casting") = "safe");
+}
+
+// Index "[i, j]" of flat element `k` of an array of `shape`.
+std::string IndexText(int64_t k, const std::vector<py::ssize_t>& shape) {
+  std::vector<int64_t> index(shape.size());
+  for (size_t d = shape.size(); d-- > 0;) {
+    index[d] = k % shape[d];
+    k /= shape[d];
+  }
+  std::string text = "[";
+  for (size_t d = 0; d < index.size(); ++d) {
+    text += (d > 0 ? ", " : "") + std::to_string(index[d]);
+  }
+  return text + "]";
+}
+
+void CheckFinite(const double* values, int64_t count, const std::string& name,
+                 const std::vector<py::ssize_t>& shape) {
+  for (int64_t k = 0; k < count; ++k) {
+    if (!std::isfinite(values[k])) {
+      std::ostringstream value;
+      value << values[k];
+      ArgumentError(name + IndexText(k, shape),
+                    "'" + value.str() + "' is not a finite number");
+    }
+  }
+}
+
+// A real (rows × cols…) array-like argument into a row-major matrix with
+// `rows` rows and the product of the other dimensions as columns.
+RowMatrix MatrixArgument(py::handle object, const std::string& name,
+                         const std::vector<py::ssize_t>& expected,
+                         const std::string& described) {
+  const py::array array = RealArray(object, name);
+  CheckShape(array, name, expected, described);
+  const py::ssize_t rows = array.ndim() > 0 ? array.shape(0) : 1;
+  py::ssize_t cols = 1;
+  for (py::ssize_t d = 1; d < array.ndim(); ++d) cols *= array.shape(d);
+  RowMatrix out(rows, cols);
+  if (rows > 0 && cols > 0) CopyInto(array, out.data());
+  CheckFinite(out.data(), out.size(), name, ShapeOf(array));
+  return out;
+}
+
+VectorXd VectorArgument(py::handle object, const std::string& name,
+                        py::ssize_t size) {
+  const RowMatrix m = MatrixArgument(object, name, {size}, "(n,)");
+  return Eigen::Map<const VectorXd>(m.data(), m.size());
+}
+
+// The data set of fit and evaluate from its arrays (None: absent).
+Dataset DatasetFromArrays(py::handle x, py::handle u, py::handle projection,
+                          py::handle traj, py::handle t, py::handle a,
+                          py::handle phi) {
+  Dataset data;
+  data.path = kDataPath;
+  data.x = MatrixArgument(x, "X", {-1, -1}, "(n, D)");
+  const py::ssize_t n = data.x.rows();
+  const py::ssize_t dim = data.x.cols();
+  if (dim < 1) ArgumentError("X", "must have at least one column (D ≥ 1)");
+  data.dim = static_cast<int>(dim);
+  if (!u.is_none()) data.u = MatrixArgument(u, "U", {n, dim}, "(n, D)");
+  if (!a.is_none()) data.a = MatrixArgument(a, "A", {n, dim}, "(n, D)");
+  if (!projection.is_none()) {
+    data.projection =
+        MatrixArgument(projection, "N", {n, dim, dim}, "(n, D, D)");
+  }
+  if (!t.is_none()) data.t = VectorArgument(t, "t", n);
+  if (!phi.is_none()) data.phi = VectorArgument(phi, "phi", n);
+  if (!traj.is_none()) {
+    const VectorXd ids = VectorArgument(traj, "traj", n);
+    data.traj.resize(static_cast<size_t>(n));
+    for (py::ssize_t i = 0; i < n; ++i) {
+      if (ids(i) != std::floor(ids(i)) || std::fabs(ids(i)) > 9.0e15) {
+        std::ostringstream value;
+        value << ids(i);
+        ArgumentError("traj[" + std::to_string(i) + "]",
+                      "'" + value.str() + "' is not an integer id");
+      }
+      data.traj[static_cast<size_t>(i)] = static_cast<int64_t>(ids(i));
+    }
+  }
+  return data;
+}
+
+// A problem document's text parsed as `nullspace solve` parses a problem
+// file. The document is fit's options, so the messages name "options"
+// without the line and column of the generated text.
+ProblemSpec ParseOptions(const std::string& text) {
+  try {
+    return ParseProblem(text, kOptionsPath);
+  } catch (const InputError& e) {
+    static const std::regex position(std::string("^") + kOptionsPath +
+                                     ":[0-9]+(:[0-9]+)?: ");
+    throw InputError(
+        std::regex_replace(e.what(), position, std::string(kOptionsPath) + ": ",
+                           std::regex_constants::format_first_only));
+  }
+}
+
+py::object JsonToPython(const nlohmann::json& json) {
+  return py::module_::import("json").attr("loads")(json.dump());
+}
+
+// A learnt model with what fit reported; immutable once built.
+struct Model {
+  ModelFile file;
+  std::string report;  // the solve report ("" for a loaded model)
+  bool converged = true;
+  std::vector<std::string> reconstruction_columns;  // euclid
+  RowMatrix reconstruction;
+};
+
+// What a model computes at one point, by name: model.NAME(X) in Python,
+// e.g. predict (a(x)) and potential (φ(x)). Component and constraint
+// models add their outputs (projection, constraint, …) to this table.
+struct ModelOutput {
+  const char* name;
+  bool (*offered)(const ModelFile& model);
+  // The shape of one point's output ({} for a number).
+  std::vector<py::ssize_t> (*shape)(const ModelFile& model);
+  void (*evaluate)(const ModelFile& model, const double* x, double* out);
+};
+
+const ModelOutput kModelOutputs[] = {
+    {"predict", [](const ModelFile&) { return true; },
+     [](const ModelFile& m) { return std::vector<py::ssize_t>{m.dim()}; },
+     [](const ModelFile& m, const double* x, double* out) {
+       m.model->Evaluate(x, out);
+     }},
+    {"potential", [](const ModelFile& m) { return m.model->has_potential(); },
+     [](const ModelFile&) { return std::vector<py::ssize_t>{}; },
+     [](const ModelFile& m, const double* x, double* out) {
+       *out = m.model->Potential(x);
+     }},
+};
+
+std::vector<std::string> OutputsOf(const ModelFile& file) {
+  std::vector<std::string> names;
+  for (const ModelOutput& output : kModelOutputs) {
+    if (output.offered(file)) names.push_back(output.name);
+  }
+  return names;
+}
+
+const ModelOutput* FindOutput(const ModelFile& file, const std::string& name) {
+  for (const ModelOutput& output : kModelOutputs) {
+    if (name == output.name && output.offered(file)) return &output;
+  }
+  return nullptr;
+}
+
+// model.NAME(X): X is (n, D) or one point (D,); read in place when float64
+// and C-contiguous, else converted once.
+py::array EvaluateOutput(const Model& model, const ModelOutput& output,
+                         py::handle points) {
+  const int dim = model.file.dim();
+  py::array raw = RealArray(points, "X");
+  const bool single = raw.ndim() == 1;
+  if (single) {
+    CheckShape(raw, "X", {dim}, "(D,)");
+  } else {
+    CheckShape(raw, "X", {-1, dim}, "(n, D)");
+  }
+  using CArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const CArray x = CArray::ensure(raw);  // no copy when already so
+  if (!x) ArgumentError("X", "cannot be converted to float64");
+  const int64_t n = single ? 1 : x.shape(0);
+  CheckFinite(x.data(), x.size(), "X", ShapeOf(raw));
+  std::vector<py::ssize_t> shape = output.shape(model.file);
+  int64_t width = 1;
+  for (const py::ssize_t s : shape) width *= s;
+  if (!single) shape.insert(shape.begin(), n);
+  py::array_t<double> out(shape);
+  double* values = out.mutable_data();
+  const double* in = x.data();
+  int64_t bad = -1;
+  {
+    py::gil_scoped_release release;
+    for (int64_t i = 0; i < n; ++i) {
+      double* row = values + i * width;
+      output.evaluate(model.file, in + i * dim, row);
+      for (int64_t k = 0; k < width && bad < 0; ++k) {
+        if (!std::isfinite(row[k])) bad = i;
+      }
+    }
+  }
+  if (bad >= 0) {
+    ArgumentError(single ? "X" : "X[" + std::to_string(bad) + "]",
+                  "the model's prediction is not finite here");
+  }
+  return std::move(out);
+}
+
+py::array EvaluateByName(const Model& model, const std::string& name,
+                         py::handle x) {
+  const ModelOutput* output = FindOutput(model.file, name);
+  if (output == nullptr) {
+    std::string offered;
+    for (const std::string& o : OutputsOf(model.file)) {
+      offered += (offered.empty() ? "" : ", ") + o;
+    }
+    throw py::value_error("this " + model.file.method + " model (" +
+                          model.file.model->type() + ") has no " + name +
+                          "; it offers " + offered);
+  }
+  return EvaluateOutput(model, *output, x);
+}
+
+// Arrays over matrices that `owner` keeps alive (no copy).
+template <typename Owner>
+py::array View(const std::shared_ptr<Owner>& owner, const double* data,
+               std::vector<py::ssize_t> shape) {
+  auto* keep = new std::shared_ptr<Owner>(owner);
+  py::capsule base(
+      keep, [](void* p) { delete static_cast<std::shared_ptr<Owner>*>(p); });
+  return py::array_t<double>(shape, data, base);
+}
+
+// A data set as a dict of numpy arrays over its own memory: x, u, N
+// (n, D, D), a, phi, traj, t — those present.
+py::dict DatasetToDict(Dataset data) {
+  auto owner = std::make_shared<Dataset>(std::move(data));
+  const Dataset& d = *owner;
+  const py::ssize_t n = d.size();
+  const py::ssize_t dim = d.dim;
+  py::dict out;
+  if (d.has_traj()) {
+    py::array_t<int64_t> traj(n);
+    std::copy(d.traj.begin(), d.traj.end(), traj.mutable_data());
+    out["traj"] = traj;
+  }
+  if (d.has_t()) out["t"] = View(owner, d.t.data(), {n});
+  out["x"] = View(owner, d.x.data(), {n, dim});
+  if (d.has_u()) out["u"] = View(owner, d.u.data(), {n, dim});
+  if (d.has_projection()) {
+    out["N"] = View(owner, d.projection.data(), {n, dim, dim});
+  }
+  if (d.has_a()) out["a"] = View(owner, d.a.data(), {n, dim});
+  if (d.has_phi()) out["phi"] = View(owner, d.phi.data(), {n});
+  return out;
+}
+
+std::shared_ptr<Model> ModelFromFile(ModelFile file) {
+  auto model = std::make_shared<Model>();
+  const nlohmann::json& training = file.training;
+  if (training.is_object() && training.contains("converged") &&
+      training["converged"].is_boolean()) {
+    model->converged = training["converged"].get<bool>();
+  }
+  model->file = std::move(file);
+  return model;
+}
+
+std::shared_ptr<Model> Fit(const std::string& problem, py::handle x,
+                           py::handle u, py::handle projection, py::handle traj,
+                           py::handle t, bool write_output) {
+  const ProblemSpec spec = ParseOptions(problem);
+  if (u.is_none()) ArgumentError("U", "is required to fit");
+  const Dataset data =
+      DatasetFromArrays(x, u, projection, traj, t, py::none(), py::none());
+  const DatasetRequirements required = RequirementsFor(spec);
+  if (required.projection && !data.has_projection()) {
+    ArgumentError("N", "is required by projection='known'");
+  }
+  if (required.traj && !data.has_traj()) {
+    ArgumentError("traj", std::string("is required by method '") +
+                              ToString(spec.method) +
+                              "' (the trajectory id of every sample)");
+  }
+  SolveResult result;
+  {
+    py::gil_scoped_release release;
+    result = Solve(spec, data);
+    if (!spec.reconstructed.empty() && result.reconstruction.rows() > 0) {
+      WriteCsv(spec.reconstructed, result.reconstruction_columns,
+               result.reconstruction);
+    }
+    if (write_output) WriteModelFile(spec.output, result.model);
+  }
+  auto model = std::make_shared<Model>();
+  model->file = std::move(result.model);
+  model->report = std::move(result.report);
+  model->converged = result.converged;
+  model->reconstruction_columns = std::move(result.reconstruction_columns);
+  model->reconstruction = std::move(result.reconstruction);
+  return model;
+}
+
+// The metrics of docs/metrics.md on arrays.
+double NupeOf(py::handle truth, py::handle estimate) {
+  const RowMatrix a = MatrixArgument(truth, "truth", {-1, -1}, "(n, D)");
+  const RowMatrix b =
+      MatrixArgument(estimate, "estimate", {a.rows(), a.cols()}, "(n, D)");
+  return Nupe(a, b);
+}
+
+double NcpeOf(py::handle truth, py::handle estimate, py::handle projection) {
+  const RowMatrix a = MatrixArgument(truth, "truth", {-1, -1}, "(n, D)");
+  const RowMatrix b =
+      MatrixArgument(estimate, "estimate", {a.rows(), a.cols()}, "(n, D)");
+  const RowMatrix n = MatrixArgument(
+      projection, "N", {a.rows(), a.cols(), a.cols()}, "(n, D, D)");
+  return Ncpe(a, b, n);
+}
+
+double PotentialErrorOf(py::handle truth, py::handle estimate) {
+  const VectorXd a = VectorArgument(truth, "truth", -1);
+  const VectorXd b = VectorArgument(estimate, "estimate", a.size());
+  return PotentialError(a, b);
+}
+
+}  // namespace
+}  // namespace nullspace
+
+PYBIND11_MODULE(_nullspace, m) {
+  using namespace nullspace;
+  m.doc() =
+      "The compiled core of nullspace (see the package nullspace and "
+      "docs/python.md).";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<Model, std::shared_ptr<Model>>(
+      m, "Model", "A learnt model (see nullspace.fit)")
+      .def_property_readonly(
+          "method", [](const Model& model) { return model.file.method; },
+          "The method that learnt it (potential, integrate, policy, euclid)")
+      .def_property_readonly(
+          "projection_mode",
+          [](const Model& model) { return model.file.projection; },
+          "known or unknown: how the projection was treated in training")
+      .def_property_readonly(
+          "dim", [](const Model& model) { return model.file.dim(); },
+          "The state dimension D")
+      .def_property_readonly(
+          "type", [](const Model& model) { return model.file.model->type(); },
+          "The model's type in the model file, e.g. rbf_potential")
+      .def_property_readonly(
+          "hyperparameters",
+          [](const Model& model) {
+            return JsonToPython(model.file.hyperparameters);
+          },
+          "The settings used, auto ones as chosen (a dict)")
+      .def_property_readonly(
+          "training",
+          [](const Model& model) { return JsonToPython(model.file.training); },
+          "What the solve reported, as stored in the model file (a dict)")
+      .def_property_readonly(
+          "report", [](const Model& model) { return model.report; },
+          "The solve report `nullspace solve` prints ('' when loaded)")
+      .def_property_readonly(
+          "converged", [](const Model& model) { return model.converged; },
+          "False when the solver stopped early")
+      .def_property_readonly(
+          "reconstruction",
+          [](const std::shared_ptr<Model>& model) -> py::object {
+            if (model->reconstruction.rows() == 0) return py::none();
+            py::dict out;
+            const RowMatrix& r = model->reconstruction;
+            const py::ssize_t dim = model->file.dim();
+            out["x"] =
+                View(model, r.data(), {r.rows(), r.cols()})[py::make_tuple(
+                    py::slice(0, r.rows(), 1), py::slice(0, dim, 1))];
+            out["a"] =
+                View(model, r.data(), {r.rows(), r.cols()})[py::make_tuple(
+                    py::slice(0, r.rows(), 1), py::slice(dim, 2 * dim, 1))];
+            out["table"] = View(model, r.data(), {r.rows(), r.cols()});
+            out["columns"] = model->reconstruction_columns;
+            return std::move(out);
+          },
+          "euclid: the per-point reconstruction (x, a, table, columns)")
+      .def_property_readonly(
+          "outputs", [](const Model& model) { return OutputsOf(model.file); },
+          "The names of what model.NAME(X) computes for this model")
+      .def("evaluate", &EvaluateByName, py::arg("name"), py::arg("X"),
+           "model.evaluate('predict', X) is model.predict(X), etc.")
+      .def(
+          "predict",
+          [](const Model& model, py::handle x) {
+            return EvaluateByName(model, "predict", x);
+          },
+          py::arg("X"),
+          "The policy a(x) at the rows of X: (n, D) → (n, D); (D,) → (D,)")
+      .def(
+          "potential",
+          [](const Model& model, py::handle x) {
+            return EvaluateByName(model, "potential", x);
+          },
+          py::arg("X"),
+          "The potential φ(x) at the rows of X, (n,) (potential models)")
+      .def(
+          "projection",
+          [](const Model& model, py::handle x) {
+            return EvaluateByName(model, "projection", x);
+          },
+          py::arg("X"),
+          "The projection N(x) at the rows of X, (n, D, D) (constraint "
+          "models)")
+      // model.NAME(X) for every other output in kModelOutputs.
+      .def("__getattr__",
+           [](const std::shared_ptr<Model>& model,
+              const std::string& name) -> py::object {
+             const ModelOutput* output = FindOutput(model->file, name);
+             if (output == nullptr) {
+               throw py::attribute_error("'Model' object has no attribute '" +
+                                         name + "'");
+             }
+             return py::cpp_function(
+                 [model, output](py::handle x) {
+                   return EvaluateOutput(*model, *output, x);
+                 },
+                 py::arg("X"));
+           })
+      .def("__repr__",
+           [](const Model& model) {
+             return "<nullspace.Model " + model.file.method + " " +
+                    model.file.model->type() +
+                    " D=" + std::to_string(model.file.dim()) + ">";
+           })
+      .def(py::pickle(
+          [](const Model& model) {
+            return py::make_tuple(ModelFileToJson(model.file).dump(),
+                                  model.report, model.converged);
+          },
+          [](const py::tuple& state) {
+            auto model = ModelFromFile(
+                ParseModelFile(state[0].cast<std::string>(), "<pickle>"));
+            model->report = state[1].cast<std::string>();
+            model->converged = state[2].cast<bool>();
+            return model;
+          }))
+      .def(
+          "to_json",
+          [](const Model& model) {
+            return ModelFileToJson(model.file).dump(2);
+          },
+          "The model file's text")
+      .def(
+          "save",
+          [](const Model& model, const std::string& path) {
+            WriteModelFile(path, model.file);
+          },
+          py::arg("path"),
+          "Writes the model file `nullspace solve` writes (atomically)");
+
+  m.def(
+      "load",
+      [](const std::string& path) {
+        return ModelFromFile(ReadModelFile(path));
+      },
+      py::arg("path"), "Reads a model file written by solve or Model.save");
+  m.def(
+      "from_json",
+      [](const std::string& text, const std::string& name) {
+        return ModelFromFile(ParseModelFile(text, name));
+      },
+      py::arg("text"), py::arg("name") = "<json>",
+      "A model from a model file's text");
+  m.def("fit", &Fit, py::arg("problem"), py::arg("X"), py::arg("U"),
+        py::arg("N"), py::arg("traj"), py::arg("t"), py::arg("write_output"),
+        "Solves the problem document `problem` on the arrays (use "
+        "nullspace.fit)");
+  m.def("nupe", &NupeOf, py::arg("truth"), py::arg("estimate"),
+        "Normalised unconstrained policy error (docs/metrics.md)");
+  m.def("ncpe", &NcpeOf, py::arg("truth"), py::arg("estimate"), py::arg("N"),
+        "Normalised constrained policy error (docs/metrics.md)");
+  m.def("potential_error", &PotentialErrorOf, py::arg("truth"),
+        py::arg("estimate"),
+        "RMS potential difference after the best constant offset");
+}
