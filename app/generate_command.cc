@@ -5,16 +5,15 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
 #include "base/error.h"
 #include "datasets/dataset.h"
+#include "datasets/generate_flags.h"
 #include "datasets/generate_spec.h"
 #include "datasets/generate_spec_file.h"
-#include "datasets/presets.h"
 
 DECLARE_string(output);
 
@@ -109,129 +108,31 @@ bool IsSet(const char* flag) {
   return !gflags::GetCommandLineFlagInfoOrDie(flag).is_default;
 }
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    const size_t begin = item.find_first_not_of(' ');
-    const size_t end = item.find_last_not_of(' ');
-    if (begin == std::string::npos) {
-      throw InputError("empty entry in the list '" + text + "'");
-    }
-    items.push_back(item.substr(begin, end - begin + 1));
-  }
-  return items;
-}
-
-double ParseNumber(const std::string& text, const char* flag) {
-  try {
-    size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size()) return value;
-  } catch (const std::exception&) {
-  }
-  throw InputError(std::string("--") + flag + ": '" + text +
-                   "' is not a number");
-}
-
-int RunToy() {
-  for (const char* flag :
-       {"spec", "potential", "trajectories", "steps", "dt", "links", "lengths",
-        "dim", "constraints", "constraint", "switch_rate", "rotation_rate",
-        "tracking", "target_speed", "control", "weighting", "gravity"}) {
-    if (IsSet(flag)) {
-      throw InputError(std::string("--") + flag +
-                       " does not apply to the toy preset (its flags are "
-                       "--policy, --samples, --noise, --seed)");
-    }
-  }
-  ToyOptions options;
-  if (IsSet("policy")) options.policy = ParseToyPolicy(FLAGS_policy);
-  if (IsSet("samples")) options.samples = FLAGS_samples;
-  if (IsSet("noise")) options.noise = FLAGS_noise;
-  options.seed = FLAGS_seed;
-  if (FLAGS_output.empty()) throw InputError("generate needs --output FILE");
-  const Dataset data = GenerateToy(options);
-  WriteDataset(FLAGS_output, data);
-  std::printf("wrote %lld samples of the %s toy (D = 2) to %s\n",
-              static_cast<long long>(data.size()),
-              ToyPolicyName(options.policy), FLAGS_output.c_str());
-  return 0;
-}
-
-// Applies the flags that were given on top of `spec`.
-void ApplyFlags(bool seed_preset, GenerateSpec* spec) {
-  if (IsSet("potential") && !seed_preset) {
-    throw InputError("--potential belongs to the seed preset; use --policy");
-  }
-  if (IsSet("samples")) {
-    throw InputError(
-        "--samples belongs to the toy preset; use "
-        "--trajectories and --steps");
-  }
-  if (IsSet("lengths")) {
-    spec->link_lengths.clear();
-    for (const std::string& item : SplitList(FLAGS_lengths)) {
-      spec->link_lengths.push_back(ParseNumber(item, "lengths"));
-    }
-  }
-  if (IsSet("links")) {
-    if (FLAGS_links < 1 || FLAGS_links > 1000) {
-      throw InputError("--links must be between 1 and 1000");
-    }
-    if (IsSet("lengths") &&
-        static_cast<int>(spec->link_lengths.size()) != FLAGS_links) {
-      throw InputError("--links and --lengths disagree");
-    }
-    if (!IsSet("lengths")) spec->link_lengths.assign(FLAGS_links, 1.0);
-  }
-  if (IsSet("dim")) {
-    if (!spec->link_lengths.empty()) {
-      throw InputError(
-          "--dim is for a free point; an arm's dimension is its "
-          "number of links");
-    }
-    spec->dim = FLAGS_dim;
-  }
-  const int dim = SpecDimension(*spec);
-  auto resize_policy = [&](Eigen::VectorXd* v) {
-    if (v->size() != 0 && v->size() != dim) v->resize(0);
-  };
-  resize_policy(&spec->policy.centre);
-  resize_policy(&spec->policy.weights);
-  resize_policy(&spec->policy.offset);
-  if (spec->policy.matrix.rows() != dim) spec->policy.matrix.resize(0, 0);
-  if (spec->rmrc.start_low.size() != dim) {
-    spec->rmrc.start_low.resize(0);
-    spec->rmrc.start_high.resize(0);
-  }
-  if (IsSet("policy")) spec->policy.kind = ParsePolicyKind(FLAGS_policy);
-  RmrcOptions& rmrc = spec->rmrc;
-  if (IsSet("seed")) rmrc.seed = FLAGS_seed;
-  if (IsSet("trajectories")) rmrc.trajectories = FLAGS_trajectories;
-  if (IsSet("steps")) rmrc.steps = FLAGS_steps;
-  if (IsSet("noise")) rmrc.noise = FLAGS_noise;
-  if (IsSet("dt")) rmrc.dt = FLAGS_dt;
-  if (IsSet("constraints")) {
-    rmrc.schedule.constraints = SplitList(FLAGS_constraints);
-  }
-  if (IsSet("constraint")) {
-    rmrc.schedule.kind = ParseScheduleKind(FLAGS_constraint);
-  }
-  if (IsSet("switch_rate")) rmrc.schedule.switch_rate = FLAGS_switch_rate;
-  if (IsSet("rotation_rate")) rmrc.schedule.rotation_rate = FLAGS_rotation_rate;
-  if (IsSet("tracking")) rmrc.tracking = FLAGS_tracking;
-  if (IsSet("target_speed")) rmrc.target_speed = FLAGS_target_speed;
-  if (IsSet("control")) spec->control = ParseControlKind(FLAGS_control);
-  if (IsSet("weighting")) {
-    spec->force.weighting = ParseForceWeighting(FLAGS_weighting);
-  }
-  if (IsSet("gravity")) spec->force.mass_model.gravity = FLAGS_gravity;
-  if ((IsSet("weighting") || IsSet("gravity")) &&
-      spec->control != ControlKind::kForce) {
-    throw InputError("--weighting and --gravity need --control force");
-  }
+// The flags given on the command line (datasets/generate_flags.h decides
+// what they do).
+GenerateFlags GivenFlags() {
+  GenerateFlags flags;
+  if (IsSet("potential")) flags.potential = FLAGS_potential;
+  if (IsSet("policy")) flags.policy = FLAGS_policy;
+  if (IsSet("seed")) flags.seed = FLAGS_seed;
+  if (IsSet("trajectories")) flags.trajectories = FLAGS_trajectories;
+  if (IsSet("steps")) flags.steps = FLAGS_steps;
+  if (IsSet("samples")) flags.samples = FLAGS_samples;
+  if (IsSet("noise")) flags.noise = FLAGS_noise;
+  if (IsSet("dt")) flags.dt = FLAGS_dt;
+  if (IsSet("links")) flags.links = FLAGS_links;
+  if (IsSet("lengths")) flags.lengths = FLAGS_lengths;
+  if (IsSet("dim")) flags.dim = FLAGS_dim;
+  if (IsSet("constraints")) flags.constraints = FLAGS_constraints;
+  if (IsSet("constraint")) flags.constraint = FLAGS_constraint;
+  if (IsSet("switch_rate")) flags.switch_rate = FLAGS_switch_rate;
+  if (IsSet("rotation_rate")) flags.rotation_rate = FLAGS_rotation_rate;
+  if (IsSet("tracking")) flags.tracking = FLAGS_tracking;
+  if (IsSet("target_speed")) flags.target_speed = FLAGS_target_speed;
+  if (IsSet("control")) flags.control = FLAGS_control;
+  if (IsSet("weighting")) flags.weighting = FLAGS_weighting;
+  if (IsSet("gravity")) flags.gravity = FLAGS_gravity;
+  return flags;
 }
 
 }  // namespace
@@ -242,59 +143,34 @@ int RunGenerate(const std::vector<std::string>& positional) {
         "generate takes one preset (see nullspace generate "
         "--help)");
   }
-  GenerateSpec spec;
+  const GenerateFlags flags = GivenFlags();
   std::string output = FLAGS_output;
-  std::string what;
+  Dataset data;
+  std::string summary;
   if (IsSet("spec")) {
     if (!positional.empty()) {
       throw InputError("give either a preset or --spec, not both");
     }
     std::string spec_output;
-    spec = ReadGenerateSpecFile(FLAGS_spec, &spec_output);
+    GenerateSpec spec = ReadGenerateSpecFile(FLAGS_spec, &spec_output);
     if (output.empty()) output = spec_output;
-    what = FLAGS_spec;
+    ApplyGenerateFlags(flags, false, &spec);
+    if (output.empty()) throw InputError("generate needs --output FILE");
+    data = GenerateFromSpec(spec);
+    summary = GenerateSummary(spec, data, FLAGS_spec);
   } else {
     if (positional.empty()) {
       throw InputError(
           "generate needs a preset (seed, toy, arm, point) or "
           "--spec FILE.yaml");
     }
-    const std::string& preset = positional[0];
-    what = preset;
-    if (preset == "toy") return RunToy();
-    if (preset == "seed") {
-      SeedExperimentOptions options;
-      options.potential = ParseSeedPotential(FLAGS_potential);
-      spec = SeedExperimentSpec(options);
-      if (IsSet("policy") || IsSet("links") || IsSet("lengths") ||
-          IsSet("dim")) {
-        throw InputError(
-            "the seed preset fixes the arm and the policy "
-            "(--potential quadratic|sinusoidal); use the arm "
-            "preset for others");
-      }
-      what = std::string("seed (") + SeedPotentialName(options.potential) + ")";
-    } else if (preset == "arm") {
-      // GenerateSpec's defaults: three unit links, quadratic centred at 0.
-    } else if (preset == "point") {
-      spec.link_lengths.clear();
-      spec.dim = 2;
-      spec.rmrc.schedule.constraints = {"random"};
-    } else {
-      throw InputError("unknown preset '" + preset +
-                       "' (expected seed, toy, arm or point)");
-    }
+    if (output.empty()) throw InputError("generate needs --output FILE");
+    data = GenerateFromPreset(positional[0], flags, &summary);
   }
-  ApplyFlags(!positional.empty() && positional[0] == "seed", &spec);
-  if (output.empty()) throw InputError("generate needs --output FILE");
-  const Dataset data = GenerateFromSpec(spec);
   WriteDataset(output, data);
-  std::printf(
-      "wrote %lld samples (%d trajectories x %d steps, D = %d, %s "
-      "control) of %s to %s\n",
-      static_cast<long long>(data.size()), spec.rmrc.trajectories,
-      spec.rmrc.steps, data.dim, ControlKindName(spec.control), what.c_str(),
-      output.c_str());
+  std::printf("wrote %lld samples %s to %s\n",
+              static_cast<long long>(data.size()), summary.c_str(),
+              output.c_str());
   return 0;
 }
 

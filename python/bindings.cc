@@ -33,7 +33,12 @@
 #include "base/matrix.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/generate_flags.h"
+#include "datasets/generate_spec.h"
 #include "datasets/metrics.h"
+#include "datasets/planar_arm.h"
+#include "datasets/policy_replay.h"
+#include "datasets/presets.h"
 #include "models/model_file.h"
 #include "problems/problem_file.h"
 #include "solvers/solve.h"
@@ -432,6 +437,125 @@ double PotentialErrorOf(py::handle truth, py::handle estimate) {
   return PotentialError(a, b);
 }
 
+// nullspace.generate(preset, **flags): `nullspace generate`'s presets and
+// flags (datasets/generate_flags.h), the data set as a dict of arrays.
+py::dict Generate(const std::string& preset, const GenerateFlags& flags) {
+  Dataset data;
+  std::string summary;
+  {
+    py::gil_scoped_release release;
+    data = GenerateFromPreset(preset, flags, &summary);
+  }
+  py::dict out = DatasetToDict(std::move(data));
+  out["summary"] = summary;
+  return out;
+}
+
+py::dict ReplayToDict(ReplayTrajectory replay) {
+  auto owner = std::make_shared<ReplayTrajectory>(std::move(replay));
+  const ReplayTrajectory& r = *owner;
+  auto matrix = [&](const RowMatrix& m) {
+    return View(owner, m.data(), {m.rows(), m.cols()});
+  };
+  py::dict out;
+  out["t"] = View(owner, r.t.data(), {r.t.size()});
+  out["q"] = matrix(r.q);
+  out["qdot"] = matrix(r.qdot);
+  out["points"] = matrix(r.points);
+  out["target"] = matrix(r.target);
+  out["task_error"] = View(owner, r.task_error.data(), {r.task_error.size()});
+  out["null_action"] = matrix(r.null_action);
+  return out;
+}
+
+// nullspace.simulate(model, …): `nullspace simulate`'s replays of the seed
+// experiment's arm under a new task with the true policy, the model and no
+// null-space policy, and how far they part.
+py::dict Simulate(const std::shared_ptr<Model>& model,
+                  const std::string& true_policy,
+                  const std::vector<std::string>& tasks,
+                  const std::vector<double>& start,
+                  const std::vector<double>& hand_move, double duration,
+                  double time_step, const std::string& force_weighting,
+                  double task_tolerance) {
+  SeedExperimentOptions seed;
+  seed.potential = ParseSeedPotential(true_policy);
+  const GenerateSpec spec = SeedExperimentSpec(seed);
+  const PlanarArm arm(spec.link_lengths);
+  const std::unique_ptr<Policy> truth = MakePolicy(spec.policy, arm.links());
+  if (model->file.dim() != arm.links()) {
+    ArgumentError("model", "has dimension " +
+                               std::to_string(model->file.dim()) +
+                               " but the seed experiment's arm has " +
+                               std::to_string(arm.links()) + " joints");
+  }
+  for (const std::string& task : tasks) {
+    if (task != "rmrc" && task != "force") {
+      ArgumentError("tasks",
+                    "unknown task '" + task + "' (expected rmrc and/or force)");
+    }
+  }
+  if (tasks.empty()) ArgumentError("tasks", "names no task");
+  if (start.size() != 3) ArgumentError("start", "needs 3 joint angles");
+  if (hand_move.size() != 2) ArgumentError("hand_move", "needs dx, dy");
+  if (!(task_tolerance > 0.0)) ArgumentError("task_tolerance", "must be > 0");
+  const std::shared_ptr<const PolicyModel> learnt_model = model->file.model;
+  FunctionPolicy::PotentialFunction learnt_potential;
+  if (learnt_model->has_potential()) {
+    learnt_potential = [learnt_model](const double* x) {
+      return learnt_model->Potential(x);
+    };
+  }
+  const FunctionPolicy learnt(
+      arm.links(),
+      [learnt_model](const double* x, double* a) {
+        learnt_model->Evaluate(x, a);
+      },
+      learnt_potential, "learnt " + learnt_model->type());
+  const int dim = arm.links();
+  const FunctionPolicy no_policy(
+      dim, [dim](const double*, double* a) { std::fill(a, a + dim, 0.0); }, {},
+      "no null-space policy");
+  ReplayOptions options;
+  options.start = Eigen::Map<const Eigen::VectorXd>(start.data(), 3);
+  options.hand_displacement = Eigen::Vector2d(hand_move[0], hand_move[1]);
+  options.duration = duration;
+  options.time_step = time_step;
+  options.force.weighting = ParseForceWeighting(force_weighting);
+  py::dict out;
+  for (const std::string& task : tasks) {
+    auto replay = task == "rmrc" ? ReplayRmrcTracking : ReplayForceTracking;
+    ReplayTrajectory with_truth, with_learnt, with_none;
+    {
+      py::gil_scoped_release release;
+      with_truth = replay(arm, *truth, options);
+      try {
+        with_learnt = replay(arm, learnt, options);
+      } catch (const InputError& e) {
+        ThrowInputError("model", std::string("the learnt policy: ") + e.what());
+      }
+      with_none = replay(arm, no_policy, options);
+    }
+    const ReplayComparison c = CompareReplays(with_truth, with_learnt);
+    const ReplayComparison effect = CompareReplays(with_truth, with_none);
+    py::dict run;
+    run["rms_joint_difference"] = c.rms_joint_difference;
+    run["max_joint_difference"] = c.max_joint_difference;
+    run["final_joint_difference"] = c.final_joint_difference;
+    run["max_task_error_true"] = c.max_task_error_truth;
+    run["max_task_error_learnt"] = c.max_task_error_learnt;
+    run["policy_effect_rms"] = effect.rms_joint_difference;
+    run["policy_effect_max"] = effect.max_joint_difference;
+    run["task_met"] = c.max_task_error_truth <= task_tolerance &&
+                      c.max_task_error_learnt <= task_tolerance;
+    run["true"] = ReplayToDict(std::move(with_truth));
+    run["learnt"] = ReplayToDict(std::move(with_learnt));
+    run["none"] = ReplayToDict(std::move(with_none));
+    out[py::str(task)] = run;
+  }
+  return out;
+}
+
 }  // namespace
 }  // namespace nullspace
 
@@ -592,6 +716,37 @@ PYBIND11_MODULE(_nullspace, m) {
         "Normalised unconstrained policy error (docs/metrics.md)");
   m.def("ncpe", &NcpeOf, py::arg("truth"), py::arg("estimate"), py::arg("N"),
         "Normalised constrained policy error (docs/metrics.md)");
+  py::class_<GenerateFlags>(m, "GenerateFlags",
+                            "The flags of `nullspace generate` (None: not "
+                            "given); use nullspace.generate")
+      .def(py::init<>())
+      .def_readwrite("potential", &GenerateFlags::potential)
+      .def_readwrite("policy", &GenerateFlags::policy)
+      .def_readwrite("seed", &GenerateFlags::seed)
+      .def_readwrite("trajectories", &GenerateFlags::trajectories)
+      .def_readwrite("steps", &GenerateFlags::steps)
+      .def_readwrite("samples", &GenerateFlags::samples)
+      .def_readwrite("noise", &GenerateFlags::noise)
+      .def_readwrite("dt", &GenerateFlags::dt)
+      .def_readwrite("links", &GenerateFlags::links)
+      .def_readwrite("lengths", &GenerateFlags::lengths)
+      .def_readwrite("dim", &GenerateFlags::dim)
+      .def_readwrite("constraints", &GenerateFlags::constraints)
+      .def_readwrite("constraint", &GenerateFlags::constraint)
+      .def_readwrite("switch_rate", &GenerateFlags::switch_rate)
+      .def_readwrite("rotation_rate", &GenerateFlags::rotation_rate)
+      .def_readwrite("tracking", &GenerateFlags::tracking)
+      .def_readwrite("target_speed", &GenerateFlags::target_speed)
+      .def_readwrite("control", &GenerateFlags::control)
+      .def_readwrite("weighting", &GenerateFlags::weighting)
+      .def_readwrite("gravity", &GenerateFlags::gravity);
+  m.def("generate", &Generate, py::arg("preset"), py::arg("flags"),
+        "Simulates a preset (use nullspace.generate)");
+  m.def("simulate", &Simulate, py::arg("model"), py::arg("true_policy"),
+        py::arg("tasks"), py::arg("start"), py::arg("hand_move"),
+        py::arg("duration"), py::arg("time_step"), py::arg("force_weighting"),
+        py::arg("task_tolerance"),
+        "Replays the model on the seed arm (use nullspace.simulate)");
   m.def("potential_error", &PotentialErrorOf, py::arg("truth"),
         py::arg("estimate"),
         "RMS potential difference after the best constant offset");

@@ -11,9 +11,10 @@ See docs/python.md.
 """
 from ._nullspace import Model, from_json, load, ncpe, nupe, potential_error
 from ._fit import fit
+from ._simulators import generate, simulate
 from .estimators import PolicyRegressor, PotentialRegressor
 
 __all__ = [
     "Model", "PolicyRegressor", "PotentialRegressor", "fit", "from_json",
-    "load", "ncpe", "nupe", "potential_error",
+    "generate", "load", "ncpe", "nupe", "potential_error", "simulate",
 ]
