@@ -41,7 +41,7 @@ install(FILES ${NULLSPACE_PYTHON_SOURCES}
 
 if(NULLSPACE_BUILD_TESTS)
   add_test(NAME python_tests
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q --tb=short -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES TIMEOUT 900 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NULLSPACE_APP=$<TARGET_FILE:nullspace_app>;NULLSPACE_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")

@@ -12,8 +12,9 @@
 //   - Arrays returned (predictions, generated data sets) are numpy arrays
 //     over memory allocated for them, never copied again.
 //   - Solves, evaluations and simulations run with the GIL released. Models
-//     are immutable after fit or load: evaluating one model from several
-//     Python threads at once is safe.
+//     are immutable after fit or load: evaluating models from several
+//     Python threads at once is safe. Solves from several threads run one
+//     at a time (each uses every core already).
 //   - InputError (bad input, base/error.h) becomes ValueError with the same
 //     message the command line prints after "error: ".
 #include <pybind11/numpy.h>
@@ -23,6 +24,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -398,6 +400,11 @@ std::shared_ptr<Model> Fit(const std::string& problem, py::handle x,
   SolveResult result;
   {
     py::gil_scoped_release release;
+    // One solve at a time: each already uses every core (solver.threads),
+    // and the library's solvers adjust process-wide OpenBLAS threading, so
+    // two at once could round differently from one at a time.
+    static std::mutex one_solve_at_a_time;
+    std::lock_guard<std::mutex> lock(one_solve_at_a_time);
     result = Solve(spec, data);
     if (!spec.reconstructed.empty() && result.reconstruction.rows() > 0) {
       WriteCsv(spec.reconstructed, result.reconstruction_columns,
