@@ -39,10 +39,18 @@ install(TARGETS nullspace_python
 install(FILES ${NULLSPACE_PYTHON_SOURCES}
         DESTINATION ${NULLSPACE_PYTHON_INSTALL_DIR}/nullspace)
 
+# One ctest per test file (python/tests/test_*.py), run by Debian's
+# interpreter with the build tree's package first on the path.
 if(NULLSPACE_BUILD_TESTS)
-  add_test(NAME python_tests
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q --tb=short -p no:cacheprovider
-            ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_tests PROPERTIES TIMEOUT 900 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NULLSPACE_APP=$<TARGET_FILE:nullspace_app>;NULLSPACE_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
+  file(GLOB NULLSPACE_PYTHON_TESTS CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(test ${NULLSPACE_PYTHON_TESTS})
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q --tb=short
+              -p no:cacheprovider ${test}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NULLSPACE_APP=$<TARGET_FILE:nullspace_app>;NULLSPACE_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
+  endforeach()
 endif()

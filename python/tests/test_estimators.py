@@ -58,8 +58,10 @@ def test_cross_validation_with_sklearn(seed_train):
     scores = cross_val_score(est, x, u, cv=KFold(3))
     assert scores.shape == (3,)
     assert np.all(scores > 0.99), scores
-    search = GridSearchCV(nullspace.PolicyRegressor(projection="unknown"),
-                          {"centres": [5, 60]}, cv=KFold(3)).fit(x, u)
+    search = GridSearchCV(
+        nullspace.PolicyRegressor(projection="unknown", width=1.0,
+                                  regularization=1e-6),
+        {"centres": [5, 60]}, cv=KFold(3)).fit(x, u)
     assert search.best_params_["centres"] in (5, 60)
     assert np.all(np.isfinite(search.cv_results_["mean_test_score"]))
     assert sklearn.__version__

@@ -30,10 +30,13 @@ CASES = [
     ("potential", {}, "", ("x", "u", "N")),
     ("potential", {"projection": "unknown", "model": {"centres": 40}},
      "projection: unknown\nmodel: {centres: 40}\n", ("x", "u")),
-    ("policy", {"projection": "known"}, "projection: known\n",
-     ("x", "u", "N")),
-    ("integrate", {"integration": "euler"}, "integration: euler\n",
-     ("x", "u", "traj", "t")),
+    ("policy", {"projection": "known", "model": {"centres": 40}},
+     "projection: known\nmodel: {centres: 40}\n", ("x", "u", "N")),
+    # One solver thread: integrate's Ceres solve with several threads sums
+    # in a varying order and stops after 19 or 21 iterations from one run of
+    # `nullspace solve` to the next (1 in 8 differs at ~3e-8).
+    ("integrate", {"integration": "euler", "solver": {"threads": 1}},
+     "integration: euler\nsolver: {threads: 1}\n", ("x", "u", "traj", "t")),
     ("euclid", {"solver": {"threads": 1}}, "solver: {threads: 1}\n",
      ("x", "u", "N")),
 ]
@@ -103,7 +106,7 @@ def test_model_attributes(seed_train):
 
 def test_policy_model_has_no_potential(seed_train):
     model = nullspace.fit(seed_train["x"], seed_train["u"], N=seed_train["N"],
-                          method="policy")
+                          method="policy", model={"centres": 20, "width": 1})
     assert model.outputs == ["predict"]
     with pytest.raises(ValueError, match="has no potential"):
         model.potential(seed_train["x"])

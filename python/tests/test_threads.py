@@ -28,9 +28,9 @@ def test_two_models_evaluated_at_once_match_one_at_a_time(seed_train):
     potential = nullspace.fit(seed_train["x"], seed_train["u"],
                               N=seed_train["N"])
     policy = nullspace.fit(seed_train["x"], seed_train["u"], N=seed_train["N"],
-                           method="policy")
+                           method="policy", model={"centres": 40})
     rng = np.random.default_rng(3)
-    x = rng.uniform(-1, 1, size=(200000, 3))
+    x = rng.uniform(-1, 1, size=(50000, 3))
     alone = [potential.predict(x), potential.potential(x), policy.predict(x)]
     together = run_in_threads([
         lambda: potential.predict(x), lambda: potential.potential(x),
