@@ -11,6 +11,7 @@ packages=(
   libfast-float-dev
   clang libclang-rt-14-dev clang-format
   python3 python3-numpy python3-matplotlib
+  pybind11-dev python3-dev python3-pytest python3-sklearn
 )
 missing=()
 for p in "${packages[@]}"; do
