@@ -20,6 +20,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <sys/mman.h>
 
 #include <cmath>
 #include <cstdint>
@@ -43,6 +44,7 @@
 #include "datasets/presets.h"
 #include "models/model_file.h"
 #include "problems/problem_file.h"
+#include "solvers/blas.h"
 #include "solvers/solve.h"
 
 namespace py = pybind11;
@@ -129,6 +131,21 @@ void CopyInto(const py::array& array, double* out) {
                                               py::arg("casting") = "safe");
 }
 
+// Asks for transparent huge pages on the 2 MiB-aligned interior of a fresh
+// allocation, before it is first written: a copy of a large input then
+// takes ~500× fewer page faults (they cost more than the copy itself on a
+// busy machine). Harmless where THP is off.
+void PreferHugePages(double* data, int64_t count) {
+  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  const uintptr_t begin = reinterpret_cast<uintptr_t>(data);
+  const uintptr_t end = begin + static_cast<uintptr_t>(count) * sizeof(double);
+  const uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t last = end & ~(kHuge - 1);
+  if (last > first) {
+    madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  }
+}
+
 // Index "[i, j]" of flat element `k` of an array of `shape`.
 std::string IndexText(int64_t k, const std::vector<py::ssize_t>& shape) {
   std::vector<int64_t> index(shape.size());
@@ -166,6 +183,7 @@ RowMatrix MatrixArgument(py::handle object, const std::string& name,
   py::ssize_t cols = 1;
   for (py::ssize_t d = 1; d < array.ndim(); ++d) cols *= array.shape(d);
   RowMatrix out(rows, cols);
+  PreferHugePages(out.data(), out.size());
   if (rows > 0 && cols > 0) CopyInto(array, out.data());
   CheckFinite(out.data(), out.size(), name, ShapeOf(array));
   return out;
@@ -571,6 +589,10 @@ PYBIND11_MODULE(_nullspace, m) {
   m.doc() =
       "The compiled core of nullspace (see the package nullspace and "
       "docs/python.md).";
+  // As the command line does: OpenBLAS' idle threads stop busy-waiting
+  // after a short timeout (solvers/blas.h) instead of competing with the
+  // solver's threads; unless OPENBLAS_THREAD_TIMEOUT is set.
+  LimitBlasIdleSpinning();
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

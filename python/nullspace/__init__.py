@@ -9,13 +9,6 @@
 
 See docs/python.md.
 """
-import os as _os
-
-# As the command line does (solvers/blas.h): OpenBLAS' idle threads stop
-# busy-waiting sooner. Read when OpenBLAS loads, so it takes effect when
-# nullspace is imported before numpy; never overrides the user's setting.
-_os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "20")
-
 from ._nullspace import Model, from_json, load, ncpe, nupe, potential_error
 from ._fit import fit
 from ._simulators import generate, simulate

@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""nullspace.fit on arrays against `nullspace solve` on the same data as CSV:
+N = 10⁵, D = 7 (the 7-link arm of bench/scale_benchmark.py), K = 200,
+method potential, projection known.
+
+  PYTHONPATH=build/python /usr/bin/python3 bench/python_fit_benchmark.py \\
+      --nullspace build/nullspace --workdir /tmp/python_bench [--runs 1]
+
+Each run, alternating so both see the same load on a shared machine:
+  - the command line in its own process: wall seconds, the CSV reading it
+    reports ("data: … read in S s"), and its peak RSS;
+  - fit in a fresh Python process that loads the arrays (.npy) first: the
+    seconds of fit(), the RSS before fit (interpreter + numpy + the input
+    arrays) and the peak RSS during it.
+Prints one JSON line per run and the ratios: fit seconds / (solve seconds −
+CSV reading), and fit's peak growth against the input's size (a copy of
+the input would show as at least its size on top of the solver's work).
+Both produce the same model (checked: predictions to 1e-8).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+SAMPLES, LINKS, CENTRES = 100000, 7, 200
+
+CHILD = r"""
+import json, os, resource, sys, time
+import numpy as np
+import nullspace
+
+def rss_mib():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+
+work = sys.argv[1]
+X, U, N, traj, t = (np.load(os.path.join(work, k + ".npy"))
+                    for k in ("x", "u", "N", "traj", "t"))
+before = rss_mib()
+start = time.perf_counter()
+model = nullspace.fit(X, U, N=N, traj=traj, t=t, projection="known",
+                      model={"centres": %d})
+seconds = time.perf_counter() - start
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+model.save(os.path.join(work, "fit.json"))
+print(json.dumps({"seconds": seconds, "rss_before_mib": before,
+                  "peak_mib": peak,
+                  "input_mib": sum(a.nbytes for a in (X, U, N, traj, t))
+                               / 2**20}))
+""" % CENTRES
+
+
+def run_measured(command, env=None):
+    """Wall seconds, peak RSS (MiB), stdout of a child process."""
+    start = time.perf_counter()
+    child = subprocess.Popen(command, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, env=env, text=True)
+    _, status, usage = os.wait4(child.pid, 0)
+    seconds = time.perf_counter() - start
+    out, err = child.stdout.read(), child.stderr.read()
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit("%s failed: %s" % (command[0], err))
+    return seconds, usage.ru_maxrss / 1024.0, out
+
+
+def main():
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    parser.add_argument("--nullspace", default="build/nullspace")
+    parser.add_argument("--workdir", default="/tmp/python_bench")
+    parser.add_argument("--runs", type=int, default=1)
+    args = parser.parse_args()
+    import nullspace
+    app = os.path.abspath(args.nullspace)
+    work = args.workdir
+    os.makedirs(work, exist_ok=True)
+    flags = dict(links=LINKS, policy="quadratic",
+                 trajectories=SAMPLES // 100, steps=100, seed=1)
+    csv = os.path.join(work, "train.csv")
+    if not os.path.exists(os.path.join(work, "t.npy")):
+        command = [app, "generate", "arm", "--output", csv]
+        for key, value in flags.items():
+            command += ["--" + key, str(value)]
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+        # The same flags give the same numbers (python/tests/
+        # test_simulators.py checks it against the CSV).
+        data = nullspace.generate("arm", **flags)
+        for key in ("x", "u", "N", "traj", "t"):
+            np.save(os.path.join(work, key + ".npy"), data[key])
+    problem = os.path.join(work, "problem.yaml")
+    with open(problem, "w") as f:
+        f.write("data: train.csv\nmethod: potential\nprojection: known\n"
+                "model: {centres: %d}\noutput: solve.json\n" % CENTRES)
+    env = dict(os.environ)
+    rows = []
+    for _ in range(args.runs):
+        load = os.getloadavg()[0]
+        wall, cli_peak, out = run_measured([app, "solve", problem])
+        read = float(out.split(" read in ")[1].split()[0])
+        _, _, child_out = run_measured(
+            ["/usr/bin/python3", "-c", CHILD, work], env=env)
+        fit = json.loads(child_out.strip().splitlines()[-1])
+        row = {
+            "load_average": round(load, 2),
+            "cli_wall_s": round(wall, 3), "cli_csv_read_s": read,
+            "cli_solve_s": round(wall - read, 3),
+            "cli_peak_mib": round(cli_peak, 1),
+            "fit_s": round(fit["seconds"], 3),
+            "fit_rss_before_mib": round(fit["rss_before_mib"], 1),
+            "fit_peak_mib": round(fit["peak_mib"], 1),
+            "fit_peak_growth_mib": round(
+                fit["peak_mib"] - fit["rss_before_mib"], 1),
+            "input_mib": round(fit["input_mib"], 1),
+        }
+        row["time_ratio_fit_over_cli_solve"] = round(
+            row["fit_s"] / row["cli_solve_s"], 3)
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    a = nullspace.load(os.path.join(work, "fit.json"))
+    b = nullspace.load(os.path.join(work, "solve.json"))
+    x = np.load(os.path.join(work, "x.npy"))[:5000]
+    pa, pb = a.predict(x), b.predict(x)
+    difference = float(np.max(np.abs(pa - pb)) / np.max(np.abs(pb)))
+    print(json.dumps({
+        "median_time_ratio": float(np.median(
+            [r["time_ratio_fit_over_cli_solve"] for r in rows])),
+        "prediction_relative_difference": difference}))
+
+
+if __name__ == "__main__":
+    main()
