@@ -45,8 +45,31 @@ class _Regressor:
         return "%s(%s)" % (type(self).__name__, ", ".join(
             "%s=%r" % item for item in self.get_params().items()))
 
+    # Parameter → (section, key) of the problem file; the rest are
+    # top-level keys (projection, seed).
+    _SECTIONS = {
+        "model_type": ("model", "type"), "centres": ("model", "centres"),
+        "width": ("model", "width"),
+        "regularization": ("model", "regularization"),
+        "penalty": ("model", "penalty"), "loss": ("solver", "loss"),
+        "loss_scale": ("solver", "loss_scale"),
+        "max_iterations": ("solver", "max_iterations"),
+        "threads": ("solver", "threads"),
+        "linear_solver": ("solver", "linear_solver"),
+    }
+
     def _options(self):
-        return {}
+        """fit's options (the problem file's keys) from the parameters."""
+        options = {"model": {}, "solver": {}}
+        for name, value in self.get_params().items():
+            if value is None:
+                continue
+            if name in self._SECTIONS:
+                section, key = self._SECTIONS[name]
+                options[section][key] = value
+            else:
+                options[name] = value
+        return options
 
     def fit(self, X, U, N=None):
         """Learns from states X (n, D), actions U (n, D), projections N."""
@@ -88,10 +111,6 @@ class _Regressor:
         return 1.0 - residual / total
 
 
-def _model_section(**values):
-    return {k: v for k, v in values.items() if v is not None}
-
-
 class PotentialRegressor(_Regressor):
     """A potential φ with a = ∇φ (method potential), e.g.
     PotentialRegressor(projection="unknown", width=0.5).
@@ -118,16 +137,6 @@ class PotentialRegressor(_Regressor):
         self.linear_solver = linear_solver
         self.seed = seed
 
-    def _options(self):
-        return dict(
-            projection=self.projection, seed=self.seed,
-            model=_model_section(centres=self.centres, width=self.width,
-                                 regularization=self.regularization,
-                                 penalty=self.penalty),
-            solver=_model_section(loss=self.loss, loss_scale=self.loss_scale,
-                                  max_iterations=self.max_iterations,
-                                  threads=self.threads,
-                                  linear_solver=self.linear_solver))
 
     def potential(self, X):
         """The learnt potential φ(x) at the rows of X, (n,)."""
@@ -159,13 +168,3 @@ class PolicyRegressor(_Regressor):
         self.linear_solver = linear_solver
         self.seed = seed
 
-    def _options(self):
-        return dict(
-            projection=self.projection, seed=self.seed,
-            model=_model_section(type=self.model_type, centres=self.centres,
-                                 width=self.width,
-                                 regularization=self.regularization),
-            solver=_model_section(loss=self.loss, loss_scale=self.loss_scale,
-                                  max_iterations=self.max_iterations,
-                                  threads=self.threads,
-                                  linear_solver=self.linear_solver))
