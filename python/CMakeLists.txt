@@ -31,8 +31,23 @@ add_custom_target(nullspace_python_files ALL DEPENDS ${copied})
 add_dependencies(nullspace_python nullspace_python_files)
 
 # `cmake --install` puts the package into the interpreter's site-packages
-# (override with -DNULLSPACE_PYTHON_INSTALL_DIR=...).
-set(NULLSPACE_PYTHON_INSTALL_DIR ${Python3_SITEARCH} CACHE PATH
+# for local packages (sysconfig's platlib, where pip installs:
+# /usr/local/lib/python3.11/dist-packages on Debian 12), kept relative to
+# the install prefix when it lies under it, so that --prefix P installs
+# into P/lib/python3.11/dist-packages instead (then on PYTHONPATH).
+# -DNULLSPACE_PYTHON_INSTALL_DIR=... chooses another folder.
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c
+          "import sysconfig; print(sysconfig.get_path('platlib'))"
+  OUTPUT_VARIABLE python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT python_platlib)
+  set(python_platlib ${Python3_SITEARCH})
+endif()
+string(FIND "${python_platlib}" "${CMAKE_INSTALL_PREFIX}/" under_prefix)
+if(under_prefix EQUAL 0)
+  file(RELATIVE_PATH python_platlib ${CMAKE_INSTALL_PREFIX} ${python_platlib})
+endif()
+set(NULLSPACE_PYTHON_INSTALL_DIR ${python_platlib} CACHE PATH
     "Where cmake --install puts the Python package nullspace")
 install(TARGETS nullspace_python
         LIBRARY DESTINATION ${NULLSPACE_PYTHON_INSTALL_DIR}/nullspace)

@@ -102,21 +102,16 @@ void CheckShape(const py::array& array, const std::string& name,
          array.shape(static_cast<py::ssize_t>(i)) == expected[i];
   }
   if (!ok) {
+    // "(n, D) = (1600, 3)", with … for the lengths that may be anything.
     std::string want = described;
     bool known = false;
-    for (const py::ssize_t e : expected) known = known || e >= 0;
-    if (known) {
-      std::vector<py::ssize_t> shown;
-      for (size_t i = 0; i < expected.size(); ++i) {
-        shown.push_back(expected[i] >= 0 ? expected[i] : -1);
-      }
-      std::string numbers = "(";
-      for (size_t i = 0; i < shown.size(); ++i) {
-        numbers += (i > 0 ? ", " : "") +
-                   (shown[i] >= 0 ? std::to_string(shown[i]) : "…");
-      }
-      want += " = " + numbers + (shown.size() == 1 ? ",)" : ")");
+    std::string lengths = "(";
+    for (size_t i = 0; i < expected.size(); ++i) {
+      known = known || expected[i] >= 0;
+      lengths += (i > 0 ? ", " : "") +
+                 (expected[i] >= 0 ? std::to_string(expected[i]) : "…");
     }
+    if (known) want += " = " + lengths + (expected.size() == 1 ? ",)" : ")");
     ArgumentError(
         name, "must have shape " + want + ", not " + ShapeText(ShapeOf(array)));
   }
@@ -172,6 +167,15 @@ void CheckFinite(const double* values, int64_t count, const std::string& name,
   }
 }
 
+// Fills a fresh allocation of `count` doubles from `array` (checked to have
+// as many elements): the one copy of the input, then every value finite.
+void FillFrom(const py::array& array, const std::string& name, double* out,
+              int64_t count) {
+  PreferHugePages(out, count);
+  if (count > 0) CopyInto(array, out);
+  CheckFinite(out, count, name, ShapeOf(array));
+}
+
 // A real (rows × cols…) array-like argument into a row-major matrix with
 // `rows` rows and the product of the other dimensions as columns.
 RowMatrix MatrixArgument(py::handle object, const std::string& name,
@@ -183,22 +187,22 @@ RowMatrix MatrixArgument(py::handle object, const std::string& name,
   py::ssize_t cols = 1;
   for (py::ssize_t d = 1; d < array.ndim(); ++d) cols *= array.shape(d);
   RowMatrix out(rows, cols);
-  PreferHugePages(out.data(), out.size());
-  if (rows > 0 && cols > 0) CopyInto(array, out.data());
-  CheckFinite(out.data(), out.size(), name, ShapeOf(array));
+  FillFrom(array, name, out.data(), out.size());
   return out;
 }
 
 VectorXd VectorArgument(py::handle object, const std::string& name,
                         py::ssize_t size) {
-  const RowMatrix m = MatrixArgument(object, name, {size}, "(n,)");
-  return Eigen::Map<const VectorXd>(m.data(), m.size());
+  const py::array array = RealArray(object, name);
+  CheckShape(array, name, {size}, "(n,)");
+  VectorXd out(array.shape(0));
+  FillFrom(array, name, out.data(), out.size());
+  return out;
 }
 
-// The data set of fit and evaluate from its arrays (None: absent).
+// fit's data set from its arrays (None: absent).
 Dataset DatasetFromArrays(py::handle x, py::handle u, py::handle projection,
-                          py::handle traj, py::handle t, py::handle a,
-                          py::handle phi) {
+                          py::handle traj, py::handle t) {
   Dataset data;
   data.path = kDataPath;
   data.x = MatrixArgument(x, "X", {-1, -1}, "(n, D)");
@@ -207,13 +211,11 @@ Dataset DatasetFromArrays(py::handle x, py::handle u, py::handle projection,
   if (dim < 1) ArgumentError("X", "must have at least one column (D ≥ 1)");
   data.dim = static_cast<int>(dim);
   if (!u.is_none()) data.u = MatrixArgument(u, "U", {n, dim}, "(n, D)");
-  if (!a.is_none()) data.a = MatrixArgument(a, "A", {n, dim}, "(n, D)");
   if (!projection.is_none()) {
     data.projection =
         MatrixArgument(projection, "N", {n, dim, dim}, "(n, D, D)");
   }
   if (!t.is_none()) data.t = VectorArgument(t, "t", n);
-  if (!phi.is_none()) data.phi = VectorArgument(phi, "phi", n);
   if (!traj.is_none()) {
     const VectorXd ids = VectorArgument(traj, "traj", n);
     data.traj.resize(static_cast<size_t>(n));
@@ -404,8 +406,7 @@ std::shared_ptr<Model> Fit(const std::string& problem, py::handle x,
                            py::handle t, bool write_output) {
   const ProblemSpec spec = ParseOptions(problem);
   if (u.is_none()) ArgumentError("U", "is required to fit");
-  const Dataset data =
-      DatasetFromArrays(x, u, projection, traj, t, py::none(), py::none());
+  const Dataset data = DatasetFromArrays(x, u, projection, traj, t);
   const DatasetRequirements required = RequirementsFor(spec);
   if (required.projection && !data.has_projection()) {
     ArgumentError("N", "is required by projection='known'");

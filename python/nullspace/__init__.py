@@ -10,11 +10,11 @@
 See docs/python.md.
 """
 from ._nullspace import Model, from_json, load, ncpe, nupe, potential_error
-from ._fit import fit
+from ._fit import evaluate, fit
 from ._simulators import generate, simulate
 from .estimators import PolicyRegressor, PotentialRegressor
 
 __all__ = [
-    "Model", "PolicyRegressor", "PotentialRegressor", "fit", "from_json",
+    "Model", "PolicyRegressor", "PotentialRegressor", "evaluate", "fit", "from_json",
     "generate", "load", "ncpe", "nupe", "potential_error", "simulate",
 ]

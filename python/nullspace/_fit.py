@@ -93,3 +93,23 @@ def fit(X, U, N=None, method="potential", traj=None, t=None, **options):
         _log.warning("fit: the solver stopped before converging (see the "
                      "report)")
     return model
+
+
+def evaluate(model, X, A=None, N=None, phi=None):
+    """The metrics that the ground truth given allows, as `nullspace
+    evaluate` prints them: {"samples", "nUPE" (needs A), "nCPE" (A and N),
+    "potential_error" (phi, for a potential model)}."""
+    has_potential = "potential" in model.outputs
+    if A is None and (phi is None or not has_potential):
+        raise ValueError("data: has no ground truth to evaluate against "
+                         "(needs a1…aD, or phi for a potential model)")
+    result = {"samples": len(X)}
+    if A is not None:
+        estimate = model.predict(X)
+        result["nUPE"] = _nullspace.nupe(A, estimate)
+        if N is not None:
+            result["nCPE"] = _nullspace.ncpe(A, estimate, N)
+    if phi is not None and has_potential:
+        result["potential_error"] = _nullspace.potential_error(
+            phi, model.potential(X))
+    return result

@@ -240,3 +240,44 @@ def test_metrics(seed_test):
         nullspace.nupe(a, a[:5])
     with pytest.raises(ValueError):
         nullspace.nupe(np.ones((10, 3)), np.zeros((10, 3)))  # zero variance
+
+
+def test_evaluate_gives_the_command_lines_metrics(app, tmp_path, seed_train,
+                                                  seed_test):
+    model = nullspace.fit(seed_train["x"], seed_train["u"], N=seed_train["N"],
+                          model={"centres": 30})
+    model.save(str(tmp_path / "m.json"))
+    test = dict(seed_test)
+    columns = write_test_csv(tmp_path / "test.csv", test)
+    run = subprocess.run([app, "evaluate", "--model", str(tmp_path / "m.json"),
+                          "--data", str(tmp_path / "test.csv")],
+                         capture_output=True, text=True, check=True)
+    cli = dict(line.split() for line in run.stdout.splitlines())
+    ours = nullspace.evaluate(model, test["x"], A=test["a"], N=test["N"],
+                              phi=test["phi"])
+    assert ours["samples"] == int(cli["samples"]) == len(columns[0])
+    for name in ("nUPE", "nCPE", "potential_error"):
+        assert ours[name] == pytest.approx(float(cli[name]), rel=1e-6)
+    with pytest.raises(ValueError, match="has no ground truth"):
+        nullspace.evaluate(model, test["x"])
+
+
+def write_test_csv(path, data):
+    """x, N, a, phi columns (exact values)."""
+    n, dim = data["x"].shape
+    names, columns = [], []
+    for key in ("x", "a"):
+        for d in range(dim):
+            names.append("%s%d" % (key, d + 1))
+            columns.append(data[key][:, d])
+    for r in range(dim):
+        for c in range(dim):
+            names.append("N%d_%d" % (r + 1, c + 1))
+            columns.append(data["N"][:, r, c])
+    names.append("phi")
+    columns.append(data["phi"])
+    with open(path, "w") as out:
+        out.write(",".join(names) + "\n")
+        for row in zip(*columns):
+            out.write(",".join(repr(float(v)) for v in row) + "\n")
+    return columns
