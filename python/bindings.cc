@@ -38,6 +38,7 @@
 #include "datasets/dataset.h"
 #include "datasets/generate_flags.h"
 #include "datasets/generate_spec.h"
+#include "datasets/generate_spec_file.h"
 #include "datasets/metrics.h"
 #include "datasets/planar_arm.h"
 #include "datasets/policy_replay.h"
@@ -465,12 +466,22 @@ double PotentialErrorOf(py::handle truth, py::handle estimate) {
 
 // nullspace.generate(preset, **flags): `nullspace generate`'s presets and
 // flags (datasets/generate_flags.h), the data set as a dict of arrays.
-py::dict Generate(const std::string& preset, const GenerateFlags& flags) {
+// `spec`: a generate spec file (--spec) instead of a preset.
+py::dict Generate(const std::string& preset, const std::string& spec_path,
+                  const GenerateFlags& flags) {
   Dataset data;
   std::string summary;
   {
     py::gil_scoped_release release;
-    data = GenerateFromPreset(preset, flags, &summary);
+    if (spec_path.empty()) {
+      data = GenerateFromPreset(preset, flags, &summary);
+    } else {
+      std::string output;  // the spec's output key: not used here
+      GenerateSpec spec = ReadGenerateSpecFile(spec_path, &output);
+      ApplyGenerateFlags(flags, false, &spec);
+      data = GenerateFromSpec(spec);
+      summary = GenerateSummary(spec, data, spec_path);
+    }
   }
   py::dict out = DatasetToDict(std::move(data));
   out["summary"] = summary;
@@ -770,8 +781,8 @@ PYBIND11_MODULE(_nullspace, m) {
       .def_readwrite("control", &GenerateFlags::control)
       .def_readwrite("weighting", &GenerateFlags::weighting)
       .def_readwrite("gravity", &GenerateFlags::gravity);
-  m.def("generate", &Generate, py::arg("preset"), py::arg("flags"),
-        "Simulates a preset (use nullspace.generate)");
+  m.def("generate", &Generate, py::arg("preset"), py::arg("spec"),
+        py::arg("flags"), "Simulates a preset (use nullspace.generate)");
   m.def("simulate", &Simulate, py::arg("model"), py::arg("true_policy"),
         py::arg("tasks"), py::arg("start"), py::arg("hand_move"),
         py::arg("duration"), py::arg("time_step"), py::arg("force_weighting"),

@@ -6,8 +6,9 @@ from . import _nullspace
 _log = logging.getLogger("nullspace")
 
 
-def generate(preset, **flags):
-    """Simulates constrained demonstrations, as `nullspace generate PRESET`.
+def generate(preset=None, spec=None, **flags):
+    """Simulates constrained demonstrations, as `nullspace generate PRESET`
+    (or `nullspace generate --spec FILE.yaml` with spec=FILE.yaml).
 
     preset: seed | toy | arm | point; flags: generate's flags without the
     dashes (trajectories=80, seed=2, noise=0.01, potential="sinusoidal",
@@ -28,7 +29,12 @@ def generate(preset, **flags):
             setattr(given, name, value)
         except TypeError:
             raise ValueError("--%s: %r is not a valid value" % (name, value))
-    data = _nullspace.generate(preset, given)
+    if (preset is None) == (spec is None):
+        raise ValueError("give either a preset or --spec, not both"
+                         if spec is not None else
+                         "generate needs a preset (seed, toy, arm, point) or "
+                         "--spec FILE.yaml")
+    data = _nullspace.generate(preset or "", str(spec or ""), given)
     summary = data.pop("summary")
     _log.info("generate: %d samples %s", len(data["x"]), summary)
     return data

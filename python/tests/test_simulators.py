@@ -57,6 +57,22 @@ def test_generate_errors_are_the_command_lines(app, tmp_path):
         assert run.stderr.strip() == "error: " + str(error.value)
     with pytest.raises(ValueError, match="--trajectorie is not a flag"):
         nullspace.generate("seed", trajectorie=3)
+    with pytest.raises(ValueError, match="needs a preset"):
+        nullspace.generate()
+
+
+def test_generate_from_a_spec_file(app, tmp_path):
+    spec = tmp_path / "arm.yaml"
+    spec.write_text("arm: {lengths: [1, 0.8, 0.5, 0.3]}\ntrajectories: 3\n"
+                    "steps: 5\n")
+    run = subprocess.run([app, "generate", "--spec", str(spec), "--seed", "7",
+                          "--output", str(tmp_path / "d.csv")],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    data = nullspace.generate(spec=spec, seed=7)
+    table = read_csv(tmp_path / "d.csv")
+    assert data["x"].shape == (15, 4)
+    assert np.array_equal(data["u"][:, 3], table["u4"])
 
 
 def test_simulate_replays_the_learnt_policy(seed_train):
