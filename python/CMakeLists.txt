@@ -55,8 +55,17 @@ install(FILES ${NULLSPACE_PYTHON_SOURCES}
         DESTINATION ${NULLSPACE_PYTHON_INSTALL_DIR}/nullspace)
 
 # One ctest per test file (python/tests/test_*.py), run by Debian's
-# interpreter with the build tree's package first on the path.
+# interpreter with the build tree's package first on the path; they need
+# numpy and pytest (python3-numpy, python3-pytest).
 if(NULLSPACE_BUILD_TESTS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
+                  RESULT_VARIABLE python_test_modules OUTPUT_QUIET ERROR_QUIET)
+  if(NOT python_test_modules EQUAL 0)
+    message(WARNING "nullspace: ${Python3_EXECUTABLE} lacks numpy or pytest "
+            "(python3-numpy, python3-pytest): the Python tests are not run")
+  endif()
+endif()
+if(NULLSPACE_BUILD_TESTS AND python_test_modules EQUAL 0)
   file(GLOB NULLSPACE_PYTHON_TESTS CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test ${NULLSPACE_PYTHON_TESTS})

@@ -358,13 +358,13 @@ py::array EvaluateByName(const Model& model, const std::string& name,
 }
 
 // Arrays over matrices that `owner` keeps alive (no copy).
-template <typename Owner>
-py::array View(const std::shared_ptr<Owner>& owner, const double* data,
+template <typename Owner, typename Scalar>
+py::array View(const std::shared_ptr<Owner>& owner, const Scalar* data,
                std::vector<py::ssize_t> shape) {
   auto* keep = new std::shared_ptr<Owner>(owner);
   py::capsule base(
       keep, [](void* p) { delete static_cast<std::shared_ptr<Owner>*>(p); });
-  return py::array_t<double>(shape, data, base);
+  return py::array_t<Scalar>(shape, data, base);
 }
 
 // A data set as a dict of numpy arrays over its own memory: x, u, N
@@ -375,11 +375,7 @@ py::dict DatasetToDict(Dataset data) {
   const py::ssize_t n = d.size();
   const py::ssize_t dim = d.dim;
   py::dict out;
-  if (d.has_traj()) {
-    py::array_t<int64_t> traj(n);
-    std::copy(d.traj.begin(), d.traj.end(), traj.mutable_data());
-    out["traj"] = traj;
-  }
+  if (d.has_traj()) out["traj"] = View(owner, d.traj.data(), {n});
   if (d.has_t()) out["t"] = View(owner, d.t.data(), {n});
   out["x"] = View(owner, d.x.data(), {n, dim});
   if (d.has_u()) out["u"] = View(owner, d.u.data(), {n, dim});
