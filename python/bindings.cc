@@ -201,6 +201,33 @@ VectorXd VectorArgument(py::handle object, const std::string& name,
   return out;
 }
 
+// Trajectory ids: integers, or floats with integer values.
+std::vector<int64_t> TrajectoryIds(py::handle object, py::ssize_t n) {
+  const py::array array = RealArray(object, "traj");
+  CheckShape(array, "traj", {n}, "(n,)");
+  std::vector<int64_t> ids(static_cast<size_t>(n));
+  if (n == 0) return ids;
+  const char kind = array.dtype().kind();
+  if (kind == 'i' || kind == 'u' || kind == 'b') {
+    py::array_t<int64_t> view(ShapeOf(array), ids.data(),
+                              py::capsule(ids.data(), [](void*) {}));
+    py::module_::import("numpy").attr("copyto")(view, array,
+                                                py::arg("casting") = "unsafe");
+    return ids;
+  }
+  const VectorXd values = VectorArgument(array, "traj", n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    if (values(i) != std::floor(values(i)) || std::fabs(values(i)) > 9.0e15) {
+      std::ostringstream value;
+      value << values(i);
+      ArgumentError("traj[" + std::to_string(i) + "]",
+                    "'" + value.str() + "' is not an integer id");
+    }
+    ids[static_cast<size_t>(i)] = static_cast<int64_t>(values(i));
+  }
+  return ids;
+}
+
 // fit's data set from its arrays (None: absent).
 Dataset DatasetFromArrays(py::handle x, py::handle u, py::handle projection,
                           py::handle traj, py::handle t) {
@@ -210,6 +237,7 @@ Dataset DatasetFromArrays(py::handle x, py::handle u, py::handle projection,
   const py::ssize_t n = data.x.rows();
   const py::ssize_t dim = data.x.cols();
   if (dim < 1) ArgumentError("X", "must have at least one column (D ≥ 1)");
+  if (n == 0) ThrowInputError(kDataPath, "no samples to learn from");
   data.dim = static_cast<int>(dim);
   if (!u.is_none()) data.u = MatrixArgument(u, "U", {n, dim}, "(n, D)");
   if (!projection.is_none()) {
@@ -217,19 +245,7 @@ Dataset DatasetFromArrays(py::handle x, py::handle u, py::handle projection,
         MatrixArgument(projection, "N", {n, dim, dim}, "(n, D, D)");
   }
   if (!t.is_none()) data.t = VectorArgument(t, "t", n);
-  if (!traj.is_none()) {
-    const VectorXd ids = VectorArgument(traj, "traj", n);
-    data.traj.resize(static_cast<size_t>(n));
-    for (py::ssize_t i = 0; i < n; ++i) {
-      if (ids(i) != std::floor(ids(i)) || std::fabs(ids(i)) > 9.0e15) {
-        std::ostringstream value;
-        value << ids(i);
-        ArgumentError("traj[" + std::to_string(i) + "]",
-                      "'" + value.str() + "' is not an integer id");
-      }
-      data.traj[static_cast<size_t>(i)] = static_cast<int64_t>(ids(i));
-    }
-  }
+  if (!traj.is_none()) data.traj = TrajectoryIds(traj, n);
   return data;
 }
 

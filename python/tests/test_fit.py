@@ -154,6 +154,31 @@ def test_shapes_and_dtypes_name_the_argument(seed_train):
         model.predict(x[:, :2])
 
 
+def test_degenerate_inputs_are_value_errors():
+    with pytest.raises(ValueError, match="^data: no samples to learn from"):
+        nullspace.fit(np.zeros((0, 3)), np.zeros((0, 3)))
+    with pytest.raises(ValueError, match=r"^X: must have at least one column"):
+        nullspace.fit(np.zeros((5, 0)), np.zeros((5, 0)))
+    with pytest.raises(ValueError, match=r"^X: must have shape \(n, D\), not \(\)"):
+        nullspace.fit(3.0, 1.0)
+    with pytest.raises(ValueError, match="^X: must be an array of real"):
+        nullspace.fit(np.ones((3, 3)) * 1j, np.ones((3, 3)))
+    with pytest.raises(ValueError, match="^options: 'projection' must be"):
+        # A value cannot smuggle in other keys.
+        nullspace.fit(np.ones((3, 3)), np.ones((3, 3)),
+                      projection="known\nmethod: policy")
+
+
+def test_integer_trajectory_ids_of_any_dtype(seed_train):
+    data = {k: seed_train[k] for k in ("x", "u", "traj")}
+    models = [nullspace.fit(data["x"], data["u"], method="integrate",
+                            traj=data["traj"].astype(dtype),
+                            solver={"threads": 1}, model={"centres": 20})
+              for dtype in (np.int64, np.int32, np.uint16, float)]
+    for m in models[1:]:
+        assert np.array_equal(m.predict(data["x"]), models[0].predict(data["x"]))
+
+
 def test_other_layouts_and_dtypes_are_converted(seed_train):
     x, u, n = seed_train["x"], seed_train["u"], seed_train["N"]
     model = nullspace.fit(x, u, N=n, model={"centres": 20})
