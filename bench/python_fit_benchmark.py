@@ -15,6 +15,9 @@ Each run, alternating so both see the same load on a shared machine:
 Prints one JSON line per run and the ratios: fit seconds / (solve seconds −
 CSV reading), and fit's peak growth against the input's size (a copy of
 the input would show as at least its size on top of the solver's work).
+CPU seconds (all threads) are printed too: on a busy machine the wall
+times are mostly waiting for a core; the command line's CPU includes its
+CSV parsing, which it does not time separately.
 Both produce the same model (checked: predictions to 1e-8).
 """
 import argparse
@@ -44,12 +47,15 @@ X, U, N, traj, t = (np.load(os.path.join(work, k + ".npy"))
                     for k in ("x", "u", "N", "traj", "t"))
 before = rss_mib()
 start = time.perf_counter()
+cpu = time.process_time()
 model = nullspace.fit(X, U, N=N, traj=traj, t=t, projection="known",
                       model={"centres": %d})
 seconds = time.perf_counter() - start
+cpu = time.process_time() - cpu
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 model.save(os.path.join(work, "fit.json"))
-print(json.dumps({"seconds": seconds, "rss_before_mib": before,
+print(json.dumps({"seconds": seconds, "cpu_seconds": cpu,
+                  "rss_before_mib": before,
                   "peak_mib": peak,
                   "input_mib": sum(a.nbytes for a in (X, U, N, traj, t))
                                / 2**20}))
@@ -57,12 +63,14 @@ print(json.dumps({"seconds": seconds, "rss_before_mib": before,
 
 
 def run_measured(command, env=None):
-    """Wall seconds, peak RSS (MiB), stdout of a child process."""
+    """Wall seconds, peak RSS (MiB), stdout of a child process; its CPU
+    seconds (user + system, all threads) in run_measured.cpu_seconds."""
     start = time.perf_counter()
     child = subprocess.Popen(command, stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, env=env, text=True)
     _, status, usage = os.wait4(child.pid, 0)
     seconds = time.perf_counter() - start
+    run_measured.cpu_seconds = usage.ru_utime + usage.ru_stime
     out, err = child.stdout.read(), child.stderr.read()
     if os.waitstatus_to_exitcode(status) != 0:
         sys.exit("%s failed: %s" % (command[0], err))
@@ -103,6 +111,7 @@ def main():
         load = os.getloadavg()[0]
         wall, cli_peak, out = run_measured([app, "solve", problem])
         read = float(out.split(" read in ")[1].split()[0])
+        cli_cpu = run_measured.cpu_seconds
         _, _, child_out = run_measured(
             ["/usr/bin/python3", "-c", CHILD, work], env=env)
         fit = json.loads(child_out.strip().splitlines()[-1])
@@ -111,7 +120,9 @@ def main():
             "cli_wall_s": round(wall, 3), "cli_csv_read_s": read,
             "cli_solve_s": round(wall - read, 3),
             "cli_peak_mib": round(cli_peak, 1),
+            "cli_cpu_s_with_csv": round(cli_cpu, 3),
             "fit_s": round(fit["seconds"], 3),
+            "fit_cpu_s": round(fit["cpu_seconds"], 3),
             "fit_rss_before_mib": round(fit["rss_before_mib"], 1),
             "fit_peak_mib": round(fit["peak_mib"], 1),
             "fit_peak_growth_mib": round(
