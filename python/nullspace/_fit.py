@@ -83,8 +83,9 @@ def fit(X, U, N=None, method="potential", traj=None, t=None, **options):
     runs without the GIL; its report goes to the "nullspace" logger (INFO).
     """
     document = problem_document(method, options)
+    shape = np.shape(X) if isinstance(X, np.ndarray) else ()
     _log.info("fit: method %s on %s samples", method,
-              len(X) if hasattr(X, "__len__") else "?")
+              shape[0] if shape else "the")
     start = time.perf_counter()
     model = _nullspace.fit(document, X, U, N, traj, t, "output" in options)
     _log.info("fit: %s model (D = %d) in %.3f s", model.method, model.dim,

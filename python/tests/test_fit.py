@@ -161,6 +161,8 @@ def test_degenerate_inputs_are_value_errors():
         nullspace.fit(np.zeros((5, 0)), np.zeros((5, 0)))
     with pytest.raises(ValueError, match=r"^X: must have shape \(n, D\), not \(\)"):
         nullspace.fit(3.0, 1.0)
+    with pytest.raises(ValueError, match=r"^X: must have shape \(n, D\), not \(\)"):
+        nullspace.fit(np.array(3.0), np.array(1.0))
     with pytest.raises(ValueError, match="^X: must be an array of real"):
         nullspace.fit(np.ones((3, 3)) * 1j, np.ones((3, 3)))
     with pytest.raises(ValueError, match="^options: 'projection' must be"):
