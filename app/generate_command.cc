@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "base/output_set.h"
 #include "datasets/dataset.h"
 #include "datasets/generate_flags.h"
 #include "datasets/generate_spec.h"
@@ -74,7 +75,8 @@ const char kGenerateUsage[] =
     "  point   a free point x in R^--dim (2) under random:K constraints\n"
     "\n"
     "flags (default: the preset's or spec's value):\n"
-    "  --output FILE          the CSV file to write (required)\n"
+    "  --output FILE          the CSV file to write (required; '-' for\n"
+    "                         standard output)\n"
     "  --spec FILE.yaml       everything below as YAML (docs/datasets.md)\n"
     "  --seed N               random seed (1)\n"
     "  --trajectories N       number of trajectories (40)\n"
@@ -145,6 +147,10 @@ int RunGenerate(const std::vector<std::string>& positional) {
   }
   const GenerateFlags flags = GivenFlags();
   std::string output = FLAGS_output;
+  // The output is checked, with its temporary file made, before the
+  // simulation.
+  OutputSet outputs({FLAGS_spec});
+  AtomicFile* out = nullptr;
   Dataset data;
   std::string summary;
   if (IsSet("spec")) {
@@ -156,6 +162,7 @@ int RunGenerate(const std::vector<std::string>& positional) {
     if (output.empty()) output = spec_output;
     ApplyGenerateFlags(flags, false, &spec);
     if (output.empty()) throw InputError("generate needs --output FILE");
+    out = &outputs.Add(output);
     data = GenerateFromSpec(spec);
     summary = GenerateSummary(spec, data, FLAGS_spec);
   } else {
@@ -165,12 +172,17 @@ int RunGenerate(const std::vector<std::string>& positional) {
           "--spec FILE.yaml");
     }
     if (output.empty()) throw InputError("generate needs --output FILE");
+    out = &outputs.Add(output);
     data = GenerateFromPreset(positional[0], flags, &summary);
   }
-  WriteDataset(output, data);
-  std::printf("wrote %lld samples %s to %s\n",
-              static_cast<long long>(data.size()), summary.c_str(),
-              output.c_str());
+  WriteDataset(out, data);
+  outputs.Commit();
+  // With the data on standard output, the summary goes to standard error.
+  std::fprintf(out->is_standard_output() ? stderr : stdout,
+               "wrote %lld samples %s to %s\n",
+               static_cast<long long>(data.size()), summary.c_str(),
+               out->is_standard_output() ? "standard output"
+                                         : output.c_str());
   return 0;
 }
 

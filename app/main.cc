@@ -2,7 +2,13 @@
 //
 // Dispatches to the subcommands in app/*_command.cc. Every failure caused by
 // input ends here as one line "error: ..." on stderr and exit status 1.
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <new>
@@ -18,8 +24,9 @@
 
 // Flags shared by several commands.
 DEFINE_string(output, "", "Output file (solve: the model; predict: the CSV).");
-DEFINE_int32(threads, -1, "Threads for solve (0: all cores; default: the "
-                          "problem file's solver.threads).");
+DEFINE_int32(threads, -1,
+             "Threads for solve (0: all cores, at most 1024; "
+             "default: the problem file's solver.threads).");
 DEFINE_string(model, "", "Model file written by solve.");
 DEFINE_string(input, "", "CSV file with the x columns to predict at.");
 DEFINE_string(data, "", "CSV test data with ground truth a (and N, phi).");
@@ -32,27 +39,52 @@ const char kMainUsage[] =
     "\n"
     "usage:\n"
     "  nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]\n"
-    "  nullspace predict --model MODEL.json --input POINTS.csv --output OUT.csv\n"
+    "  nullspace predict --model MODEL.json --input POINTS.csv --output "
+    "OUT.csv\n"
     "  nullspace evaluate --model MODEL.json --data TEST.csv\n"
     "  nullspace generate [PRESET] --output DATA.csv [flags]\n"
     "  nullspace simulate --model MODEL.json --output DIR [flags]\n"
-    "  nullspace --help | nullspace COMMAND --help\n"
+    "  nullspace --help | nullspace help COMMAND | nullspace COMMAND --help\n"
+    "  nullspace --version\n"
+    "\n"
+    "'-' as a file name is standard input (for inputs) or standard output\n"
+    "(predict's, generate's and solve's --output).\n"
     "\n"
     "commands:\n";
 
 std::vector<Command> Commands() {
   return {
-      {"solve", "learn a model from a problem file", kSolveUsage,
-       {"output", "threads"}, {}, RunSolve},
-      {"predict", "evaluate a model at the states of a CSV file", kPredictUsage,
-       {"model", "input", "output"}, {}, RunPredict},
-      {"evaluate", "print nUPE, nCPE and the potential error on test data",
-       kEvaluateUsage, {"model", "data"}, {}, RunEvaluate},
-      {"generate", "simulate constrained demonstrations (arms, toy data)",
-       kGenerateUsage, {"output"}, {"app/generate_command.cc"}, RunGenerate},
-      {"simulate", "replay a learnt policy on the arm and compare it with the "
-       "true one", kSimulateUsage, {"model", "output"},
-       {"app/simulate_command.cc"}, RunSimulate},
+      {"solve",
+       "learn a model from a problem file",
+       kSolveUsage,
+       {"output", "threads"},
+       {},
+       RunSolve},
+      {"predict",
+       "evaluate a model at the states of a CSV file",
+       kPredictUsage,
+       {"model", "input", "output"},
+       {},
+       RunPredict},
+      {"evaluate",
+       "print nUPE, nCPE and the potential error on test data",
+       kEvaluateUsage,
+       {"model", "data"},
+       {},
+       RunEvaluate},
+      {"generate",
+       "simulate constrained demonstrations (arms, toy data)",
+       kGenerateUsage,
+       {"output"},
+       {"app/generate_command.cc"},
+       RunGenerate},
+      {"simulate",
+       "replay a learnt policy on the arm and compare it with the "
+       "true one",
+       kSimulateUsage,
+       {"model", "output"},
+       {"app/simulate_command.cc"},
+       RunSimulate},
   };
 }
 
@@ -60,6 +92,66 @@ void PrintMainUsage(std::FILE* out) {
   std::fputs(kMainUsage, out);
   for (const Command& c : Commands()) {
     std::fprintf(out, "  %-9s %s\n", c.name, c.summary);
+  }
+}
+
+// The largest --threads (as solver.threads in problem files).
+constexpr int64_t kMaxThreads = 1024;
+
+// Checks a flag's value before gflags parses it, so that a bad value is one
+// "error:" line (gflags would print its own "ERROR: illegal value" lines and
+// exit), and applies the ranges gflags' types do not express.
+void CheckFlagValue(const std::string& flag, const std::string& type,
+                    const std::string& value) {
+  const std::string shown = "--" + flag + ": '" + value + "'";
+  if (value.find('\0') != std::string::npos) {
+    throw InputError("--" + flag + ": a value cannot contain a NUL character");
+  }
+  if (type == "int32" || type == "int64" || type == "uint64") {
+    const bool is_unsigned = type == "uint64";
+    size_t start = value.size() > 0 && value[0] == '-' && !is_unsigned ? 1 : 0;
+    bool digits = start < value.size();
+    for (size_t i = start; i < value.size(); ++i) {
+      digits = digits && value[i] >= '0' && value[i] <= '9';
+    }
+    if (!digits) {
+      throw InputError(shown + " is not " +
+                       (is_unsigned ? "an integer >= 0" : "an integer"));
+    }
+    errno = 0;
+    bool fits = false;
+    if (is_unsigned) {
+      std::strtoull(value.c_str(), nullptr, 10);
+      fits = errno == 0;
+    } else {
+      const long long v = std::strtoll(value.c_str(), nullptr, 10);
+      fits =
+          errno == 0 && (type == "int64" || (v >= INT32_MIN && v <= INT32_MAX));
+    }
+    if (!fits) throw InputError(shown + " is out of range");
+    if (flag == "threads") {
+      const long long v = std::strtoll(value.c_str(), nullptr, 10);
+      if (v < 0 || v > kMaxThreads) {
+        throw InputError(shown + " must be between 0 (all cores) and " +
+                         std::to_string(kMaxThreads));
+      }
+    }
+  } else if (type == "double") {
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size() || errno != 0 ||
+        !std::isfinite(v)) {
+      throw InputError(shown + " is not a finite number");
+    }
+  } else if (type == "bool") {
+    std::string lower;
+    for (const char c : value) lower += static_cast<char>(std::tolower(c));
+    for (const char* ok :
+         {"true", "false", "yes", "no", "1", "0", "t", "f", "y", "n"}) {
+      if (lower == ok) return;
+    }
+    throw InputError(shown + " is not true or false");
   }
 }
 
@@ -105,11 +197,14 @@ std::vector<std::string> CheckArguments(const Command& command, int argc,
                        command.name + "' (see nullspace " + command.name +
                        " --help)");
     }
-    if (!has_value && info.type != "bool") {
+    if (has_value) {
+      CheckFlagValue(info.name, info.type, arg.substr(arg.find('=') + 1));
+    } else if (info.type != "bool") {
       if (i + 1 >= argc) {
         throw InputError(std::string("flag '") + arg + "' needs a value");
       }
       ++i;  // its value
+      CheckFlagValue(info.name, info.type, argv[i]);
     }
   }
   return positional;
@@ -122,6 +217,16 @@ int Main(int argc, char** argv) {
   }
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
+    if (name == "help" && argc >= 3) {
+      for (const Command& command : Commands()) {
+        if (argv[2] == std::string(command.name)) {
+          std::fputs(command.usage, stdout);
+          return 0;
+        }
+      }
+      throw InputError(std::string("unknown command '") + argv[2] +
+                       "' (see nullspace --help)");
+    }
     PrintMainUsage(stdout);
     return 0;
   }

@@ -1,11 +1,17 @@
 // nullspace predict --model MODEL.json --input POINTS.csv --output OUT.csv
+//
+// Streams: the input is read, evaluated and written in chunks of rows, so
+// memory does not depend on the input's size (an endless pipe is fine).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <gflags/gflags.h>
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "base/output_set.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "models/model_file.h"
@@ -21,7 +27,18 @@ const char kPredictUsage[] =
     "--output OUT.csv\n"
     "\n"
     "Evaluates a model at the x columns of POINTS.csv and writes OUT.csv with\n"
-    "columns x1…xD, a1…aD and, for potential models, phi.\n";
+    "columns x1…xD, a1…aD and, for potential models, phi. '-' as --input\n"
+    "reads standard input, as --output writes standard output. The input is\n"
+    "streamed: memory does not grow with its size.\n";
+
+namespace {
+
+// Values (rows × columns) read and evaluated at once.
+constexpr int64_t kChunkValues = int64_t{1} << 16;
+// Output text buffered before it goes to the file.
+constexpr size_t kWriteBytes = size_t{1} << 20;
+
+}  // namespace
 
 int RunPredict(const std::vector<std::string>& positional) {
   if (!positional.empty()) {
@@ -31,32 +48,81 @@ int RunPredict(const std::vector<std::string>& positional) {
   if (FLAGS_model.empty() || FLAGS_input.empty() || FLAGS_output.empty()) {
     throw InputError("predict needs --model, --input and --output");
   }
+  if (FLAGS_model == "-" && FLAGS_input == "-") {
+    throw InputError("--model and --input cannot both be standard input");
+  }
+  // The output is checked (and its temporary file made) before any work.
+  OutputSet outputs({FLAGS_model, FLAGS_input});
+  AtomicFile& out = outputs.Add(FLAGS_output);
   const ModelFile model = ReadModelFile(FLAGS_model);
-  const Dataset points = ReadDataset(FLAGS_input);
   const int dim = model.dim();
-  if (points.dim != dim) {
-    ThrowInputError(FLAGS_input, "has states of dimension " +
-                                     std::to_string(points.dim) +
-                                     " but the model " + FLAGS_model +
-                                     " has dimension " + std::to_string(dim));
-  }
   const bool potential = model.model->has_potential();
-  std::vector<std::string> columns;
-  for (const char* prefix : {"x", "a"}) {
-    for (int d = 1; d <= dim; ++d) columns.push_back(prefix + std::to_string(d));
-  }
-  if (potential) columns.push_back("phi");
-  RowMatrix out(points.size(), static_cast<int64_t>(columns.size()));
-  for (int64_t n = 0; n < points.size(); ++n) {
-    out.row(n).head(dim) = points.x.row(n);
-    model.model->Evaluate(points.x.row(n).data(), out.row(n).data() + dim);
-    if (potential) out(n, 2 * dim) = model.model->Potential(points.x.row(n).data());
-    if (!out.row(n).allFinite()) {
-      ThrowInputError(FLAGS_input, points.LineOf(n), 0,
-                      "the model's prediction is not finite here");
+
+  CsvReader reader(FLAGS_input);
+  CsvTable table;
+  table.path = reader.path();
+  table.columns = reader.columns();
+  table.header_line = reader.header_line();
+  const int64_t chunk_rows = std::max<int64_t>(
+      1, kChunkValues / std::max<int64_t>(1, table.columns.size()));
+  std::vector<double> a(static_cast<size_t>(dim));
+  std::string text;
+  for (bool first = true;; first = false) {
+    const int64_t rows = reader.Read(chunk_rows, &table.values, &table.lines);
+    if (rows == 0 && !first) break;
+    // Column errors come first, then the dimension, then "no samples".
+    const Dataset points = DatasetFromCsv(table);
+    if (first) {
+      if (points.dim != dim) {
+        ThrowInputError(FLAGS_input, "has states of dimension " +
+                                         std::to_string(points.dim) +
+                                         " but the model " + FLAGS_model +
+                                         " has dimension " +
+                                         std::to_string(dim));
+      }
+      if (rows == 0) {
+        ThrowInputError(FLAGS_input,
+                        "no samples: the file has a header but no data rows");
+      }
+      for (const char* prefix : {"x", "a"}) {
+        for (int d = 1; d <= dim; ++d) {
+          text += (text.empty() ? "" : ",") + std::string(prefix) +
+                  std::to_string(d);
+        }
+      }
+      text += potential ? ",phi\n" : "\n";
+    }
+    for (int64_t n = 0; n < points.size(); ++n) {
+      const double* x = points.x.row(n).data();
+      model.model->Evaluate(x, a.data());
+      const double phi = potential ? model.model->Potential(x) : 0.0;
+      bool finite = std::isfinite(phi);
+      for (const double value : a) finite = finite && std::isfinite(value);
+      if (!finite) {
+        ThrowInputError(FLAGS_input, points.LineOf(n), 0,
+                        "the model's prediction is not finite here");
+      }
+      for (int d = 0; d < dim; ++d) {
+        if (d > 0) text += ',';
+        AppendCsvNumber(x[d], &text);
+      }
+      for (const double value : a) {
+        text += ',';
+        AppendCsvNumber(value, &text);
+      }
+      if (potential) {
+        text += ',';
+        AppendCsvNumber(phi, &text);
+      }
+      text += '\n';
+      if (text.size() >= kWriteBytes) {
+        out.stream() << text;
+        text.clear();
+      }
     }
   }
-  WriteCsv(FLAGS_output, columns, out);
+  out.stream() << text;
+  outputs.Commit();
   return 0;
 }
 

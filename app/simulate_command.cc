@@ -18,6 +18,8 @@
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "base/output_checks.h"
+#include "base/output_set.h"
 #include "base/progress.h"
 #include "datasets/csv.h"
 #include "datasets/generate_spec.h"
@@ -189,6 +191,32 @@ Table ComputeGrid(const PlanarArm& arm, const Policy& truth,
   return {std::move(columns), std::move(values)};
 }
 
+// The output folder, created when missing and removed again (when still
+// empty) if the command fails.
+class OutputFolder {
+ public:
+  explicit OutputFolder(const std::string& path) : path_(path) {
+    CheckPathText(path);
+    std::error_code error;
+    created_ = std::filesystem::create_directories(path, error);
+    if (error || !std::filesystem::is_directory(path)) {
+      ThrowInputError(path, "cannot create the output folder");
+    }
+  }
+  ~OutputFolder() {
+    std::error_code error;
+    if (created_ && !kept_) std::filesystem::remove(path_, error);
+  }
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  void Keep() { kept_ = true; }
+
+ private:
+  std::string path_;
+  bool created_ = false;
+  bool kept_ = false;
+};
+
 }  // namespace
 
 int RunSimulate(const std::vector<std::string>& positional) {
@@ -226,6 +254,17 @@ int RunSimulate(const std::vector<std::string>& positional) {
     box_low = centre.array() - 1.0;
     box_high = centre.array() + 1.0;
   }
+  // The folder and every file in it are checked (temporary files made)
+  // before the work; all files are replaced together at the end.
+  OutputFolder folder(FLAGS_output);
+  OutputSet outputs({FLAGS_model});
+  std::vector<AtomicFile*> task_files;
+  for (const std::string& task : tasks) {
+    task_files.push_back(&outputs.Add(FLAGS_output + "/" + task + ".csv"));
+  }
+  AtomicFile* grid_file = FLAGS_grid_points > 0
+                              ? &outputs.Add(FLAGS_output + "/grid.csv")
+                              : nullptr;
   const ModelFile model = ReadModelFile(FLAGS_model);
   if (model.dim() != arm.links()) {
     ThrowInputError(FLAGS_model, "has dimension " +
@@ -302,23 +341,19 @@ int RunSimulate(const std::vector<std::string>& positional) {
                        FLAGS_grid_points);
   }
 
-  std::error_code error;
-  std::filesystem::create_directories(FLAGS_output, error);
-  if (error || !std::filesystem::is_directory(FLAGS_output)) {
-    ThrowInputError(FLAGS_output, "cannot create the output folder");
-  }
-  const std::string dir = FLAGS_output + "/";
   const std::vector<std::string> columns = ReplayColumns(arm.links());
-  for (const Run& run : runs) {
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Run& run = runs[i];
     const Eigen::Index length = run.truth.t.size();
     RowMatrix rows(3 * length, static_cast<Eigen::Index>(columns.size()));
     rows.middleRows(0, length) = ReplayRows(run.truth, 0);
     rows.middleRows(length, length) = ReplayRows(run.learnt, 1);
     rows.middleRows(2 * length, length) = ReplayRows(run.none, 2);
-    WriteCsv(dir + run.task + ".csv", columns, rows);
+    WriteCsv(task_files[i], columns, rows);
   }
-  if (FLAGS_grid_points > 0)
-    WriteCsv(dir + "grid.csv", grid.columns, grid.values);
+  if (grid_file != nullptr) WriteCsv(grid_file, grid.columns, grid.values);
+  outputs.Commit();
+  folder.Keep();
 
   std::printf("# %s vs %s; hand moves (%g, %g) in %g s from q = (%s)\n",
               truth->Describe().c_str(), learnt.Describe().c_str(), move[0],

@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "base/output_set.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "models/model_file.h"
@@ -25,9 +26,10 @@ const char kSolveUsage[] =
     "writes it as a model file. Prints what was learnt: the hyper-parameters\n"
     "chosen for `auto`, the solver's summary and the training fit.\n"
     "\n"
-    "  --output FILE   model file (default: the problem's `output`)\n"
-    "  --threads N     solver threads, 0 for all cores (default: the\n"
-    "                  problem's solver.threads)\n";
+    "  --output FILE   model file (default: the problem's `output`; '-':\n"
+    "                  standard output, and the report goes to stderr)\n"
+    "  --threads N     solver threads, 0 for all cores, at most 1024\n"
+    "                  (default: the problem's solver.threads)\n";
 
 int RunSolve(const std::vector<std::string>& positional) {
   if (positional.size() != 1) {
@@ -36,7 +38,17 @@ int RunSolve(const std::vector<std::string>& positional) {
   }
   ProblemSpec spec = ReadProblemFile(positional[0]);
   if (!FLAGS_output.empty()) spec.output = FLAGS_output;
-  if (FLAGS_threads >= 0) spec.solver.threads = FLAGS_threads;
+  if (!gflags::GetCommandLineFlagInfoOrDie("threads").is_default) {
+    spec.solver.threads = FLAGS_threads;  // range checked in main.cc
+  }
+  // Every output is checked, and its temporary file made, before the work;
+  // the model and the reconstruction are then replaced together.
+  OutputSet outputs({positional[0], spec.data});
+  AtomicFile& model_file = outputs.Add(spec.output);
+  AtomicFile* reconstruction_file =
+      spec.reconstructed.empty() ? nullptr : &outputs.Add(spec.reconstructed);
+  // With the model on standard output, the report goes to standard error.
+  std::FILE* report = model_file.is_standard_output() ? stderr : stdout;
   // Large files for method potential without a robust loss are streamed
   // (solvers/streaming_solve.h); everything else is read whole.
   SolveResult result;
@@ -51,18 +63,27 @@ int RunSolve(const std::vector<std::string>& positional) {
             .count();
     result = Solve(spec, data);
   }
-  if (!spec.reconstructed.empty() && result.reconstruction.rows() > 0) {
-    WriteCsv(spec.reconstructed, result.reconstruction_columns,
+  const bool reconstructed =
+      reconstruction_file != nullptr && result.reconstruction.rows() > 0;
+  if (reconstructed) {
+    WriteCsv(reconstruction_file, result.reconstruction_columns,
              result.reconstruction);
+  } else if (reconstruction_file != nullptr) {
+    outputs.Remove(*reconstruction_file);
   }
-  WriteModelFile(spec.output, result.model);
+  WriteModelFile(&model_file, result.model);
+  outputs.Commit();
   if (read_seconds >= 0.0) {
-    std::printf("data: %s read in %.3f s\n", spec.data.c_str(), read_seconds);
+    std::fprintf(report, "data: %s read in %.3f s\n", spec.data.c_str(),
+                 read_seconds);
   }
-  std::fputs(result.report.c_str(), stdout);
-  std::printf("model written to %s\n", spec.output.c_str());
-  if (!spec.reconstructed.empty() && result.reconstruction.rows() > 0) {
-    std::printf("reconstruction written to %s\n", spec.reconstructed.c_str());
+  std::fputs(result.report.c_str(), report);
+  std::fprintf(report, "model written to %s\n",
+               model_file.is_standard_output() ? "standard output"
+                                               : spec.output.c_str());
+  if (reconstructed) {
+    std::fprintf(report, "reconstruction written to %s\n",
+                 spec.reconstructed.c_str());
   }
   return 0;
 }

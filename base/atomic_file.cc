@@ -1,6 +1,7 @@
 #include "base/atomic_file.h"
 
 #include <fcntl.h>
+#include <glog/logging.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,10 +9,13 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <random>
 #include <sstream>
 
 #include "base/error.h"
+#include "base/output_checks.h"
+#include "base/signal_cleanup.h"
 
 namespace nullspace {
 namespace {
@@ -29,50 +33,89 @@ std::string TemporaryPathFor(const std::string& path) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(const std::string& path)
-    : path_(path), temporary_path_(TemporaryPathFor(path)) {
-  struct stat info;
-  if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
-    ThrowInputError(path, "is a directory, cannot write the output there");
+AtomicFile::AtomicFile(const std::string& path,
+                       const std::vector<std::string>& inputs)
+    : path_(path) {
+  struct stat existing;
+  const bool exists = CheckOutputPath(path, inputs, &existing);
+  if (IsStandardStream(path)) {
+    out_ = &std::cout;
+    out_->precision(17);
+    return;
   }
+  temporary_path_ = TemporaryPathFor(path);
+  // Registered before it exists, so that no signal can leave it behind.
+  cleanup_slot_ = RegisterTemporaryFile(temporary_path_);
   stream_.open(temporary_path_, std::ios::binary | std::ios::trunc);
   if (!stream_) {
-    ThrowInputError(path, std::string("cannot create output file: ") +
-                              std::strerror(errno));
+    const std::string reason = std::strerror(errno);
+    UnregisterTemporaryFile(cleanup_slot_);
+    ThrowInputError(path, "cannot create output file: " + reason);
+  }
+  if (exists) {
+    // The replacement keeps the replaced file's mode and, where the system
+    // allows it (root), its owner; failures to change the owner are fine.
+    if (chown(temporary_path_.c_str(), existing.st_uid, existing.st_gid) != 0) {
+      errno = 0;
+    }
+    chmod(temporary_path_.c_str(), existing.st_mode & 07777);
   }
   stream_.precision(17);
 }
 
 AtomicFile::~AtomicFile() {
-  if (!committed_) {
+  if (!committed_ && !is_standard_output()) {
     stream_.close();
     std::remove(temporary_path_.c_str());
+    UnregisterTemporaryFile(cleanup_slot_);
   }
 }
 
-void AtomicFile::Commit() {
+void AtomicFile::Finish() {
+  if (finished_) return;
+  if (is_standard_output()) {
+    std::cout.flush();
+    const bool ok = static_cast<bool>(std::cout) && std::fflush(stdout) == 0 &&
+                    !std::ferror(stdout);
+    if (!ok) {
+      ThrowInputError("standard output",
+                      std::string("write failed: ") + std::strerror(errno));
+    }
+    finished_ = true;
+    return;
+  }
   stream_.flush();
   const bool ok = static_cast<bool>(stream_);
   stream_.close();
-  if (!ok) {
-    std::remove(temporary_path_.c_str());
-    ThrowInputError(path_, "write failed (disk full?)");
-  }
+  if (!ok) ThrowInputError(path_, "write failed (disk full?)");
   const int fd = open(temporary_path_.c_str(), O_RDONLY);
   if (fd >= 0) {
     fsync(fd);
     close(fd);
   }
-  if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temporary_path_.c_str());
-    ThrowInputError(path_, "cannot write output file: " + reason);
+  finished_ = true;
+}
+
+void AtomicFile::Publish() {
+  CHECK(finished_) << "AtomicFile::Publish before Finish";
+  if (committed_) return;
+  if (!is_standard_output() &&
+      std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
+    ThrowInputError(path_, std::string("cannot write output file: ") +
+                               std::strerror(errno));
   }
+  UnregisterTemporaryFile(cleanup_slot_);
   committed_ = true;
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& contents) {
-  AtomicFile file(path);
+void AtomicFile::Commit() {
+  Finish();
+  Publish();
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& contents,
+                         const std::vector<std::string>& inputs) {
+  AtomicFile file(path, inputs);
   file.stream() << contents;
   file.Commit();
 }
@@ -81,8 +124,11 @@ namespace {
 
 std::string ReadFileBounded(const std::string& path, size_t max_bytes,
                             bool text) {
+  CheckPathText(path);
+  const bool standard_input = IsStandardStream(path);
   struct stat info;
-  if (stat(path.c_str(), &info) != 0) {
+  if (standard_input ? fstat(STDIN_FILENO, &info) != 0
+                     : stat(path.c_str(), &info) != 0) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   }
   if (S_ISDIR(info.st_mode))
@@ -91,7 +137,7 @@ std::string ReadFileBounded(const std::string& path, size_t max_bytes,
     ThrowInputError(
         path, "file is larger than " + std::to_string(max_bytes) + " bytes");
   }
-  std::FILE* file = std::fopen(path.c_str(), "rb");
+  std::FILE* file = standard_input ? stdin : std::fopen(path.c_str(), "rb");
   if (file == nullptr) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   }
@@ -108,7 +154,7 @@ std::string ReadFileBounded(const std::string& path, size_t max_bytes,
     const size_t got = std::fread(block, 1, want, file);
     const void* nul = text ? std::memchr(block, '\0', got) : nullptr;
     if (nul != nullptr) {
-      std::fclose(file);
+      if (!standard_input) std::fclose(file);
       const size_t at =
           contents.size() +
           static_cast<size_t>(static_cast<const char*>(nul) - block);
@@ -120,7 +166,7 @@ std::string ReadFileBounded(const std::string& path, size_t max_bytes,
   }
   const bool failed = std::ferror(file) != 0;
   const int error = errno;
-  std::fclose(file);
+  if (!standard_input) std::fclose(file);
   if (failed) {
     ThrowInputError(path, std::string("read error: ") + std::strerror(error));
   }

@@ -1,6 +1,7 @@
 #include "base/yaml_reader.h"
 
 #include <set>
+#include <vector>
 
 #include "base/error.h"
 
@@ -48,9 +49,27 @@ void YamlReader::ForEachKey(const YAML::Node& node, const std::string& section,
   }
 }
 
+YAML::Node LoadYamlDocument(const std::string& text, const std::string& path) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    ThrowInputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
+                    e.mark.column >= 0 ? e.mark.column + 1 : 0,
+                    "not valid YAML: " + e.msg);
+  }
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    ThrowInputError(path, mark.line >= 0 ? mark.line + 1 : 0, 0,
+                    "not valid here: a second YAML document (after '---'); "
+                    "a file holds one");
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
 std::string ResolveRelativeTo(const std::string& file,
                               const std::string& path) {
-  if (path.empty() || path.front() == '/') return path;
+  if (path.empty() || path.front() == '/' || path == "-") return path;
   const size_t slash = file.rfind('/');
   if (slash == std::string::npos) return path;
   return file.substr(0, slash + 1) + path;

@@ -43,7 +43,13 @@ class YamlReader {
   std::string root_message_;
 };
 
-// `path` relative to the folder of `file` (absolute paths unchanged).
+// Parses `text`, the whole of file `path`, as one YAML document: a syntax
+// error or a second document (after "---") is an InputError
+// "path:line:column: not valid YAML: …". An empty text is a null node.
+YAML::Node LoadYamlDocument(const std::string& text, const std::string& path);
+
+// `path` relative to the folder of `file` (absolute paths and "-", standard
+// input or output, unchanged).
 std::string ResolveRelativeTo(const std::string& file, const std::string& path);
 
 }  // namespace nullspace

@@ -15,6 +15,7 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "base/output_checks.h"
 
 namespace nullspace {
 namespace {
@@ -140,11 +141,12 @@ void AppendCsvNumber(double value, std::string* out) {
 }
 
 CsvReader::CsvReader(const std::string& path) : path_(path) {
+  CheckPathText(path);
   struct stat info;
   if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
     ThrowInputError(path, "is a directory, not a file");
   }
-  file_ = std::fopen(path.c_str(), "rb");
+  file_ = IsStandardStream(path) ? stdin : std::fopen(path.c_str(), "rb");
   if (file_ == nullptr) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   }
@@ -152,7 +154,7 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   try {
     ReadHeader();
   } catch (...) {
-    std::fclose(file_);
+    if (file_ != stdin) std::fclose(file_);
     file_ = nullptr;
     std::free(buffer_);
     buffer_ = nullptr;
@@ -211,7 +213,7 @@ void CsvReader::ReadHeader() {
 }
 
 CsvReader::~CsvReader() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ != nullptr && file_ != stdin) std::fclose(file_);
   std::free(buffer_);
 }
 
@@ -464,6 +466,14 @@ CsvTable ReadCsv(const std::string& path) {
 
 void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
               const RowMatrix& values) {
+  AtomicFile file(path);
+  WriteCsv(&file, columns, values);
+  file.Commit();
+}
+
+void WriteCsv(AtomicFile* file, const std::vector<std::string>& columns,
+              const RowMatrix& values) {
+  const std::string& path = file->path();
   // The format has no NaN or inf: such a file would not read back.
   for (int64_t r = 0; r < values.rows(); ++r) {
     for (int64_t c = 0; c < values.cols(); ++c) {
@@ -477,7 +487,6 @@ void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
       }
     }
   }
-  AtomicFile file(path);
   std::string text;
   for (size_t c = 0; c < columns.size(); ++c) {
     if (c > 0) text += ',';
@@ -491,12 +500,11 @@ void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
     }
     text += '\n';
     if (text.size() > (size_t{1} << 20)) {
-      file.stream() << text;
+      file->stream() << text;
       text.clear();
     }
   }
-  file.stream() << text;
-  file.Commit();
+  file->stream() << text;
 }
 
 }  // namespace nullspace

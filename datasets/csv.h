@@ -23,6 +23,8 @@
 
 namespace nullspace {
 
+class AtomicFile;
+
 struct CsvTable {
   std::string path;                  // for error messages
   std::vector<std::string> columns;  // header names, in file order
@@ -35,7 +37,8 @@ struct CsvTable {
 
 class CsvReader {
  public:
-  // Opens `path` and reads its header. Throws InputError.
+  // Opens `path` ("-": standard input) and reads its header. Throws
+  // InputError.
   explicit CsvReader(const std::string& path);
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
@@ -114,6 +117,9 @@ void AppendCsvNumber(double value, std::string* out);
 
 // Writes a table atomically; `values` must have `columns.size()` columns.
 void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
+              const RowMatrix& values);
+// The same into `file` (of an OutputSet), which the caller commits.
+void WriteCsv(AtomicFile* file, const std::vector<std::string>& columns,
               const RowMatrix& values);
 
 }  // namespace nullspace

@@ -377,4 +377,8 @@ void WriteDataset(const std::string& path, const Dataset& data) {
   WriteCsv(path, DatasetColumns(data), DatasetValues(data));
 }
 
+void WriteDataset(AtomicFile* file, const Dataset& data) {
+  WriteCsv(file, DatasetColumns(data), DatasetValues(data));
+}
+
 }  // namespace nullspace

@@ -3,14 +3,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <vector>
 
+#include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/yaml_reader.h"
 #include "datasets/planar_arm.h"
@@ -152,18 +151,9 @@ void AtNode(const Reader& in, const YAML::Node& node, const std::string& key,
 
 GenerateSpec ReadGenerateSpecFile(const std::string& path,
                                   std::string* output) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) ThrowInputError(path, "cannot open the generate spec");
-  std::stringstream text;
-  text << file.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    ThrowInputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
-                    e.mark.column >= 0 ? e.mark.column + 1 : 0,
-                    "not valid YAML: " + e.msg);
-  }
+  // Bounded, NUL-checked reading (as for problem files).
+  const YAML::Node root =
+      LoadYamlDocument(ReadWholeTextFile(path, size_t{16} << 20), path);
   const Reader in(path);
   if (!root.IsMap()) {
     ThrowInputError(path,

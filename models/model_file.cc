@@ -1,6 +1,8 @@
 #include "models/model_file.h"
 
 #include <cmath>
+#include <set>
+#include <vector>
 
 #include "base/atomic_file.h"
 #include "base/error.h"
@@ -182,6 +184,13 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
 }
 
 void WriteModelFile(const std::string& path, const ModelFile& file) {
+  AtomicFile out(path);
+  WriteModelFile(&out, file);
+  out.Commit();
+}
+
+void WriteModelFile(AtomicFile* out, const ModelFile& file) {
+  const std::string& path = out->path();
   const nlohmann::json json = ModelFileToJson(file);
   std::string where;
   if (FindNonFinite(json, "", &where)) {
@@ -192,14 +201,32 @@ void WriteModelFile(const std::string& path, const ModelFile& file) {
                         "'; the data or the hyper-parameters (width, "
                         "regularization) are degenerate");
   }
-  WriteFileAtomically(path, json.dump(1) + "\n");
+  out->stream() << json.dump(1) << "\n";
 }
 
 ModelFile ParseModelFile(const std::string& text, const std::string& path) {
   CheckJsonShape(text, path);
   nlohmann::json json;
+  // The keys seen in each object being parsed, innermost last.
+  std::vector<std::set<std::string>> keys;
+  const auto reject_duplicate_keys =
+      [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        using Event = nlohmann::json::parse_event_t;
+        if (event == Event::object_start) {
+          keys.emplace_back();
+        } else if (event == Event::object_end) {
+          if (!keys.empty()) keys.pop_back();
+        } else if (event == Event::key && !keys.empty()) {
+          const std::string& key = parsed.get_ref<const std::string&>();
+          if (!keys.back().insert(key).second) {
+            ThrowInputError(path, "not a valid model file: the key '" + key +
+                                      "' appears twice in one object");
+          }
+        }
+        return true;
+      };
   try {
-    json = nlohmann::json::parse(text);
+    json = nlohmann::json::parse(text, reject_duplicate_keys);
   } catch (const nlohmann::json::exception& e) {
     // parse_error, and out_of_range for numbers beyond a double.
     ThrowInputError(path, std::string("not valid JSON: ") + e.what());

@@ -20,6 +20,8 @@
 
 namespace nullspace {
 
+class AtomicFile;
+
 inline constexpr const char* kModelFormat = "nullspace-model";
 inline constexpr int kModelVersion = 1;
 
@@ -39,8 +41,11 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
 
 // Writes atomically (temporary file, fsync, rename).
 void WriteModelFile(const std::string& path, const ModelFile& file);
+// The same into `out` (of an OutputSet), which the caller commits.
+void WriteModelFile(AtomicFile* out, const ModelFile& file);
 ModelFile ReadModelFile(const std::string& path);
-// Parses model-file text; `path` names it in errors.
+// Parses model-file text; `path` names it in errors. A key that appears twice
+// in one object is an error (as in YAML files), not "the last one wins".
 ModelFile ParseModelFile(const std::string& text, const std::string& path);
 
 }  // namespace nullspace

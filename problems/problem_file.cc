@@ -226,14 +226,7 @@ bool FromString(const std::string& s, LinearSolverKind* v) {
 
 ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
   CheckYamlNesting(text, path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    ThrowInputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
-                    e.mark.column >= 0 ? e.mark.column + 1 : 0,
-                    "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = LoadYamlDocument(text, path);
   const Reader in(path);
   ProblemSpec spec;
   spec.path = path;

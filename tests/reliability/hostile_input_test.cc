@@ -3,6 +3,9 @@
 // answer, within bounded memory and never by a signal.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -245,6 +248,166 @@ TEST_F(HostileInput, ManyCentresGiveTheRightAnswer) {
   for (int k = 0; k < 40; ++k) expected += std::exp(-0.5 * k * k);
   EXPECT_NEAR(table.values(0, phi), expected, 1e-9);
   EXPECT_NEAR(table.values(1, phi), 0.0, 1e-300);
+}
+
+// Issue 15 item 7: a NUL escaped in a YAML path would truncate it.
+TEST_F(HostileInput, PathsWithANulAreRefused) {
+  const std::string sub = FreshDir("nul_paths");
+  WriteTempFile("nul_paths/train.csv", "x1,u1,N1_1\n0,1,1\n1,1,1\n");
+  WriteTempFile("nul_paths/victim.csv", "precious\n");
+  for (const std::string& yaml :
+       {std::string("data: train.csv\nmethod: potential\n"
+                    "output: \"victim.csv\\0.json\"\n"),
+        std::string("data: \"victim.csv\\0.csv\"\nmethod: potential\n"),
+        std::string("data: train.csv\nmethod: euclid\n"
+                    "reconstructed: \"victim.csv\\0.csv\"\n")}) {
+    SCOPED_TRACE(yaml);
+    WriteTempFile("nul_paths/p.yaml", yaml);
+    const testing::AppResult result = RunApp("solve '" + sub + "/p.yaml'");
+    EXPECT_TRUE(FailsCleanly(result, "victim.csv\\0"));
+    EXPECT_NE(result.err.find("NUL"), std::string::npos) << result.err;
+    EXPECT_EQ(testing::ReadFile(sub + "/victim.csv"), "precious\n");
+  }
+  WriteTempFile("nul_paths/spec.yaml",
+                "preset: seed\noutput: \"victim.csv\\0.x\"\n");
+  EXPECT_TRUE(FailsCleanly(RunApp("generate --spec '" + sub + "/spec.yaml'"),
+                           "victim.csv\\0"));
+  EXPECT_EQ(testing::ReadFile(sub + "/victim.csv"), "precious\n");
+  EXPECT_EQ(testing::ListDir(sub).size(), 4u);
+}
+
+// Issue 15 item 14: bad flag values are one "error:" line (not gflags'
+// "ERROR: illegal value"), with the same thread limit as problem files.
+TEST_F(HostileInput, BadFlagValuesAreOneErrorLine) {
+  const std::string problem =
+      WriteTempFile("flags.yaml", "data: d.csv\nmethod: potential\n");
+  for (const std::string& arguments :
+       {"solve '" + problem + "' --threads abc",
+        "solve '" + problem + "' --threads=abc",
+        "solve '" + problem + "' --threads 100000",
+        "solve '" + problem + "' --threads -5",
+        "solve '" + problem + "' --threads 1e3",
+        "solve '" + problem + "' --threads=",
+        std::string("generate seed --seed -1 --output '") + out_ + "'",
+        std::string("generate seed --trajectories 1e12 --output '") + out_ +
+            "'",
+        std::string("generate seed --trajectories 99999999999 --output '") +
+            out_ + "'",
+        std::string("generate seed --dt fast --output '") + out_ + "'",
+        std::string("generate seed --tracking=maybe --output '") + out_ +
+            "'"}) {
+    SCOPED_TRACE(arguments);
+    const size_t flag = arguments.find("--", arguments.find(' '));
+    const std::string name =
+        arguments.substr(flag, arguments.find_first_of(" =", flag) - flag);
+    EXPECT_TRUE(FailsCleanly(RunApp(arguments), name));
+    EXPECT_FALSE(testing::FileExists(out_));
+  }
+  // Good values still work (the problem's data is missing: that error).
+  EXPECT_TRUE(
+      FailsCleanly(RunApp("solve '" + problem + "' --threads 1024"), "d.csv"));
+  EXPECT_TRUE(
+      FailsCleanly(RunApp("solve '" + problem + "' --threads=0"), "d.csv"));
+  const testing::AppResult help = RunApp("help solve");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_EQ(help.out.rfind("usage: nullspace solve", 0), 0u) << help.out;
+  const testing::AppResult main_help = RunApp("--help");
+  EXPECT_NE(main_help.out.find("--version"), std::string::npos);
+  EXPECT_TRUE(FailsCleanly(RunApp("help nosuch"), "nosuch"));
+}
+
+// Issue 15 item 15: a second YAML document, duplicate JSON keys.
+TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
+  WriteTempFile("docs.csv", "x1,u1,N1_1\n0,1,1\n1,1,1\n");
+  for (const std::string& text :
+       {std::string("data: docs.csv\nmethod: potential\n---\n"
+                    "data: other.csv\nmethod: policy\n"),
+        std::string("data: docs.csv\nmethod: potential\n---\nx: 1\n")}) {
+    const std::string problem = WriteTempFile("two_docs.yaml", text);
+    const testing::AppResult result = RunApp("solve '" + problem + "'");
+    EXPECT_TRUE(FailsCleanly(result, problem + ":4"));  // the second's start
+    EXPECT_NE(result.err.find("second YAML document"), std::string::npos)
+        << result.err;
+  }
+  const std::string spec =
+      WriteTempFile("two_docs_spec.yaml", "preset: seed\n---\npreset: arm\n");
+  EXPECT_TRUE(FailsCleanly(
+      RunApp("generate --spec '" + spec + "' --output '" + out_ + "'"), spec));
+  EXPECT_FALSE(testing::FileExists(out_));
+
+  const std::string points = WriteTempFile("dup_points.csv", "x1\n0\n");
+  const std::string model_text =
+      "{\"format\": \"nullspace-model\", \"version\": 1, \"method\": "
+      "\"potential\", \"dim\": 1, \"model\": {\"type\": \"rbf_potential\", "
+      "\"width\": 1, \"centres\": [[0]], \"weights\": [1]WEIGHTS}}";
+  const std::string good_text =
+      model_text.substr(0, model_text.find("WEIGHTS")) + "}}";
+  const std::string good = WriteTempFile("unique.json", good_text);
+  ASSERT_EQ(RunApp(Predict(good, points, out_)).status, 0);
+  std::remove(out_.c_str());
+  for (const std::string& duplicate :
+       {std::string(", \"weights\": [2]"), std::string(", \"width\": 3")}) {
+    std::string text = model_text;
+    text.replace(text.find("WEIGHTS"), 7, duplicate);
+    const std::string model = WriteTempFile("duplicate.json", text);
+    const testing::AppResult result = RunApp(Predict(model, points, out_));
+    EXPECT_TRUE(FailsCleanly(result, model));
+    EXPECT_NE(result.err.find("appears twice"), std::string::npos)
+        << result.err;
+    EXPECT_FALSE(testing::FileExists(out_));
+  }
+  // A duplicate at the top level ("dim" twice, the first one wrong).
+  const std::string top = WriteTempFile("duplicate_top.json",
+                                        "{\"dim\": 2, " + good_text.substr(1));
+  EXPECT_TRUE(FailsCleanly(RunApp(Predict(top, points, out_)), top));
+}
+
+// Issue 15 item 16: predict streams, so its memory does not grow with the
+// input: 4 million rows (8 MB of text; 32 MB as doubles, 96 MB as the output
+// table when held whole) through a pipe, peak resident memory under 60 MB.
+TEST_F(HostileInput, PredictMemoryDoesNotGrowWithTheInput) {
+  const std::string model = WriteSmallModel(dir_ + "/model1.json", 1);
+  int to_child[2];
+  ASSERT_EQ(pipe(to_child), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    dup2(to_child[0], STDIN_FILENO);
+    close(to_child[0]);
+    close(to_child[1]);
+    freopen("/dev/null", "w", stdout);
+    execl(NULLSPACE_APP, NULLSPACE_APP, "predict", "--model", model.c_str(),
+          "--input", "-", "--output", "-", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(to_child[0]);
+  signal(SIGPIPE, SIG_IGN);
+  const int64_t rows = 4000000;
+  std::string block = "x1\n";
+  bool ok = write(to_child[1], block.data(), block.size()) == 3;
+  block.clear();
+  for (int64_t n = 0; n < rows && ok; ++n) {
+    block += static_cast<char>('0' + n % 10);
+    block += '\n';
+    if (block.size() >= (1 << 16) || n + 1 == rows) {
+      ok = write(to_child[1], block.data(), block.size()) ==
+           static_cast<ssize_t>(block.size());
+      block.clear();
+    }
+  }
+  close(to_child[1]);
+  signal(SIGPIPE, SIG_DFL);
+  int status = 0;
+  struct rusage usage;
+  ASSERT_EQ(wait4(child, &status, 0, &usage), child);
+  ASSERT_TRUE(ok) << "predict stopped reading";
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << "status " << status;
+  const double peak_mb = usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB
+  RecordProperty("peak_rss_mb", std::to_string(peak_mb));
+  std::printf("[ predict streaming ] %lld rows from a pipe: peak RSS %.1f MB\n",
+              static_cast<long long>(rows), peak_mb);
+  EXPECT_LT(peak_mb, 60.0);
 }
 
 }  // namespace
