@@ -442,6 +442,16 @@ TEST(OutputSafety, ModeIsKeptAndHardLinksAreRefused) {
     EXPECT_EQ(info.st_mode & 07777, mode);
     EXPECT_NE(ReadFile(out), "old\n");
   }
+  if (geteuid() == 0) {
+    // As root the owner and group are kept too (a user's file replaced by
+    // a root run stays the user's).
+    ASSERT_EQ(chown(out.c_str(), 4321, 4322), 0);
+    ASSERT_EQ(RunApp(PredictCommand(model, points, out)).status, 0);
+    struct stat info;
+    ASSERT_EQ(stat(out.c_str(), &info), 0);
+    EXPECT_EQ(info.st_uid, 4321u);
+    EXPECT_EQ(info.st_gid, 4322u);
+  }
   testing::WriteTempFile("modes/linked.csv", "old\n");
   ASSERT_EQ(link((dir + "/linked.csv").c_str(), (dir + "/other.csv").c_str()),
             0);
