@@ -58,8 +58,10 @@ YAML::Node LoadYamlDocument(const std::string& text, const std::string& path) {
                     e.mark.column >= 0 ? e.mark.column + 1 : 0,
                     "not valid YAML: " + e.msg);
   }
-  if (documents.size() > 1) {
-    const YAML::Mark mark = documents[1].Mark();
+  // An empty document after a trailing "---" holds nothing to ignore.
+  for (size_t i = 1; i < documents.size(); ++i) {
+    if (documents[i].IsNull()) continue;
+    const YAML::Mark mark = documents[i].Mark();
     ThrowInputError(path, mark.line >= 0 ? mark.line + 1 : 0, 0,
                     "not valid here: a second YAML document (after '---'); "
                     "a file holds one");

@@ -45,7 +45,8 @@ class YamlReader {
 
 // Parses `text`, the whole of file `path`, as one YAML document: a syntax
 // error or a second document (after "---") is an InputError
-// "path:line:column: not valid YAML: …". An empty text is a null node.
+// "path:line:column: not valid YAML: …" (an empty document after a trailing
+// "---" is allowed). An empty text is a null node.
 YAML::Node LoadYamlDocument(const std::string& text, const std::string& path);
 
 // `path` relative to the folder of `file` (absolute paths and "-", standard

@@ -329,6 +329,10 @@ TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
     EXPECT_NE(result.err.find("second YAML document"), std::string::npos)
         << result.err;
   }
+  // A leading "---", a closing "..." or a trailing empty document are one.
+  const std::string one = WriteTempFile(
+      "one_doc.yaml", "---\ndata: missing.csv\nmethod: potential\n...\n---\n");
+  EXPECT_TRUE(FailsCleanly(RunApp("solve '" + one + "'"), "missing.csv"));
   const std::string spec =
       WriteTempFile("two_docs_spec.yaml", "preset: seed\n---\npreset: arm\n");
   EXPECT_TRUE(FailsCleanly(
