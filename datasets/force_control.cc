@@ -2,6 +2,8 @@
 
 #include <glog/logging.h>
 
+#include "base/argument_check.h"
+
 #include <Eigen/Cholesky>
 #include <cmath>
 
@@ -33,12 +35,14 @@ ForceCommand ComputeForceCommand(const Eigen::MatrixXd& mass,
                                  double rank_tolerance,
                                  double singularity_damping) {
   const int n = static_cast<int>(mass.rows());
-  CHECK_EQ(mass.cols(), n);
-  CHECK_EQ(forces.size(), n);
-  CHECK_EQ(constraint.cols(), n);
-  CHECK_EQ(constraint.rows(), target.size());
+  RequireArgument(mass.cols() == n && forces.size() == n &&
+                      constraint.cols() == n &&
+                      constraint.rows() == target.size(),
+                  "ComputeForceCommand: M must be n×n, F n, A k×n and the "
+                  "target k");
   const Eigen::LLT<Eigen::MatrixXd> llt(mass);
-  CHECK(llt.info() == Eigen::Success) << "M is not positive definite";
+  RequireArgument(llt.info() == Eigen::Success,
+                  "ComputeForceCommand: M is not positive definite");
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd mass_inverse = llt.solve(identity);
   const Eigen::MatrixXd jacobian = constraint * mass_inverse;  // A M⁻¹

@@ -1,13 +1,20 @@
 #include "datasets/metrics.h"
 
+#include <algorithm>
 #include <cmath>
-
-#include <glog/logging.h>
+#include <stdexcept>
 
 #include "base/error.h"
 
 namespace nullspace {
 namespace {
+
+// Every metric is computed on values divided by `scale` (the largest
+// magnitude involved), so that squares neither overflow (|a| ~ 1e200) nor
+// underflow (|a| ~ 1e-200); the ratios are unchanged by it.
+double ScaleOf(double largest) {
+  return largest > 0.0 && std::isfinite(largest) ? largest : 1.0;
+}
 
 // Σ_d var_d(m) with population variances.
 double TotalVariance(const RowMatrix& m) {
@@ -22,45 +29,70 @@ double Normalised(double sum_squared_error, int64_t n, double variance,
                      " is undefined: the true policy has zero variance over "
                      "the test set");
   }
-  return sum_squared_error / (static_cast<double>(n) * variance);
+  const double value = sum_squared_error / (static_cast<double>(n) * variance);
+  if (!std::isfinite(value)) {
+    throw InputError(std::string(metric) +
+                     " is not finite: the error exceeds the range of double "
+                     "precision");
+  }
+  return value;
+}
+
+void CheckSizes(bool same, int64_t rows, const char* metric) {
+  if (!same || rows <= 0) {
+    throw std::invalid_argument(std::string(metric) +
+                                ": truth and estimate must have the same, "
+                                "non-zero number of rows and columns");
+  }
 }
 
 }  // namespace
 
 double Nupe(const RowMatrix& truth, const RowMatrix& estimate) {
-  CHECK_EQ(truth.rows(), estimate.rows());
-  CHECK_EQ(truth.cols(), estimate.cols());
-  CHECK_GT(truth.rows(), 0);
-  return Normalised((truth - estimate).squaredNorm(), truth.rows(),
-                    TotalVariance(truth), "nUPE");
+  CheckSizes(truth.rows() == estimate.rows() && truth.cols() == estimate.cols(),
+             truth.rows(), "nUPE");
+  const double scale = ScaleOf(truth.cwiseAbs().maxCoeff());
+  const RowMatrix t = truth / scale;
+  return Normalised((t - estimate / scale).squaredNorm(), truth.rows(),
+                    TotalVariance(t), "nUPE");
 }
 
 double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
             const RowMatrix& projection) {
-  CHECK_EQ(truth.rows(), estimate.rows());
-  CHECK_EQ(truth.rows(), projection.rows());
-  CHECK_GT(truth.rows(), 0);
   const int64_t n = truth.rows();
   const int dim = static_cast<int>(truth.cols());
-  CHECK_EQ(projection.cols(), int64_t{dim} * dim);
+  CheckSizes(n == estimate.rows() && n == projection.rows() &&
+                 truth.cols() == estimate.cols() &&
+                 projection.cols() == int64_t{dim} * dim,
+             n, "nCPE");
+  const double scale = ScaleOf(truth.cwiseAbs().maxCoeff());
   RowMatrix constrained_truth(n, dim);
   double sum = 0.0;
   for (int64_t i = 0; i < n; ++i) {
-    const Eigen::Map<const RowMatrix> projection_i(projection.row(i).data(), dim,
-                                                   dim);
-    constrained_truth.row(i) = (projection_i * truth.row(i).transpose()).transpose();
-    sum += (projection_i * (truth.row(i) - estimate.row(i)).transpose())
+    const Eigen::Map<const RowMatrix> projection_i(projection.row(i).data(),
+                                                   dim, dim);
+    const Eigen::VectorXd t = truth.row(i).transpose() / scale;
+    constrained_truth.row(i) = (projection_i * t).transpose();
+    sum += (projection_i * (t - estimate.row(i).transpose() / scale))
                .squaredNorm();
   }
   return Normalised(sum, n, TotalVariance(constrained_truth), "nCPE");
 }
 
 double PotentialError(const VectorXd& truth, const VectorXd& estimate) {
-  CHECK_EQ(truth.size(), estimate.size());
-  CHECK_GT(truth.size(), 0);
-  const VectorXd difference = truth - estimate;
+  CheckSizes(truth.size() == estimate.size(), truth.size(), "potential error");
+  const double scale = ScaleOf(
+      std::max(truth.cwiseAbs().maxCoeff(), estimate.cwiseAbs().maxCoeff()));
+  const VectorXd difference = truth / scale - estimate / scale;
   const double offset = difference.mean();
-  return std::sqrt((difference.array() - offset).square().mean());
+  const double value =
+      scale * std::sqrt((difference.array() - offset).square().mean());
+  if (!std::isfinite(value)) {
+    throw InputError(
+        "the potential error is not finite: it exceeds the range of double "
+        "precision");
+  }
+  return value;
 }
 
 }  // namespace nullspace

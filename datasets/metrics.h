@@ -4,8 +4,10 @@
 //   nUPE = Σ‖a_n − â_n‖² / (N · Σ_d var_d(a))
 //   nCPE = Σ‖N_n (a_n − â_n)‖² / (N · Σ_d var_d(N a))
 //   potential error = RMS of φ − φ̂ after removing the best constant offset
-// A zero normaliser (constant ground truth) is reported as an InputError,
-// never as NaN or infinity.
+// A zero normaliser (constant ground truth) or a value beyond double range
+// is reported as an InputError, never as NaN or infinity; they are computed
+// on scaled values, so any finite data (|a| up to 1e308) give the ratio.
+// Arrays of different sizes throw std::invalid_argument.
 #ifndef NULLSPACE_DATASETS_METRICS_H_
 #define NULLSPACE_DATASETS_METRICS_H_
 

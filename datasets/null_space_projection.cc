@@ -2,6 +2,8 @@
 
 #include <glog/logging.h>
 
+#include "base/argument_check.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
@@ -16,11 +18,12 @@ void NullSpaceProjection::ComputeWeighted(const Eigen::MatrixXd& jacobian,
                                           const Eigen::MatrixXd& weight,
                                           double tolerance) {
   const int n = static_cast<int>(jacobian.cols());
-  CHECK_EQ(weight.rows(), n);
-  CHECK_EQ(weight.cols(), n);
+  RequireArgument(weight.rows() == n && weight.cols() == n,
+                  "NullSpaceProjection: W must be n×n (n columns of J)");
   // W = L Lᵀ, so W⁻¹ = L⁻ᵀ L⁻¹: G = L⁻ᵀ, G⁻¹ = Lᵀ.
   const Eigen::LLT<Eigen::MatrixXd> llt(weight);
-  CHECK(llt.info() == Eigen::Success) << "W is not positive definite";
+  RequireArgument(llt.info() == Eigen::Success,
+                  "NullSpaceProjection: W is not positive definite");
   const Eigen::MatrixXd factor_inverse = llt.matrixU();  // Lᵀ
   const Eigen::MatrixXd factor =
       llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));  // L⁻ᵀ
@@ -31,10 +34,9 @@ void NullSpaceProjection::ComputeWithFactor(
     const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& factor,
     const Eigen::MatrixXd& factor_inverse, double tolerance) {
   const int n = static_cast<int>(jacobian.cols());
-  CHECK_EQ(factor.rows(), n);
-  CHECK_EQ(factor.cols(), n);
-  CHECK_EQ(factor_inverse.rows(), n);
-  CHECK_EQ(factor_inverse.cols(), n);
+  RequireArgument(factor.rows() == n && factor.cols() == n &&
+                      factor_inverse.rows() == n && factor_inverse.cols() == n,
+                  "NullSpaceProjection: G and G⁻¹ must be n×n");
   Finish(jacobian * factor, &factor, &factor_inverse, tolerance);
 }
 

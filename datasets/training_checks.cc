@@ -1,10 +1,61 @@
 #include "datasets/training_checks.h"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "base/error.h"
 
 namespace nullspace {
+namespace {
+
+std::string Magnitude(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", value);
+  return text;
+}
+
+// Throws when `largest` (the largest |value| of the data's `what`, named
+// `symbol`) is outside kSmallestScale … kLargestScale.
+void CheckScale(const std::string& path, double largest, const char* what,
+                const char* symbol) {
+  if (largest > kLargestScale) {
+    ThrowInputError(path, std::string("the ") + what +
+                              " are too large for double precision "
+                              "(largest |" + symbol + "| " +
+                              Magnitude(largest) + ", at most " +
+                              Magnitude(kLargestScale) +
+                              " accepted): rescale " + symbol +
+                              " (change its units)");
+  }
+  if (largest > 0.0 && largest < kSmallestScale) {
+    ThrowInputError(path, std::string("the ") + what +
+                              " are too small for double precision "
+                              "(largest |" + symbol + "| " +
+                              Magnitude(largest) + ", at least " +
+                              Magnitude(kSmallestScale) +
+                              " needed): rescale " + symbol +
+                              " (change its units)");
+  }
+}
+
+double LargestMagnitude(const RowMatrix& m) {
+  return m.size() > 0 ? m.cwiseAbs().maxCoeff() : 0.0;
+}
+
+}  // namespace
+
+void CheckDataScale(const std::string& path, double largest_u,
+                    double largest_x) {
+  CheckScale(path, largest_u, "actions", "u");
+  CheckScale(path, largest_x, "states", "x");
+}
+
+VectorXd ActionNorms(const RowMatrix& u) {
+  VectorXd norms(u.rows());
+  for (Eigen::Index i = 0; i < u.rows(); ++i) norms(i) = u.row(i).stableNorm();
+  return norms;
+}
 
 void CheckTrainingData(const Dataset& data, const TrainingChecks& checks) {
   if (data.size() == 0) ThrowInputError(data.path, "no samples to learn from");
@@ -12,8 +63,12 @@ void CheckTrainingData(const Dataset& data, const TrainingChecks& checks) {
     ThrowInputError(data.path, "no action columns u1…uD (needed for training)");
   }
   const int64_t n = data.size();
+  const VectorXd norms = ActionNorms(data.u);
+  const double largest = norms.maxCoeff();
   int64_t moving = 0;  // samples with u ≠ 0
-  for (int64_t i = 0; i < n; ++i) moving += data.u.row(i).isZero(0.0) ? 0 : 1;
+  for (int64_t i = 0; i < n; ++i) {
+    moving += IsZeroAction(norms(i), largest) ? 0 : 1;
+  }
   if (moving == 0) {
     ThrowInputError(data.path,
                     "every action u is zero: the data show no motion to learn "
@@ -25,7 +80,7 @@ void CheckTrainingData(const Dataset& data, const TrainingChecks& checks) {
     for (int64_t i = 0; i < n; ++i) {
       const bool has_n = !data.projection.row(i).isZero(0.0);
       open += has_n ? 1 : 0;
-      useful += has_n && !data.u.row(i).isZero(0.0) ? 1 : 0;
+      useful += has_n && !IsZeroAction(norms(i), largest) ? 1 : 0;
     }
     if (open == 0) {
       ThrowInputError(data.path,
@@ -37,6 +92,18 @@ void CheckTrainingData(const Dataset& data, const TrainingChecks& checks) {
                       "no sample has both a non-zero projection N and a "
                       "non-zero action u: nothing to learn from");
     }
+  }
+  CheckDataScale(data.path, LargestMagnitude(data.u),
+                 LargestMagnitude(data.x));
+  // One state: spread of x negligible against its size in every column.
+  const double spread =
+      (data.x.colwise().maxCoeff() - data.x.colwise().minCoeff()).maxCoeff();
+  const double size = data.x.cwiseAbs().maxCoeff();
+  if (!(spread > 1e-12 * size) || !(spread > 0.0)) {
+    ThrowInputError(data.path,
+                    "every sample is at the same state x: the data cannot "
+                    "determine a model over the state space (record "
+                    "demonstrations at different states)");
   }
   if (checks.trajectories && data.has_traj()) {
     bool pair = false;

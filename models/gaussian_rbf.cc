@@ -4,14 +4,19 @@
 
 #include <glog/logging.h>
 
+#include "base/argument_check.h"
+
 namespace nullspace {
 
 GaussianRbf::GaussianRbf(RowMatrix centres, double width)
     : centres_(std::move(centres)),
       width_(width),
       inverse_variance_(1.0 / (width * width)) {
-  CHECK_GE(centres_.rows(), 1);
-  CHECK(width > 0.0 && std::isfinite(inverse_variance_));
+  RequireArgument(centres_.rows() >= 1 && centres_.cols() >= 1,
+                  "GaussianRbf: at least one centre of dimension >= 1 needed");
+  RequireArgument(centres_.allFinite(), "GaussianRbf: centres must be finite");
+  RequireArgument(width > 0.0 && std::isfinite(inverse_variance_),
+                  "GaussianRbf: width must be > 0 with 1/width² finite");
 }
 
 void GaussianRbf::Values(const double* x, double* values) const {

@@ -24,7 +24,8 @@ inline double SquaredDistance(const double* a, const double* b, int dim) {
 class GaussianRbf {
  public:
   GaussianRbf() = default;
-  // Requires centres.rows() >= 1 and width > 0 (CHECKed).
+  // Requires finite centres, centres.rows() >= 1 and width > 0
+  // (std::invalid_argument otherwise).
   GaussianRbf(RowMatrix centres, double width);
 
   int dim() const { return static_cast<int>(centres_.cols()); }

@@ -2,6 +2,8 @@
 
 #include <glog/logging.h>
 
+#include "base/argument_check.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -259,8 +261,11 @@ void PruneWithBounds(const RowMatrix& centres, const std::vector<double>& moved,
 
 RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
                         const KMeansOptions& options) {
-  CHECK_GE(all_points.rows(), 1);
-  CHECK_GE(count, 1);
+  RequireArgument(all_points.rows() >= 1 && all_points.cols() >= 1,
+                  "KMeansCentres: at least one point needed");
+  RequireArgument(count >= 1, "KMeansCentres: count must be >= 1");
+  RequireArgument(all_points.allFinite(),
+                  "KMeansCentres: points must be finite");
   std::mt19937_64 rng(options.seed);
   const int dim = static_cast<int>(all_points.cols());
 

@@ -40,7 +40,8 @@ struct KMeansOptions {
 };
 
 // Returns min(count, distinct points) centres (rows, same columns as
-// `points`). Requires points.rows() >= 1 and count >= 1 (CHECKed).
+// `points`). Requires finite points, points.rows() >= 1 and count >= 1
+// (std::invalid_argument otherwise).
 RowMatrix KMeansCentres(const RowMatrix& points, int count,
                         const KMeansOptions& options = {});
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "base/argument_check.h"
 #include "base/error.h"
 #include "models/gaussian_rbf.h"
 #include "models/json_fields.h"
@@ -16,10 +17,18 @@ LocalLinearPolicy::LocalLinearPolicy(RowMatrix centres, double width,
     : centres_(std::move(centres)),
       width_(width),
       weights_(std::move(weights)) {
-  CHECK_GE(centres_.rows(), 1);
-  CHECK(width_ > 0.0 && std::isfinite(1.0 / (width_ * width_)));
-  CHECK_EQ(weights_.rows(), centres_.rows() * (centres_.cols() + 1));
-  CHECK_EQ(weights_.cols(), centres_.cols());
+  RequireArgument(centres_.rows() >= 1 && centres_.cols() >= 1,
+                  "LocalLinearPolicy: at least one centre of dimension >= 1 "
+                  "needed");
+  RequireArgument(centres_.allFinite(),
+                  "LocalLinearPolicy: centres must be finite");
+  RequireArgument(width_ > 0.0 && std::isfinite(1.0 / (width_ * width_)),
+                  "LocalLinearPolicy: width must be > 0 with 1/width² finite");
+  RequireArgument(weights_.rows() == centres_.rows() * (centres_.cols() + 1) &&
+                      weights_.cols() == centres_.cols(),
+                  "LocalLinearPolicy: weights must be K(D+1)×D");
+  RequireArgument(weights_.allFinite(),
+                  "LocalLinearPolicy: weights must be finite");
 }
 
 void LocalLinearPolicy::Activations(const double* x,

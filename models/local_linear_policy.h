@@ -23,7 +23,7 @@ namespace nullspace {
 
 class LocalLinearPolicy : public PolicyModel {
  public:
-  // CHECKs the invariants above.
+  // Throws std::invalid_argument when the invariants above do not hold.
   LocalLinearPolicy(RowMatrix centres, double width, RowMatrix weights);
 
   int dim() const override { return static_cast<int>(centres_.cols()); }

@@ -4,6 +4,7 @@
 
 #include <glog/logging.h>
 
+#include "base/argument_check.h"
 #include "base/error.h"
 #include "models/json_fields.h"
 
@@ -13,8 +14,10 @@ RbfPolicy::RbfPolicy(GaussianRbf basis, RowMatrix weights, bool normalised)
     : basis_(std::move(basis)),
       weights_(std::move(weights)),
       normalised_(normalised) {
-  CHECK_EQ(weights_.rows(), basis_.size());
-  CHECK_EQ(weights_.cols(), basis_.dim());
+  RequireArgument(
+      weights_.rows() == basis_.size() && weights_.cols() == basis_.dim(),
+      "RbfPolicy: weights must be K×D (centres × dimension)");
+  RequireArgument(weights_.allFinite(), "RbfPolicy: weights must be finite");
 }
 
 void RbfPolicy::Features(const double* x, double* features) const {

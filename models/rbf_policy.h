@@ -14,7 +14,8 @@ namespace nullspace {
 
 class RbfPolicy : public PolicyModel {
  public:
-  // Requires weights to be basis.size() × basis.dim() (CHECKed).
+  // Requires finite weights of basis.size() × basis.dim()
+  // (std::invalid_argument otherwise).
   RbfPolicy(GaussianRbf basis, RowMatrix weights, bool normalised);
 
   int dim() const override { return basis_.dim(); }

@@ -4,6 +4,7 @@
 
 #include <glog/logging.h>
 
+#include "base/argument_check.h"
 #include "base/error.h"
 #include "models/json_fields.h"
 
@@ -11,7 +12,9 @@ namespace nullspace {
 
 RbfPotential::RbfPotential(GaussianRbf basis, VectorXd weights)
     : basis_(std::move(basis)), weights_(std::move(weights)) {
-  CHECK_EQ(weights_.size(), basis_.size());
+  RequireArgument(weights_.size() == basis_.size(),
+                  "RbfPotential: one weight per centre needed");
+  RequireArgument(weights_.allFinite(), "RbfPotential: weights must be finite");
 }
 
 double RbfPotential::Potential(const double* x) const {

@@ -15,7 +15,8 @@ namespace nullspace {
 
 class RbfPotential : public PolicyModel {
  public:
-  // Requires weights.size() == basis.size() (CHECKed).
+  // Requires finite weights, weights.size() == basis.size()
+  // (std::invalid_argument otherwise).
   RbfPotential(GaussianRbf basis, VectorXd weights);
 
   int dim() const override { return basis_.dim(); }

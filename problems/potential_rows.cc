@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "datasets/training_checks.h"
 #include "problems/projected_gradient_rows.h"
 
 namespace nullspace {
@@ -92,18 +93,17 @@ std::unique_ptr<LinearRows> MakePotentialRows(
 
 std::vector<int64_t> SamplesWithAction(const Dataset& data, int64_t* left_out) {
   CHECK(data.has_u());
-  const VectorXd norms = data.u.rowwise().norm();
+  const VectorXd norms = ActionNorms(data.u);
   const double largest = norms.size() > 0 ? norms.maxCoeff() : 0.0;
   if (!(largest > 0.0)) {
     ThrowInputError(data.path,
                     "every action u is zero: the data carry no information "
                     "about the policy");
   }
-  const double threshold = 1e-12 * largest;
   std::vector<int64_t> kept;
   kept.reserve(norms.size());
   for (int64_t n = 0; n < norms.size(); ++n) {
-    if (norms(n) > threshold) kept.push_back(n);
+    if (!IsZeroAction(norms(n), largest)) kept.push_back(n);
   }
   if (left_out != nullptr) {
     *left_out =

@@ -37,7 +37,7 @@ CeresLinearFit FitLinearRowsWithCeres(const LinearRows& rows, double ridge,
   }
   const ProblemShape shape{total_rows + (ridge > 0.0 ? p : 0), p, false};
   const ceres::Solver::Options options = MakeSolverOptions(solver, shape);
-  ceres::Solve(options, &problem, &fit.summary);
+  SolveQuietly(options, &problem, &fit.summary);
   fit.converged = Converged(fit.summary) && fit.w.allFinite();
   fit.report = DescribeSummary(fit.summary);
   return fit;

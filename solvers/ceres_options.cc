@@ -1,5 +1,8 @@
 #include "solvers/ceres_options.h"
 
+#include <algorithm>
+#include <glog/logging.h>
+
 #include <cmath>
 #include <cstdio>
 
@@ -78,15 +81,36 @@ bool Converged(const ceres::Solver::Summary& summary) {
          summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
 }
 
-std::string DescribeSummary(const ceres::Solver::Summary& summary) {
+void SolveQuietly(const ceres::Solver::Options& options,
+                  ceres::Problem* problem, ceres::Solver::Summary* summary) {
+  if (FLAGS_v > 0) {
+    ceres::Solve(options, problem, summary);
+    return;
+  }
+  // Ceres logs a failed solve at ERROR; raise the floor around the call.
+  const int before = FLAGS_minloglevel;
+  FLAGS_minloglevel = std::max(before, google::GLOG_FATAL);
+  ceres::Solve(options, problem, summary);
+  FLAGS_minloglevel = before;
+}
+
+std::string DescribeSummary(const ceres::Solver::Summary& summary,
+                            CeresOutcome outcome) {
   char line[512];
   std::string out;
-  std::snprintf(line, sizeof(line), "ceres: %s after %d iterations (%s)\n",
-                ceres::TerminationTypeToString(summary.termination_type),
-                static_cast<int>(summary.iterations.size()) > 0
-                    ? static_cast<int>(summary.iterations.size()) - 1
-                    : 0,
-                summary.message.c_str());
+  const int iterations =
+      std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  if (outcome == CeresOutcome::kKeptStart) {
+    std::snprintf(line, sizeof(line),
+                  "ceres: could not refine the normal-equations solution it "
+                  "started from (stopped after %d iteration%s: %s)\n",
+                  iterations, iterations == 1 ? "" : "s",
+                  summary.message.c_str());
+  } else {
+    std::snprintf(line, sizeof(line), "ceres: %s after %d iterations (%s)\n",
+                  ceres::TerminationTypeToString(summary.termination_type),
+                  iterations, summary.message.c_str());
+  }
   out += line;
   std::snprintf(line, sizeof(line),
                 "ceres: cost %.6e -> %.6e, %d residual blocks, %d residuals, "
@@ -96,11 +120,16 @@ std::string DescribeSummary(const ceres::Solver::Summary& summary) {
                 summary.num_parameters);
   out += line;
   std::snprintf(
-      line, sizeof(line), "ceres: linear solver %s, %d threads, %.3f s\n",
+      line, sizeof(line), "ceres: linear solver %s, %d thread%s, %.3f s\n",
       ceres::LinearSolverTypeToString(summary.linear_solver_type_used),
-      summary.num_threads_used, summary.total_time_in_seconds);
+      summary.num_threads_used, summary.num_threads_used == 1 ? "" : "s",
+      summary.total_time_in_seconds);
   out += line;
-  if (!Converged(summary)) {
+  if (outcome == CeresOutcome::kKeptStart) {
+    out +=
+        "solver: the model is the normal-equations (Cholesky) solution, the "
+        "exact minimiser for loss: none\n";
+  } else if (!Converged(summary)) {
     const std::string why =
         summary.termination_type == ceres::CONVERGENCE
             ? std::string(

@@ -27,6 +27,7 @@
 #define NULLSPACE_SOLVERS_CERES_OPTIONS_H_
 
 #include <ceres/loss_function.h>
+#include <ceres/problem.h>
 #include <ceres/solver.h>
 
 #include <cstdint>
@@ -72,9 +73,24 @@ ceres::LossFunction* MakeUnitScaleLoss(const SolverSpec& spec);
 // tolerance). NO_CONVERGENCE (iteration limit) and FAILURE are not.
 bool Converged(const ceres::Solver::Summary& summary);
 
+// What became of a Ceres solve, for its report.
+enum class CeresOutcome {
+  kSolved,    // Ceres' solution is the model
+  kKeptStart  // loss none, started at the normal-equations solution, which
+              // Ceres could not refine: that exact minimiser is the model
+};
+
 // A few readable lines: termination, iterations, cost before/after, time,
-// linear solver and threads; a "WARNING: ..." line when not converged.
-std::string DescribeSummary(const ceres::Solver::Summary& summary);
+// linear solver and threads; a "WARNING: ..." line when not converged (and
+// kSolved). kKeptStart says in words that the start was kept, no warning.
+std::string DescribeSummary(const ceres::Solver::Summary& summary,
+                            CeresOutcome outcome = CeresOutcome::kSolved);
+
+// ceres::Solve without Ceres' own glog lines (e.g. "E… Terminating: …"):
+// the summary says it all and goes into the report. With -v / GLOG_v > 0
+// Ceres' logging is left on.
+void SolveQuietly(const ceres::Solver::Options& options,
+                  ceres::Problem* problem, ceres::Solver::Summary* summary);
 
 }  // namespace nullspace
 

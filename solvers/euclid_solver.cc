@@ -9,6 +9,7 @@
 #include "solvers/method_solvers.h"
 #include "solvers/policy_fit.h"
 #include "solvers/policy_residuals.h"
+#include "solvers/rbf_centres.h"
 
 namespace nullspace {
 
@@ -49,7 +50,8 @@ SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data) {
   result.reconstruction_columns = reconstruction.Columns();
   result.reconstruction = reconstruction.Table();
   result.report = "method: euclid, " + std::to_string(data.size()) +
-                  " samples in " + data.path + "\n" + reconstruction.Report() +
+                  " samples in " + data.path + "\n" +
+                  OrthogonalProjectionNote(data) + reconstruction.Report() +
                   fit.report;
   result.converged = fit.converged;
   return result;

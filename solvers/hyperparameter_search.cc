@@ -244,6 +244,10 @@ HyperparameterChoice SearchHyperparameters(
     choice.train_samples = can_validate ? train[0].samples : total.samples;
     choice.validation_samples = can_validate ? parts[0].samples : 0;
     choice.folds = evaluated;
+    choice.planned_folds = folds;
+    choice.max_parameters_all_folds = options.all_folds_max_parameters;
+    choice.parameters = rows->num_parameters();
+    choice.unit = options.unit;
     const int p = rows->num_parameters();
     const double scale =
         total.rows > 0
@@ -286,7 +290,12 @@ HyperparameterChoice SearchHyperparameters(
       if (candidate.ok && can_validate) {
         candidate.validation_error =
             squared / (denominator > 0.0 ? denominator : 1.0);
-        if (!std::isfinite(candidate.validation_error)) candidate.ok = false;
+        if (!std::isfinite(candidate.validation_error)) {
+          candidate.ok = false;
+          last_failure =
+              "the held-out error is not finite (the values overflow double "
+              "precision)";
+        }
       }
       choice.candidates.push_back(candidate);
       if (!candidate.ok) continue;
@@ -347,14 +356,31 @@ std::string HyperparameterChoice::Describe() const {
   out += line;
   if (width_searched || ridge_searched) {
     if (validated) {
+      // Every fold held out in turn, or — when a solve is expensive — the
+      // first only, as a plain split.
+      char folds_text[192];
+      if (folds < planned_folds) {
+        std::snprintf(folds_text, sizeof(folds_text),
+                      "the first of %d folds held out (%lld train / %lld "
+                      "held-out %s; %lld parameters, all folds only up to "
+                      "%d)",
+                      planned_folds, static_cast<long long>(train_samples),
+                      static_cast<long long>(validation_samples), unit.c_str(),
+                      static_cast<long long>(parameters),
+                      max_parameters_all_folds);
+      } else {
+        std::snprintf(folds_text, sizeof(folds_text),
+                      "%d fold%s (%lld train / %lld held-out %s in the first)",
+                      folds, folds == 1 ? "" : "s",
+                      static_cast<long long>(train_samples),
+                      static_cast<long long>(validation_samples),
+                      unit.c_str());
+      }
       std::snprintf(line, sizeof(line),
-                    "held-out validation: %d fold%s (%lld train / %lld "
-                    "held-out samples in the first), %zu candidates, best "
-                    "relative error %.6e (length scale %.6g)\n",
-                    folds, folds == 1 ? "" : "s",
-                    static_cast<long long>(train_samples),
-                    static_cast<long long>(validation_samples),
-                    candidates.size(), validation_error, length_scale);
+                    "held-out validation: %s, %zu candidates, best relative "
+                    "error %.6e (length scale %.6g)\n",
+                    folds_text, candidates.size(), validation_error,
+                    length_scale);
     } else {
       std::snprintf(line, sizeof(line),
                     "held-out validation: too few samples, defaults used\n");

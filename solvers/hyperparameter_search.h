@@ -74,6 +74,9 @@ struct HyperparameterSearchOptions {
   // out, so that validation measures generalisation to new trajectories
   // rather than interpolation between neighbours of one trajectory.
   std::vector<int64_t> groups;
+  // What one sample of the LinearRows is, for the report ("samples", or
+  // "trajectories" when each row block is a whole trajectory).
+  std::string unit = "samples";
 };
 
 // The problem for one width. Must return the same samples and residual for
@@ -98,6 +101,10 @@ struct HyperparameterChoice {
   int64_t train_samples = 0;
   int64_t validation_samples = 0;  // of the first fold
   int folds = 0;                   // folds whose held-out error was summed
+  int planned_folds = 0;           // folds the samples were dealt into
+  int max_parameters_all_folds = 0;  // above it only the first is evaluated
+  int64_t parameters = 0;          // of the last width tried
+  std::string unit = "samples";    // HyperparameterSearchOptions::unit
   std::vector<HyperparameterCandidate> candidates;  // all tried
 
   // Lines for the solve report: the choice, its held-out error and the

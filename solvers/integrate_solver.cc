@@ -87,6 +87,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   HyperparameterSearchOptions search = options.search;
   search.seed = spec.seed;
   search.threads = spec.solver.threads;
+  search.unit = "trajectories";  // one row block per trajectory
   if (search.max_samples > 0) {
     // The search's samples are trajectories: bound the rows it touches.
     search.max_samples = std::max<int64_t>(
@@ -118,6 +119,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   // Fitted coordinates: v with w = T v under the RKHS penalty, else w.
   const RkhsWhitening white = rkhs ? WhitenRbfBasis(basis) : RkhsWhitening();
   const int v_count = rkhs ? white.kept : k_count;
+  if (rkhs) report += white.Describe();
   NormalEquations all;
   if (rkhs) {
     const WhitenedRows whitened(
@@ -219,7 +221,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     ordering->AddElementToGroup(rkhs ? v.data() : w.data(), 1);
     ceres_options.linear_solver_ordering = ordering;
     ceres::Solver::Summary summary;
-    ceres::Solve(ceres_options, &problem, &summary);
+    SolveQuietly(ceres_options, &problem, &summary);
     if (rkhs) w = white.transform * v;
     result.converged = Converged(summary) && w.allFinite();
     report += DescribeSummary(summary);

@@ -52,10 +52,24 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
     if (!ceres_from_zero && least_squares.ok) initial = least_squares.w;
     const CeresLinearFit ceres_fit =
         FitLinearRowsWithCeres(rows, ridge, solver, initial);
+    bool kept_start = false;
     fit.w = ceres_fit.w;
     fit.converged = ceres_fit.converged;
-    fit.report += ceres_fit.report;
-    if (!ceres_fit.converged && least_squares.ok &&
+    if (!ceres_fit.converged && least_squares.ok && initial.size() > 0 &&
+        solver.loss == LossKind::kNone) {
+      // Ceres only polishes plain least squares from its exact minimiser
+      // (e.g. a nearly singular system makes every step invalid): that
+      // start is the answer, not a failure.
+      fit.w = least_squares.w;
+      fit.converged = true;
+      kept_start = true;
+      fit.report +=
+          DescribeSummary(ceres_fit.summary, CeresOutcome::kKeptStart);
+      fit.training["kept_normal_equations_solution"] = true;
+    } else {
+      fit.report += ceres_fit.report;
+    }
+    if (!fit.converged && least_squares.ok &&
         (ceres_fit.summary.termination_type == ceres::FAILURE ||
          !std::isfinite(ceres_fit.summary.final_cost) || !fit.w.allFinite())) {
       fit.w = least_squares.w;
@@ -73,7 +87,7 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
     fit.training["initial_cost"] = FiniteOrNull(ceres_fit.summary.initial_cost);
     fit.training["final_cost"] = FiniteOrNull(ceres_fit.summary.final_cost);
     fit.training["seconds"] = ceres_fit.summary.total_time_in_seconds;
-    if (solver.loss == LossKind::kNone && least_squares.ok &&
+    if (solver.loss == LossKind::kNone && least_squares.ok && !kept_start &&
         fit.w.allFinite()) {
       const double difference = (fit.w - least_squares.w).cwiseAbs().maxCoeff();
       const double scale =

@@ -2,6 +2,8 @@
 
 #include <glog/logging.h>
 
+#include "datasets/training_checks.h"
+
 namespace nullspace {
 namespace {
 
@@ -68,17 +70,11 @@ PolicyResiduals InconsistencyResiduals(const Dataset& data,
                                 : "inconsistency",
                             dim);
   const int64_t n = data.size();
-  double largest = 0.0;
-  VectorXd norms(n);
-  for (int64_t i = 0; i < n; ++i) {
-    norms(i) = data.u.row(i).stableNorm();
-    largest = std::max(largest, norms(i));
-  }
+  const VectorXd norms = ActionNorms(data.u);
+  const double largest = n > 0 ? norms.maxCoeff() : 0.0;
   std::vector<int64_t> kept;
   for (int64_t i = 0; i < n; ++i) {
-    if (norms(i) > kZeroActionRelative * largest && norms(i) > 0.0) {
-      kept.push_back(i);
-    }
+    if (!IsZeroAction(norms(i), largest)) kept.push_back(i);
   }
   r.left_out = n - static_cast<int64_t>(kept.size());
   const Eigen::Index m = static_cast<Eigen::Index>(kept.size());

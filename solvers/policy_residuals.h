@@ -58,9 +58,6 @@ struct PolicyResiduals {
   PolicyResiduals Subset(const std::vector<int64_t>& samples) const;
 };
 
-// Observations whose norm is at most this times the largest are "u = 0".
-inline constexpr double kZeroActionRelative = 1e-12;
-
 enum class InconsistencyWeighting {
   kByNorm,   // c_n = ‖u_n‖ / max ‖u‖ (uniform residual noise)
   kUniform,  // c_n = 1 (CCL's learn_ccl_pi)

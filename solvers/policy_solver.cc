@@ -9,6 +9,7 @@
 #include "solvers/method_solvers.h"
 #include "solvers/policy_fit.h"
 #include "solvers/policy_residuals.h"
+#include "solvers/rbf_centres.h"
 #include "solvers/state_index.h"
 
 namespace nullspace {
@@ -57,6 +58,7 @@ SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
       std::string("method: policy, projection ") +
       (known ? "known (residual N a − u)" : "unknown (residual ûᵀa − ‖u‖)") +
       ", " + std::to_string(data.size()) + " samples in " + data.path + "\n";
+  if (!known) report += OrthogonalProjectionNote(data);
   if (residuals.left_out > 0) {
     report += "  warning: " + std::to_string(residuals.left_out) +
               " samples have u = 0 (no direction) and were left out\n";

@@ -190,6 +190,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
     fit = FitLinearRowsFinal(rows, final_ridge, spec.solver, data.path,
                              options.ceres_from_zero);
     fit.w = white.transform * fit.w;
+    fit.report = white.Describe() + fit.report;
     fit.training["whitened_directions"] = white.kept;
     fit.training["kernel_condition"] = white.condition;
   } else if (options.ceres_from_zero) {

@@ -1,5 +1,6 @@
 #include "solvers/rkhs_penalty.h"
 
+#include <cstdio>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -51,6 +52,17 @@ bool UseRkhsPenalty(const ModelSpec& model, int64_t equations, int centres) {
 }
 
 const char* PenaltyName(bool rkhs) { return rkhs ? "rkhs" : "ridge"; }
+
+std::string RkhsWhitening::Describe() const {
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "whitening: the kernel matrix of the %lld centres has %d "
+                "directions above its eigenvalue floor (condition %.3g): "
+                "%d free weights, one per direction, instead of %lld\n",
+                static_cast<long long>(transform.rows()), kept, condition,
+                kept, static_cast<long long>(transform.rows()));
+  return line;
+}
 
 std::string DescribePenalty(bool rkhs) {
   return rkhs ? "penalty: RKHS norm of the potential, λ‖φ‖²_H\n"

@@ -42,6 +42,9 @@ struct RkhsWhitening {
   MatrixXd transform;    // T: K × kept, TᵀΨT = I
   int kept = 0;          // eigen-directions kept
   double condition = 0;  // s_max / smallest kept s
+
+  // One report line: why the fit has `kept` parameters for K centres.
+  std::string Describe() const;
 };
 
 // The kernel matrix Ψ of the basis' centres (K×K, symmetric, unit diagonal).

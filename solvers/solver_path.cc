@@ -253,7 +253,7 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
       const ProblemShape shape{sums.rows, p, true};
       ceres::Solver::Options options = MakeSolverOptions(solver, shape);
       options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      ceres::Solve(options, &problem, &summary);
+      SolveQuietly(options, &problem, &summary);
       fit.converged = Converged(summary) && w.allFinite();
       fit.report += DescribeSummary(summary);
       fit.training["jacobian_nonzeros"] = nonzeros;

@@ -15,6 +15,7 @@
 #include "base/error.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/training_checks.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/projection_factors.h"
@@ -97,6 +98,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   double traces = 0.0;
   double largest_u = 0.0;
   double squared_u = 0.0;  // Σ‖u‖², for ActionScale
+  double largest_x = 0.0, largest_u_entry = 0.0;  // for CheckDataScale
   int dim = 0;
   {
     CsvTable table;
@@ -110,7 +112,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         for (int64_t n = 0; n < chunk.size(); ++n)
           traces += chunk.Projection(n).trace();
       }
+      largest_x = std::max(largest_x, chunk.x.cwiseAbs().maxCoeff());
       if (chunk.has_u()) {
+        largest_u_entry = std::max(largest_u_entry, chunk.u.cwiseAbs().maxCoeff());
         largest_u = std::max(largest_u, chunk.u.rowwise().norm().maxCoeff());
         squared_u += chunk.u.squaredNorm();
       }
@@ -136,6 +140,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     }
   }
   if (total == 0) ThrowInputError(spec.data, "no samples");
+  // The rules of the in-memory path (datasets/training_checks.h): the
+  // magnitudes over the whole file, the rest on the reservoir.
+  CheckDataScale(spec.data, largest_u_entry, largest_x);
   const double pass1_seconds = Seconds(start);
 
   // The reservoir in file order (keeps trajectories together).
@@ -177,6 +184,11 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   // gives in memory (problems/potential_rows.h).
   const double action_scale = std::sqrt(squared_u / static_cast<double>(total));
   if (known) required.projection = true;
+  {
+    TrainingChecks checks;
+    checks.known_projection = known;
+    CheckTrainingData(sample, checks);
+  }
 
   std::string report;
   char line[512];
@@ -261,6 +273,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   const GaussianRbf plain(centres.centres, choice.width);
   const RkhsWhitening white = rkhs ? WhitenRbfBasis(plain) : RkhsWhitening();
   NormalEquations sums(rkhs ? white.kept : p);
+  if (rkhs) report += white.Describe();
   SparseAccumulationStats stats;
   int64_t left_out = 0;
   double near_total = 0.0;

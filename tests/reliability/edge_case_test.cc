@@ -6,9 +6,9 @@
 // | case                          | potential | integrate | policy | euclid |
 // |-------------------------------|-----------|-----------|--------|--------|
 // | D = 1                         | a ≈ truth | a ≈ truth | ≈      | ≈      |
-// | a single sample               | error (singular) | error (no step) | solves | solves |
+// | a single sample               | error "every sample is at the same state" (all) |
 // | a single trajectory           | solves    | solves    | solves | solves |
-// | all samples at one state      | a exact there | error (no motion) | exact | exact |
+// | all samples at one state      | error "every sample is at the same state" (all) |
 // | all actions zero              | error "every action u is zero" (all)      |
 // | N = 0 everywhere (known)      | error "every projection N is zero"        |
 // | width 1e-300 / 1e300, 0, nan  | error from the problem file (all)         |
@@ -215,24 +215,23 @@ std::vector<EdgeCaseRow> EdgeCaseRows() {
   const char* tiny = "model:\n  width: 1e-100\n";
   const char* huge = "model:\n  width: 1e100\n";
   return {
-      // One sample cannot fix RBF weights without a ridge: the held-out
-      // search finds every candidate singular.
+      // One sample is one state: nothing fixes a model away from it, the
+      // same rule for every method (datasets/training_checks.h).
       {"single", "potential", Single(), "", Expect::kError},
       {"single", "integrate", Single(), "", Expect::kError},
-      // The policy fit's ridge makes one observation a (nearly constant)
-      // policy that reproduces it.
-      {"single", "policy", Single(), "", Expect::kSolves},
-      {"single", "euclid", Single(), "", Expect::kSolves},
+      {"single", "policy", Single(), "", Expect::kError},
+      {"single", "euclid", Single(), "", Expect::kError},
       {"one_trajectory", "potential", OneTrajectory(), "", Expect::kSolves},
       {"one_trajectory", "integrate", OneTrajectory(), "", Expect::kSolves},
       {"one_trajectory", "policy", OneTrajectory(), "", Expect::kSolves},
       {"one_trajectory", "euclid", OneTrajectory(), "", Expect::kSolves},
       // Every sample at x = (0.3, 0.3) under 6 different constraints: a
-      // there is determined (Euclid's theorem) …
-      {"one_state", "potential", OneState(), "", Expect::kSolves, 1e-3},
-      {"one_state", "policy", OneState(), "", Expect::kSolves, 1e-3},
-      {"one_state", "euclid", OneState(), "", Expect::kSolves, 1e-3},
-      // … but nothing moves along a trajectory, so integration has nothing.
+      // there is determined (Euclid's theorem), but no model over the state
+      // space is (no length scale, no held-out state): an error for every
+      // method, as for integrate, where nothing moves.
+      {"one_state", "potential", OneState(), "", Expect::kError},
+      {"one_state", "policy", OneState(), "", Expect::kError},
+      {"one_state", "euclid", OneState(), "", Expect::kError},
       {"one_state", "integrate", OneState(), "", Expect::kError},
       // A ridge-regularised fit of 50 centres to 5 samples: finite.
       {"few", "potential", Few(), fixed_k, Expect::kSolves},
