@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "base/error.h"
+#include "base/progress.h"
 #include "solvers/blas.h"
 #include "solvers/linear_least_squares.h"
 
@@ -183,7 +184,11 @@ HyperparameterChoice SearchHyperparameters(
   int widths_without_gain = 0;
   int wider_left = fixed_width ? 0 : options.wider_widths;
   std::map<int, std::vector<int>> plans;  // folds by fold count
+  // On a terminal only (base/progress.h); the count grows when wider widths
+  // are added.
+  Progress progress("solve: hyper-parameter search", 0, "widths");
   for (size_t i = 0; i < widths.size(); ++i) {
+    progress.Set(static_cast<int64_t>(i));
     double width = widths[i];
     const double best_before = best_error;
     std::unique_ptr<LinearRows> rows = rows_for_width(width);

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "base/error.h"
+#include "base/progress.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "datasets/training_checks.h"
@@ -105,7 +106,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     table.path = reader.path();
     table.columns = reader.columns();
     table.header_line = reader.header_line();
+    Progress progress("solve: pass 1 (read)", 0, "rows");
     while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
+      progress.Advance(table.values.rows());
       const Dataset chunk = DatasetFromCsv(table, required);
       dim = chunk.dim;
       if (chunk.has_projection()) {
@@ -282,9 +285,11 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     CsvReader again(spec.data);
     auto next = std::async(std::launch::async, ReadChunk, &again,
                            options.chunk_rows, required);
+    Progress progress("solve: pass 2 (normal equations)", total, "rows");
     while (true) {
       std::unique_ptr<Dataset> chunk = next.get();
       if (chunk == nullptr) break;
+      progress.Advance(chunk->size());
       next = std::async(std::launch::async, ReadChunk, &again,
                         options.chunk_rows, required);
       const std::vector<int64_t> active =
