@@ -18,6 +18,7 @@ The C++ side computes every number; this script only draws. It writes into
 FIGURE_DIR (default EXPERIMENT_DIR/figures):
 
     potential_NAME.png   Fig. 3 left: true and learnt potential over (q1, q2)
+                         (colour bar: the true potential)
                          with the training trajectories, and phi along them
     policy_NAME.png      Fig. 3 middle: true (black) and learnt (red) policy
                          under the hand constraint, N a over (q1, q2)
@@ -114,6 +115,14 @@ def trajectories(data):
     return [np.arange(s, e) for s, e in zip(starts, ends)]
 
 
+def add_colour_bar(ax, filled, label="true φ"):
+    """A colour bar for the filled contours of a potential map."""
+    bar = ax.figure.colorbar(filled, ax=ax, fraction=0.046, pad=0.04,
+                             format="%.2g")
+    bar.set_label(label)
+    return bar
+
+
 def draw_potential_contours(ax, grid, train, title):
     q1, q2, shaped = grid_shape(grid)
     phi_true = shaped("phi_true")
@@ -121,7 +130,8 @@ def draw_potential_contours(ax, grid, train, title):
     # The learnt potential is known up to a constant: align it.
     phi_learnt = phi_learnt + np.mean(phi_true - phi_learnt)
     levels = np.linspace(phi_true.min(), phi_true.max(), 12)
-    filled = ax.contourf(q1, q2, phi_true, levels=levels, cmap="Blues", alpha=0.35)
+    filled = ax.contourf(q1, q2, phi_true, levels=levels, cmap="Blues",
+                         alpha=0.5)
     ax.contour(q1, q2, phi_true, levels=levels, colors=PHI_TRUE_COLOUR,
                linewidths=0.8)
     if np.ptp(phi_learnt) > 0:  # policy models have no potential (all 0)
@@ -143,10 +153,11 @@ def draw_potential_contours(ax, grid, train, title):
     ax.set_ylim(q2[0], q2[-1])
     ax.set_xlabel("q1 (rad)")
     ax.set_ylabel("q2 (rad)")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=12)
     ax.plot([], [], "-", color=PHI_TRUE_COLOUR, lw=0.8, label="true φ")
     ax.plot([], [], "--", color=PHI_LEARNT_COLOUR, lw=1.2, label="learnt φ")
-    ax.legend(fontsize=6, loc="lower left", ncol=2, framealpha=0.8)
+    ax.legend(fontsize=9, loc="lower left", ncol=2, framealpha=0.8)
+    add_colour_bar(ax, filled)
     return filled
 
 
@@ -170,12 +181,12 @@ def draw_phi_along_trajectories(ax, train, predicted, count=8):
         kind = constraint_of(train, rows)
         if kind:
             ax.text(steps[len(steps) // 2], train["phi"][rows].max(), kind,
-                    fontsize=6, ha="center", va="bottom")
+                    fontsize=9, ha="center", va="bottom")
         x += len(rows) + 5
     ax.set_xlabel("sample along trajectories")
     ax.set_ylabel("φ")
-    ax.set_title("φ along training trajectories", fontsize=9)
-    ax.legend(fontsize=7)
+    ax.set_title("φ along training trajectories", fontsize=12)
+    ax.legend(fontsize=10)
 
 
 def draw_policy(ax, grid, title, stride=None):
@@ -191,18 +202,22 @@ def draw_policy(ax, grid, title, stride=None):
     spacing = (q1[-1] - q1[0]) / max(1, len(q1) - 1) * stride
     longest = max(np.hypot(true_u, true_v).max(), 1e-12)
     scale = longest / (0.9 * spacing)
+    # The learnt arrows, narrower, on top of the wide true ones: where they
+    # agree the red line runs inside the black arrow.
     ax.quiver(Q1[sub], Q2[sub], true_u, true_v, color=TRUE_COLOUR,
-              angles="xy", scale_units="xy", scale=scale, width=0.007)
+              angles="xy", scale_units="xy", scale=scale, width=0.009,
+              zorder=3)
     ax.quiver(Q1[sub], Q2[sub], learnt_u, learnt_v, color=LEARNT_COLOUR,
-              angles="xy", scale_units="xy", scale=scale, width=0.0035)
+              angles="xy", scale_units="xy", scale=scale, width=0.0035,
+              zorder=4)
     ax.set_xlim(q1[0], q1[-1])
     ax.set_ylim(q2[0], q2[-1])
     ax.set_xlabel("q1 (rad)")
     ax.set_ylabel("q2 (rad)")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=12)
     ax.plot([], [], "-", color=TRUE_COLOUR, label="true N a")
     ax.plot([], [], "-", color=LEARNT_COLOUR, label="learnt N a")
-    ax.legend(fontsize=6, loc="lower left", framealpha=0.8)
+    ax.legend(fontsize=9, loc="lower left", framealpha=0.8)
 
 
 def draw_arm(ax, replay, which, colour, frames=9, label=None):
@@ -220,6 +235,8 @@ def draw_arm(ax, replay, which, colour, frames=9, label=None):
     ax.plot(replay["px%d" % links][rows], replay["py%d" % links][rows], ":",
             color=colour, lw=1.0)
     ax.plot([0], [0], "ks", ms=5)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
 
 
 def timelapse_limits(replays):
@@ -238,7 +255,7 @@ def figure_potential(folder, name, out, dpi):
     grid = read_csv(os.path.join(folder, "sim", "grid.csv"))
     train = maybe_csv(os.path.join(folder, "train.csv"))
     predicted = maybe_csv(os.path.join(folder, "train_predicted.csv"))
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     q3 = grid["q3"][0]
     draw_potential_contours(
         axes[0], grid, train,
@@ -264,7 +281,7 @@ def figure_timelapse(folder, name, out, dpi):
     replays = [read_csv(os.path.join(folder, "sim", t + ".csv")) for t in tasks]
     metrics = read_metrics(os.path.join(folder, "simulate.txt"))
     xlim, ylim = timelapse_limits(replays)
-    fig, axes = plt.subplots(len(tasks), 3, figsize=(10, 3.4 * len(tasks)),
+    fig, axes = plt.subplots(len(tasks), 3, figsize=(13, 4.4 * len(tasks)),
                              squeeze=False)
     for row, (task, replay) in enumerate(zip(tasks, replays)):
         for col, (which, colour, who) in enumerate(
@@ -281,18 +298,18 @@ def figure_timelapse(folder, name, out, dpi):
                 ax.set_title("%s, no null-space policy (a = 0)\nmax |q − q_true|"
                              " %s" % (task_name, "%.2f rad" % effect
                                       if effect is not None else "?"),
-                             fontsize=9)
+                             fontsize=12)
                 continue
             error = metrics.get("%s_max_task_error_%s" % (task, who))
             ax.set_title("%s, %s policy\nmax hand error %s" % (
                 task_name, who,
-                "%.1e m" % error if error is not None else "?"), fontsize=9)
+                "%.1e m" % error if error is not None else "?"), fontsize=12)
         diff = metrics.get(task + "_max_joint_difference")
         if diff is not None:
             axes[row][1].text(0.02, 0.02, "max |Δq| = %.1e rad" % diff,
-                              transform=axes[row][1].transAxes, fontsize=7)
+                              transform=axes[row][1].transAxes, fontsize=10)
     fig.suptitle("%s potential: hand tracking a line (green)" % name,
-                 fontsize=10)
+                 fontsize=13)
     fig.tight_layout()
     save(fig, os.path.join(out, "timelapse_%s.png" % name), dpi)
 
@@ -310,14 +327,14 @@ def figure_errors(root, names, out, dpi):
         for bar, v in zip(bars, values):
             if np.isfinite(v):
                 axes[0].text(bar.get_x() + bar.get_width() / 2, v, "%.1e" % v,
-                             ha="center", va="bottom", fontsize=6)
+                             ha="center", va="bottom", fontsize=9)
     axes[0].set_xticks(np.arange(3) + 0.4 - width / 2)
     axes[0].set_xticklabels(metric_names)
     axes[0].set_yscale("log")
     if largest > 0:
         axes[0].set_ylim(top=largest * 30)  # room for the labels and legend
-    axes[0].set_title("nullspace evaluate (test set)", fontsize=9)
-    axes[0].legend(fontsize=7, loc="upper left", ncol=2)
+    axes[0].set_title("nullspace evaluate (test set)", fontsize=12)
+    axes[0].legend(fontsize=10, loc="upper left", ncol=2)
     styles = {"rmrc": "-", "force": "--"}
     for i, name in enumerate(names):
         colour = "C%d" % i
@@ -346,16 +363,16 @@ def figure_errors(root, names, out, dpi):
                          label="%s, %s" % (name, task))
     axes[1].set_yscale("log")
     axes[1].set_title("|q_true(t) − q_learnt(t)| (faint: |q_true − q_no "
-                      "policy|)", fontsize=9)
+                      "policy|)", fontsize=12)
     axes[1].set_xlabel("t (s)")
     axes[1].set_ylabel("rad")
-    axes[1].legend(fontsize=7)
+    axes[1].legend(fontsize=10)
     axes[2].set_yscale("log")
     axes[2].axhline(1e-6, color="0.5", lw=0.8, ls=":")
-    axes[2].set_title("hand error with the learnt policy", fontsize=9)
+    axes[2].set_title("hand error with the learnt policy", fontsize=12)
     axes[2].set_xlabel("t (s)")
     axes[2].set_ylabel("m")
-    axes[2].legend(fontsize=7)
+    axes[2].legend(fontsize=10)
     fig.tight_layout()
     save(fig, os.path.join(out, "errors.png"), dpi)
 
@@ -364,7 +381,7 @@ def figure_three(root, names, out, dpi):
     """The seed paper's Figure 3: per potential, φ contours with training
     trajectories, the policy under hand constraints, and the time-lapse of
     the arm (true black, learnt red, in one panel)."""
-    fig, axes = plt.subplots(len(names), 4, figsize=(15, 3.8 * len(names)),
+    fig, axes = plt.subplots(len(names), 4, figsize=(19, 4.8 * len(names)),
                              squeeze=False)
     for row, name in enumerate(names):
         folder = os.path.join(root, name)
@@ -389,11 +406,11 @@ def figure_three(root, names, out, dpi):
             ax.set_title("%s: line tracking (RMRC), %s\nmax hand error "
                          "%.0e m" % (name, who, m.get(
                              "rmrc_max_task_error_" + who, np.nan)),
-                         fontsize=9)
+                         fontsize=12)
         axes[row][3].text(
             0.02, 0.02, "max |q_true − q_learnt| = %.1e rad" %
             m.get("rmrc_max_joint_difference", np.nan),
-            transform=axes[row][3].transAxes, fontsize=7)
+            transform=axes[row][3].transAxes, fontsize=10)
     fig.tight_layout()
     save(fig, os.path.join(out, "figure3.png"), dpi)
 

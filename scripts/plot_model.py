@@ -38,6 +38,7 @@ import numpy as np  # noqa: E402
 
 TRUE_COLOUR = "black"
 LEARNT_COLOUR = "tab:red"
+FIELD_COLOUR = "tab:blue"
 FONT_SIZE = 12
 
 
@@ -147,14 +148,14 @@ def main():
         bar = fig.colorbar(filled, ax=ax)
         bar.set_label("learnt potential $\\hat\\phi$")
     if dim > 1:
-        stride = max(1, args.grid // 15)
+        stride = max(1, args.grid // 12)
         sub = (slice(None, None, stride), slice(None, None, stride))
         a1 = predicted["a%d" % (i + 1)].reshape(G1.shape)
         a2 = predicted["a%d" % (j + 1)].reshape(G1.shape)
         ax.quiver(G1[sub], G2[sub], a1[sub], a2[sub],
-                  color="white" if is_potential else LEARNT_COLOUR,
-                  alpha=0.9, width=0.004, zorder=3,
-                  label="learnt policy $\\hat a$ (slice)")
+                  color="white" if is_potential else FIELD_COLOUR,
+                  alpha=0.6, width=0.004, zorder=3,
+                  label="learnt policy on the slice")
     else:
         ax.plot(g1, predicted["a1"], color=LEARNT_COLOUR, lw=2,
                 label="learnt policy $\\hat a$")
@@ -173,13 +174,13 @@ def main():
             truth = np.column_stack([data["a%d" % (d + 1)] for d in range(dim)])
             learnt = predict(args.model, states[pick])
             la = np.column_stack([learnt["a%d" % (d + 1)] for d in range(dim)])
-            scale = np.abs(truth[pick][:, [i, j]]).max() * 25.0 or 1.0
+            scale = np.abs(truth[pick][:, [i, j]]).max() * 12.0 or 1.0
             ax.quiver(states[pick, i], states[pick, j], truth[pick, i],
                       truth[pick, j], color=TRUE_COLOUR, width=0.007,
-                      scale=scale, zorder=4, label="true policy $a$")
+                      scale=scale, zorder=4, label="true policy $a$ at the data")
             ax.quiver(states[pick, i], states[pick, j], la[:, i], la[:, j],
                       color=LEARNT_COLOUR, width=0.003, scale=scale,
-                      zorder=5, label="learnt policy $\\hat a$")
+                      zorder=5, label="learnt policy $\\hat a$ at the data")
     ax.set_xlabel(axis_label(i + 1, args.units))
     ax.set_ylabel(axis_label(j + 1, args.units) if dim > 1 else "value")
     others = [d for d in range(dim) if d not in (i, j)]
