@@ -36,19 +36,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot import read_csv  # noqa: E402  (scripts/plot.py)
+
 TRUE_COLOUR = "black"
 LEARNT_COLOUR = "tab:red"
 FIELD_COLOUR = "tab:blue"
 FONT_SIZE = 12
-
-
-def read_csv(path):
-    """A CSV with a header line (after '#' comments) as a dict of columns."""
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    names = lines[0].strip().split(",")
-    values = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
-    return {name: values[:, i] for i, name in enumerate(names)}
 
 
 def write_csv(path, columns):
