@@ -2,11 +2,10 @@
 
 #include <glog/logging.h>
 
-#include "base/argument_check.h"
-
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "base/argument_check.h"
 #include "base/error.h"
 #include "datasets/constraint_schedule.h"
 #include "datasets/null_space_projection.h"

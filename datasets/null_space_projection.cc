@@ -2,10 +2,10 @@
 
 #include <glog/logging.h>
 
-#include "base/argument_check.h"
-
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
+
+#include "base/argument_check.h"
 
 namespace nullspace {
 

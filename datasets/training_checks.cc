@@ -22,18 +22,18 @@ void CheckScale(const std::string& path, double largest, const char* what,
   if (largest > kLargestScale) {
     ThrowInputError(path, std::string("the ") + what +
                               " are too large for double precision "
-                              "(largest |" + symbol + "| " +
-                              Magnitude(largest) + ", at most " +
-                              Magnitude(kLargestScale) +
+                              "(largest |" +
+                              symbol + "| " + Magnitude(largest) +
+                              ", at most " + Magnitude(kLargestScale) +
                               " accepted): rescale " + symbol +
                               " (change its units)");
   }
   if (largest > 0.0 && largest < kSmallestScale) {
     ThrowInputError(path, std::string("the ") + what +
                               " are too small for double precision "
-                              "(largest |" + symbol + "| " +
-                              Magnitude(largest) + ", at least " +
-                              Magnitude(kSmallestScale) +
+                              "(largest |" +
+                              symbol + "| " + Magnitude(largest) +
+                              ", at least " + Magnitude(kSmallestScale) +
                               " needed): rescale " + symbol +
                               " (change its units)");
   }
@@ -93,8 +93,7 @@ void CheckTrainingData(const Dataset& data, const TrainingChecks& checks) {
                       "non-zero action u: nothing to learn from");
     }
   }
-  CheckDataScale(data.path, LargestMagnitude(data.u),
-                 LargestMagnitude(data.x));
+  CheckDataScale(data.path, LargestMagnitude(data.u), LargestMagnitude(data.x));
   // One state: spread of x negligible against its size in every column.
   const double spread =
       (data.x.colwise().maxCoeff() - data.x.colwise().minCoeff()).maxCoeff();

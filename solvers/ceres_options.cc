@@ -1,8 +1,8 @@
 #include "solvers/ceres_options.h"
 
-#include <algorithm>
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 

@@ -378,8 +378,7 @@ std::string HyperparameterChoice::Describe() const {
                       "%d fold%s (%lld train / %lld held-out %s in the first)",
                       folds, folds == 1 ? "" : "s",
                       static_cast<long long>(train_samples),
-                      static_cast<long long>(validation_samples),
-                      unit.c_str());
+                      static_cast<long long>(validation_samples), unit.c_str());
       }
       std::snprintf(line, sizeof(line),
                     "held-out validation: %s, %zu candidates, best relative "

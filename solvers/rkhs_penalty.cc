@@ -1,9 +1,9 @@
 #include "solvers/rkhs_penalty.h"
 
-#include <cstdio>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "models/gaussian_rbf.h"
 #include "problems/whitened_rows.h"
@@ -59,8 +59,8 @@ std::string RkhsWhitening::Describe() const {
                 "whitening: the kernel matrix of the %lld centres has %d "
                 "directions above its eigenvalue floor (condition %.3g): "
                 "%d free weights, one per direction, instead of %lld\n",
-                static_cast<long long>(transform.rows()), kept, condition,
-                kept, static_cast<long long>(transform.rows()));
+                static_cast<long long>(transform.rows()), kept, condition, kept,
+                static_cast<long long>(transform.rows()));
   return line;
 }
 

@@ -117,7 +117,8 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       }
       largest_x = std::max(largest_x, chunk.x.cwiseAbs().maxCoeff());
       if (chunk.has_u()) {
-        largest_u_entry = std::max(largest_u_entry, chunk.u.cwiseAbs().maxCoeff());
+        largest_u_entry =
+            std::max(largest_u_entry, chunk.u.cwiseAbs().maxCoeff());
         largest_u = std::max(largest_u, chunk.u.rowwise().norm().maxCoeff());
         squared_u += chunk.u.squaredNorm();
       }

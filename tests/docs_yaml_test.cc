@@ -56,9 +56,9 @@ bool HasTopLevelKey(const std::string& text, const std::string& key) {
 TEST(DocsYaml, EveryBlockIsReadAsWritten) {
   int checked = 0;
   for (const char* name :
-       {"README.md", "docs/interface.md", "docs/datasets.md",
-        "docs/methods.md", "docs/potential.md", "docs/policy.md",
-        "docs/behaviour.md", "docs/metrics.md", "docs/performance.md"}) {
+       {"README.md", "docs/interface.md", "docs/datasets.md", "docs/methods.md",
+        "docs/potential.md", "docs/policy.md", "docs/behaviour.md",
+        "docs/metrics.md", "docs/performance.md"}) {
     for (const Block& block : YamlBlocks(name)) {
       SCOPED_TRACE(block.file + ":" + std::to_string(block.line));
       if (HasTopLevelKey(block.text, "preset") ||

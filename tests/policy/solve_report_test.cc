@@ -4,8 +4,8 @@
 // named by what they count.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 
@@ -33,9 +33,9 @@ Run GenerateAndSolve(const std::string& name, const std::string& generate_args,
   EXPECT_EQ(generated.status, 0) << generated.err;
   Run run;
   run.model = dir + "/model.json";
-  const std::string spec = testing::WriteTempFile(
-      name + "/problem.yaml",
-      "data: train.csv\noutput: model.json\n" + problem);
+  const std::string spec =
+      testing::WriteTempFile(name + "/problem.yaml",
+                             "data: train.csv\noutput: model.json\n" + problem);
   run.result = RunApp("solve '" + spec + "'");
   return run;
 }
@@ -97,9 +97,9 @@ TEST(SolveReport, AGoodPolicyFitIsNotReportedAsAFailure) {
 
 TEST(SolveReport, IntegrateCountsTrajectories) {
   // Was "10 folds (36 train / 4 held-out samples…)" for 40 trajectories.
-  const Run run = GenerateAndSolve("integrate_units",
-                                   "seed --trajectories 20 --steps 20",
-                                   "method: integrate\nsolver:\n  threads: 1\n");
+  const Run run =
+      GenerateAndSolve("integrate_units", "seed --trajectories 20 --steps 20",
+                       "method: integrate\nsolver:\n  threads: 1\n");
   ASSERT_EQ(run.result.status, 0) << run.result.err;
   EXPECT_NE(run.result.err.find("held-out trajectories in the first"),
             std::string::npos)
@@ -162,8 +162,8 @@ TEST(SolveReport, ProgressOnATerminalOnly) {
   const std::string problem = testing::TempDir() + "/progress/problem.yaml";
   const std::string log = testing::TempDir() + "/progress/tty.log";
   const std::string command = std::string("script -qec \"") + NULLSPACE_APP +
-                              " solve '" + problem + "'\" /dev/null > '" +
-                              log + "' 2>&1";
+                              " solve '" + problem + "'\" /dev/null > '" + log +
+                              "' 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0);
   const std::string tty = testing::ReadFile(log);
   EXPECT_NE(tty.find("\rsolve: hyper-parameter search"), std::string::npos)

@@ -84,14 +84,15 @@ TEST(ApiArguments, NullSpaceProjection) {
 
 TEST(ApiArguments, ComputeForceCommand) {
   const Eigen::MatrixXd a = Eigen::MatrixXd::Ones(1, 2);
-  const Eigen::VectorXd f = Eigen::VectorXd::Zero(2), b = Eigen::VectorXd::Zero(1);
+  const Eigen::VectorXd f = Eigen::VectorXd::Zero(2),
+                        b = Eigen::VectorXd::Zero(1);
   EXPECT_THROW(ComputeForceCommand(-Eigen::MatrixXd::Identity(2, 2), f, a, b,
                                    ForceWeighting::kRac),
                std::invalid_argument);
-  EXPECT_THROW(ComputeForceCommand(Eigen::MatrixXd::Identity(2, 2),
-                                   Eigen::VectorXd::Zero(3), a, b,
-                                   ForceWeighting::kRac),
-               std::invalid_argument);
+  EXPECT_THROW(
+      ComputeForceCommand(Eigen::MatrixXd::Identity(2, 2),
+                          Eigen::VectorXd::Zero(3), a, b, ForceWeighting::kRac),
+      std::invalid_argument);
 }
 
 }  // namespace

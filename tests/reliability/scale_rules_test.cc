@@ -79,9 +79,8 @@ Run Solve(const std::string& name, const std::string& method,
   Run run;
   run.dir = FreshDir(name + "_" + method + "_" + projection);
   run.model = run.dir + "/model.json";
-  testing::WriteTempFile(run.dir.substr(testing::TempDir().size() + 1) +
-                             "/train.csv",
-                         csv);
+  testing::WriteTempFile(
+      run.dir.substr(testing::TempDir().size() + 1) + "/train.csv", csv);
   const std::string problem = testing::WriteTempFile(
       run.dir.substr(testing::TempDir().size() + 1) + "/problem.yaml",
       "data: train.csv\nmethod: " + method + "\nprojection: " + projection +

@@ -102,8 +102,7 @@ int SolveAndPlot(const std::string& python, const std::string& name,
                  bool with_data) {
   const std::string dir = testing::TempDir() + "/" + name;
   EXPECT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
-  EXPECT_EQ(RunApp("generate " + generate + " --output '" + dir +
-                   "/train.csv'")
+  EXPECT_EQ(RunApp("generate " + generate + " --output '" + dir + "/train.csv'")
                 .status,
             0);
   testing::WriteTempFile(name + "/problem.yaml",
@@ -121,15 +120,17 @@ int SolveAndPlot(const std::string& python, const std::string& name,
 TEST(PlotModel, DrawsPolicyAndPotentialModels) {
   const std::string python = PlottingPython();
   if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
-  EXPECT_EQ(SolveAndPlot(python, "plot_policy", "toy --policy limit_cycle "
-                         "--samples 150", "policy", true),
+  EXPECT_EQ(SolveAndPlot(python, "plot_policy",
+                         "toy --policy limit_cycle "
+                         "--samples 150",
+                         "policy", true),
             0);
-  EXPECT_TRUE(testing::FileExists(testing::TempDir() +
-                                  "/plot_policy/plot.png"));
-  EXPECT_EQ(SolveAndPlot(python, "plot_potential",
-                         "seed --trajectories 6 --steps 20", "potential",
-                         false),
-            0);
+  EXPECT_TRUE(
+      testing::FileExists(testing::TempDir() + "/plot_policy/plot.png"));
+  EXPECT_EQ(
+      SolveAndPlot(python, "plot_potential", "seed --trajectories 6 --steps 20",
+                   "potential", false),
+      0);
   const std::string png =
       testing::ReadFile(testing::TempDir() + "/plot_potential/plot.png");
   EXPECT_EQ(png.substr(1, 3), "PNG");
