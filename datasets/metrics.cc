@@ -10,10 +10,12 @@ namespace nullspace {
 namespace {
 
 // Every metric is computed on values divided by `scale` (the largest
-// magnitude involved), so that squares neither overflow (|a| ~ 1e200) nor
-// underflow (|a| ~ 1e-200); the ratios are unchanged by it.
+// magnitude involved, when it is extreme), so that squares neither overflow
+// (|a| ~ 1e200) nor underflow (|a| ~ 1e-200); the ratios are unchanged.
+// Ordinary magnitudes are left as they are (no rounding added).
 double ScaleOf(double largest) {
-  return largest > 0.0 && std::isfinite(largest) ? largest : 1.0;
+  const bool extreme = largest > 1e100 || (largest > 0.0 && largest < 1e-100);
+  return extreme && std::isfinite(largest) ? largest : 1.0;
 }
 
 // Σ_d var_d(m) with population variances.

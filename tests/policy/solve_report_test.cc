@@ -18,20 +18,22 @@ namespace {
 using testing::FreshDir;
 using testing::RunApp;
 
-struct Run {
+struct SolveRun {
   testing::AppResult result;
   std::string model;
 };
 
 // Generates `generate_args` into a fresh folder and solves it with the
-// problem-file lines `problem`.
-Run GenerateAndSolve(const std::string& name, const std::string& generate_args,
-                     const std::string& problem) {
+// problem-file lines `problem`. The report is on standard output, glog's
+// lines would be on standard error: the tests look at both.
+SolveRun GenerateAndSolve(const std::string& name,
+                          const std::string& generate_args,
+                          const std::string& problem) {
   const std::string dir = FreshDir(name);
   const testing::AppResult generated =
       RunApp("generate " + generate_args + " --output '" + dir + "/train.csv'");
   EXPECT_EQ(generated.status, 0) << generated.err;
-  Run run;
+  SolveRun run;
   run.model = dir + "/model.json";
   const std::string spec =
       testing::WriteTempFile(name + "/problem.yaml",
@@ -51,28 +53,31 @@ TEST(SolveReport, ObliqueProjectionsWarnForEveryUnknownProjectionMethod) {
   // symmetric. potential warned; policy and euclid printed nothing.
   for (const char* method : {"potential", "policy", "euclid"}) {
     SCOPED_TRACE(method);
-    const Run run = GenerateAndSolve(
+    const SolveRun run = GenerateAndSolve(
         std::string("oblique_") + method,
         "arm --control force --weighting osf --trajectories 8 --steps 15",
         std::string("method: ") + method +
             "\nprojection: unknown\nsolver:\n  threads: 1\n");
     ASSERT_EQ(run.result.status, 0) << run.result.err;
-    EXPECT_NE(run.result.err.find("assumes orthogonal projections"),
+    EXPECT_NE((run.result.out + run.result.err)
+                  .find("assumes orthogonal projections"),
               std::string::npos)
         << run.result.err;
-    EXPECT_NE(run.result.err.find("WARNING: the data's N columns are not "
-                                  "symmetric"),
+    EXPECT_NE((run.result.out + run.result.err)
+                  .find("WARNING: the data's N columns are not "
+                        "symmetric"),
               std::string::npos)
         << run.result.err;
   }
 }
 
 TEST(SolveReport, OrthogonalProjectionsDoNotWarn) {
-  const Run run = GenerateAndSolve(
+  const SolveRun run = GenerateAndSolve(
       "orthogonal_policy", "toy --policy linear --samples 200",
       "method: policy\nprojection: unknown\nsolver:\n  threads: 1\n");
   ASSERT_EQ(run.result.status, 0) << run.result.err;
-  EXPECT_EQ(run.result.err.find("not symmetric"), std::string::npos)
+  EXPECT_EQ((run.result.out + run.result.err).find("not symmetric"),
+            std::string::npos)
       << run.result.err;
 }
 
@@ -81,11 +86,11 @@ TEST(SolveReport, AGoodPolicyFitIsNotReportedAsAFailure) {
   // exact and Ceres' refinement steps from it are all invalid (a nearly
   // singular system). Was: "ceres: FAILURE", three WARNING lines, a raw
   // "E… Terminating" glog line and "converged": false.
-  const Run run = GenerateAndSolve(
+  const SolveRun run = GenerateAndSolve(
       "limit_cycle_known", "toy --policy limit_cycle",
       "method: policy\nprojection: known\nsolver:\n  threads: 2\n");
   ASSERT_EQ(run.result.status, 0) << run.result.err;
-  const std::string& err = run.result.err;
+  const std::string err = run.result.out + run.result.err;
   EXPECT_FALSE(HasGlogLine(err)) << err;
   EXPECT_EQ(err.find("WARNING"), std::string::npos) << err;
   EXPECT_EQ(err.find("FAILURE"), std::string::npos) << err;
@@ -97,25 +102,27 @@ TEST(SolveReport, AGoodPolicyFitIsNotReportedAsAFailure) {
 
 TEST(SolveReport, IntegrateCountsTrajectories) {
   // Was "10 folds (36 train / 4 held-out samples…)" for 40 trajectories.
-  const Run run =
+  const SolveRun run =
       GenerateAndSolve("integrate_units", "seed --trajectories 20 --steps 20",
                        "method: integrate\nsolver:\n  threads: 1\n");
   ASSERT_EQ(run.result.status, 0) << run.result.err;
-  EXPECT_NE(run.result.err.find("held-out trajectories in the first"),
+  EXPECT_NE((run.result.out + run.result.err)
+                .find("held-out trajectories in the first"),
             std::string::npos)
       << run.result.err;
-  EXPECT_EQ(run.result.err.find("1 threads"), std::string::npos);
+  EXPECT_EQ((run.result.out + run.result.err).find("1 threads"),
+            std::string::npos);
 }
 
 TEST(SolveReport, WhiteningExplainsTheParameterCount) {
   // The RKHS penalty fits in the kernel's whitened directions: the report
   // says why there are fewer parameters than centres.
-  const Run run = GenerateAndSolve(
+  const SolveRun run = GenerateAndSolve(
       "whitening", "seed --trajectories 20 --steps 20",
       "method: potential\nprojection: known\nmodel:\n  centres: 180\n"
       "solver:\n  threads: 1\n");
   ASSERT_EQ(run.result.status, 0) << run.result.err;
-  const std::string& err = run.result.err;
+  const std::string err = run.result.out + run.result.err;
   if (err.find("penalty: RKHS") == std::string::npos) {
     GTEST_SKIP() << "the ridge penalty was chosen: " << err;
   }
@@ -128,17 +135,20 @@ TEST(SolveReport, WhiteningExplainsTheParameterCount) {
 }
 
 TEST(SolveReport, OneFoldOfFiveIsSaidSo) {
-  // More than 400 parameters: only the first of 5 folds is held out, and
+  // More than 400 parameters (a narrow width keeps all 450 whitened
+  // directions): only the first of 5 folds is held out, and
   // the report says so (was "1 fold (…)" where the docs describe 5).
-  const Run run = GenerateAndSolve(
+  const SolveRun run = GenerateAndSolve(
       "first_fold", "seed --trajectories 40 --steps 20",
       "method: potential\nprojection: known\nmodel:\n  centres: 450\n"
-      "  width: 0.5\nsolver:\n  threads: 1\n");
+      "  width: 0.05\nsolver:\n  threads: 1\n");
   ASSERT_EQ(run.result.status, 0) << run.result.err;
-  EXPECT_NE(run.result.err.find("the first of 5 folds held out"),
-            std::string::npos)
+  EXPECT_NE(
+      (run.result.out + run.result.err).find("the first of 5 folds held out"),
+      std::string::npos)
       << run.result.err;
-  EXPECT_EQ(run.result.err.find("1 fold ("), std::string::npos);
+  EXPECT_EQ((run.result.out + run.result.err).find("1 fold ("),
+            std::string::npos);
 }
 
 }  // namespace
@@ -153,7 +163,7 @@ TEST(SolveReport, ProgressOnATerminalOnly) {
   if (std::system("command -v script >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "script(1) is not installed";
   }
-  const Run piped = GenerateAndSolve(
+  const SolveRun piped = GenerateAndSolve(
       "progress", "seed --trajectories 10 --steps 20",
       "method: potential\nprojection: known\nsolver:\n  threads: 1\n");
   ASSERT_EQ(piped.result.status, 0) << piped.result.err;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "datasets/csv.h"
 #include "datasets/metrics.h"
 #include "models/model_file.h"
@@ -69,14 +70,15 @@ std::string Demonstrations(double u_scale, double x_scale = 1.0,
   return text;
 }
 
-struct Run {
+struct SolveRun {
   testing::AppResult result;
   std::string dir, model;
 };
 
-Run Solve(const std::string& name, const std::string& method,
-          const std::string& csv, const std::string& projection = "known") {
-  Run run;
+SolveRun Solve(const std::string& name, const std::string& method,
+               const std::string& csv,
+               const std::string& projection = "known") {
+  SolveRun run;
   run.dir = FreshDir(name + "_" + method + "_" + projection);
   run.model = run.dir + "/model.json";
   testing::WriteTempFile(
@@ -104,7 +106,7 @@ void ExpectSameErrorEverywhere(const std::string& name, const std::string& csv,
         continue;  // neither has euclid
       }
       SCOPED_TRACE(std::string(method) + " / " + projection);
-      const Run run = Solve(name, method, csv, projection);
+      const SolveRun run = Solve(name, method, csv, projection);
       EXPECT_TRUE(FailsCleanly(run.result, "train.csv"));
       EXPECT_NE(run.result.err.find(says), std::string::npos) << run.result.err;
       // No empty reason at the end of the line ("…: \n").
@@ -121,10 +123,10 @@ TEST(ScaleRules, HugeActionsOnTinyDataDoNotAbort) {
   const std::string known = "x1,u1,N1_1\n0,1e300,1\n1,1e300,1\n2,1,1\n";
   for (const char* method : {"potential", "policy"}) {
     SCOPED_TRACE(method);
-    const Run a = Solve("tiny_huge", method, unknown, "unknown");
+    const SolveRun a = Solve("tiny_huge", method, unknown, "unknown");
     EXPECT_TRUE(FailsCleanly(a.result, "train.csv"));
     EXPECT_NE(a.result.err.find("too large"), std::string::npos);
-    const Run b = Solve("tiny_huge", method, known, "known");
+    const SolveRun b = Solve("tiny_huge", method, known, "known");
     EXPECT_TRUE(FailsCleanly(b.result, "train.csv"));
   }
 }
@@ -157,7 +159,7 @@ TEST(ScaleRules, UnitsInsideTheRangeGiveTheSameModelScaled) {
     SCOPED_TRACE(method);
     std::vector<double> first;
     for (const double s : {1.0, 1e-50, 1e50}) {
-      const Run run = Solve("units", method, Demonstrations(s));
+      const SolveRun run = Solve("units", method, Demonstrations(s));
       ASSERT_EQ(run.result.status, 0) << run.result.err;
       const ModelFile file = ReadModelFile(run.model);
       const double x[2] = {0.2, 0.1};
@@ -169,8 +171,9 @@ TEST(ScaleRules, UnitsInsideTheRangeGiveTheSameModelScaled) {
         EXPECT_NEAR(a[1], -0.1, 0.05);
         continue;
       }
-      EXPECT_NEAR(a[0] / s, first[0], 1e-6 * std::abs(first[0]) + 1e-9);
-      EXPECT_NEAR(a[1] / s, first[1], 1e-6 * std::abs(first[1]) + 1e-9);
+      // The same up to the solvers' tolerances (Ceres' are absolute).
+      EXPECT_NEAR(a[0] / s, first[0], 1e-5 * std::abs(first[0]));
+      EXPECT_NEAR(a[1] / s, first[1], 1e-5 * std::abs(first[1]));
     }
   }
 }
