@@ -102,7 +102,12 @@ if(NULLSPACE_BUILD_TESTS)
   add_dependencies(nullspace_tests nullspace_app)
   include(GoogleTest)
   gtest_discover_tests(nullspace_tests DISCOVERY_TIMEOUT 120
+                       TEST_LIST nullspace_tests_TESTS
                        PROPERTIES TIMEOUT 900)
+  # Labels unit / accuracy / e2e / slow by test name (cmake/test_labels.cmake),
+  # applied by ctest after the discovered tests are added.
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_labels.cmake)
 endif()
 
 if(NULLSPACE_BUILD_BENCH)
