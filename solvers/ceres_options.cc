@@ -4,30 +4,9 @@
 #include <cstdio>
 
 #include "solvers/linear_least_squares.h"
+#include "solvers/solver_choice.h"
 
 namespace nullspace {
-
-ceres::LinearSolverType ChooseLinearSolver(LinearSolverKind kind,
-                                           const ProblemShape& shape) {
-  switch (kind) {
-    case LinearSolverKind::kDenseQr:
-      return ceres::DENSE_QR;
-    case LinearSolverKind::kDenseNormalCholesky:
-      return ceres::DENSE_NORMAL_CHOLESKY;
-    case LinearSolverKind::kSparseNormalCholesky:
-      return ceres::SPARSE_NORMAL_CHOLESKY;
-    case LinearSolverKind::kNormalEquations:
-      return shape.block_sparse ? ceres::SPARSE_NORMAL_CHOLESKY
-                                : ceres::DENSE_NORMAL_CHOLESKY;
-    case LinearSolverKind::kAuto:
-      break;
-  }
-  if (shape.block_sparse) return ceres::DENSE_SCHUR;
-  const double flops = static_cast<double>(shape.residuals) *
-                       static_cast<double>(shape.parameters) *
-                       static_cast<double>(shape.parameters);
-  return flops < 1e8 ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
-}
 
 ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
                                          const ProblemShape& shape) {

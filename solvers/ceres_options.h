@@ -34,21 +34,9 @@
 #include <string>
 
 #include "problems/problem_file.h"
+#include "solvers/solver_choice.h"
 
 namespace nullspace {
-
-// What the linear-solver choice depends on.
-struct ProblemShape {
-  int64_t residuals = 0;      // scalar residuals
-  int64_t parameters = 0;     // total parameters
-  bool block_sparse = false;  // many small parameter blocks (integrate)
-};
-
-// The Ceres linear solver that `kind` (or, for kAuto, `shape`) selects.
-// kNormalEquations has no Ceres counterpart and maps to
-// DENSE_NORMAL_CHOLESKY (or SPARSE_NORMAL_CHOLESKY when block sparse).
-ceres::LinearSolverType ChooseLinearSolver(LinearSolverKind kind,
-                                           const ProblemShape& shape);
 
 // Solver options: linear solver as above, iterations = max_iterations,
 // threads resolved (0: all cores), tight tolerances, no console output.

@@ -9,6 +9,7 @@
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/ceres_options.h"
 #include "solvers/linear_least_squares.h"
+#include "solvers/solver_choice.h"
 
 namespace nullspace {
 
@@ -29,14 +30,7 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
         (static_cast<double>(rows.num_parameters()) * all.rows);
     if (floor > ridge) least_squares = SolveRidge(all, floor);
   }
-  const bool use_normal_equations =
-      solver.linear_solver == LinearSolverKind::kNormalEquations;
-  if (use_normal_equations) {
-    if (solver.loss != LossKind::kNone) {
-      ThrowInputError(path,
-                      "linear_solver: normal_equations has no robust loss; "
-                      "use loss: none or another linear solver");
-    }
+  if (UsesNormalEquations(solver, path)) {
     if (!least_squares.ok) ThrowInputError(path, least_squares.message);
     fit.w = least_squares.w;
     fit.converged = true;

@@ -15,16 +15,16 @@
 //   ceres_dense_qr / ceres_dense_normal_cholesky
 //                           Ceres over one dense weight block.
 //
-// `linear_solver: auto` picks: no loss and more than kSmallJacobian
-// Jacobian entries (rows·P) → normal_equations (the cheapest for a linear
-// problem, and the only one past Ceres' limits); otherwise Ceres:
-// ceres_sparse when a sample touches under half of the centres, else Ceres
-// dense (DENSE_QR below ~2·10⁹ flops, DENSE_NORMAL_CHOLESKY above); and refuses
-// a Ceres path whose Jacobian would pass Ceres' 32-bit non-zero limit.
-// An explicit `linear_solver` is obeyed (normal_equations with a robust
-// loss is an error). The choice and its reason go into the report and into
-// the model file's "training" ("path", "path_reason", "near_fraction",
-// "truncation_radius", "jacobian_nonzeros").
+// `linear_solver: auto` picks (solvers/solver_choice.h, with the thresholds):
+// no loss and more than kSmallJacobian Jacobian entries (rows·P) →
+// normal_equations (the cheapest for a linear problem, and the only one past
+// Ceres' limits); otherwise Ceres: ceres_sparse when a sample touches under
+// half of the centres, else Ceres dense (DENSE_QR below ~2·10⁹ flops,
+// DENSE_NORMAL_CHOLESKY above); and refuses a Ceres path whose Jacobian would
+// pass Ceres' 32-bit non-zero limit. An explicit `linear_solver` is obeyed
+// (normal_equations with a robust loss is an error). The choice and its reason
+// go into the report and into the model file's "training" ("path",
+// "path_reason", "near_fraction", "truncation_radius", "jacobian_nonzeros").
 #ifndef NULLSPACE_SOLVERS_SOLVER_PATH_H_
 #define NULLSPACE_SOLVERS_SOLVER_PATH_H_
 
@@ -38,26 +38,10 @@
 #include "problems/problem_file.h"
 #include "problems/projection_factors.h"
 #include "solvers/linear_fit_report.h"
+#include "solvers/solver_choice.h"
 
 namespace nullspace {
 
-enum class SolverPath {
-  kNormalEquations,
-  kCeresSparse,
-  kCeresDenseQr,
-  kCeresDenseNormalCholesky,
-};
-const char* ToString(SolverPath path);
-
-struct SolverPathChoice {
-  SolverPath path = SolverPath::kNormalEquations;
-  std::string reason;
-};
-
-// Ceres stores Jacobian non-zeros in an int: stay below this.
-inline constexpr int64_t kCeresNonzeroLimit = int64_t{2000000000};
-// Below this many Jacobian entries (rows·P), auto uses Ceres without a loss.
-inline constexpr double kSmallJacobian = 2e6;
 // Relative cut-off of the truncated Gaussians.
 inline constexpr double kRbfCutoff = 1e-8;
 
@@ -67,14 +51,6 @@ inline constexpr double kRbfCutoff = 1e-8;
 // then cost less than the final fit over all samples.
 int64_t SearchSampleBudget(int64_t max_samples, int rows_per_sample,
                            int parameters);
-
-// `rows`: scalar residuals, `parameters`: P, `near_fraction`: mean fraction
-// of the P parameters one row touches. Throws InputError (naming `path`)
-// for normal_equations with a robust loss and for a Ceres path past the
-// non-zero limit.
-SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
-                                  int parameters, double near_fraction,
-                                  const std::string& path);
 
 // A permutation of the centres (rows of `centres`) by recursive bisection
 // along the widest coordinate, so that centres with neighbouring indices
