@@ -1,10 +1,45 @@
 #include "solvers/solve.h"
 
+#include <chrono>
+
 #include "base/error.h"
+#include "datasets/dataset.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
+#include "solvers/streaming_solve.h"
 
 namespace nullspace {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+SolveResult SolveMethod(const ProblemSpec& spec, const Dataset& data,
+                        ProjectionMode projection) {
+  switch (spec.method) {
+    case Method::kPotential:
+      return SolvePotential(spec, data, projection);
+    case Method::kIntegrate:
+      return SolveIntegrate(spec, data);
+    case Method::kPolicy:
+      return SolvePolicy(spec, data, projection);
+    case Method::kEuclid:
+      return SolveEuclid(spec, data);
+  }
+  ThrowInputError(spec.path, "unknown method");
+}
+
+void Summarise(const ProblemSpec& spec, ProjectionMode projection,
+               double solve_seconds, SolveResult* result) {
+  result->summary = SummariseSolve(spec, projection, result->model,
+                                   result->report, result->converged);
+  result->summary.solve_seconds = solve_seconds;
+}
+
+}  // namespace
 
 DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
   DatasetRequirements required;
@@ -33,17 +68,29 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
   checks.known_projection = projection == ProjectionMode::kKnown;
   checks.trajectories = spec.method == Method::kIntegrate;
   CheckTrainingData(data, checks);
-  switch (spec.method) {
-    case Method::kPotential:
-      return SolvePotential(spec, data, projection);
-    case Method::kIntegrate:
-      return SolveIntegrate(spec, data);
-    case Method::kPolicy:
-      return SolvePolicy(spec, data, projection);
-    case Method::kEuclid:
-      return SolveEuclid(spec, data);
+  const Clock::time_point start = Clock::now();
+  SolveResult result = SolveMethod(spec, data, projection);
+  Summarise(spec, projection, SecondsSince(start), &result);
+  if (result.summary.samples < 0) result.summary.samples = data.size();
+  return result;
+}
+
+SolveResult Solve(const ProblemSpec& spec) {
+  const Clock::time_point start = Clock::now();
+  if (ShouldStream(spec)) {
+    SolveResult result = SolvePotentialStreaming(spec);
+    const ProjectionMode projection = result.model.projection == "known"
+                                          ? ProjectionMode::kKnown
+                                          : ProjectionMode::kUnknown;
+    Summarise(spec, projection, SecondsSince(start), &result);
+    result.summary.streamed = true;
+    return result;
   }
-  ThrowInputError(spec.path, "unknown method");
+  const Dataset data = ReadDataset(spec.data, RequirementsFor(spec));
+  const double read_seconds = SecondsSince(start);
+  SolveResult result = Solve(spec, data);
+  result.summary.read_seconds = read_seconds;
+  return result;
 }
 
 }  // namespace nullspace
