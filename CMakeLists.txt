@@ -44,17 +44,42 @@ find_package(Threads REQUIRED)
 set(BLA_VENDOR OpenBLAS)
 find_package(BLAS REQUIRED)
 
-# The library: every .cc under the layer folders (tests and fuzzers excluded).
-set(NULLSPACE_LAYERS base datasets models problems solvers)
-set(NULLSPACE_SOURCES)
-set(NULLSPACE_HEADERS)
-foreach(layer ${NULLSPACE_LAYERS})
-  file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${layer}/*.cc)
-  list(FILTER layer_sources EXCLUDE REGEX "_(test|fuzzer)\\.cc$")
-  file(GLOB_RECURSE layer_headers CONFIGURE_DEPENDS ${layer}/*.h)
-  list(APPEND NULLSPACE_SOURCES ${layer_sources})
-  list(APPEND NULLSPACE_HEADERS ${layer_headers})
-endforeach()
+# One version number: project(VERSION) above, generated into
+# <build>/generated/nullspace/version.h (installed as nullspace/version.h).
+set(NULLSPACE_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(cmake/version.h.in ${NULLSPACE_GENERATED_DIR}/nullspace/version.h
+               @ONLY)
+
+# Warnings on every target; NULLSPACE_WERROR makes them errors (CI).
+option(NULLSPACE_WERROR "Treat compiler warnings as errors" OFF)
+function(nullspace_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(NULLSPACE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# The library's files: explicit lists (cmake/sources.cmake).
+include(cmake/sources.cmake)
+include(cmake/check_sources.cmake)
+nullspace_check_sources(base datasets models problems solvers)
+
+# The runtime: the models and their model files only (Eigen and
+# nlohmann-json; no Ceres, SuiteSparse, OpenBLAS or glog), for a controller
+# that only evaluates a learnt policy (examples/controller_loop.cc).
+add_library(nullspace_runtime ${NULLSPACE_RUNTIME_SOURCES})
+add_library(nullspace::runtime ALIAS nullspace_runtime)
+target_include_directories(nullspace_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/nullspace>)
+target_include_directories(nullspace_runtime PUBLIC
+  $<BUILD_INTERFACE:${NULLSPACE_GENERATED_DIR}>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(nullspace_runtime
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+nullspace_warnings(nullspace_runtime)
+set_target_properties(nullspace_runtime PROPERTIES
+  EXPORT_NAME runtime POSITION_INDEPENDENT_CODE ON)
 
 add_library(nullspace ${NULLSPACE_SOURCES})
 add_library(nullspace::nullspace ALIAS nullspace)
@@ -62,11 +87,12 @@ target_include_directories(nullspace PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/nullspace>)
 target_link_libraries(nullspace
-  PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
+  PUBLIC nullspace_runtime Eigen3::Eigen Ceres::ceres
+         nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp glog::glog nanoflann::nanoflann FastFloat::fast_float
           Threads::Threads
           BLAS::BLAS)
-target_compile_options(nullspace PRIVATE -Wall -Wextra)
+nullspace_warnings(nullspace)
 # The row builder's exp loop calls libmvec's vector exp (see the file).
 set_source_files_properties(problems/projected_gradient_rows.cc PROPERTIES
   COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
@@ -77,15 +103,22 @@ file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cc)
 add_executable(nullspace_app ${APP_SOURCES})
 set_target_properties(nullspace_app PROPERTIES OUTPUT_NAME nullspace)
 target_link_libraries(nullspace_app PRIVATE nullspace gflags glog::glog)
-target_compile_options(nullspace_app PRIVATE -Wall -Wextra)
+nullspace_warnings(nullspace_app)
 
 # Examples of embedding the library: each examples/*.cc is one program
 # (examples/consumer/ is a separate outside project, not built here).
 file(GLOB EXAMPLE_SOURCES CONFIGURE_DEPENDS examples/*.cc)
+# The controller only evaluates a model: the runtime is all it links.
+set(NULLSPACE_RUNTIME_EXAMPLES controller_loop)
 foreach(src ${EXAMPLE_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE nullspace)
+  nullspace_warnings(${name})
+  if(name IN_LIST NULLSPACE_RUNTIME_EXAMPLES)
+    target_link_libraries(${name} PRIVATE nullspace_runtime)
+  else()
+    target_link_libraries(${name} PRIVATE nullspace)
+  endif()
 endforeach()
 
 if(NULLSPACE_BUILD_TESTS)
@@ -94,6 +127,7 @@ if(NULLSPACE_BUILD_TESTS)
   file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
   list(APPEND TEST_SOURCES tests/test_util.cc)
   add_executable(nullspace_tests ${TEST_SOURCES})
+  nullspace_warnings(nullspace_tests)
   target_link_libraries(nullspace_tests PRIVATE nullspace glog::glog GTest::gtest
                         GTest::gtest_main)
   target_compile_definitions(nullspace_tests PRIVATE
@@ -108,6 +142,14 @@ if(NULLSPACE_BUILD_TESTS)
   # applied by ctest after the discovered tests are added.
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
                ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_labels.cmake)
+  # No installed header includes an internal one.
+  add_test(NAME InstalledHeaders.IncludeNoInternalHeader
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   "-DPUBLIC_HEADERS=${NULLSPACE_PUBLIC_HEADERS}"
+                   "-DINTERNAL_HEADERS=${NULLSPACE_INTERNAL_HEADERS}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_installed_headers.cmake)
+  set_tests_properties(InstalledHeaders.IncludeNoInternalHeader
+                       PROPERTIES LABELS unit)
 endif()
 
 if(NULLSPACE_BUILD_BENCH)
@@ -116,6 +158,7 @@ if(NULLSPACE_BUILD_BENCH)
   foreach(src ${BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    nullspace_warnings(${name})
     target_link_libraries(${name} PRIVATE nullspace benchmark::benchmark
                           glog::glog)
   endforeach()
@@ -126,6 +169,7 @@ if(NULLSPACE_BUILD_FUZZERS)
   foreach(src ${FUZZ_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    nullspace_warnings(${name})
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${name} PRIVATE nullspace)
@@ -136,12 +180,20 @@ endif()
 # project can `find_package(nullspace)` and link `nullspace::nullspace`.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(header ${NULLSPACE_HEADERS})
-  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${header})
+# Only the public headers are installed.
+foreach(rel ${NULLSPACE_PUBLIC_HEADERS})
+  set(header ${CMAKE_CURRENT_SOURCE_DIR}/${rel})
   get_filename_component(dir ${rel} DIRECTORY)
   install(FILES ${header}
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nullspace/${dir})
 endforeach()
+install(FILES ${NULLSPACE_GENERATED_DIR}/nullspace/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/nullspace)
+install(TARGETS nullspace_runtime EXPORT nullspaceRuntimeTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT nullspaceRuntimeTargets NAMESPACE nullspace::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nullspace)
 install(TARGETS nullspace EXPORT nullspaceTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -2,6 +2,9 @@
 //
 // Dispatches to the subcommands in app/*_command.cc. Every failure caused by
 // input ends here as one line "error: ..." on stderr and exit status 1.
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -9,17 +12,16 @@
 #include <string>
 #include <vector>
 
-#include <gflags/gflags.h>
-#include <glog/logging.h>
-
 #include "app/commands.h"
 #include "base/error.h"
+#include "nullspace/version.h"
 #include "solvers/blas.h"
 
 // Flags shared by several commands.
 DEFINE_string(output, "", "Output file (solve: the model; predict: the CSV).");
-DEFINE_int32(threads, -1, "Threads for solve (0: all cores; default: the "
-                          "problem file's solver.threads).");
+DEFINE_int32(threads, -1,
+             "Threads for solve (0: all cores; default: the "
+             "problem file's solver.threads).");
 DEFINE_string(model, "", "Model file written by solve.");
 DEFINE_string(input, "", "CSV file with the x columns to predict at.");
 DEFINE_string(data, "", "CSV test data with ground truth a (and N, phi).");
@@ -32,7 +34,8 @@ const char kMainUsage[] =
     "\n"
     "usage:\n"
     "  nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]\n"
-    "  nullspace predict --model MODEL.json --input POINTS.csv --output OUT.csv\n"
+    "  nullspace predict --model MODEL.json --input POINTS.csv --output "
+    "OUT.csv\n"
     "  nullspace evaluate --model MODEL.json --data TEST.csv\n"
     "  nullspace generate [PRESET] --output DATA.csv [flags]\n"
     "  nullspace simulate --model MODEL.json --output DIR [flags]\n"
@@ -42,17 +45,37 @@ const char kMainUsage[] =
 
 std::vector<Command> Commands() {
   return {
-      {"solve", "learn a model from a problem file", kSolveUsage,
-       {"output", "threads"}, {}, RunSolve},
-      {"predict", "evaluate a model at the states of a CSV file", kPredictUsage,
-       {"model", "input", "output"}, {}, RunPredict},
-      {"evaluate", "print nUPE, nCPE and the potential error on test data",
-       kEvaluateUsage, {"model", "data"}, {}, RunEvaluate},
-      {"generate", "simulate constrained demonstrations (arms, toy data)",
-       kGenerateUsage, {"output"}, {"app/generate_command.cc"}, RunGenerate},
-      {"simulate", "replay a learnt policy on the arm and compare it with the "
-       "true one", kSimulateUsage, {"model", "output"},
-       {"app/simulate_command.cc"}, RunSimulate},
+      {"solve",
+       "learn a model from a problem file",
+       kSolveUsage,
+       {"output", "threads"},
+       {},
+       RunSolve},
+      {"predict",
+       "evaluate a model at the states of a CSV file",
+       kPredictUsage,
+       {"model", "input", "output"},
+       {},
+       RunPredict},
+      {"evaluate",
+       "print nUPE, nCPE and the potential error on test data",
+       kEvaluateUsage,
+       {"model", "data"},
+       {},
+       RunEvaluate},
+      {"generate",
+       "simulate constrained demonstrations (arms, toy data)",
+       kGenerateUsage,
+       {"output"},
+       {"app/generate_command.cc"},
+       RunGenerate},
+      {"simulate",
+       "replay a learnt policy on the arm and compare it with the "
+       "true one",
+       kSimulateUsage,
+       {"model", "output"},
+       {"app/simulate_command.cc"},
+       RunSimulate},
   };
 }
 
@@ -126,7 +149,7 @@ int Main(int argc, char** argv) {
     return 0;
   }
   if (name == "--version") {
-    std::printf("nullspace 0.1.0\n");
+    std::printf("nullspace %s\n", kVersion);
     return 0;
   }
   for (const Command& command : Commands()) {

@@ -14,7 +14,8 @@ set(nullspace_e2e_patterns
   "^App\\." "^AppWithModel\\." "^SimulateApp\\." "^PlotScript\\."
   "^PolicyApp\\." "^AtomicOutput\\." "^HostileInput\\." "^EdgeCase\\."
   "^GenerateCommandTest\\." "^PotentialEndToEnd\\." "^ForceCommandTest\\."
-  "^CsvMalformed\\.App" "^ProblemFile\\.App" "^GenerateSpecFileTest\\.Command")
+  "^CsvMalformed\\.App" "^ProblemFile\\.App" "^GenerateSpecFileTest\\.Command"
+  "^VersionTest\\.App")
 set(nullspace_accuracy_patterns
   "^SeedAccuracyTest\\." "CclToy\\." "^PotentialSolverTest\\.AutoSettings"
   "^PolicyFit\\.RbfPolicyFits" "^PolicyFit\\.HuberLoss"

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include <glog/logging.h>
+#include "models/require_argument.h"
 
 namespace nullspace {
 
@@ -10,8 +10,11 @@ GaussianRbf::GaussianRbf(RowMatrix centres, double width)
     : centres_(std::move(centres)),
       width_(width),
       inverse_variance_(1.0 / (width * width)) {
-  CHECK_GE(centres_.rows(), 1);
-  CHECK(width > 0.0 && std::isfinite(inverse_variance_));
+  internal::RequireArgument(centres_.rows() >= 1,
+                            "GaussianRbf: requires centres_.rows() >= 1");
+  internal::RequireArgument(
+      width > 0.0 && std::isfinite(inverse_variance_),
+      "GaussianRbf: requires width > 0.0 && std::isfinite(inverse_variance_)");
 }
 
 void GaussianRbf::Values(const double* x, double* values) const {

@@ -24,7 +24,7 @@ inline double SquaredDistance(const double* a, const double* b, int dim) {
 class GaussianRbf {
  public:
   GaussianRbf() = default;
-  // Requires centres.rows() >= 1 and width > 0 (CHECKed).
+  // Requires centres.rows() >= 1 and width > 0 (throws std::invalid_argument).
   GaussianRbf(RowMatrix centres, double width);
 
   int dim() const { return static_cast<int>(centres_.cols()); }

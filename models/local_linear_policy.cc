@@ -1,13 +1,12 @@
 #include "models/local_linear_policy.h"
 
-#include <glog/logging.h>
-
 #include <cmath>
 #include <limits>
 
 #include "base/error.h"
 #include "models/gaussian_rbf.h"
 #include "models/json_fields.h"
+#include "models/require_argument.h"
 
 namespace nullspace {
 
@@ -16,10 +15,19 @@ LocalLinearPolicy::LocalLinearPolicy(RowMatrix centres, double width,
     : centres_(std::move(centres)),
       width_(width),
       weights_(std::move(weights)) {
-  CHECK_GE(centres_.rows(), 1);
-  CHECK(width_ > 0.0 && std::isfinite(1.0 / (width_ * width_)));
-  CHECK_EQ(weights_.rows(), centres_.rows() * (centres_.cols() + 1));
-  CHECK_EQ(weights_.cols(), centres_.cols());
+  internal::RequireArgument(centres_.rows() >= 1,
+                            "LocalLinearPolicy: requires centres_.rows() >= 1");
+  internal::RequireArgument(
+      width_ > 0.0 && std::isfinite(1.0 / (width_ * width_)),
+      "LocalLinearPolicy: requires width_ > 0.0 && std::isfinite(1.0 / (width_ "
+      "* width_))");
+  internal::RequireArgument(
+      weights_.rows() == centres_.rows() * (centres_.cols() + 1),
+      "LocalLinearPolicy: requires weights_.rows() == centres_.rows() * "
+      "(centres_.cols() + 1)");
+  internal::RequireArgument(
+      weights_.cols() == centres_.cols(),
+      "LocalLinearPolicy: requires weights_.cols() == centres_.cols()");
 }
 
 void LocalLinearPolicy::Activations(const double* x,

@@ -14,6 +14,7 @@
 #ifndef NULLSPACE_MODELS_LOCAL_LINEAR_POLICY_H_
 #define NULLSPACE_MODELS_LOCAL_LINEAR_POLICY_H_
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "base/matrix.h"
@@ -26,12 +27,15 @@ class LocalLinearPolicy : public PolicyModel {
   // CHECKs the invariants above.
   LocalLinearPolicy(RowMatrix centres, double width, RowMatrix weights);
 
+  using PolicyModel::Evaluate;  // the checked Eigen overloads
   int dim() const override { return static_cast<int>(centres_.cols()); }
   int size() const { return static_cast<int>(centres_.rows()); }
   void Evaluate(const double* x, double* a) const override;
 
   std::string type() const override { return "local_linear_policy"; }
-  nlohmann::json ToJson() const override;
+  // Parameters as JSON (including "type"); models/model_file.h
+  // PolicyModelToJson calls this.
+  nlohmann::json ToJson() const;
   static LocalLinearPolicy FromJson(const nlohmann::json& json,
                                     const std::string& path);
 

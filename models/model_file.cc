@@ -1,6 +1,7 @@
 #include "models/model_file.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "base/atomic_file.h"
 #include "base/error.h"
@@ -74,7 +75,7 @@ void CheckJsonShape(const std::string& text, const std::string& path) {
 }
 
 // The Gaussian width as GaussianRbf requires it (σ > 0 with 1/σ² finite),
-// so that no model file can reach its CHECK.
+// so that no model file can reach its precondition.
 void CheckWidth(const nlohmann::json& json, const std::string& path) {
   const double width = JsonNumber(json, "width", path);
   if (!(width > 0.0) || !std::isfinite(1.0 / (width * width))) {
@@ -127,6 +128,20 @@ std::unique_ptr<PolicyModel> PolicyModelFromJson(const nlohmann::json& json,
   ThrowInputError(path, "unknown model type '" + type + "'");
 }
 
+nlohmann::json PolicyModelToJson(const PolicyModel& model) {
+  if (const auto* m = dynamic_cast<const RbfPotential*>(&model)) {
+    return m->ToJson();
+  }
+  if (const auto* m = dynamic_cast<const RbfPolicy*>(&model)) {
+    return m->ToJson();
+  }
+  if (const auto* m = dynamic_cast<const LocalLinearPolicy*>(&model)) {
+    return m->ToJson();
+  }
+  throw std::invalid_argument("PolicyModelToJson: no model-file form for '" +
+                              model.type() + "'");
+}
+
 nlohmann::json ModelFileToJson(const ModelFile& file) {
   return {{"format", kModelFormat},
           {"version", kModelVersion},
@@ -135,7 +150,7 @@ nlohmann::json ModelFileToJson(const ModelFile& file) {
           {"projection", file.projection},
           {"hyperparameters", file.hyperparameters},
           {"training", file.training},
-          {"model", file.model->ToJson()}};
+          {"model", PolicyModelToJson(*file.model)}};
 }
 
 ModelFile ModelFileFromJson(const nlohmann::json& json,

@@ -12,9 +12,8 @@
 #define NULLSPACE_MODELS_MODEL_FILE_H_
 
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "models/policy_model.h"
 
@@ -32,6 +31,12 @@ struct ModelFile {
 
   int dim() const { return model ? model->dim() : 0; }
 };
+
+// A model's "model" object (including "type") and back. FromJson throws
+// InputError naming `path` on any missing, mistyped or inconsistent field.
+nlohmann::json PolicyModelToJson(const PolicyModel& model);
+std::unique_ptr<PolicyModel> PolicyModelFromJson(const nlohmann::json& json,
+                                                 const std::string& path);
 
 nlohmann::json ModelFileToJson(const ModelFile& file);
 ModelFile ModelFileFromJson(const nlohmann::json& json,

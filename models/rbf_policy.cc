@@ -2,10 +2,9 @@
 
 #include <cmath>
 
-#include <glog/logging.h>
-
 #include "base/error.h"
 #include "models/json_fields.h"
+#include "models/require_argument.h"
 
 namespace nullspace {
 
@@ -13,8 +12,12 @@ RbfPolicy::RbfPolicy(GaussianRbf basis, RowMatrix weights, bool normalised)
     : basis_(std::move(basis)),
       weights_(std::move(weights)),
       normalised_(normalised) {
-  CHECK_EQ(weights_.rows(), basis_.size());
-  CHECK_EQ(weights_.cols(), basis_.dim());
+  internal::RequireArgument(
+      weights_.rows() == basis_.size(),
+      "RbfPolicy: requires weights_.rows() == basis_.size()");
+  internal::RequireArgument(
+      weights_.cols() == basis_.dim(),
+      "RbfPolicy: requires weights_.cols() == basis_.dim()");
 }
 
 void RbfPolicy::Features(const double* x, double* features) const {

@@ -5,6 +5,7 @@
 #ifndef NULLSPACE_MODELS_RBF_POLICY_H_
 #define NULLSPACE_MODELS_RBF_POLICY_H_
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "models/gaussian_rbf.h"
@@ -14,14 +15,18 @@ namespace nullspace {
 
 class RbfPolicy : public PolicyModel {
  public:
-  // Requires weights to be basis.size() × basis.dim() (CHECKed).
+  // Requires weights to be basis.size() × basis.dim() (throws
+  // std::invalid_argument).
   RbfPolicy(GaussianRbf basis, RowMatrix weights, bool normalised);
 
+  using PolicyModel::Evaluate;  // the checked Eigen overloads
   int dim() const override { return basis_.dim(); }
   void Evaluate(const double* x, double* a) const override;
 
   std::string type() const override { return "rbf_policy"; }
-  nlohmann::json ToJson() const override;
+  // Parameters as JSON (including "type"); models/model_file.h
+  // PolicyModelToJson calls this.
+  nlohmann::json ToJson() const;
   static RbfPolicy FromJson(const nlohmann::json& json,
                             const std::string& path);
 

@@ -2,16 +2,17 @@
 
 #include <cmath>
 
-#include <glog/logging.h>
-
 #include "base/error.h"
 #include "models/json_fields.h"
+#include "models/require_argument.h"
 
 namespace nullspace {
 
 RbfPotential::RbfPotential(GaussianRbf basis, VectorXd weights)
     : basis_(std::move(basis)), weights_(std::move(weights)) {
-  CHECK_EQ(weights_.size(), basis_.size());
+  internal::RequireArgument(
+      weights_.size() == basis_.size(),
+      "RbfPotential: requires weights_.size() == basis_.size()");
 }
 
 double RbfPotential::Potential(const double* x) const {
@@ -33,8 +34,8 @@ void RbfPotential::Evaluate(const double* x, double* a) const {
   for (int k = 0; k < basis_.size(); ++k) {
     const double* c = basis_.centres().row(k).data();
     const double squared = SquaredDistance(x, c, dim);
-    const double scale =
-        -weights_(k) * inverse_variance * std::exp(-0.5 * inverse_variance * squared);
+    const double scale = -weights_(k) * inverse_variance *
+                         std::exp(-0.5 * inverse_variance * squared);
     for (int d = 0; d < dim; ++d) a[d] += scale * (x[d] - c[d]);
   }
 }

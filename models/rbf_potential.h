@@ -6,6 +6,7 @@
 #ifndef NULLSPACE_MODELS_RBF_POTENTIAL_H_
 #define NULLSPACE_MODELS_RBF_POTENTIAL_H_
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "models/gaussian_rbf.h"
@@ -15,9 +16,10 @@ namespace nullspace {
 
 class RbfPotential : public PolicyModel {
  public:
-  // Requires weights.size() == basis.size() (CHECKed).
+  // Requires weights.size() == basis.size() (throws std::invalid_argument).
   RbfPotential(GaussianRbf basis, VectorXd weights);
 
+  using PolicyModel::Evaluate;  // the checked Eigen overloads
   int dim() const override { return basis_.dim(); }
   void Evaluate(const double* x, double* a) const override;  // a = ∇φ
   bool has_potential() const override { return true; }
@@ -26,7 +28,9 @@ class RbfPotential : public PolicyModel {
   void Hessian(const double* x, double* hessian) const;
 
   std::string type() const override { return "rbf_potential"; }
-  nlohmann::json ToJson() const override;
+  // Parameters as JSON (including "type"); models/model_file.h
+  // PolicyModelToJson calls this.
+  nlohmann::json ToJson() const;
   static RbfPotential FromJson(const nlohmann::json& json,
                                const std::string& path);
 

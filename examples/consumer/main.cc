@@ -1,5 +1,8 @@
 // The smallest outside user of the installed library: builds a potential,
-// saves it as a model file, loads it back and evaluates the policy.
+// saves it as a model file, loads it back and evaluates the policy (checked
+// Eigen overload and the unchecked raw-pointer one). Links nullspace::runtime
+// only.
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 
@@ -21,9 +24,10 @@ int main(int argc, char** argv) {
   nullspace::WriteModelFile(path, file);
   const nullspace::ModelFile loaded = nullspace::ReadModelFile(path);
   const double x[2] = {0.3, -0.2};
-  double a[2], expected[2];
+  double a[2];
   loaded.model->Evaluate(x, a);
-  file.model->Evaluate(x, expected);
+  const Eigen::VectorXd expected =
+      file.model->Evaluate(Eigen::Vector2d(x[0], x[1]));
   std::printf("a(0.3, -0.2) = (%.6f, %.6f), phi = %.6f\n", a[0], a[1],
               loaded.model->Potential(x));
   const bool same = a[0] == expected[0] && a[1] == expected[1];

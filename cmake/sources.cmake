@@ -1,0 +1,153 @@
+# The library's files, listed (cmake/check_sources.cmake warns about, and
+# still builds, a file under a layer folder that no list names: add it here).
+#
+#   NULLSPACE_RUNTIME_SOURCES   nullspace::runtime: models and model files
+#                               (Eigen, nlohmann-json only)
+#   NULLSPACE_SOURCES           nullspace::nullspace: everything else
+#   NULLSPACE_PUBLIC_HEADERS    installed; what a user includes
+#   NULLSPACE_INTERNAL_HEADERS  not installed; kernels, BLAS glue, the YAML
+#                               reader, row builders, solver internals
+# An installed header must include only installed headers
+# (tests: InstalledHeadersIncludeNoInternalOne).
+
+set(NULLSPACE_RUNTIME_SOURCES
+  base/atomic_file.cc
+  base/error.cc
+  models/gaussian_rbf.cc
+  models/json_fields.cc
+  models/local_linear_policy.cc
+  models/model_file.cc
+  models/policy_model.cc
+  models/rbf_policy.cc
+  models/rbf_potential.cc)
+
+set(NULLSPACE_SOURCES
+  base/progress.cc
+  base/yaml_reader.cc
+  datasets/arm_dynamics.cc
+  datasets/constraint_schedule.cc
+  datasets/csv.cc
+  datasets/dataset.cc
+  datasets/force_control.cc
+  datasets/generate_spec.cc
+  datasets/generate_spec_file.cc
+  datasets/metrics.cc
+  datasets/null_space_projection.cc
+  datasets/planar_arm.cc
+  datasets/policy.cc
+  datasets/policy_replay.cc
+  datasets/presets.cc
+  datasets/random.cc
+  datasets/rmrc_simulation.cc
+  datasets/simulation_util.cc
+  datasets/task_constraint.cc
+  datasets/training_checks.cc
+  models/kmeans.cc
+  problems/block_sparse_cost.cc
+  problems/linear_rows_cost.cc
+  problems/potential_rows.cc
+  problems/problem_file.cc
+  problems/projected_gradient_rows.cc
+  problems/projection_factors.cc
+  problems/ridge_cost.cc
+  problems/trajectory_potential.cc
+  problems/truncated_rbf_rows.cc
+  problems/whitened_cost.cc
+  problems/whitened_rows.cc
+  solvers/blas.cc
+  solvers/ceres_linear_fit.cc
+  solvers/ceres_options.cc
+  solvers/euclid_reconstruction.cc
+  solvers/euclid_solver.cc
+  solvers/hyperparameter_search.cc
+  solvers/integrate_solver.cc
+  solvers/largest_norm.cc
+  solvers/linear_fit_report.cc
+  solvers/linear_least_squares.cc
+  solvers/lower_gram_kernel.cc
+  solvers/policy_fit.cc
+  solvers/policy_residuals.cc
+  solvers/policy_solver.cc
+  solvers/potential_solver.cc
+  solvers/rbf_centres.cc
+  solvers/rkhs_penalty.cc
+  solvers/solve.cc
+  solvers/solve_summary.cc
+  solvers/solver_choice.cc
+  solvers/solver_path.cc
+  solvers/sparse_normal_equations.cc
+  solvers/state_index.cc
+  solvers/streaming_solve.cc)
+
+set(NULLSPACE_PUBLIC_HEADERS
+  base/error.h
+  base/matrix.h
+  datasets/arm_dynamics.h
+  datasets/constraint_schedule.h
+  datasets/csv.h
+  datasets/dataset.h
+  datasets/force_control.h
+  datasets/generate_spec.h
+  datasets/generate_spec_file.h
+  datasets/metrics.h
+  datasets/null_space_projection.h
+  datasets/planar_arm.h
+  datasets/policy.h
+  datasets/policy_replay.h
+  datasets/presets.h
+  datasets/random.h
+  datasets/rmrc_simulation.h
+  datasets/task_constraint.h
+  models/gaussian_rbf.h
+  models/local_linear_policy.h
+  models/model_file.h
+  models/policy_model.h
+  models/rbf_policy.h
+  models/rbf_potential.h
+  problems/problem_file.h
+  solvers/solve.h
+  solvers/solve_summary.h
+  solvers/streaming_solve.h)
+
+set(NULLSPACE_INTERNAL_HEADERS
+  base/atomic_file.h
+  base/progress.h
+  base/yaml_reader.h
+  datasets/simulation_util.h
+  datasets/training_checks.h
+  models/json_fields.h
+  models/kmeans.h
+  models/require_argument.h
+  problems/block_sparse_cost.h
+  problems/forwarding_rows.h
+  problems/linear_rows.h
+  problems/linear_rows_cost.h
+  problems/potential_rows.h
+  problems/projected_gradient_rows.h
+  problems/projection_factors.h
+  problems/ridge_cost.h
+  problems/trajectory_potential.h
+  problems/truncated_rbf_rows.h
+  problems/weighted_rows.h
+  problems/whitened_cost.h
+  problems/whitened_rows.h
+  solvers/blas.h
+  solvers/ceres_linear_fit.h
+  solvers/ceres_options.h
+  solvers/euclid_reconstruction.h
+  solvers/hyperparameter_search.h
+  solvers/integrate_solver.h
+  solvers/largest_norm.h
+  solvers/linear_fit_report.h
+  solvers/linear_least_squares.h
+  solvers/lower_gram_kernel.h
+  solvers/method_solvers.h
+  solvers/policy_fit.h
+  solvers/policy_residuals.h
+  solvers/potential_solver.h
+  solvers/rbf_centres.h
+  solvers/rkhs_penalty.h
+  solvers/solver_choice.h
+  solvers/solver_path.h
+  solvers/sparse_normal_equations.h
+  solvers/state_index.h)

@@ -1,0 +1,27 @@
+// One version number: project(VERSION) → nullspace/version.h → the app.
+#include "nullspace/version.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tests/test_util.h"
+
+namespace nullspace {
+namespace {
+
+TEST(VersionTest, HeaderHoldsTheProjectVersion) {
+  EXPECT_EQ(std::string(kVersion),
+            std::to_string(NULLSPACE_VERSION_MAJOR) + "." +
+                std::to_string(NULLSPACE_VERSION_MINOR) + "." +
+                std::to_string(NULLSPACE_VERSION_PATCH));
+}
+
+TEST(VersionTest, AppPrintsTheGeneratedVersion) {
+  const testing::AppResult r = testing::RunApp("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "nullspace " + std::string(kVersion) + "\n");
+}
+
+}  // namespace
+}  // namespace nullspace
