@@ -156,8 +156,8 @@ void GatherColumns(const CsvTable& table, const std::vector<Gather>& gathers) {
 }
 
 // Every entry finite: v·0 is 0 for finite v and NaN otherwise, and Eigen
-// sums them vectorised (allFinite() compares entry by entry: 35 → 8 ms
-// for the 7·10⁶ values at N = 10⁵).
+// sums them vectorised (allFinite() compares entry by entry; 4× slower,
+// docs/performance.md).
 template <typename Matrix>
 bool AllFinite(const Matrix& m) {
   return m.size() == 0 || (m.array() * 0.0).sum() == 0.0;

@@ -3,7 +3,7 @@
 // `block_size` consecutive entries: a batch of consecutive samples becomes
 // one residual block over only the parameter blocks its samples touch, so
 // Ceres sees the sparsity (it sees sparsity only between parameter blocks,
-// design.md §6) and SPARSE_NORMAL_CHOLESKY (SuiteSparse) can exploit it.
+// not inside one) and SPARSE_NORMAL_CHOLESKY (SuiteSparse) can exploit it.
 //
 //   std::vector<double*> blocks = ...;  // w.data() + b·block_size
 //   AddBlockSparseResiduals(rows, w.data(), block_size, loss, 256, &problem);

@@ -3,7 +3,8 @@
 // stacked, with the analytic Jacobian B_n. One parameter block, w (P).
 //
 // Batching many samples per residual block keeps Ceres' bookkeeping small
-// (design.md §6); with a robust loss each block must hold one sample, since
+// (its cost is per residual block); with a robust loss each block must hold
+// one sample, since
 // Ceres applies the loss to a block's whole squared norm.
 //
 //   problem.AddResidualBlock(new LinearRowsCost(&rows, begin, end), loss,

@@ -67,8 +67,8 @@ class SingleThreadedBlas {
 // starts its threads when it is loaded, and after start-up and after every
 // multi-threaded call they spin on sched_yield for 2^28 cycles (~0.1 s)
 // before they sleep. On 2 cores that takes a core from the CSV parsing
-// that follows start-up (measured at N = 10⁵: read 0.22–0.24 → 0.17 s,
-// system time 0.2 → 0.1 s). The accumulators call BLAS single-threaded, so
+// that follows start-up (docs/performance.md, "Measurements behind the
+// code"). The accumulators call BLAS single-threaded, so
 // OpenBLAS' threads only serve the odd large call (a Cholesky factor of
 // thousands of weights, CHOLMOD under Ceres): this sets their spinning to
 // 2^20 cycles (~0.4 ms), enough to stay awake through a burst of calls, and

@@ -17,7 +17,8 @@ namespace {
 
 // Rows folded into the partial sums at once by one BLAS rank-k update
 // (dsyrk): 512 rows × 200 weights is 0.8 MB, within a core's L2 cache, and
-// long enough for OpenBLAS to run near its peak (bench/blas_benchmark.cc).
+// long enough for OpenBLAS to run near its peak
+// (bench/machine_limits_benchmark.cc, BM_SyrkBlas).
 constexpr int kBlockRows = 512;
 
 // The rows of a list of samples, gathered into blocks of kBlockRows rows,

@@ -1,20 +1,18 @@
 // The rank-k update C += AᵀA (lower triangle) of every normal-equations
-// accumulation, on x86-64 CPUs with AVX-512: the hot loop of the linear fits
-// (≈ 85 % of the final fit at N = 10⁵, K = 200).
+// accumulation, on x86-64 CPUs with AVX-512: the hot loop of the linear fits.
 //
 // Why not OpenBLAS' dsyrk alone: for the shapes the accumulators use (a few
-// hundred weights, 512 rows per call) it reaches 40–47 GFlop/s on one core
-// of the reference machine, under half of that core's AVX-512 peak (105
-// GFlop/s); this kernel reaches 57–64 GFlop/s on the same blocks, about
-// what dgemm reaches on large matrices (bench/machine_limits_benchmark.cc,
-// BM_SyrkBlas and BM_SyrkKernel). It packs the rows into panels of 8
-// weights (one 64-byte line per row and panel) and sums 24 × 8 tiles of C
-// in 24 vector registers, each entry's sum taken over the rows in order (so
-// the result does not depend on how the rows are split into calls). Beyond
-// kMaxKernelWeights weights fewer rows fit in one packing pass and
-// OpenBLAS' blocked dsyrk is as fast or faster (1500 weights: 66 vs 63,
-// 2000: 66 vs 54 GFlop/s); there, and on CPUs without AVX-512,
-// AddNormalEquationsBlock (solvers/blas.h) calls dsyrk and dgemv.
+// hundred weights, 512 rows per call) dsyrk stays well under the core's
+// AVX-512 peak, and this kernel is faster on the same blocks
+// (bench/machine_limits_benchmark.cc BM_SyrkBlas / BM_SyrkKernel; figures in
+// docs/performance.md, "Measurements behind the code"). It packs the rows
+// into panels of 8 weights (one 64-byte line per row and panel) and sums
+// 24 × 8 tiles of C in 24 vector registers, each entry's sum taken over the
+// rows in order (so the result does not depend on how the rows are split
+// into calls). Beyond kMaxKernelWeights weights fewer rows fit in one
+// packing pass and OpenBLAS' blocked dsyrk is as fast or faster; there, and
+// on CPUs without AVX-512, AddNormalEquationsBlock (solvers/blas.h) calls
+// dsyrk and dgemv.
 #ifndef NULLSPACE_SOLVERS_LOWER_GRAM_KERNEL_H_
 #define NULLSPACE_SOLVERS_LOWER_GRAM_KERNEL_H_
 
