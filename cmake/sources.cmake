@@ -110,6 +110,8 @@ set(NULLSPACE_PUBLIC_HEADERS
   solvers/streaming_solve.h)
 
 set(NULLSPACE_INTERNAL_HEADERS
+  base/stopwatch.h
+  solvers/rbf_fit_options.h
   base/atomic_file.h
   base/progress.h
   base/yaml_reader.h

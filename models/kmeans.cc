@@ -11,17 +11,10 @@
 #include <thread>
 #include <vector>
 
+#include "models/gaussian_rbf.h"
+
 namespace nullspace {
 namespace {
-
-double SquaredDistance(const double* a, const double* b, int dim) {
-  double s = 0.0;
-  for (int d = 0; d < dim; ++d) {
-    const double diff = a[d] - b[d];
-    s += diff * diff;
-  }
-  return s;
-}
 
 // Compiled for AVX-512F, AVX2 and the baseline (GCC's target_clones, picked
 // by CPU feature) with floating-point contraction off (no fused

@@ -28,20 +28,12 @@
 #include "problems/problem_file.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/rbf_centres.h"
+#include "solvers/rbf_fit_options.h"
 #include "solvers/solve.h"
 
 namespace nullspace {
 
-struct PotentialFitOptions {
-  // Centre placement (fixed centres, k-means settings).
-  RbfCentresOptions centres;
-  // Width / ridge grid and split; seed and threads are taken from the
-  // problem.
-  HyperparameterSearchOptions search;
-  // Start Ceres from zero instead of the normal-equations solution (slower;
-  // makes the two paths independent, for tests).
-  bool ceres_from_zero = false;
-};
+using PotentialFitOptions = RbfFitOptions;  // solvers/rbf_fit_options.h
 
 // `projection` must be resolved (known or unknown). Throws InputError when
 // the data cannot determine the model.

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "base/error.h"
+#include "base/stopwatch.h"
 #include "datasets/dataset.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
@@ -12,10 +13,6 @@ namespace nullspace {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 SolveResult SolveMethod(const ProblemSpec& spec, const Dataset& data,
                         ProjectionMode projection) {

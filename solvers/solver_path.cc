@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "base/error.h"
+#include "base/stopwatch.h"
 #include "problems/block_sparse_cost.h"
 #include "problems/ridge_cost.h"
 #include "problems/truncated_rbf_rows.h"
@@ -48,11 +49,6 @@ void Bisect(const RowMatrix& centres, std::vector<int>::iterator begin,
   });
   Bisect(centres, begin, middle);
   Bisect(centres, middle, end);
-}
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
-      .count();
 }
 
 }  // namespace
@@ -100,7 +96,7 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
   SparseAccumulationStats stats;
   AccumulateSparseNormalEquations(rows, solver.threads, &sums, &stats,
                                   kBatchRows);
-  const double accumulate_seconds = Seconds(start);
+  const double accumulate_seconds = SecondsSince(start);
   if (sums.rows == 0) ThrowInputError(path, "no equations to fit");
   RidgeSolution least_squares = SolveRidge(sums, ridge);
   if (!least_squares.ok && solver.loss != LossKind::kNone) {
@@ -110,7 +106,7 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
         1e-12 * sums.lhs.trace() / (static_cast<double>(p) * sums.rows);
     if (floor > ridge) least_squares = SolveRidge(sums, floor);
   }
-  const double solve_seconds = Seconds(start) - accumulate_seconds;
+  const double solve_seconds = SecondsSince(start) - accumulate_seconds;
   std::snprintf(line, sizeof(line),
                 "solver path: %s (%s)\n"
                 "truncated RBF: radius %.4g (cut-off %.0e), %.1f centres per "
@@ -213,7 +209,7 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
   if (!fit.training.contains("jacobian_nonzeros")) {
     fit.training["jacobian_nonzeros"] = stats.jacobian_nonzeros;
   }
-  fit.training["fit_seconds"] = Seconds(start);
+  fit.training["fit_seconds"] = SecondsSince(start);
   return fit;
 }
 

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "base/error.h"
+#include "base/stopwatch.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "models/rbf_potential.h"
@@ -29,11 +30,6 @@
 
 namespace nullspace {
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
-      .count();
-}
 
 // One chunk of rows as a validated Dataset; null at the end of the file.
 std::unique_ptr<Dataset> ReadChunk(CsvReader* reader, int64_t rows,
@@ -136,7 +132,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     }
   }
   if (total == 0) ThrowInputError(spec.data, "no samples");
-  const double pass1_seconds = Seconds(start);
+  const double pass1_seconds = SecondsSince(start);
 
   // The reservoir in file order (keeps trajectories together).
   CsvTable kept;
@@ -249,7 +245,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   bases.clear();
   report += DescribePenalty(rkhs);
   report += choice.Describe();
-  const double search_seconds = Seconds(start) - pass1_seconds;
+  const double search_seconds = SecondsSince(start) - pass1_seconds;
 
   // Pass 2: the normal equations, chunk by chunk; the next chunk is parsed
   // while this one is accumulated.
@@ -301,7 +297,8 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       ++chunks;
     }
   }
-  const double pass2_seconds = Seconds(start) - pass1_seconds - search_seconds;
+  const double pass2_seconds =
+      SecondsSince(start) - pass1_seconds - search_seconds;
   if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
   const RidgeSolution solution = SolveRidge(sums, choice.ridge);
   if (!solution.ok) ThrowInputError(spec.data, solution.message);
@@ -369,7 +366,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   training["relative_residual"] = relative;
   training["samples"] = total;
   training["samples_left_out"] = left_out;
-  training["fit_seconds"] = Seconds(start);
+  training["fit_seconds"] = SecondsSince(start);
   return result;
 }
 
