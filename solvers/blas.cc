@@ -1,31 +1,25 @@
 #include "solvers/blas.h"
 
+// OpenBLAS' cblas.h (libopenblas-dev; Debian's alternatives put it on the
+// include path) declares the CBLAS calls and openblas_set/get_num_threads.
+#include <cblas.h>
+
 #include <cstdlib>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
 #include "solvers/lower_gram_kernel.h"
 
-// OpenBLAS' CBLAS interface and thread control, declared here rather than
-// through cblas.h, whose location differs between BLAS packages.
 extern "C" {
-enum CBLAS_ORDER { CblasRowMajor = 101, CblasColMajor = 102 };
-enum CBLAS_TRANSPOSE { CblasNoTrans = 111, CblasTrans = 112 };
-enum CBLAS_UPLO { CblasUpper = 121, CblasLower = 122 };
-void cblas_dsyrk(CBLAS_ORDER order, CBLAS_UPLO uplo, CBLAS_TRANSPOSE trans,
-                 int n, int k, double alpha, const double* a, int lda,
-                 double beta, double* c, int ldc);
-void cblas_dgemv(CBLAS_ORDER order, CBLAS_TRANSPOSE trans, int m, int n,
-                 double alpha, const double* a, int lda, const double* x,
-                 int incx, double beta, double* y, int incy);
-void openblas_set_num_threads(int threads);
-int openblas_get_num_threads(void);
 // OpenBLAS internals (exported by its pthread build, used by its own fork
-// handling): re-read the OPENBLAS_* environment; stop the thread pool, which
-// the next multi-threaded call starts again.
+// handling; no public header declares them): re-read the OPENBLAS_*
+// environment; stop the thread pool, which the next multi-threaded call
+// starts again.
 void openblas_read_env(void);
 int blas_thread_shutdown_(void);
-// LAPACK (OpenBLAS ships it).
+// LAPACK's Cholesky (OpenBLAS ships it; Debian 12 has no lapacke.h without
+// liblapacke-dev, so the two Fortran symbols are declared here).
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda,
              int* info);
 void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a,
@@ -34,6 +28,11 @@ void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a,
 
 namespace nullspace {
 namespace {
+
+[[noreturn]] void ThrowLapackArgumentError(const char* routine, int info) {
+  throw std::logic_error(std::string(routine) + ": argument " +
+                         std::to_string(-info) + " is invalid");
+}
 
 std::mutex blas_threads_mutex;
 int single_threaded_holders = 0;
@@ -85,6 +84,9 @@ bool FactorCholeskyLower(double* a, int n, int lda) {
   if (n <= 0) return true;
   int info = 0;
   dpotrf_("L", &n, a, &lda, &info);
+  // info < 0: argument −info was invalid (a bug here, not in the data);
+  // info > 0: the leading minor of that order is not positive definite.
+  if (info < 0) ThrowLapackArgumentError("dpotrf", info);
   return info == 0;
 }
 
@@ -93,6 +95,7 @@ void SolveCholeskyLower(const double* l, int n, int lda, double* b) {
   const int one = 1;
   int info = 0;
   dpotrs_("L", &n, &one, l, &lda, b, &n, &info);
+  if (info != 0) ThrowLapackArgumentError("dpotrs", info);
 }
 
 SingleThreadedBlas::SingleThreadedBlas() {
