@@ -55,7 +55,11 @@ option(NULLSPACE_WERROR "Treat compiler warnings as errors" OFF)
 function(nullspace_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   if(NULLSPACE_WERROR)
-    target_compile_options(${target} PRIVATE -Werror)
+    # GCC 12 reports a 16-byte SSE store in Eigen's inlined assignment as an
+    # over-read (tests/policy/euclid_reconstruction_test.cc): a known false
+    # positive, left a warning.
+    target_compile_options(${target} PRIVATE -Werror
+      $<$<CXX_COMPILER_ID:GNU>:-Wno-error=stringop-overread>)
   endif()
 endfunction()
 

@@ -280,7 +280,9 @@ TEST(ForceControlSimulationTest, TrackingConvergesToTheMovingTarget) {
   for (int64_t n = 0; n < data.size(); ++n) {
     peak = std::max(peak, trace.task_error[n]);
     ASSERT_LT(trace.constraint_residual[n], 1e-9);
-    if (n % o.steps == o.steps - 1) ASSERT_LT(trace.task_error[n], 1e-3);
+    if (n % o.steps == o.steps - 1) {
+      ASSERT_LT(trace.task_error[n], 1e-3);
+    }
   }
   EXPECT_GT(peak, 0.005);
   EXPECT_LT(peak, 0.02);

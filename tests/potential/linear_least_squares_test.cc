@@ -294,7 +294,9 @@ TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
   EXPECT_EQ(choice.candidates.size(),
             options.width_factors.size() * options.ridge_factors.size());
   for (const HyperparameterCandidate& c : choice.candidates) {
-    if (c.ok) EXPECT_GE(c.validation_error, choice.validation_error);
+    if (c.ok) {
+      EXPECT_GE(c.validation_error, choice.validation_error);
+    }
   }
   EXPECT_LT(choice.validation_error, 1e-2);
   // A large data set is searched on a subset.

@@ -232,7 +232,9 @@ TEST(FoldAssignmentTest, WholeGroupsRoundRobin) {
     ASSERT_LT(fold[n], 10);
     members[fold[n]].insert(groups[n]);
     // Same group, same fold.
-    if (n > 0 && groups[n] == groups[n - 1]) EXPECT_EQ(fold[n], fold[n - 1]);
+    if (n > 0 && groups[n] == groups[n - 1]) {
+      EXPECT_EQ(fold[n], fold[n - 1]);
+    }
   }
   for (const auto& m : members) {
     EXPECT_GE(m.size(), 2u);

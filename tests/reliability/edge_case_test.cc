@@ -164,7 +164,9 @@ TEST(EdgeCase, OneDimension) {
       continue;
     }
     const std::vector<double> a = ExpectFiniteModel(run, {0.3});
-    if (!a.empty()) EXPECT_NEAR(a[0], -0.3, 0.1);
+    if (!a.empty()) {
+      EXPECT_NEAR(a[0], -0.3, 0.1);
+    }
   }
 }
 

@@ -252,8 +252,12 @@ TEST(SparseNormalEquationsTest, EqualDenseAccumulation) {
                 1e-12 * dense.rhs.cwiseAbs().maxCoeff());
       EXPECT_NEAR(sparse.yy, dense.yy, 1e-12 * dense.yy);
       EXPECT_LT(stats.mean_near, 0.6 * basis.size());
-      if (batch_rows == 2) EXPECT_LT(stats.mean_union, 0.6 * basis.size());
-      if (batch_rows == 4096) EXPECT_EQ(stats.mean_union, basis.size());
+      if (batch_rows == 2) {
+        EXPECT_LT(stats.mean_union, 0.6 * basis.size());
+      }
+      if (batch_rows == 4096) {
+        EXPECT_EQ(stats.mean_union, basis.size());
+      }
     }
   }
 }
