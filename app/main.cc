@@ -15,11 +15,9 @@
 #include <string>
 #include <vector>
 
-#include <gflags/gflags.h>
-#include <glog/logging.h>
-
 #include "app/commands.h"
 #include "base/error.h"
+#include "nullspace/version.h"
 #include "solvers/blas.h"
 
 // Flags shared by several commands.
@@ -231,7 +229,7 @@ int Main(int argc, char** argv) {
     return 0;
   }
   if (name == "--version") {
-    std::printf("nullspace 0.1.0\n");
+    std::printf("nullspace %s\n", kVersion);
     return 0;
   }
   for (const Command& command : Commands()) {

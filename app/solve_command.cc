@@ -1,7 +1,6 @@
 // nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]
 #include <gflags/gflags.h>
 
-#include <chrono>
 #include <cstdio>
 
 #include "app/commands.h"
@@ -12,7 +11,6 @@
 #include "models/model_file.h"
 #include "problems/problem_file.h"
 #include "solvers/solve.h"
-#include "solvers/streaming_solve.h"
 
 DECLARE_string(output);
 DECLARE_int32(threads);
@@ -51,18 +49,7 @@ int RunSolve(const std::vector<std::string>& positional) {
   std::FILE* report = model_file.is_standard_output() ? stderr : stdout;
   // Large files for method potential without a robust loss are streamed
   // (solvers/streaming_solve.h); everything else is read whole.
-  SolveResult result;
-  double read_seconds = -1.0;  // not measured when streamed
-  if (ShouldStream(spec)) {
-    result = SolvePotentialStreaming(spec);
-  } else {
-    const auto start = std::chrono::steady_clock::now();
-    const Dataset data = ReadDataset(spec.data, RequirementsFor(spec));
-    read_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-            .count();
-    result = Solve(spec, data);
-  }
+  const SolveResult result = Solve(spec);
   const bool reconstructed =
       reconstruction_file != nullptr && result.reconstruction.rows() > 0;
   if (reconstructed) {
@@ -73,11 +60,7 @@ int RunSolve(const std::vector<std::string>& positional) {
   }
   WriteModelFile(&model_file, result.model);
   outputs.Commit();
-  if (read_seconds >= 0.0) {
-    std::fprintf(report, "data: %s read in %.3f s\n", spec.data.c_str(),
-                 read_seconds);
-  }
-  std::fputs(result.report.c_str(), report);
+  std::fputs(result.summary.FullReport().c_str(), report);
   std::fprintf(report, "model written to %s\n",
                model_file.is_standard_output() ? "standard output"
                                                : spec.output.c_str());

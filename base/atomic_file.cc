@@ -1,7 +1,6 @@
 #include "base/atomic_file.h"
 
 #include <fcntl.h>
-#include <glog/logging.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,6 +11,7 @@
 #include <iostream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "base/error.h"
 #include "base/output_checks.h"
@@ -97,7 +97,7 @@ void AtomicFile::Finish() {
 }
 
 void AtomicFile::Publish() {
-  CHECK(finished_) << "AtomicFile::Publish before Finish";
+  if (!finished_) throw std::logic_error("AtomicFile::Publish before Finish");
   if (committed_) return;
   if (!is_standard_output() &&
       std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {

@@ -1,7 +1,5 @@
 #include "models/local_linear_policy.h"
 
-#include <glog/logging.h>
-
 #include <cmath>
 #include <limits>
 

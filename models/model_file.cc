@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 #include "base/atomic_file.h"
@@ -76,7 +77,7 @@ void CheckJsonShape(const std::string& text, const std::string& path) {
 }
 
 // The Gaussian width as GaussianRbf requires it (σ > 0 with 1/σ² finite),
-// so that no model file can reach its CHECK.
+// so that no model file can reach its precondition.
 void CheckWidth(const nlohmann::json& json, const std::string& path) {
   const double width = JsonNumber(json, "width", path);
   if (!(width > 0.0) || !std::isfinite(1.0 / (width * width))) {
@@ -129,6 +130,20 @@ std::unique_ptr<PolicyModel> PolicyModelFromJson(const nlohmann::json& json,
   ThrowInputError(path, "unknown model type '" + type + "'");
 }
 
+nlohmann::json PolicyModelToJson(const PolicyModel& model) {
+  if (const auto* m = dynamic_cast<const RbfPotential*>(&model)) {
+    return m->ToJson();
+  }
+  if (const auto* m = dynamic_cast<const RbfPolicy*>(&model)) {
+    return m->ToJson();
+  }
+  if (const auto* m = dynamic_cast<const LocalLinearPolicy*>(&model)) {
+    return m->ToJson();
+  }
+  throw std::invalid_argument("PolicyModelToJson: no model-file form for '" +
+                              model.type() + "'");
+}
+
 nlohmann::json ModelFileToJson(const ModelFile& file) {
   return {{"format", kModelFormat},
           {"version", kModelVersion},
@@ -137,7 +152,7 @@ nlohmann::json ModelFileToJson(const ModelFile& file) {
           {"projection", file.projection},
           {"hyperparameters", file.hyperparameters},
           {"training", file.training},
-          {"model", file.model->ToJson()}};
+          {"model", PolicyModelToJson(*file.model)}};
 }
 
 ModelFile ModelFileFromJson(const nlohmann::json& json,

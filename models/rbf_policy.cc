@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include <glog/logging.h>
 
 #include "base/argument_check.h"
 #include "base/error.h"

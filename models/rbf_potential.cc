@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include <glog/logging.h>
 
 #include "base/argument_check.h"
 #include "base/error.h"
@@ -36,8 +35,8 @@ void RbfPotential::Evaluate(const double* x, double* a) const {
   for (int k = 0; k < basis_.size(); ++k) {
     const double* c = basis_.centres().row(k).data();
     const double squared = SquaredDistance(x, c, dim);
-    const double scale =
-        -weights_(k) * inverse_variance * std::exp(-0.5 * inverse_variance * squared);
+    const double scale = -weights_(k) * inverse_variance *
+                         std::exp(-0.5 * inverse_variance * squared);
     for (int d = 0; d < dim; ++d) a[d] += scale * (x[d] - c[d]);
   }
 }

@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "base/error.h"
+#include "base/stopwatch.h"
 #include "problems/block_sparse_cost.h"
 #include "problems/ridge_cost.h"
 #include "problems/truncated_rbf_rows.h"
@@ -50,110 +51,7 @@ void Bisect(const RowMatrix& centres, std::vector<int>::iterator begin,
   Bisect(centres, middle, end);
 }
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
-      .count();
-}
-
 }  // namespace
-
-const char* ToString(SolverPath path) {
-  switch (path) {
-    case SolverPath::kNormalEquations:
-      return "normal_equations";
-    case SolverPath::kCeresSparse:
-      return "ceres_sparse_normal_cholesky";
-    case SolverPath::kCeresDenseQr:
-      return "ceres_dense_qr";
-    case SolverPath::kCeresDenseNormalCholesky:
-      return "ceres_dense_normal_cholesky";
-  }
-  return "?";
-}
-
-SolverPathChoice ChooseSolverPath(const SolverSpec& solver, int64_t rows,
-                                  int parameters, double near_fraction,
-                                  const std::string& path) {
-  SolverPathChoice choice;
-  const bool robust = solver.loss != LossKind::kNone;
-  const double dense_nonzeros = static_cast<double>(rows) * parameters;
-  const double sparse_nonzeros =
-      static_cast<double>(rows) *
-      std::min(1.0, near_fraction * 2.0 + 8.0 / parameters) *
-      parameters;  // blocks round the near set up
-  char line[256];
-  switch (solver.linear_solver) {
-    case LinearSolverKind::kNormalEquations:
-      if (robust) {
-        ThrowInputError(path,
-                        "linear_solver: normal_equations has no robust loss; "
-                        "use loss: none or another linear solver");
-      }
-      choice.path = SolverPath::kNormalEquations;
-      choice.reason = "requested";
-      break;
-    case LinearSolverKind::kSparseNormalCholesky:
-      choice.path = SolverPath::kCeresSparse;
-      choice.reason = "requested";
-      break;
-    case LinearSolverKind::kDenseQr:
-      choice.path = SolverPath::kCeresDenseQr;
-      choice.reason = "requested";
-      break;
-    case LinearSolverKind::kDenseNormalCholesky:
-      choice.path = SolverPath::kCeresDenseNormalCholesky;
-      choice.reason = "requested";
-      break;
-    case LinearSolverKind::kAuto:
-      if (!robust && dense_nonzeros > kSmallJacobian) {
-        choice.path = SolverPath::kNormalEquations;
-        std::snprintf(line, sizeof(line),
-                      "auto: no robust loss and a large problem (%.3g "
-                      "Jacobian entries): its normal equations are "
-                      "accumulated, no Jacobian stored",
-                      dense_nonzeros);
-        choice.reason = line;
-      } else if (!robust) {
-        // Small: Ceres, the reference path, with its full summary.
-        choice.path = near_fraction < 0.5
-                          ? SolverPath::kCeresSparse
-                          : (dense_nonzeros * parameters < 2e9
-                                 ? SolverPath::kCeresDenseQr
-                                 : SolverPath::kCeresDenseNormalCholesky);
-        choice.reason = "auto: small problem, no robust loss";
-      } else if (near_fraction < 0.5) {
-        choice.path = SolverPath::kCeresSparse;
-        std::snprintf(line, sizeof(line),
-                      "auto: robust loss and a sample touches %.1f%% of the "
-                      "centres",
-                      100.0 * near_fraction);
-        choice.reason = line;
-      } else {
-        const double flops = dense_nonzeros * parameters;
-        choice.path = flops < 2e9 ? SolverPath::kCeresDenseQr
-                                  : SolverPath::kCeresDenseNormalCholesky;
-        std::snprintf(line, sizeof(line),
-                      "auto: robust loss and a sample touches %.1f%% of the "
-                      "centres (dense)",
-                      100.0 * near_fraction);
-        choice.reason = line;
-      }
-      break;
-  }
-  const double nonzeros = choice.path == SolverPath::kCeresSparse
-                              ? sparse_nonzeros
-                              : dense_nonzeros;
-  if (choice.path != SolverPath::kNormalEquations &&
-      nonzeros > static_cast<double>(kCeresNonzeroLimit)) {
-    std::snprintf(line, sizeof(line),
-                  "the Jacobian would have about %.3g non-zeros, past Ceres' "
-                  "32-bit limit; use loss: none with linear_solver: auto or "
-                  "normal_equations",
-                  nonzeros);
-    ThrowInputError(path, line);
-  }
-  return choice;
-}
 
 int64_t SearchSampleBudget(int64_t max_samples, int rows_per_sample,
                            int parameters) {
@@ -198,7 +96,7 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
   SparseAccumulationStats stats;
   AccumulateSparseNormalEquations(rows, solver.threads, &sums, &stats,
                                   kBatchRows);
-  const double accumulate_seconds = Seconds(start);
+  const double accumulate_seconds = SecondsSince(start);
   if (sums.rows == 0) ThrowInputError(path, "no equations to fit");
   RidgeSolution least_squares = SolveRidge(sums, ridge);
   if (!least_squares.ok && solver.loss != LossKind::kNone) {
@@ -208,7 +106,7 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
         1e-12 * sums.lhs.trace() / (static_cast<double>(p) * sums.rows);
     if (floor > ridge) least_squares = SolveRidge(sums, floor);
   }
-  const double solve_seconds = Seconds(start) - accumulate_seconds;
+  const double solve_seconds = SecondsSince(start) - accumulate_seconds;
   std::snprintf(line, sizeof(line),
                 "solver path: %s (%s)\n"
                 "truncated RBF: radius %.4g (cut-off %.0e), %.1f centres per "
@@ -311,7 +209,7 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
   if (!fit.training.contains("jacobian_nonzeros")) {
     fit.training["jacobian_nonzeros"] = stats.jacobian_nonzeros;
   }
-  fit.training["fit_seconds"] = Seconds(start);
+  fit.training["fit_seconds"] = SecondsSince(start);
   return fit;
 }
 

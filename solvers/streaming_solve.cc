@@ -14,6 +14,7 @@
 
 #include "base/error.h"
 #include "base/progress.h"
+#include "base/stopwatch.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "datasets/training_checks.h"
@@ -31,11 +32,6 @@
 
 namespace nullspace {
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
-      .count();
-}
 
 // One chunk of rows as a validated Dataset; null at the end of the file.
 std::unique_ptr<Dataset> ReadChunk(CsvReader* reader, int64_t rows,
@@ -147,7 +143,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   // The rules of the in-memory path (datasets/training_checks.h): the
   // magnitudes over the whole file, the rest on the reservoir.
   CheckDataScale(spec.data, largest_u_entry, largest_x);
-  const double pass1_seconds = Seconds(start);
+  const double pass1_seconds = SecondsSince(start);
 
   // The reservoir in file order (keeps trajectories together).
   CsvTable kept;
@@ -265,7 +261,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   bases.clear();
   report += DescribePenalty(rkhs);
   report += choice.Describe();
-  const double search_seconds = Seconds(start) - pass1_seconds;
+  const double search_seconds = SecondsSince(start) - pass1_seconds;
 
   // Pass 2: the normal equations, chunk by chunk; the next chunk is parsed
   // while this one is accumulated.
@@ -320,7 +316,8 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       ++chunks;
     }
   }
-  const double pass2_seconds = Seconds(start) - pass1_seconds - search_seconds;
+  const double pass2_seconds =
+      SecondsSince(start) - pass1_seconds - search_seconds;
   if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
   const RidgeSolution solution = SolveRidge(sums, choice.ridge);
   if (!solution.ok) ThrowInputError(spec.data, solution.message);
@@ -388,7 +385,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   training["relative_residual"] = relative;
   training["samples"] = total;
   training["samples_left_out"] = left_out;
-  training["fit_seconds"] = Seconds(start);
+  training["fit_seconds"] = SecondsSince(start);
   return result;
 }
 
