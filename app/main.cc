@@ -15,6 +15,9 @@
 #include <string>
 #include <vector>
 
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
 #include "app/commands.h"
 #include "base/error.h"
 #include "nullspace/version.h"
