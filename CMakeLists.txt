@@ -47,6 +47,11 @@ find_package(nanoflann REQUIRED)
 # fast_float (libfast-float-dev, header-only): the CSV reader's number parsing.
 find_package(FastFloat REQUIRED)
 find_package(Threads REQUIRED)
+# HDF5 (libhdf5-dev, its C API): recordings stored as HDF5 datasets
+# (datasets/hdf5_reader.h). Through pkg-config: CMake's FindHDF5 needs the C
+# language enabled, here and in every project that links the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 # OpenBLAS (libopenblas-dev) for the normal-equations accumulation
 # (solvers/blas.h); the library calls openblas_set_num_threads, so it must be
 # OpenBLAS, not another BLAS.
@@ -74,7 +79,7 @@ target_link_libraries(nullspace
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp glog::glog nanoflann::nanoflann FastFloat::fast_float
           Threads::Threads
-          BLAS::BLAS)
+          BLAS::BLAS PkgConfig::HDF5)
 target_compile_options(nullspace PRIVATE -Wall -Wextra)
 # The row builder's exp loop calls libmvec's vector exp (see the file).
 set_source_files_properties(problems/projected_gradient_rows.cc PROPERTIES
@@ -104,7 +109,7 @@ if(NULLSPACE_BUILD_TESTS)
   list(APPEND TEST_SOURCES tests/test_util.cc)
   add_executable(nullspace_tests ${TEST_SOURCES})
   target_link_libraries(nullspace_tests PRIVATE nullspace glog::glog GTest::gtest
-                        GTest::gtest_main)
+                        GTest::gtest_main PkgConfig::HDF5)
   target_compile_definitions(nullspace_tests PRIVATE
     NULLSPACE_APP="$<TARGET_FILE:nullspace_app>"
     NULLSPACE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -7,21 +7,32 @@
 #include "base/error.h"
 #include "datasets/dataset.h"
 #include "datasets/metrics.h"
+#include "datasets/recording.h"
+#include "problems/column_mapping_file.h"
 #include "models/model_file.h"
 
 DECLARE_string(model);
 DECLARE_string(data);
+DEFINE_string(columns, "",
+              "evaluate: the data's column mapping, as a problem file's "
+              "columns: key, e.g. '{x: q, u: dq}'.");
 
 namespace nullspace {
 
 const char kEvaluateUsage[] =
-    "usage: nullspace evaluate --model MODEL.json --data TEST.csv\n"
+    "usage: nullspace evaluate --model MODEL.json --data TEST.csv "
+    "[--columns MAPPING]\n"
     "\n"
     "Prints, one per line as `name value`, the metrics that TEST.csv's\n"
     "columns allow (docs/metrics.md):\n"
     "  nUPE             needs a1…aD\n"
     "  nCPE             needs a1…aD and N1_1…ND_D\n"
-    "  potential_error  needs phi and a potential model\n";
+    "  nOCE             needs u1…uD and N1_1…ND_D (no ground truth)\n"
+    "  potential_error  needs phi and a potential model\n"
+    "\n"
+    "  --columns MAPPING  which columns (or HDF5 datasets) hold x, u, N, …,\n"
+    "                     as a problem file's columns: key, e.g.\n"
+    "                     '{x: q, u: derivative, t: time}' (docs/recordings.md)\n";
 
 int RunEvaluate(const std::vector<std::string>& positional) {
   if (!positional.empty()) {
@@ -32,7 +43,11 @@ int RunEvaluate(const std::vector<std::string>& positional) {
     throw InputError("evaluate needs --model and --data");
   }
   const ModelFile model = ReadModelFile(FLAGS_model);
-  const Dataset data = ReadDataset(FLAGS_data);
+  const Dataset data =
+      ReadRecording(FLAGS_data, {},
+                    FLAGS_columns.empty()
+                        ? ColumnMapping()
+                        : ParseColumnMappingText(FLAGS_columns, "--columns"));
   if (data.dim != model.dim()) {
     ThrowInputError(FLAGS_data, "has states of dimension " +
                                     std::to_string(data.dim) + " but the model " +
@@ -40,9 +55,11 @@ int RunEvaluate(const std::vector<std::string>& positional) {
                                     std::to_string(model.dim()));
   }
   const bool potential = model.model->has_potential();
-  if (!data.has_a() && !(data.has_phi() && potential)) {
-    ThrowInputError(FLAGS_data, "has no ground truth to evaluate against (needs "
-                                "a1…aD, or phi for a potential model)");
+  const bool observed = data.has_u() && data.has_projection();
+  if (!data.has_a() && !(data.has_phi() && potential) && !observed) {
+    ThrowInputError(FLAGS_data, "has nothing to evaluate against (needs "
+                                "a1…aD, phi for a potential model, or u1…uD "
+                                "with N1_1…ND_D)");
   }
   RowMatrix predicted(data.size(), data.dim);
   VectorXd phi(data.size());
@@ -66,6 +83,9 @@ int RunEvaluate(const std::vector<std::string>& positional) {
     if (data.has_projection()) {
       metric("nCPE", [&] { return Ncpe(data.a, predicted, data.projection); });
     }
+  }
+  if (observed) {
+    metric("nOCE", [&] { return Noce(data.u, predicted, data.projection); });
   }
   if (data.has_phi() && potential) {
     metric("potential_error", [&] { return PotentialError(data.phi, phi); });

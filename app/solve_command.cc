@@ -9,6 +9,7 @@
 #include "base/output_set.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/recording.h"
 #include "models/model_file.h"
 #include "problems/problem_file.h"
 #include "solvers/solve.h"
@@ -57,7 +58,8 @@ int RunSolve(const std::vector<std::string>& positional) {
     result = SolvePotentialStreaming(spec);
   } else {
     const auto start = std::chrono::steady_clock::now();
-    const Dataset data = ReadDataset(spec.data, RequirementsFor(spec));
+    const Dataset data =
+        ReadRecording(spec.data, RequirementsFor(spec), spec.columns);
     read_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();

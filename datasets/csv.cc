@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <thread>
 
@@ -112,24 +113,48 @@ bool ParseCsvNumber(std::string_view field, double* value, std::string* why) {
 
 namespace {
 
-// The common field, a plain number directly followed by ',' or the line's
-// end: parsed from `*start` on in one pass (fast_float stops at the comma),
-// `*start` moved to that comma or end. Anything else (spaces, '+', nan,
-// overflow, errors) returns false and is left to ParseCsvNumber, which gives
-// the same value wherever this one accepts (both round correctly; fast_float
-// gives underflow its subnormal or zero as strtod does). fast_float rather
-// than std::from_chars: 15 vs 20 ns per number of the benchmark's files.
+// The common field, a plain number directly followed by the separator or the
+// line's end: parsed from `*start` on in one pass (fast_float stops at the
+// separator), `*start` moved to that separator or end. Anything else (spaces,
+// '+', nan, overflow, errors) returns false and is left to ParseCsvNumber,
+// which gives the same value wherever this one accepts (both round
+// correctly; fast_float gives underflow its subnormal or zero as strtod
+// does). fast_float rather than std::from_chars: 15 vs 20 ns per number of
+// the benchmark's files.
+template <char kDelimiter>
 bool FastNumber(std::string_view line, size_t* start, double* value) {
   if (!StartsLikeNumber(line.substr(*start))) return false;
   const char* begin = line.data() + *start;
   const char* end = line.data() + line.size();
   const auto result = fast_float::from_chars(begin, end, *value);
-  if (result.ec != std::errc() || (result.ptr != end && *result.ptr != ',') ||
+  if (result.ec != std::errc() ||
+      (result.ptr != end && *result.ptr != kDelimiter) ||
       !std::isfinite(*value)) {
     return false;
   }
   *start = static_cast<size_t>(result.ptr - line.data());
   return true;
+}
+
+const char* DelimiterName(char delimiter) {
+  return delimiter == '\t' ? "tabs" : delimiter == ';' ? "semicolons" : "commas";
+}
+
+// A hint for text that holds another file's separator (a TSV row under a
+// comma header, a decimal comma in a semicolon file); "" when none applies.
+std::string DelimiterHint(std::string_view text, char delimiter) {
+  if (delimiter == ';' && text.find(',') != std::string_view::npos) {
+    return " (the file is separated by semicolons and the field has a "
+           "comma: decimal commas are not read, write 1.5 rather than 1,5)";
+  }
+  for (const char other : {'\t', ';', ','}) {
+    if (other != delimiter && text.find(other) != std::string_view::npos) {
+      return std::string(" (the line has ") + DelimiterName(other) +
+             " but the header is separated by " + DelimiterName(delimiter) +
+             ": the separator is taken from the header line)";
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -172,7 +197,14 @@ void CsvReader::ReadHeader() {
     if (line_number_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") {
       line.remove_prefix(3);
     }
-    if (!line.empty() && line.front() == '#') continue;
+    if (!line.empty() && line.front() == '#') {
+      last_comment_ = std::string(line.substr(0, 80));
+      last_comment_line_ = line_number_;
+      last_comment_separators_ = {std::count(line.begin(), line.end(), ','),
+                                  std::count(line.begin(), line.end(), '\t'),
+                                  std::count(line.begin(), line.end(), ';')};
+      continue;
+    }
     break;
   }
   header_line_ = line_number_;
@@ -183,10 +215,19 @@ void CsvReader::ReadHeader() {
   if (Trim(line).empty()) {
     ThrowInputError(path, header_line_, 0, "empty header line");
   }
+  // Commas, unless the header has none but has tabs or semicolons.
+  if (line.find(',') == std::string_view::npos) {
+    if (line.find('\t') != std::string_view::npos) {
+      delimiter_ = '\t';
+    } else if (line.find(';') != std::string_view::npos) {
+      delimiter_ = ';';
+    }
+  }
   std::set<std::string> seen;
   size_t start = 0;
+  bool all_numbers = true;
   while (true) {
-    const size_t comma = line.find(',', start);
+    const size_t comma = line.find(delimiter_, start);
     const std::string_view raw =
         line.substr(start, comma == std::string_view::npos ? line.size() - start
                                                            : comma - start);
@@ -195,10 +236,12 @@ void CsvReader::ReadHeader() {
     if (name.size() >= 2 && name.front() == '"' && name.back() == '"') {
       name = name.substr(1, name.size() - 2);
     }
-    if (name.empty()) {
-      ThrowInputError(path, header_line_, column, "empty column name");
-    }
-    if (!seen.insert(name).second) {
+    double number;
+    std::string why;
+    all_numbers = all_numbers && ParseCsvNumber(name, &number, &why);
+    // An empty name (a pandas index column, a trailing separator) is a column
+    // nobody can use: it is skipped, not parsed.
+    if (!name.empty() && !seen.insert(name).second) {
       ThrowInputError(path, header_line_, column,
                       "column " + Quote(name) + " appears twice");
     }
@@ -210,6 +253,39 @@ void CsvReader::ReadHeader() {
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
+  if (all_numbers) {
+    std::string message =
+        "the header line holds only numbers: a data file needs a header "
+        "line naming its columns (x1, …, u1, …)";
+    const int64_t separators =
+        last_comment_separators_[delimiter_ == ',' ? 0 : delimiter_ == '\t' ? 1 : 2];
+    if (last_comment_line_ > 0 &&
+        separators + 1 == static_cast<int64_t>(columns_.size())) {
+      message += "; the header line starts with '#' (line " +
+                 std::to_string(last_comment_line_) + ": " +
+                 Quote(last_comment_) +
+                 ") and is read as a comment, as numpy.savetxt writes it: "
+                 "pass comments='' to savetxt, or remove the '# '";
+    }
+    ThrowInputError(path, header_line_, 0, message);
+  }
+  for (size_t c = 0; c < columns_.size(); ++c) {
+    if (columns_[c].empty()) {
+      skip_.resize(columns_.size(), false);
+      skip_[c] = true;
+    }
+  }
+}
+
+void CsvReader::SkipColumns(const std::vector<bool>& skip) {
+  CHECK_EQ(skip.size(), columns_.size());
+  skip_.resize(columns_.size(), false);
+  bool any = false;
+  for (size_t c = 0; c < skip.size(); ++c) {
+    skip_[c] = skip_[c] || skip[c];
+    any = any || skip_[c];
+  }
+  if (!any) skip_.clear();
 }
 
 CsvReader::~CsvReader() {
@@ -280,56 +356,98 @@ bool CsvReader::NextLine(std::string_view* line) {
   }
 }
 
+template <char kDelimiter, bool kSkips>
+bool CsvReader::ParseRange(const size_t* offsets, const size_t* sizes,
+                           int64_t begin, int64_t end, double* rows,
+                           int64_t* bad_index, int64_t* bad_column,
+                           std::string* message) const {
+  const int64_t width = static_cast<int64_t>(columns_.size());
+  std::string why;
+  auto fail = [&](int64_t i, int64_t column, std::string text) {
+    *bad_index = i;
+    *bad_column = column;
+    *message = std::move(text);
+    return false;
+  };
+  for (int64_t i = begin; i < end; ++i) {
+    const std::string_view line(buffer_ + offsets[i], sizes[i]);
+    double* row = rows + i * width;
+    int64_t column = 0;
+    size_t start = 0;
+    while (true) {
+      if constexpr (kSkips) {
+        if (column < width && skip_[column]) {
+          // Not parsed: whatever the text, up to the separator.
+          row[column] = std::numeric_limits<double>::quiet_NaN();
+          ++column;
+          const size_t next = line.find(kDelimiter, start);
+          if (next == std::string_view::npos) break;
+          start = next + 1;
+          continue;
+        }
+      }
+      if (column < width && FastNumber<kDelimiter>(line, &start, &row[column])) {
+        ++column;
+        if (start == line.size()) break;
+        ++start;  // past the separator
+        continue;
+      }
+      const size_t comma = line.find(kDelimiter, start);
+      const size_t stop = comma == std::string_view::npos ? line.size() : comma;
+      if (column >= width) {
+        return fail(i, column + 1,
+                    "more fields than the " + std::to_string(width) +
+                        " columns of the header" +
+                        DelimiterHint(line, kDelimiter));
+      }
+      const std::string_view field = line.substr(start, stop - start);
+      if (!ParseCsvNumber(field, &row[column], &why)) {
+        return fail(i, column + 1,
+                    why + " (column '" + columns_[column] + "')" +
+                        DelimiterHint(field, kDelimiter));
+      }
+      ++column;
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+    if (column < width) {
+      return fail(i, column + 1,
+                  "only " + std::to_string(column) +
+                      " fields, the header has " + std::to_string(width) +
+                      " columns" + DelimiterHint(line, kDelimiter));
+    }
+  }
+  return true;
+}
+
 void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
                            const int64_t* line_numbers, int64_t count,
                            double* rows) const {
-  const int64_t width = static_cast<int64_t>(columns_.size());
   // The first error of a range: its index in the batch, column, message.
   struct Failure {
     int64_t index = -1;
     int64_t column = 0;
     std::string message;
   };
+  // One instance per separator and skipping, so the common case (commas,
+  // every column parsed) runs the loop it always ran.
   auto parse = [&](int64_t begin, int64_t end, Failure* failure) {
-    std::string why;
-    for (int64_t i = begin; i < end; ++i) {
-      const std::string_view line(buffer_ + offsets[i], sizes[i]);
-      double* row = rows + i * width;
-      int64_t column = 0;
-      size_t start = 0;
-      while (true) {
-        if (column < width && FastNumber(line, &start, &row[column])) {
-          ++column;
-          if (start == line.size()) break;
-          ++start;  // past the comma
-          continue;
-        }
-        const size_t comma = line.find(',', start);
-        const size_t stop =
-            comma == std::string_view::npos ? line.size() : comma;
-        if (column >= width) {
-          *failure = {i, column + 1,
-                      "more fields than the " + std::to_string(width) +
-                          " columns of the header"};
-          return;
-        }
-        if (!ParseCsvNumber(line.substr(start, stop - start), &row[column],
-                            &why)) {
-          *failure = {i, column + 1,
-                      why + " (column '" + columns_[column] + "')"};
-          return;
-        }
-        ++column;
-        if (comma == std::string_view::npos) break;
-        start = comma + 1;
-      }
-      if (column < width) {
-        *failure = {i, column + 1,
-                    "only " + std::to_string(column) +
-                        " fields, the header has " + std::to_string(width) +
-                        " columns"};
-        return;
-      }
+    int64_t* i = &failure->index;
+    int64_t* c = &failure->column;
+    std::string* m = &failure->message;
+    const bool skips = !skip_.empty();
+    switch (delimiter_) {
+      case '\t':
+        skips ? ParseRange<'\t', true>(offsets, sizes, begin, end, rows, i, c, m)
+              : ParseRange<'\t', false>(offsets, sizes, begin, end, rows, i, c, m);
+        break;
+      case ';':
+        skips ? ParseRange<';', true>(offsets, sizes, begin, end, rows, i, c, m)
+              : ParseRange<';', false>(offsets, sizes, begin, end, rows, i, c, m);
+        break;
+      default:
+        skips ? ParseRange<',', true>(offsets, sizes, begin, end, rows, i, c, m)
+              : ParseRange<',', false>(offsets, sizes, begin, end, rows, i, c, m);
     }
   };
   // Enough lines per thread to pay for starting it.
@@ -433,6 +551,12 @@ int64_t CsvReader::ReadRows(int64_t max_rows, RowMatrix* values, int64_t at,
 
 CsvTable ReadCsv(const std::string& path) {
   CsvReader reader(path);
+  return ReadCsv(&reader);
+}
+
+CsvTable ReadCsv(CsvReader* open) {
+  CsvReader& reader = *open;
+  const std::string& path = reader.path();
   CsvTable table;
   table.path = path;
   table.columns = reader.columns();

@@ -2,10 +2,14 @@
 //
 // Lines starting with '#' before the header are comments. The first other
 // line is the header; every later line is one sample with exactly as many
-// comma-separated fields as the header. Fields are finite decimal or
+// fields as the header. Fields are separated by commas, or by tabs or
+// semicolons when the header has no comma but has those (the separator is
+// recognised from the header line). Fields are finite decimal or
 // scientific numbers (surrounding spaces are allowed); `nan`, `inf`, empty
 // fields and text are errors. Line ends are "\n" or "\r\n"; one trailing
-// empty line is allowed. Every error names "file:line:column".
+// empty line is allowed. Every error names "file:line:column". Columns with
+// an empty name (a pandas index, a trailing separator) and columns the caller
+// skips are not parsed at all; their values read as NaN.
 //
 // `CsvReader` reads in chunks of rows, so large files need not fit in memory;
 // `ReadCsv` reads a whole file. `WriteCsv` writes numbers in the shortest form
@@ -13,6 +17,7 @@
 #ifndef NULLSPACE_DATASETS_CSV_H_
 #define NULLSPACE_DATASETS_CSV_H_
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -47,6 +52,12 @@ class CsvReader {
   const std::string& path() const { return path_; }
   const std::vector<std::string>& columns() const { return columns_; }
   int64_t header_line() const { return header_line_; }
+  char delimiter() const { return delimiter_; }
+
+  // Columns whose `skip` entry is true are not parsed from now on (any text
+  // is accepted there, and the value read is NaN); `skip` has one entry per
+  // column. Empty-named columns are always skipped.
+  void SkipColumns(const std::vector<bool>& skip);
 
   // Reads up to `max_rows` further rows into `values` (resized to
   // rows × columns) and their line numbers into `lines` (fewer when their
@@ -84,6 +95,13 @@ class CsvReader {
   void ParseLines(const size_t* offsets, const size_t* sizes,
                   const int64_t* line_numbers, int64_t count,
                   double* rows) const;
+  // ParseLines' work on lines [begin, end), for one separator and with or
+  // without skipped columns; returns false and sets the failure at the first
+  // bad line.
+  template <char kDelimiter, bool kSkips>
+  bool ParseRange(const size_t* offsets, const size_t* sizes, int64_t begin,
+                  int64_t end, double* rows, int64_t* bad_index,
+                  int64_t* bad_column, std::string* message) const;
   // Read and Append: `values` is resized to the rows read (append false) or
   // grown to hold them from row `at` (append true).
   int64_t ReadRows(int64_t max_rows, RowMatrix* values, int64_t at, bool append,
@@ -103,10 +121,20 @@ class CsvReader {
   int64_t header_line_ = 0;
   bool saw_empty_line_ = false;  // only allowed as the very last line
   std::vector<std::string> columns_;
+  char delimiter_ = ',';
+  std::vector<bool> skip_;  // per column; empty when none is skipped
+  // The last comment line before the header (cut), for the hint when the
+  // header is really in a comment (numpy's savetxt).
+  std::string last_comment_;
+  int64_t last_comment_line_ = 0;
+  // Its commas, tabs and semicolons.
+  std::array<int64_t, 3> last_comment_separators_ = {0, 0, 0};
 };
 
 // Reads a whole CSV file. Throws InputError.
 CsvTable ReadCsv(const std::string& path);
+// Reads the rest of an open file (after SkipColumns, say) into a table.
+CsvTable ReadCsv(CsvReader* reader);
 
 // Parses one field as a finite double; returns false when it is not one and
 // sets `*why` to the reason.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "datasets/column_mapping.h"
 
 namespace nullspace {
 namespace {
@@ -268,7 +269,11 @@ Dataset DatasetFromCsv(const CsvTable& table,
 
 Dataset ReadDataset(const std::string& path,
                     const DatasetRequirements& required) {
-  const CsvTable table = ReadCsv(path);
+  // Columns the data set does not use are skipped, not parsed
+  // (docs/interface.md: unknown columns are ignored, whatever they hold).
+  CsvReader reader(path);
+  reader.SkipColumns(MapCsvHeader(reader.columns(), ColumnMapping(), path).skip);
+  const CsvTable table = ReadCsv(&reader);
   Dataset data = DatasetFromCsv(table, required);
   if (data.size() == 0) {
     ThrowInputError(path, "no samples: the file has a header but no data rows");

@@ -16,11 +16,10 @@ double TotalVariance(const RowMatrix& m) {
 }
 
 double Normalised(double sum_squared_error, int64_t n, double variance,
-                  const char* metric) {
+                  const char* metric, const char* what = "the true policy") {
   if (!(variance > 0.0) || !std::isfinite(variance)) {
-    throw InputError(std::string(metric) +
-                     " is undefined: the true policy has zero variance over "
-                     "the test set");
+    throw InputError(std::string(metric) + " is undefined: " + what +
+                     " has zero variance over the test set");
   }
   return sum_squared_error / (static_cast<double>(n) * variance);
 }
@@ -53,6 +52,27 @@ double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
                .squaredNorm();
   }
   return Normalised(sum, n, TotalVariance(constrained_truth), "nCPE");
+}
+
+double Noce(const RowMatrix& observed, const RowMatrix& estimate,
+            const RowMatrix& projection) {
+  CHECK_EQ(observed.rows(), estimate.rows());
+  CHECK_EQ(observed.rows(), projection.rows());
+  CHECK_EQ(observed.cols(), estimate.cols());
+  CHECK_GT(observed.rows(), 0);
+  const int64_t n = observed.rows();
+  const int dim = static_cast<int>(observed.cols());
+  CHECK_EQ(projection.cols(), int64_t{dim} * dim);
+  double sum = 0.0;
+  for (int64_t i = 0; i < n; ++i) {
+    const Eigen::Map<const RowMatrix> projection_i(projection.row(i).data(),
+                                                   dim, dim);
+    sum += (observed.row(i).transpose() -
+            projection_i * estimate.row(i).transpose())
+               .squaredNorm();
+  }
+  return Normalised(sum, n, TotalVariance(observed), "nOCE",
+                    "the observed action u");
 }
 
 double PotentialError(const VectorXd& truth, const VectorXd& estimate) {

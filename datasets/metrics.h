@@ -4,6 +4,7 @@
 //   nUPE = Σ‖a_n − â_n‖² / (N · Σ_d var_d(a))
 //   nCPE = Σ‖N_n (a_n − â_n)‖² / (N · Σ_d var_d(N a))
 //   potential error = RMS of φ − φ̂ after removing the best constant offset
+//   nOCE = Σ‖u_n − N_n â_n‖² / (N · Σ_d var_d(u))  (no ground truth needed)
 // A zero normaliser (constant ground truth) is reported as an InputError,
 // never as NaN or infinity.
 #ifndef NULLSPACE_DATASETS_METRICS_H_
@@ -21,6 +22,13 @@ double Nupe(const RowMatrix& truth, const RowMatrix& estimate);
 
 // Normalised constrained policy error; `projection` is N×D² as in Dataset.
 double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
+            const RowMatrix& projection);
+
+// Normalised observed constrained error: the prediction, projected by each
+// sample's N, against the observed action u itself. Needs no ground truth,
+// so held-out real recordings can be scored; equals nCPE when u = N a
+// exactly. `observed` and `estimate` are N×D, `projection` N×D².
+double Noce(const RowMatrix& observed, const RowMatrix& estimate,
             const RowMatrix& projection);
 
 // RMS difference of two potentials after removing the best constant offset

@@ -13,6 +13,7 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/yaml_reader.h"
+#include "problems/column_mapping_file.h"
 
 namespace nullspace {
 namespace {
@@ -240,6 +241,10 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
             spec.data = in.Scalar(n, "data");
             if (spec.data.empty()) in.Fail(n, "data", "must name a file");
             has_data = true;
+          }},
+         {"columns",
+          [&](const YAML::Node& n) {
+            spec.columns = ParseColumnMapping(n, in, "columns");
           }},
          {"method",
           [&](const YAML::Node& n) {

@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "datasets/column_mapping.h"
+
 namespace nullspace {
 
 enum class Method { kPotential, kIntegrate, kPolicy, kEuclid };
@@ -66,6 +68,7 @@ struct SolverSpec {
 struct ProblemSpec {
   std::string path;  // the problem file itself
   std::string data;  // resolved data path
+  ColumnMapping columns;  // `columns:` (default: the interface's names)
   Method method = Method::kPotential;
   ProjectionMode projection = ProjectionMode::kAuto;
   IntegrationRule integration = IntegrationRule::kTrapezoid;

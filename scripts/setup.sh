@@ -8,7 +8,7 @@ packages=(
   libgflags-dev libgoogle-glog-dev libunwind-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libnanoflann-dev libopenblas-dev
-  libfast-float-dev
+  libfast-float-dev libhdf5-dev
   clang libclang-rt-14-dev clang-format
   python3 python3-numpy python3-matplotlib
   pybind11-dev python3-dev python3-pytest python3-sklearn

@@ -15,6 +15,8 @@
 #include "base/error.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/hdf5_reader.h"
+#include "datasets/recording.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/projection_factors.h"
@@ -36,11 +38,13 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 }
 
 // One chunk of rows as a validated Dataset; null at the end of the file.
-std::unique_ptr<Dataset> ReadChunk(CsvReader* reader, int64_t rows,
+std::unique_ptr<Dataset> ReadChunk(CsvReader* reader,
+                                   const std::vector<std::string>* columns,
+                                   int64_t rows,
                                    const DatasetRequirements& required) {
   CsvTable table;
   table.path = reader->path();
-  table.columns = reader->columns();
+  table.columns = *columns;  // renamed by the column mapping
   table.header_line = reader->header_line();
   if (reader->Read(rows, &table.values, &table.lines) == 0) return nullptr;
   return std::make_unique<Dataset>(DatasetFromCsv(table, required));
@@ -73,6 +77,8 @@ bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
       spec.solver.linear_solver != LinearSolverKind::kNormalEquations) {
     return false;
   }
+  // Velocities estimated along trajectories and HDF5 files are read whole.
+  if (spec.columns.derivative() || IsHdf5File(spec.data)) return false;
   struct stat info;
   if (stat(spec.data.c_str(), &info) != 0) return false;
   return static_cast<int64_t>(info.st_size) >= options.min_bytes;
@@ -89,6 +95,8 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
 
   // Pass 1: validation, statistics and the reservoir.
   CsvReader reader(spec.data);
+  std::vector<std::string> mapped;  // the header renamed by spec.columns
+  MapCsvReader(&reader, spec.columns, &mapped);
   const int columns = static_cast<int>(reader.columns().size());
   RowMatrix reservoir(0, columns);
   std::vector<int64_t> reservoir_lines;
@@ -101,7 +109,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   {
     CsvTable table;
     table.path = reader.path();
-    table.columns = reader.columns();
+    table.columns = mapped;
     table.header_line = reader.header_line();
     while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
       const Dataset chunk = DatasetFromCsv(table, required);
@@ -141,7 +149,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   // The reservoir in file order (keeps trajectories together).
   CsvTable kept;
   kept.path = spec.data;
-  kept.columns = reader.columns();
+  kept.columns = mapped;
   kept.header_line = reader.header_line();
   {
     const int64_t m = std::min<int64_t>(total, options.reservoir);
@@ -267,12 +275,13 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   int64_t chunks = 0;
   {
     CsvReader again(spec.data);
-    auto next = std::async(std::launch::async, ReadChunk, &again,
+    MapCsvReader(&again, spec.columns, &mapped);
+    auto next = std::async(std::launch::async, ReadChunk, &again, &mapped,
                            options.chunk_rows, required);
     while (true) {
       std::unique_ptr<Dataset> chunk = next.get();
       if (chunk == nullptr) break;
-      next = std::async(std::launch::async, ReadChunk, &again,
+      next = std::async(std::launch::async, ReadChunk, &again, &mapped,
                         options.chunk_rows, required);
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
