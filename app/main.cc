@@ -41,7 +41,7 @@ const char kMainUsage[] =
     "  nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]\n"
     "  nullspace predict --model MODEL.json --input POINTS.csv --output "
     "OUT.csv\n"
-    "  nullspace evaluate --model MODEL.json --data TEST.csv\n"
+    "  nullspace evaluate --model MODEL.json --data TEST.csv [--columns M]\n"
     "  nullspace generate [PRESET] --output DATA.csv [flags]\n"
     "  nullspace simulate --model MODEL.json --output DIR [flags]\n"
     "  nullspace --help | nullspace help COMMAND | nullspace COMMAND --help\n"
@@ -70,7 +70,7 @@ std::vector<Command> Commands() {
        "print nUPE, nCPE and the potential error on test data",
        kEvaluateUsage,
        {"model", "data"},
-       {},
+       {"app/evaluate_command.cc"},
        RunEvaluate},
       {"generate",
        "simulate constrained demonstrations (arms, toy data)",

@@ -137,7 +137,9 @@ bool FastNumber(std::string_view line, size_t* start, double* value) {
 }
 
 const char* DelimiterName(char delimiter) {
-  return delimiter == '\t' ? "tabs" : delimiter == ';' ? "semicolons" : "commas";
+  return delimiter == '\t'  ? "tabs"
+         : delimiter == ';' ? "semicolons"
+                            : "commas";
 }
 
 // A hint for text that holds another file's separator (a TSV row under a
@@ -258,7 +260,9 @@ void CsvReader::ReadHeader() {
         "the header line holds only numbers: a data file needs a header "
         "line naming its columns (x1, …, u1, …)";
     const int64_t separators =
-        last_comment_separators_[delimiter_ == ',' ? 0 : delimiter_ == '\t' ? 1 : 2];
+        last_comment_separators_[delimiter_ == ','    ? 0
+                                 : delimiter_ == '\t' ? 1
+                                                      : 2];
     if (last_comment_line_ > 0 &&
         separators + 1 == static_cast<int64_t>(columns_.size())) {
       message += "; the header line starts with '#' (line " +
@@ -386,7 +390,8 @@ bool CsvReader::ParseRange(const size_t* offsets, const size_t* sizes,
           continue;
         }
       }
-      if (column < width && FastNumber<kDelimiter>(line, &start, &row[column])) {
+      if (column < width &&
+          FastNumber<kDelimiter>(line, &start, &row[column])) {
         ++column;
         if (start == line.size()) break;
         ++start;  // past the separator
@@ -438,16 +443,20 @@ void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
     const bool skips = !skip_.empty();
     switch (delimiter_) {
       case '\t':
-        skips ? ParseRange<'\t', true>(offsets, sizes, begin, end, rows, i, c, m)
-              : ParseRange<'\t', false>(offsets, sizes, begin, end, rows, i, c, m);
+        skips
+            ? ParseRange<'\t', true>(offsets, sizes, begin, end, rows, i, c, m)
+            : ParseRange<'\t', false>(offsets, sizes, begin, end, rows, i, c,
+                                      m);
         break;
       case ';':
-        skips ? ParseRange<';', true>(offsets, sizes, begin, end, rows, i, c, m)
-              : ParseRange<';', false>(offsets, sizes, begin, end, rows, i, c, m);
+        skips
+            ? ParseRange<';', true>(offsets, sizes, begin, end, rows, i, c, m)
+            : ParseRange<';', false>(offsets, sizes, begin, end, rows, i, c, m);
         break;
       default:
-        skips ? ParseRange<',', true>(offsets, sizes, begin, end, rows, i, c, m)
-              : ParseRange<',', false>(offsets, sizes, begin, end, rows, i, c, m);
+        skips
+            ? ParseRange<',', true>(offsets, sizes, begin, end, rows, i, c, m)
+            : ParseRange<',', false>(offsets, sizes, begin, end, rows, i, c, m);
     }
   };
   // Enough lines per thread to pay for starting it.

@@ -271,9 +271,12 @@ Dataset ReadDataset(const std::string& path,
                     const DatasetRequirements& required) {
   // Columns the data set does not use are skipped, not parsed
   // (docs/interface.md: unknown columns are ignored, whatever they hold).
-  CsvReader reader(path);
-  reader.SkipColumns(MapCsvHeader(reader.columns(), ColumnMapping(), path).skip);
-  const CsvTable table = ReadCsv(&reader);
+  const CsvTable table = [&] {
+    CsvReader reader(path);
+    reader.SkipColumns(
+        MapCsvHeader(reader.columns(), ColumnMapping(), path).skip);
+    return ReadCsv(&reader);
+  }();
   Dataset data = DatasetFromCsv(table, required);
   if (data.size() == 0) {
     ThrowInputError(path, "no samples: the file has a header but no data rows");

@@ -1,8 +1,8 @@
 #include "datasets/metrics.h"
 
-#include <cmath>
-
 #include <glog/logging.h>
+
+#include <cmath>
 
 #include "base/error.h"
 
@@ -45,9 +45,10 @@ double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
   RowMatrix constrained_truth(n, dim);
   double sum = 0.0;
   for (int64_t i = 0; i < n; ++i) {
-    const Eigen::Map<const RowMatrix> projection_i(projection.row(i).data(), dim,
-                                                   dim);
-    constrained_truth.row(i) = (projection_i * truth.row(i).transpose()).transpose();
+    const Eigen::Map<const RowMatrix> projection_i(projection.row(i).data(),
+                                                   dim, dim);
+    constrained_truth.row(i) =
+        (projection_i * truth.row(i).transpose()).transpose();
     sum += (projection_i * (truth.row(i) - estimate.row(i)).transpose())
                .squaredNorm();
   }

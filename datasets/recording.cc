@@ -23,11 +23,15 @@ Dataset ReadRecording(const std::string& path,
   if (IsHdf5File(path)) {
     data = ReadHdf5Dataset(path, mapping, reading);
   } else {
-    CsvReader reader(path);
-    std::vector<std::string> columns;
-    MapCsvReader(&reader, mapping, &columns);
-    CsvTable table = ReadCsv(&reader);
-    table.columns = std::move(columns);
+    // The reader (and its buffer) goes before the data set is built.
+    const CsvTable table = [&] {
+      CsvReader reader(path);
+      std::vector<std::string> columns;
+      MapCsvReader(&reader, mapping, &columns);
+      CsvTable read = ReadCsv(&reader);
+      read.columns = std::move(columns);
+      return read;
+    }();
     data = DatasetFromCsv(table, reading);
     if (data.size() == 0) {
       ThrowInputError(path,

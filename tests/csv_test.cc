@@ -55,7 +55,7 @@ std::vector<MalformedCase> MalformedCases() {
        ":1", "binary data"},
       {"binary_in_data", std::string("x1,u1\n1,\x01\x02\n", 11), ":2:2",
        "not a number"},
-      {"empty_column_name", "x1,,u1\n1,2,3\n", ":1:2", "empty column name"},
+      {"numeric_header", "1,2\n3,4\n", ":1", "holds only numbers"},
       {"traj_not_integer", "traj,x1,u1\n1.5,2,3\n", ":2:1", "integer"},
       {"double_sign", "x1,u1\n--1,2\n", ":2:1", "not a number"},
       {"comma_decimal", "x1,u1\n1;5,2\n", ":2:1", "not a number"},

@@ -168,7 +168,7 @@ TEST(ProblemFile, AppReportsMissingDataFileAndUnknownKey) {
   EXPECT_EQ(result.status, 1);
   EXPECT_EQ(result.err, "error: " + unknown +
                             ":3:1: 'sovler' is not a known key (known here: "
-                            "data, integration, method, model, output, "
+                            "columns, data, integration, method, model, output, "
                             "projection, reconstructed, seed, solver, "
                             "tolerance)\n");
 }
