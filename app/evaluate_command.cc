@@ -57,9 +57,9 @@ int RunEvaluate(const std::vector<std::string>& positional) {
   const bool potential = model.model->has_potential();
   const bool observed = data.has_u() && data.has_projection();
   if (!data.has_a() && !(data.has_phi() && potential) && !observed) {
-    ThrowInputError(FLAGS_data, "has nothing to evaluate against (needs "
-                                "a1…aD, phi for a potential model, or u1…uD "
-                                "with N1_1…ND_D)");
+    ThrowInputError(FLAGS_data, "has no ground truth to evaluate against "
+                                "(needs a1…aD, phi for a potential model, or "
+                                "u1…uD with N1_1…ND_D for nOCE)");
   }
   RowMatrix predicted(data.size(), data.dim);
   VectorXd phi(data.size());
