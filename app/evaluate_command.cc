@@ -8,8 +8,8 @@
 #include "datasets/dataset.h"
 #include "datasets/metrics.h"
 #include "datasets/recording.h"
-#include "problems/column_mapping_file.h"
 #include "models/model_file.h"
+#include "problems/column_mapping_file.h"
 
 DECLARE_string(model);
 DECLARE_string(data);

@@ -68,7 +68,9 @@ struct SolverSpec {
 struct ProblemSpec {
   std::string path;  // the problem file itself
   std::string data;  // resolved data path
-  ColumnMapping columns;  // `columns:` (default: the interface's names)
+  // `columns:`: which columns or datasets hold x, u, … (default: the
+  // interface's names).
+  ColumnMapping columns;
   Method method = Method::kPotential;
   ProjectionMode projection = ProjectionMode::kAuto;
   IntegrationRule integration = IntegrationRule::kTrapezoid;
