@@ -8,6 +8,7 @@
 #include "base/output_set.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/recording.h"
 #include "models/model_file.h"
 #include "problems/problem_file.h"
 #include "solvers/solve.h"

@@ -4,10 +4,12 @@
 //   nUPE = Σ‖a_n − â_n‖² / (N · Σ_d var_d(a))
 //   nCPE = Σ‖N_n (a_n − â_n)‖² / (N · Σ_d var_d(N a))
 //   potential error = RMS of φ − φ̂ after removing the best constant offset
-// A zero normaliser (constant ground truth) or a value beyond double range
-// is reported as an InputError, never as NaN or infinity; they are computed
-// on scaled values, so any finite data (|a| up to 1e308) give the ratio.
-// Arrays of different sizes throw std::invalid_argument.
+//   nOCE = Σ‖u_n − N_n â_n‖² / (N · Σ_d var_d(u))  (no ground truth needed)
+// A zero normaliser (constant ground truth or observed actions) or a value
+// beyond double range is reported as an InputError, never as NaN or
+// infinity; nUPE, nCPE and the potential error are computed on scaled
+// values, so any finite data (|a| up to 1e308) give the ratio. Arrays of
+// different sizes throw std::invalid_argument.
 #ifndef NULLSPACE_DATASETS_METRICS_H_
 #define NULLSPACE_DATASETS_METRICS_H_
 
@@ -23,6 +25,13 @@ double Nupe(const RowMatrix& truth, const RowMatrix& estimate);
 
 // Normalised constrained policy error; `projection` is N×D² as in Dataset.
 double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
+            const RowMatrix& projection);
+
+// Normalised observed constrained error: the prediction, projected by each
+// sample's N, against the observed action u itself. Needs no ground truth,
+// so held-out real recordings can be scored; equals nCPE when u = N a
+// exactly. `observed` and `estimate` are N×D, `projection` N×D².
+double Noce(const RowMatrix& observed, const RowMatrix& estimate,
             const RowMatrix& projection);
 
 // RMS difference of two potentials after removing the best constant offset

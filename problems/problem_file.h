@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "datasets/column_mapping.h"
+
 namespace nullspace {
 
 enum class Method { kPotential, kIntegrate, kPolicy, kEuclid };
@@ -66,6 +68,9 @@ struct SolverSpec {
 struct ProblemSpec {
   std::string path;  // the problem file itself
   std::string data;  // resolved data path
+  // `columns:`: which columns or datasets hold x, u, … (default: the
+  // interface's names).
+  ColumnMapping columns;
   Method method = Method::kPotential;
   ProjectionMode projection = ProjectionMode::kAuto;
   IntegrationRule integration = IntegrationRule::kTrapezoid;

@@ -5,6 +5,7 @@
 #include "base/error.h"
 #include "base/stopwatch.h"
 #include "datasets/dataset.h"
+#include "datasets/recording.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
 #include "solvers/streaming_solve.h"
@@ -83,7 +84,8 @@ SolveResult Solve(const ProblemSpec& spec) {
     result.summary.streamed = true;
     return result;
   }
-  const Dataset data = ReadDataset(spec.data, RequirementsFor(spec));
+  const Dataset data =
+      ReadRecording(spec.data, RequirementsFor(spec), spec.columns);
   const double read_seconds = SecondsSince(start);
   SolveResult result = Solve(spec, data);
   result.summary.read_seconds = read_seconds;

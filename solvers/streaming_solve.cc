@@ -17,6 +17,8 @@
 #include "base/stopwatch.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/hdf5_reader.h"
+#include "datasets/recording.h"
 #include "datasets/training_checks.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
@@ -34,11 +36,13 @@ namespace nullspace {
 namespace {
 
 // One chunk of rows as a validated Dataset; null at the end of the file.
-std::unique_ptr<Dataset> ReadChunk(CsvReader* reader, int64_t rows,
+std::unique_ptr<Dataset> ReadChunk(CsvReader* reader,
+                                   const std::vector<std::string>* columns,
+                                   int64_t rows,
                                    const DatasetRequirements& required) {
   CsvTable table;
   table.path = reader->path();
-  table.columns = reader->columns();
+  table.columns = *columns;  // renamed by the column mapping
   table.header_line = reader->header_line();
   if (reader->Read(rows, &table.values, &table.lines) == 0) return nullptr;
   return std::make_unique<Dataset>(DatasetFromCsv(table, required));
@@ -71,6 +75,8 @@ bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
       spec.solver.linear_solver != LinearSolverKind::kNormalEquations) {
     return false;
   }
+  // Velocities estimated along trajectories and HDF5 files are read whole.
+  if (spec.columns.derivative() || IsHdf5File(spec.data)) return false;
   struct stat info;
   if (stat(spec.data.c_str(), &info) != 0) return false;
   return static_cast<int64_t>(info.st_size) >= options.min_bytes;
@@ -87,6 +93,8 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
 
   // Pass 1: validation, statistics and the reservoir.
   CsvReader reader(spec.data);
+  std::vector<std::string> mapped;  // the header renamed by spec.columns
+  MapCsvReader(&reader, spec.columns, &mapped);
   const int columns = static_cast<int>(reader.columns().size());
   RowMatrix reservoir(0, columns);
   std::vector<int64_t> reservoir_lines;
@@ -100,7 +108,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   {
     CsvTable table;
     table.path = reader.path();
-    table.columns = reader.columns();
+    table.columns = mapped;
     table.header_line = reader.header_line();
     Progress progress("solve: pass 1 (read)", 0, "rows");
     while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
@@ -148,7 +156,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   // The reservoir in file order (keeps trajectories together).
   CsvTable kept;
   kept.path = spec.data;
-  kept.columns = reader.columns();
+  kept.columns = mapped;
   kept.header_line = reader.header_line();
   {
     const int64_t m = std::min<int64_t>(total, options.reservoir);
@@ -280,14 +288,15 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   int64_t chunks = 0;
   {
     CsvReader again(spec.data);
-    auto next = std::async(std::launch::async, ReadChunk, &again,
+    MapCsvReader(&again, spec.columns, &mapped);
+    auto next = std::async(std::launch::async, ReadChunk, &again, &mapped,
                            options.chunk_rows, required);
     Progress progress("solve: pass 2 (normal equations)", total, "rows");
     while (true) {
       std::unique_ptr<Dataset> chunk = next.get();
       if (chunk == nullptr) break;
       progress.Advance(chunk->size());
-      next = std::async(std::launch::async, ReadChunk, &again,
+      next = std::async(std::launch::async, ReadChunk, &again, &mapped,
                         options.chunk_rows, required);
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
