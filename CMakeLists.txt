@@ -52,6 +52,10 @@ find_package(Threads REQUIRED)
 # OpenBLAS, not another BLAS.
 set(BLA_VENDOR OpenBLAS)
 find_package(BLAS REQUIRED)
+# Robots from URDF (datasets/robot/): urdfdom parses the file, Orocos KDL
+# computes kinematics and dynamics (cmake/FindRobotKinematics.cmake).
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(RobotKinematics REQUIRED)
 
 # The library: every .cc under the layer folders (tests and fuzzers excluded).
 set(NULLSPACE_LAYERS base datasets models problems solvers)
@@ -74,7 +78,7 @@ target_link_libraries(nullspace
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp glog::glog nanoflann::nanoflann FastFloat::fast_float
           Threads::Threads
-          BLAS::BLAS)
+          BLAS::BLAS RobotKinematics::RobotKinematics)
 target_compile_options(nullspace PRIVATE -Wall -Wextra)
 # The row builder's exp loop calls libmvec's vector exp (see the file).
 set_source_files_properties(problems/projected_gradient_rows.cc PROPERTIES
@@ -105,6 +109,15 @@ if(NULLSPACE_BUILD_TESTS)
   add_executable(nullspace_tests ${TEST_SOURCES})
   target_link_libraries(nullspace_tests PRIVATE nullspace glog::glog GTest::gtest
                         GTest::gtest_main)
+  # kdl_parser (libkdl-parser-dev), the ROS converter from URDF to KDL, only
+  # as the reference that the library's own conversion is checked against:
+  # its Debian build links roscpp and libpython (0.2 s more at every start),
+  # too heavy for the library and the app.
+  find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+  find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+  target_include_directories(nullspace_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR})
+  target_link_libraries(nullspace_tests PRIVATE ${KDL_PARSER_LIBRARY} tinyxml2
+                        tinyxml)
   target_compile_definitions(nullspace_tests PRIVATE
     NULLSPACE_APP="$<TARGET_FILE:nullspace_app>"
     NULLSPACE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -177,4 +190,5 @@ write_basic_package_version_file(
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfigVersion.cmake
+              cmake/FindRobotKinematics.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nullspace)
