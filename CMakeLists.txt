@@ -152,6 +152,8 @@ if(NULLSPACE_BUILD_BENCH)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE nullspace benchmark::benchmark
                           glog::glog)
+    target_compile_definitions(${name} PRIVATE
+      NULLSPACE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
 endif()
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "datasets/robot/robot_source.h"
+
 namespace nullspace {
 
 struct Command {
@@ -26,6 +28,10 @@ int RunPredict(const std::vector<std::string>& positional);
 int RunEvaluate(const std::vector<std::string>& positional);
 int RunGenerate(const std::vector<std::string>& positional);
 int RunSimulate(const std::vector<std::string>& positional);
+// simulate on a URDF robot (simulate_robot.cc): the robot of --robot or of
+// the model file, empty when neither names one.
+RobotSource RobotOfSimulation();
+int RunSimulateRobot(const RobotSource& robot);
 
 extern const char kSolveUsage[];
 extern const char kPredictUsage[];

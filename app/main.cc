@@ -83,7 +83,7 @@ std::vector<Command> Commands() {
        "true one",
        kSimulateUsage,
        {"model", "output"},
-       {"app/simulate_command.cc"},
+       {"app/simulate_command.cc", "app/simulate_robot.cc"},
        RunSimulate},
   };
 }

@@ -94,7 +94,16 @@ const char kSimulateUsage[] =
     "  --time_step S          RK4 step (default 0.01)\n"
     "  --force_weighting rac|osf  force-control paradigm (default rac)\n"
     "  --grid_points N        grid resolution (default 41; 0: no grid)\n"
-    "  --task_tolerance M     hand error that counts as met (default 1e-6)\n";
+    "  --task_tolerance M     hand error that counts as met (default 1e-6)\n"
+    "\n"
+    "On a URDF robot (--robot FILE, or the robot a `projection: robot` model\n"
+    "was trained with; docs/robots.md): the tip tracks a straight line\n"
+    "(--robot_hand_move DX,DY,DZ) in velocity control from --start (default\n"
+    "the middle of the joint ranges); the true policy is the --true_policy\n"
+    "potential centred there, as `generate` with a robot simulates it.\n"
+    "Writes rmrc.csv (t, q, every link's origin px,py,pz, target, task_error)\n"
+    "and grid.csv (phi and a over --robot_grid_joints, default 1,2).\n"
+    "  --robot FILE.urdf      the robot (--robot_base, --robot_tip: the chain)\n";
 
 namespace {
 
@@ -236,6 +245,9 @@ int RunSimulate(const std::vector<std::string>& positional) {
   if (!(FLAGS_task_tolerance > 0.0)) {
     throw InputError("--task_tolerance must be > 0");
   }
+  // A URDF robot (--robot, or the one the model was trained with).
+  const RobotSource robot = RobotOfSimulation();
+  if (!robot.empty()) return RunSimulateRobot(robot);
 
   // The seed experiment's arm, true policy and training box, exactly as
   // `nullspace generate seed --potential NAME` simulates them.

@@ -42,7 +42,7 @@ using VectorColumns = std::map<int, int>;
 struct ColumnMap {
   VectorColumns x, u, a;
   std::map<std::pair<int, int>, int> projection;
-  int traj = -1, t = -1, phi = -1;
+  int traj = -1, t = -1, phi = -1, constraint = -1;
 };
 
 ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
@@ -56,6 +56,8 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
       map.t = column;
     } else if (name == "phi") {
       map.phi = column;
+    } else if (name == "constraint") {
+      map.constraint = column;
     } else if (name.size() >= 2 &&
                (name[0] == 'x' || name[0] == 'u' || name[0] == 'a') &&
                name[1] >= '0' && name[1] <= '9') {
@@ -258,6 +260,22 @@ Dataset DatasetFromCsv(const CsvTable& table,
   } else if (required.traj) {
     ThrowInputError(table.path, "no 'traj' column (needed for 'integrate')");
   }
+  if (map.constraint >= 0) {
+    data.constraint.resize(static_cast<size_t>(table.values.rows()));
+    for (int64_t n = 0; n < table.values.rows(); ++n) {
+      const double index = table.values(n, map.constraint);
+      if (index != std::floor(index) || index < 0 || index > 1e9) {
+        ThrowInputError(table.path, table.lines[static_cast<size_t>(n)],
+                        map.constraint + 1,
+                        "constraint index must be an integer ≥ 0 (column "
+                        "'constraint')");
+      }
+      data.constraint[static_cast<size_t>(n)] = static_cast<int64_t>(index);
+    }
+  } else if (required.constraint) {
+    ThrowInputError(table.path,
+                    "no 'constraint' column (needed for 'projection: robot')");
+  }
   GatherColumns(table, gathers);
   if (table.values.rows() > 0 && map.t >= 0) data.t = table.values.col(map.t);
   if (table.values.rows() > 0 && map.phi >= 0) {
@@ -300,6 +318,9 @@ Dataset Dataset::Subset(const std::vector<int64_t>& rows) const {
   }
   for (const int64_t r : rows) {
     if (has_traj()) out.traj.push_back(traj[static_cast<size_t>(r)]);
+    if (has_constraint()) {
+      out.constraint.push_back(constraint[static_cast<size_t>(r)]);
+    }
     if (!lines.empty()) out.lines.push_back(lines[static_cast<size_t>(r)]);
   }
   return out;
@@ -320,6 +341,8 @@ void Dataset::Validate() const {
         "traj must have N entries");
   check(!has_t() || t.size() == n, "t must have N entries");
   check(!has_phi() || phi.size() == n, "phi must have N entries");
+  check(!has_constraint() || static_cast<int64_t>(constraint.size()) == n,
+        "constraint must have N entries");
   check(AllFinite(x) && AllFinite(u) && AllFinite(projection) && AllFinite(a) &&
             AllFinite(t) && AllFinite(phi),
         "values must be finite");
@@ -345,6 +368,7 @@ std::vector<std::string> DatasetColumns(const Dataset& data) {
   }
   if (data.has_a()) add("a");
   if (data.has_phi()) columns.push_back("phi");
+  if (data.has_constraint()) columns.push_back("constraint");
   return columns;
 }
 
@@ -370,6 +394,13 @@ RowMatrix DatasetValues(const Dataset& data) {
   if (data.has_projection()) put(data.projection);
   if (data.has_a()) put(data.a);
   if (data.has_phi()) values.col(c++) = data.phi;
+  if (data.has_constraint()) {
+    for (int64_t i = 0; i < n; ++i) {
+      values(i, c) =
+          static_cast<double>(data.constraint[static_cast<size_t>(i)]);
+    }
+    ++c;
+  }
   return values;
 }
 

@@ -30,6 +30,9 @@ struct Dataset {
   VectorXd t;                  // time per sample (empty when absent)
   RowMatrix a;                 // N×D true policy (empty when absent)
   VectorXd phi;                // true potential (empty when absent)
+  // Index into the problem's `constraints:` list of the task constraint
+  // active at each sample (column `constraint`; empty when absent).
+  std::vector<int64_t> constraint;
   std::vector<int64_t> lines;  // file line of each sample (may be empty)
 
   int64_t size() const { return x.rows(); }
@@ -39,6 +42,7 @@ struct Dataset {
   bool has_t() const { return t.size() > 0; }
   bool has_a() const { return a.rows() > 0; }
   bool has_phi() const { return phi.size() > 0; }
+  bool has_constraint() const { return !constraint.empty(); }
 
   // Sample n's D×D projection, N(r, c) = column "N{r+1}_{c+1}".
   Eigen::Map<const RowMatrix> Projection(int64_t n) const {
@@ -66,10 +70,11 @@ struct DatasetRequirements {
   bool projection = false;
   bool traj = false;
   bool a = false;
+  bool constraint = false;  // projection: robot
 };
 
 // Builds a Dataset from a CSV table: finds x1…xD (D the largest index, all
-// present), u, N, a (dimension D), traj (integers), t, phi. Throws InputError
+// present), u, N, a (dimension D), traj and constraint (integers), t, phi. Throws InputError
 // naming the file, and the line for bad values.
 Dataset DatasetFromCsv(const CsvTable& table,
                        const DatasetRequirements& required = {});
@@ -79,7 +84,7 @@ Dataset ReadDataset(const std::string& path,
                     const DatasetRequirements& required = {});
 
 // The column names and values that `WriteDataset` writes: traj, t, x, u, N,
-// a, phi (those present).
+// a, phi, constraint (those present).
 std::vector<std::string> DatasetColumns(const Dataset& data);
 RowMatrix DatasetValues(const Dataset& data);
 

@@ -4,6 +4,8 @@
 
 #include "base/error.h"
 #include "datasets/planar_arm.h"
+#include "datasets/robot/robot_model.h"
+#include "datasets/robot/robot_simulation.h"
 
 namespace nullspace {
 
@@ -107,11 +109,40 @@ std::unique_ptr<Policy> MakePolicy(const PolicySpec& spec, int dim) {
 }
 
 int SpecDimension(const GenerateSpec& spec) {
+  if (!spec.robot.empty()) return RobotModel::FromSource(spec.robot).dof();
   return spec.link_lengths.empty() ? spec.dim
                                    : static_cast<int>(spec.link_lengths.size());
 }
 
+namespace {
+
+Dataset GenerateOnRobot(const GenerateSpec& spec) {
+  const RobotModel robot = RobotModel::FromSource(spec.robot);
+  PolicySpec policy_spec = spec.policy;
+  if (policy_spec.centre.size() == 0) {
+    policy_spec.centre = robot.MidConfiguration();
+  }
+  const std::unique_ptr<Policy> policy = MakePolicy(policy_spec, robot.dof());
+  RmrcOptions rmrc = spec.rmrc;
+  // The planar arm's default pool (hand, wrist, elbow, none) names points a
+  // robot does not have: a robot's default replaces it.
+  if (rmrc.schedule.constraints == ConstraintScheduleOptions().constraints) {
+    rmrc.schedule.constraints = DefaultRobotConstraints();
+  }
+  if (rmrc.start_low.size() == 0 && rmrc.start_high.size() == 0) {
+    RobotStartBox(robot, policy_spec.centre, &rmrc.start_low,
+                  &rmrc.start_high);
+  }
+  if (spec.control == ControlKind::kForce) {
+    return SimulateRobotForceControl(robot, *policy, rmrc, spec.force);
+  }
+  return SimulateRobotRmrc(robot, *policy, rmrc);
+}
+
+}  // namespace
+
 Dataset GenerateFromSpec(const GenerateSpec& spec) {
+  if (!spec.robot.empty()) return GenerateOnRobot(spec);
   const int dim = SpecDimension(spec);
   if (dim < 1 || dim > 1000) {
     throw InputError("the state dimension must be between 1 and 1000");

@@ -20,6 +20,7 @@
 #include "datasets/force_control.h"
 #include "datasets/policy.h"
 #include "datasets/rmrc_simulation.h"
+#include "datasets/robot/robot_source.h"
 
 namespace nullspace {
 
@@ -63,6 +64,11 @@ ControlKind ParseControlKind(const std::string& name);
 struct GenerateSpec {
   // Link lengths of the planar arm (x = q ∈ R^links); empty: a free point.
   std::vector<double> link_lengths = {1.0, 1.0, 1.0};
+  // A URDF robot instead of the planar arm (x = q ∈ R^dof; link_lengths
+  // ignored; constraints are robot constraint names; the policy centre
+  // defaults to the middle of the joint ranges and the start box to centre
+  // ± 1 inside the limits). See datasets/robot/robot_simulation.h.
+  RobotSource robot;
   // Dimension of the free point (link_lengths empty; constraints random:K
   // and none only).
   int dim = 2;

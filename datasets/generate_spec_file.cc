@@ -14,6 +14,9 @@
 #include "base/yaml_reader.h"
 #include "datasets/planar_arm.h"
 #include "datasets/presets.h"
+#include "datasets/robot/robot_constraint.h"
+#include "datasets/robot/robot_model.h"
+#include "datasets/robot/robot_simulation.h"
 #include "datasets/task_constraint.h"
 
 namespace nullspace {
@@ -187,8 +190,10 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
                 preset + "'");
   }
   output->clear();
-  YAML::Node policy_node, constraints_node, start_node, arm_node;
+  YAML::Node policy_node, constraints_node, start_node, arm_node, robot_node;
   bool has_start = false;
+  // Which keys were given (a default YAML::Node tests true).
+  bool has_arm = false, has_policy = false, has_pool = false;
   in.ForEachKey(
       root, "",
       {{"preset", [](const YAML::Node&) {}},
@@ -224,6 +229,7 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
           if (preset == "point")
             in.Fail(n, "arm", "conflicts with 'preset: point'");
           arm_node = n;
+          has_arm = true;
           bool has_links = false, has_lengths = false;
           int links = 0;
           in.ForEachKey(
@@ -246,9 +252,29 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
           }
           if (has_links && !has_lengths) spec.link_lengths.assign(links, 1.0);
         }},
+       {"robot",
+        [&](const YAML::Node& n) {
+          robot_node = n;
+          in.ForEachKey(
+              n, "robot",
+              {{"urdf",
+                [&](const YAML::Node& v) {
+                  spec.robot.urdf =
+                      ResolveRelativeTo(path, in.Scalar(v, "robot.urdf"));
+                }},
+               {"base",
+                [&](const YAML::Node& v) {
+                  spec.robot.base = in.Scalar(v, "robot.base");
+                }},
+               {"tip", [&](const YAML::Node& v) {
+                  spec.robot.tip = in.Scalar(v, "robot.tip");
+                }}});
+          if (spec.robot.urdf.empty()) in.Fail(n, "robot", "needs 'urdf: FILE'");
+        }},
        {"policy",
         [&](const YAML::Node& n) {
           policy_node = n;
+          has_policy = true;
           PolicySpec& p = spec.policy;
           in.ForEachKey(
               n, "policy",
@@ -308,6 +334,7 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
               {{"pool",
                 [&](const YAML::Node& v) {
                   s.constraints = in.Names(v, "constraints.pool");
+                  has_pool = true;
                 }},
                {"schedule",
                 [&](const YAML::Node& v) {
@@ -408,8 +435,25 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
                 }}});
         }}});
 
+  // A robot replaces the planar arm; its defaults replace the preset's.
+  std::unique_ptr<RobotModel> robot;
+  if (robot_node) {
+    if (has_arm) in.Fail(robot_node, "robot", "conflicts with 'arm'");
+    if (preset == "point") {
+      in.Fail(robot_node, "robot", "conflicts with 'preset: point'");
+    }
+    robot = std::make_unique<RobotModel>(RobotModel::FromSource(spec.robot));
+    spec.link_lengths.clear();
+    if (!has_pool) {
+      spec.rmrc.schedule.constraints = DefaultRobotConstraints();
+    }
+    if (!has_policy && spec.policy.centre.size() != robot->dof()) {
+      spec.policy.centre.resize(0);
+      spec.policy.weights.resize(0);
+    }
+  }
   // Checks that need the whole spec, reported at the node they concern.
-  const int dim = SpecDimension(spec);
+  const int dim = robot ? robot->dof() : SpecDimension(spec);
   std::unique_ptr<PlanarArm> arm;
   if (!spec.link_lengths.empty())
     arm = std::make_unique<PlanarArm>(spec.link_lengths);
@@ -420,7 +464,14 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
     in.Fail(arm_node ? arm_node : root, arm_node ? "arm" : "dim",
             "changes the dimension; give a policy: with a matching centre");
   }
-  if (constraints_node) {
+  if (constraints_node && robot) {
+    AtNode(in, constraints_node, "constraints", [&] {
+      ParseRobotConstraints(spec.rmrc.schedule.constraints, *robot);
+      if (spec.rmrc.schedule.kind == ScheduleKind::kContinuous) {
+        throw InputError("a robot's schedule must be fixed or switching");
+      }
+    });
+  } else if (constraints_node) {
     AtNode(in, constraints_node, "constraints", [&] {
       CheckConstraintNames(spec.rmrc.schedule.constraints, arm.get(), dim);
     });
@@ -454,7 +505,7 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
     spec.rmrc.start_low.resize(0);  // the preset's box no longer fits
     spec.rmrc.start_high.resize(0);
   }
-  if (spec.control == ControlKind::kForce && !arm) {
+  if (spec.control == ControlKind::kForce && !arm && !robot) {
     ThrowInputError(path, "'control: force' needs an arm");
   }
   if (spec.rmrc.weight.size() > 0 &&

@@ -30,7 +30,8 @@ const EnumName<Method> kMethods[] = {{Method::kPotential, "potential"},
 const EnumName<ProjectionMode> kProjections[] = {
     {ProjectionMode::kAuto, "auto"},
     {ProjectionMode::kKnown, "known"},
-    {ProjectionMode::kUnknown, "unknown"}};
+    {ProjectionMode::kUnknown, "unknown"},
+    {ProjectionMode::kRobot, "robot"}};
 const EnumName<IntegrationRule> kRules[] = {
     {IntegrationRule::kEuler, "euler"},
     {IntegrationRule::kTrapezoid, "trapezoid"}};
@@ -232,6 +233,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
   spec.path = path;
   bool has_data = false, has_method = false;
   std::string output = "model.json";
+
   try {
     in.ForEachKey(
         root, "",
@@ -275,6 +277,38 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
           [&](const YAML::Node& n) {
             spec.seed = static_cast<unsigned>(
                 in.Integer(n, "seed", 0, "an integer >= 0"));
+          }},
+         {"robot",
+          [&](const YAML::Node& robot) {
+            in.ForEachKey(
+                robot, "robot",
+                {{"urdf",
+                  [&](const YAML::Node& n) {
+                    spec.robot.urdf = in.Scalar(n, "robot.urdf");
+                    if (spec.robot.urdf.empty()) {
+                      in.Fail(n, "robot.urdf", "must name a URDF file");
+                    }
+                  }},
+                 {"base",
+                  [&](const YAML::Node& n) {
+                    spec.robot.base = in.Scalar(n, "robot.base");
+                  }},
+                 {"tip", [&](const YAML::Node& n) {
+                    spec.robot.tip = in.Scalar(n, "robot.tip");
+                  }}});
+            if (spec.robot.urdf.empty()) {
+              in.Fail(robot, "robot", "needs 'urdf: FILE'");
+            }
+          }},
+         {"constraints",
+          [&](const YAML::Node& n) {
+            if (!n.IsSequence() || n.size() == 0) {
+              in.Fail(n, "constraints",
+                      "must be a list of constraint names, e.g. [hand, none]");
+            }
+            for (const auto& item : n) {
+              spec.constraints.push_back(in.Scalar(item, "constraints"));
+            }
           }},
          {"model",
           [&](const YAML::Node& model) {
@@ -359,6 +393,17 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
   if (!has_data) ThrowInputError(path, "the required key 'data' is missing");
   if (!has_method)
     ThrowInputError(path, "the required key 'method' is missing");
+  if (spec.projection == ProjectionMode::kRobot) {
+    if (spec.robot.empty()) {
+      ThrowInputError(path, "'projection: robot' needs 'robot: {urdf: FILE}'");
+    }
+    if (spec.constraints.empty()) {
+      ThrowInputError(path,
+                      "'projection: robot' needs 'constraints: [...]' (what "
+                      "the data's constraint column indexes)");
+    }
+  }
+  spec.robot.urdf = ResolveRelativeTo(path, spec.robot.urdf);
   spec.data = ResolveRelativeTo(path, spec.data);
   spec.reconstructed = ResolveRelativeTo(path, spec.reconstructed);
   spec.output = ResolveRelativeTo(path, output);

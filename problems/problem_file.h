@@ -8,11 +8,16 @@
 
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "datasets/robot/robot_source.h"
 
 namespace nullspace {
 
 enum class Method { kPotential, kIntegrate, kPolicy, kEuclid };
-enum class ProjectionMode { kAuto, kKnown, kUnknown };
+// kRobot: N at each sample from the robot model (`robot:`) and the
+// sample's `constraint` index into `constraints:`.
+enum class ProjectionMode { kAuto, kKnown, kUnknown, kRobot };
 enum class IntegrationRule { kEuler, kTrapezoid };
 enum class LossKind { kNone, kHuber, kCauchy };
 enum class ModelType { kRbf, kLocalLinear };
@@ -75,6 +80,8 @@ struct ProblemSpec {
   SolverSpec solver;
   std::string output;  // resolved path of the model file
   unsigned seed = 1;   // k-means and validation splits
+  RobotSource robot;   // projection: robot (urdf resolved)
+  std::vector<std::string> constraints;  // what `constraint` indexes
 };
 
 // Reads and validates a problem file. Throws InputError.

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libnanoflann-dev libopenblas-dev
   libfast-float-dev
+  liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev
   clang libclang-rt-14-dev clang-format
   python3 python3-numpy python3-matplotlib
   pybind11-dev python3-dev python3-pytest python3-sklearn

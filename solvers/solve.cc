@@ -1,6 +1,7 @@
 #include "solvers/solve.h"
 
 #include "base/error.h"
+#include "datasets/robot/robot_projector.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
 
@@ -10,6 +11,7 @@ DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
   DatasetRequirements required;
   required.u = true;
   required.projection = spec.projection == ProjectionMode::kKnown;
+  required.constraint = spec.projection == ProjectionMode::kRobot;
   required.traj = spec.method == Method::kIntegrate;
   return required;
 }
@@ -20,7 +22,26 @@ ProjectionMode ResolveProjection(const ProblemSpec& spec, const Dataset& data) {
                                : ProjectionMode::kUnknown;
 }
 
+void RecordRobotProjection(const ProblemSpec& spec, SolveResult* result) {
+  result->model.projection = "robot";
+  result->model.training["robot"] = {{"urdf", spec.robot.urdf},
+                                     {"base", spec.robot.base},
+                                     {"tip", spec.robot.tip},
+                                     {"constraints", spec.constraints}};
+}
+
 SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
+  if (spec.projection == ProjectionMode::kRobot) {
+    // N of every sample from the robot, then the known-projection path.
+    Dataset with_projection = data;
+    RobotProjector(spec.robot, spec.constraints, spec.path)
+        .Fill(&with_projection, spec.solver.threads);
+    ProblemSpec known = spec;
+    known.projection = ProjectionMode::kKnown;
+    SolveResult result = Solve(known, with_projection);
+    RecordRobotProjection(spec, &result);
+    return result;
+  }
   data.Validate();
   if (!data.has_u()) {
     ThrowInputError(data.path, "no action columns u1…uD (needed for training)");

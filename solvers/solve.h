@@ -31,6 +31,10 @@ DatasetRequirements RequirementsFor(const ProblemSpec& spec);
 // Resolves `projection: auto` against the data: known when N is present.
 ProjectionMode ResolveProjection(const ProblemSpec& spec, const Dataset& data);
 
+// Marks a model as trained with `projection: robot` (its model file records
+// the robot and the constraint names).
+void RecordRobotProjection(const ProblemSpec& spec, SolveResult* result);
+
 // Runs the problem. Throws InputError when the data cannot determine the
 // model (named with the data file).
 SolveResult Solve(const ProblemSpec& spec, const Dataset& data);

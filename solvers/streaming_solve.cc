@@ -15,6 +15,7 @@
 #include "base/error.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/robot/robot_projector.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/projection_factors.h"
@@ -35,15 +36,26 @@ double Seconds(std::chrono::steady_clock::time_point since) {
       .count();
 }
 
+// A table as a validated Dataset, with every sample's N from the robot
+// when the projection is `robot`.
+Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
+                     const RobotProjector* robot, int threads) {
+  Dataset data = DatasetFromCsv(table, required);
+  if (robot != nullptr) robot->Fill(&data, threads);
+  return data;
+}
+
 // One chunk of rows as a validated Dataset; null at the end of the file.
 std::unique_ptr<Dataset> ReadChunk(CsvReader* reader, int64_t rows,
-                                   const DatasetRequirements& required) {
+                                   const DatasetRequirements& required,
+                                   const RobotProjector* robot, int threads) {
   CsvTable table;
   table.path = reader->path();
   table.columns = reader->columns();
   table.header_line = reader->header_line();
   if (reader->Read(rows, &table.values, &table.lines) == 0) return nullptr;
-  return std::make_unique<Dataset>(DatasetFromCsv(table, required));
+  return std::make_unique<Dataset>(
+      ChunkDataset(table, required, robot, threads));
 }
 
 // The samples of a chunk that take part: all (known, empty) or those with
@@ -86,6 +98,14 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   DatasetRequirements required;
   required.u = true;
   required.projection = spec.projection == ProjectionMode::kKnown;
+  required.constraint = spec.projection == ProjectionMode::kRobot;
+  // projection: robot computes N per chunk from the URDF.
+  std::unique_ptr<RobotProjector> robot;
+  if (required.constraint) {
+    robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
+                                             spec.path);
+  }
+  const int threads = spec.solver.threads;
 
   // Pass 1: validation, statistics and the reservoir.
   CsvReader reader(spec.data);
@@ -104,7 +124,8 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     table.columns = reader.columns();
     table.header_line = reader.header_line();
     while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
-      const Dataset chunk = DatasetFromCsv(table, required);
+      const Dataset chunk =
+          ChunkDataset(table, required, robot.get(), threads);
       dim = chunk.dim;
       if (chunk.has_projection()) {
         for (int64_t n = 0; n < chunk.size(); ++n)
@@ -158,12 +179,13 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     }
   }
   reservoir.resize(0, 0);
-  const Dataset sample = DatasetFromCsv(kept, required);
+  const Dataset sample = ChunkDataset(kept, required, robot.get(), threads);
   if (!sample.has_u()) {
     ThrowInputError(spec.data, "no action columns u1…uD (needed for training)");
   }
   const ProjectionMode projection = ResolveProjection(spec, sample);
-  const bool known = projection == ProjectionMode::kKnown;
+  const bool known = projection == ProjectionMode::kKnown ||
+                     projection == ProjectionMode::kRobot;
   if (known && !sample.has_projection()) {
     ThrowInputError(spec.data, "'projection: known' needs the N columns");
   }
@@ -176,7 +198,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   // The unknown residual's weight scale over the whole file, as ActionScale
   // gives in memory (problems/potential_rows.h).
   const double action_scale = std::sqrt(squared_u / static_cast<double>(total));
-  if (known) required.projection = true;
+  if (known && !robot) required.projection = true;
 
   std::string report;
   char line[512];
@@ -268,12 +290,12 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   {
     CsvReader again(spec.data);
     auto next = std::async(std::launch::async, ReadChunk, &again,
-                           options.chunk_rows, required);
+                           options.chunk_rows, required, robot.get(), threads);
     while (true) {
       std::unique_ptr<Dataset> chunk = next.get();
       if (chunk == nullptr) break;
       next = std::async(std::launch::async, ReadChunk, &again,
-                        options.chunk_rows, required);
+                        options.chunk_rows, required, robot.get(), threads);
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
       if (!known && active.empty()) continue;
@@ -370,6 +392,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   training["samples"] = total;
   training["samples_left_out"] = left_out;
   training["fit_seconds"] = Seconds(start);
+  if (robot) RecordRobotProjection(spec, &result);
   return result;
 }
 

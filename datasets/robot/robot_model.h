@@ -31,16 +31,9 @@
 #include <string>
 #include <vector>
 
-namespace nullspace {
+#include "datasets/robot/robot_source.h"
 
-// Where a robot comes from: a URDF file and the ends of the chain (empty:
-// the URDF's root link, and the chain's only leaf below the base).
-struct RobotSource {
-  std::string urdf;
-  std::string base;
-  std::string tip;
-  bool empty() const { return urdf.empty(); }
-};
+namespace nullspace {
 
 struct RobotJoint {
   enum Type { kRevolute, kContinuous, kPrismatic };

@@ -1,0 +1,225 @@
+// nullspace simulate --robot URDF --model MODEL.json --output DIR [flags]
+//
+// The robot branch of `simulate` (simulate_command.cc): replays the true and
+// the learnt null-space policy on a URDF robot while its tip tracks a
+// straight line (datasets/robot/robot_replay.h), prints how far the joint
+// trajectories part, and writes the replays (every link's origin, for 3-D
+// plots) and a grid of φ and a over two joints (scripts/plot_robot.py).
+#include <gflags/gflags.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "app/commands.h"
+#include "base/error.h"
+#include "datasets/csv.h"
+#include "datasets/generate_spec.h"
+#include "datasets/robot/robot_model.h"
+#include "datasets/robot/robot_replay.h"
+#include "models/model_file.h"
+
+DECLARE_string(model);
+DECLARE_string(output);
+DECLARE_string(true_policy);
+DECLARE_string(start);
+DECLARE_double(duration);
+DECLARE_double(time_step);
+DECLARE_int32(grid_points);
+DECLARE_double(task_tolerance);
+
+DEFINE_string(robot, "",
+              "simulate: a URDF robot to replay on instead of the planar arm "
+              "(default: the robot the model was trained with, if any).");
+DEFINE_string(robot_base, "", "simulate: the robot chain's base link.");
+DEFINE_string(robot_tip, "", "simulate: the robot chain's tip link.");
+DEFINE_string(robot_hand_move, "-0.1,0.1,-0.1",
+              "simulate: the robot tip's straight-line displacement dx,dy,dz "
+              "(m, base frame).");
+DEFINE_string(robot_grid_joints, "1,2",
+              "simulate: the two joints (1-based) of the robot's phi/a grid.");
+
+namespace nullspace {
+namespace {
+
+std::vector<double> Numbers(const std::string& flag, const std::string& text) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string field;
+  while (std::getline(stream, field, ',')) {
+    double value = 0;
+    std::string why;
+    if (!ParseCsvNumber(field, &value, &why)) {
+      throw InputError("--" + flag + ": '" + field + "' " + why);
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+bool FlagIsDefault(const char* name) {
+  return gflags::GetCommandLineFlagInfoOrDie(name).is_default;
+}
+
+}  // namespace
+
+// The robot the model names, or "" (models trained with projection: robot
+// record it).
+RobotSource RobotOfSimulation() {
+  RobotSource source{FLAGS_robot, FLAGS_robot_base, FLAGS_robot_tip};
+  if (!source.empty()) return source;
+  const ModelFile model = ReadModelFile(FLAGS_model);
+  if (model.training.contains("robot")) {
+    const auto& r = model.training["robot"];
+    source.urdf = r.value("urdf", "");
+    source.base = r.value("base", "");
+    source.tip = r.value("tip", "");
+  }
+  return source;
+}
+
+int RunSimulateRobot(const RobotSource& source) {
+  const RobotModel robot = RobotModel::FromSource(source);
+  const int dof = robot.dof();
+  const ModelFile model = ReadModelFile(FLAGS_model);
+  if (model.dim() != dof) {
+    ThrowInputError(FLAGS_model, "has dimension " +
+                                     std::to_string(model.dim()) +
+                                     " but the robot's chain " + robot.base() +
+                                     " → " + robot.tip() + " has " +
+                                     std::to_string(dof) + " joints");
+  }
+  // The true policy as `generate` with a robot simulates it by default.
+  PolicySpec truth_spec;
+  truth_spec.kind = ParsePolicyKind(FLAGS_true_policy);
+  truth_spec.centre = robot.MidConfiguration();
+  const std::unique_ptr<Policy> truth = MakePolicy(truth_spec, dof);
+  const std::shared_ptr<const PolicyModel> learnt = model.model;
+
+  RobotReplayOptions options;
+  if (!FlagIsDefault("start")) {
+    const std::vector<double> start = Numbers("start", FLAGS_start);
+    options.start = Eigen::Map<const Eigen::VectorXd>(
+        start.data(), static_cast<Eigen::Index>(start.size()));
+  }
+  const std::vector<double> move =
+      Numbers("robot_hand_move", FLAGS_robot_hand_move);
+  if (move.size() != 3) {
+    throw InputError("--robot_hand_move needs 3 comma-separated numbers");
+  }
+  options.hand_move = Eigen::Vector3d(move[0], move[1], move[2]);
+  options.duration = FLAGS_duration;
+  options.time_step = FLAGS_time_step;
+  const std::vector<double> joints =
+      Numbers("robot_grid_joints", FLAGS_robot_grid_joints);
+  if (joints.size() != 2 || joints[0] < 1 || joints[1] < 1 ||
+      joints[0] > dof || joints[1] > dof || joints[0] == joints[1] ||
+      joints[0] != std::floor(joints[0]) || joints[1] != std::floor(joints[1])) {
+    throw InputError("--robot_grid_joints needs two different joints in 1…" +
+                     std::to_string(dof));
+  }
+  const int gi = static_cast<int>(joints[0]) - 1;
+  const int gj = static_cast<int>(joints[1]) - 1;
+
+  const JointPolicy true_policy = [&](const Eigen::VectorXd& q) {
+    return truth->Action(q);
+  };
+  const JointPolicy learnt_policy = [&](const Eigen::VectorXd& q) {
+    Eigen::VectorXd a(dof);
+    learnt->Evaluate(q.data(), a.data());
+    return a;
+  };
+  const JointPolicy no_policy = [&](const Eigen::VectorXd&) {
+    return Eigen::VectorXd(Eigen::VectorXd::Zero(dof));
+  };
+  const RobotReplay with_truth = ReplayOnRobot(robot, true_policy, options);
+  const RobotReplay with_learnt = ReplayOnRobot(robot, learnt_policy, options);
+  const RobotReplay without = ReplayOnRobot(robot, no_policy, options);
+
+  // The grid: joints gi, gj over their range (±π when unlimited; the
+  // middle ± 1 clipped), the others at the start.
+  const Eigen::VectorXd centre =
+      options.start.size() == dof ? options.start : robot.MidConfiguration();
+  RowMatrix grid;
+  std::vector<std::string> grid_columns = {
+      "qa", "qb", "phi_true", "phi_learnt", "a_true_a", "a_true_b",
+      "a_learnt_a", "a_learnt_b"};
+  const int points = FLAGS_grid_points;
+  if (points > 0) {
+    const auto range = [&](int i, double* lo, double* hi) {
+      const RobotJoint& j = robot.joints()[i];
+      *lo = std::max(centre[i] - 1.0, std::isfinite(j.lower) ? j.lower : -M_PI);
+      *hi = std::min(centre[i] + 1.0, std::isfinite(j.upper) ? j.upper : M_PI);
+    };
+    double alo, ahi, blo, bhi;
+    range(gi, &alo, &ahi);
+    range(gj, &blo, &bhi);
+    grid.resize(static_cast<Eigen::Index>(points) * points, 8);
+    Eigen::VectorXd a_learnt(dof);
+    for (int r = 0; r < points; ++r) {
+      for (int c = 0; c < points; ++c) {
+        Eigen::VectorXd q = centre;
+        q[gi] = alo + (ahi - alo) * c / (points - 1);
+        q[gj] = blo + (bhi - blo) * r / (points - 1);
+        const Eigen::VectorXd a_true = truth->Action(q);
+        learnt->Evaluate(q.data(), a_learnt.data());
+        const Eigen::Index row = static_cast<Eigen::Index>(r) * points + c;
+        grid.row(row) << q[gi], q[gj], truth->Potential(q),
+            learnt->has_potential() ? learnt->Potential(q.data()) : 0.0,
+            a_true[gi], a_true[gj], a_learnt[gi], a_learnt[gj];
+      }
+    }
+  }
+
+  std::error_code error;
+  std::filesystem::create_directories(FLAGS_output, error);
+  if (error || !std::filesystem::is_directory(FLAGS_output)) {
+    ThrowInputError(FLAGS_output, "cannot create the output folder");
+  }
+  const std::string dir = FLAGS_output + "/";
+  const std::vector<std::string> columns = RobotReplayColumns(robot);
+  const Eigen::Index length = with_truth.t.size();
+  RowMatrix rows(3 * length, static_cast<Eigen::Index>(columns.size()));
+  rows.middleRows(0, length) = RobotReplayRows(with_truth, 0);
+  rows.middleRows(length, length) = RobotReplayRows(with_learnt, 1);
+  rows.middleRows(2 * length, length) = RobotReplayRows(without, 2);
+  WriteCsv(dir + "rmrc.csv", columns, rows);
+  if (points > 0) WriteCsv(dir + "grid.csv", grid_columns, grid);
+
+  const auto differences = [&](const RobotReplay& a, const RobotReplay& b,
+                               double* rms, double* max, double* final) {
+    double sum = 0;
+    *max = 0;
+    for (Eigen::Index k = 0; k < length; ++k) {
+      const double d = (a.q.row(k) - b.q.row(k)).norm();
+      sum += d * d;
+      *max = std::max(*max, d);
+    }
+    *rms = std::sqrt(sum / length);
+    *final = (a.q.row(length - 1) - b.q.row(length - 1)).norm();
+  };
+  double rms, max, final_difference, effect_rms, effect_max, effect_final;
+  differences(with_truth, with_learnt, &rms, &max, &final_difference);
+  differences(with_truth, without, &effect_rms, &effect_max, &effect_final);
+  const double error_true = with_truth.task_error.maxCoeff();
+  const double error_learnt = with_learnt.task_error.maxCoeff();
+  std::printf("# robot %s (%s → %s, %d joints): %s vs the learnt model; tip "
+              "moves (%g, %g, %g) in %g s\n",
+              robot.name().c_str(), robot.base().c_str(), robot.tip().c_str(),
+              dof, truth->Describe().c_str(), move[0], move[1], move[2],
+              FLAGS_duration);
+  std::printf("rmrc_rms_joint_difference %.6e\n", rms);
+  std::printf("rmrc_max_joint_difference %.6e\n", max);
+  std::printf("rmrc_final_joint_difference %.6e\n", final_difference);
+  std::printf("rmrc_max_task_error_true %.6e\n", error_true);
+  std::printf("rmrc_max_task_error_learnt %.6e\n", error_learnt);
+  std::printf("rmrc_policy_effect_rms %.6e\n", effect_rms);
+  std::printf("rmrc_policy_effect_max %.6e\n", effect_max);
+  std::printf("rmrc_task_met %d\n", error_true <= FLAGS_task_tolerance &&
+                                        error_learnt <= FLAGS_task_tolerance);
+  return 0;
+}
+
+}  // namespace nullspace

@@ -1,0 +1,59 @@
+// Replays a null-space policy on a URDF robot under a new task (the robot
+// counterpart of policy_replay.h): the tip follows a straight line with a
+// minimum-jerk profile in velocity control,
+//
+//   q̇ = J⁺(ṗ*(t) + K (p*(t) − p(q))) + N(q) a(q),   hand constraint, W = I,
+//
+// integrated with RK4. Used by `nullspace simulate --robot` to compare the
+// true and the learnt policy and to draw the arm in 3-D.
+//
+//   RobotReplayOptions options;          // start: middle of the ranges
+//   RobotReplay truth = ReplayOnRobot(robot, true_policy, options);
+#ifndef NULLSPACE_DATASETS_ROBOT_ROBOT_REPLAY_H_
+#define NULLSPACE_DATASETS_ROBOT_ROBOT_REPLAY_H_
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "base/matrix.h"
+#include "datasets/robot/robot_model.h"
+
+namespace nullspace {
+
+using JointPolicy = std::function<Eigen::VectorXd(const Eigen::VectorXd& q)>;
+
+struct RobotReplayOptions {
+  // Start configuration (dof entries); empty: the middle of the ranges.
+  Eigen::VectorXd start;
+  // The tip's displacement over the motion (base frame, m).
+  Eigen::Vector3d hand_move{-0.1, 0.1, -0.1};
+  // Duration and RK4 step (also the sample interval).
+  double duration = 2.0;
+  double time_step = 0.01;
+  // Feedback gain K on the tip error.
+  double tracking_gain = 10.0;
+};
+
+struct RobotReplay {
+  VectorXd t;
+  RowMatrix q;           // samples × dof
+  RowMatrix points;      // samples × 3·links: every chain link's origin
+  RowMatrix target;      // samples × 3: p*(t)
+  VectorXd task_error;   // ‖p* − p‖
+};
+
+// Throws InputError for invalid options (start outside the limits, a
+// non-positive step, …) or a policy that returns non-finite values.
+RobotReplay ReplayOnRobot(const RobotModel& robot, const JointPolicy& policy,
+                          const RobotReplayOptions& options);
+
+// Column names and rows for a CSV of replays: policy (the given id), t,
+// q1…qn, px0,py0,pz0…(every link), target_x|y|z, task_error.
+std::vector<std::string> RobotReplayColumns(const RobotModel& robot);
+RowMatrix RobotReplayRows(const RobotReplay& replay, int policy_id);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_DATASETS_ROBOT_ROBOT_REPLAY_H_
