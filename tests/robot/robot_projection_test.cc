@@ -194,8 +194,13 @@ TEST(RobotProjection, QuadraticPotentialFromConstraintColumnOnly) {
   EXPECT_LE(nupe, 1e-3);
 }
 
+// A general policy fit with N from the robot (smaller data: the policy's
+// hyper-parameter search is slower than the potential's).
 TEST(RobotProjection, PolicyMethodWithRobotProjection) {
-  Dataset train = GenerateFromSpec(PandaGenerateSpec(1));
+  GenerateSpec small = PandaGenerateSpec(1);
+  small.rmrc.trajectories = 20;
+  small.rmrc.steps = 20;
+  Dataset train = GenerateFromSpec(small);
   const Dataset test = GenerateFromSpec(PandaGenerateSpec(2));
   train.projection.resize(0, 0);
   const SolveResult result = Solve(RobotProblem(Method::kPolicy), train);
