@@ -103,7 +103,8 @@ const char kSimulateUsage[] =
     "potential centred there, as `generate` with a robot simulates it.\n"
     "Writes rmrc.csv (t, q, every link's origin px,py,pz, target, task_error)\n"
     "and grid.csv (phi and a over --robot_grid_joints, default 1,2).\n"
-    "  --robot FILE.urdf      the robot (--robot_base, --robot_tip: the chain)\n";
+    "  --robot FILE.urdf      the robot (--robot_base, --robot_tip: the "
+    "chain)\n";
 
 namespace {
 

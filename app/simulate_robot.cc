@@ -114,9 +114,10 @@ int RunSimulateRobot(const RobotSource& source) {
   options.time_step = FLAGS_time_step;
   const std::vector<double> joints =
       Numbers("robot_grid_joints", FLAGS_robot_grid_joints);
-  if (joints.size() != 2 || joints[0] < 1 || joints[1] < 1 ||
-      joints[0] > dof || joints[1] > dof || joints[0] == joints[1] ||
-      joints[0] != std::floor(joints[0]) || joints[1] != std::floor(joints[1])) {
+  if (joints.size() != 2 || joints[0] < 1 || joints[1] < 1 || joints[0] > dof ||
+      joints[1] > dof || joints[0] == joints[1] ||
+      joints[0] != std::floor(joints[0]) ||
+      joints[1] != std::floor(joints[1])) {
     throw InputError("--robot_grid_joints needs two different joints in 1…" +
                      std::to_string(dof));
   }
@@ -144,8 +145,8 @@ int RunSimulateRobot(const RobotSource& source) {
       options.start.size() == dof ? options.start : robot.MidConfiguration();
   RowMatrix grid;
   std::vector<std::string> grid_columns = {
-      "qa", "qb", "phi_true", "phi_learnt", "a_true_a", "a_true_b",
-      "a_learnt_a", "a_learnt_b"};
+      "qa",       "qb",       "phi_true",   "phi_learnt",
+      "a_true_a", "a_true_b", "a_learnt_a", "a_learnt_b"};
   const int points = FLAGS_grid_points;
   if (points > 0) {
     const auto range = [&](int i, double* lo, double* hi) {
@@ -205,11 +206,11 @@ int RunSimulateRobot(const RobotSource& source) {
   differences(with_truth, without, &effect_rms, &effect_max, &effect_final);
   const double error_true = with_truth.task_error.maxCoeff();
   const double error_learnt = with_learnt.task_error.maxCoeff();
-  std::printf("# robot %s (%s → %s, %d joints): %s vs the learnt model; tip "
-              "moves (%g, %g, %g) in %g s\n",
-              robot.name().c_str(), robot.base().c_str(), robot.tip().c_str(),
-              dof, truth->Describe().c_str(), move[0], move[1], move[2],
-              FLAGS_duration);
+  std::printf(
+      "# robot %s (%s → %s, %d joints): %s vs the learnt model; tip "
+      "moves (%g, %g, %g) in %g s\n",
+      robot.name().c_str(), robot.base().c_str(), robot.tip().c_str(), dof,
+      truth->Describe().c_str(), move[0], move[1], move[2], FLAGS_duration);
   std::printf("rmrc_rms_joint_difference %.6e\n", rms);
   std::printf("rmrc_max_joint_difference %.6e\n", max);
   std::printf("rmrc_final_joint_difference %.6e\n", final_difference);

@@ -61,8 +61,7 @@ double PlanarSeconds(int64_t samples) {
     Eigen::Map<RowMatrix>(out.row(n).data(), 3, 3) = projector.projection();
   }
   benchmark::DoNotOptimize(out.data());
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                       start)
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
       .count();
 }
 
@@ -76,9 +75,9 @@ void BM_RobotProjection(benchmark::State& state) {
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
     projector.Fill(&data, threads);
-    seconds += std::chrono::duration<double>(
-                   std::chrono::steady_clock::now() - start)
-                   .count();
+    seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
     ++runs;
     benchmark::DoNotOptimize(data.projection.data());
   }

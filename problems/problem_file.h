@@ -78,9 +78,9 @@ struct ProblemSpec {
   std::string reconstructed;  // euclid: resolved path, empty for none
   ModelSpec model;
   SolverSpec solver;
-  std::string output;  // resolved path of the model file
-  unsigned seed = 1;   // k-means and validation splits
-  RobotSource robot;   // projection: robot (urdf resolved)
+  std::string output;                    // resolved path of the model file
+  unsigned seed = 1;                     // k-means and validation splits
+  RobotSource robot;                     // projection: robot (urdf resolved)
   std::vector<std::string> constraints;  // what `constraint` indexes
 };
 

@@ -35,10 +35,10 @@ RobotConstraint::Part ParseTerm(const std::string& term,
       for (const std::string& l : robot.links()) {
         links += (links.empty() ? "" : ", ") + l;
       }
-      ThrowInputError(robot.source(),
-                      "constraint '" + whole + "': the chain " + robot.base() +
-                          " → " + robot.tip() + " has no link '" + link +
-                          "' (its links: " + links + ")");
+      ThrowInputError(robot.source(), "constraint '" + whole + "': the chain " +
+                                          robot.base() + " → " + robot.tip() +
+                                          " has no link '" + link +
+                                          "' (its links: " + links + ")");
     }
     part.rows = {0, 1, 2};
   } else {

@@ -1,6 +1,7 @@
 #include "datasets/robot/robot_model.h"
 
 #include <console_bridge/console.h>
+#include <glog/logging.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
@@ -14,8 +15,6 @@
 #include <limits>
 #include <map>
 #include <sstream>
-
-#include <glog/logging.h>
 
 #include "base/error.h"
 
@@ -53,8 +52,8 @@ class MessageCollector : public console_bridge::OutputHandler {
   ~MessageCollector() override {
     console_bridge::restorePreviousOutputHandler();
   }
-  void log(const std::string& text, console_bridge::LogLevel level,
-           const char*, int) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char*,
+           int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_.empty()) {
       first_ = text;
     }
@@ -86,11 +85,12 @@ KDL::Frame ToKdl(const urdf::Pose& p) {
 KDL::RigidBodyInertia ToKdl(const urdf::Inertial& i) {
   const KDL::Frame origin = ToKdl(i.origin);
   const KDL::RigidBodyInertia rotated =
-      origin.M * KDL::RigidBodyInertia(
-                     0, KDL::Vector::Zero(),
-                     KDL::RotationalInertia(i.ixx, i.iyy, i.izz, i.ixy, i.ixz,
-                                            i.iyz));
-  return KDL::RigidBodyInertia(i.mass, origin.p, rotated.getRotationalInertia());
+      origin.M *
+      KDL::RigidBodyInertia(
+          0, KDL::Vector::Zero(),
+          KDL::RotationalInertia(i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz));
+  return KDL::RigidBodyInertia(i.mass, origin.p,
+                               rotated.getRotationalInertia());
 }
 
 std::string Quoted(const std::string& name) { return "'" + name + "'"; }
@@ -256,13 +256,14 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml,
         if (l.velocity > 0) j.velocity = l.velocity;
         if (l.effort > 0) j.effort = l.effort;
       }
-      kdl_joint = KDL::Joint(
-          joint->name, origin.p, origin.M * (axis / axis.Norm()),
-          j.type == RobotJoint::kPrismatic ? KDL::Joint::TransAxis
-                                           : KDL::Joint::RotAxis);
+      kdl_joint =
+          KDL::Joint(joint->name, origin.p, origin.M * (axis / axis.Norm()),
+                     j.type == RobotJoint::kPrismatic ? KDL::Joint::TransAxis
+                                                      : KDL::Joint::RotAxis);
       robot.joints_.push_back(j);
     }
-    const urdf::LinkConstSharedPtr child = model->getLink(joint->child_link_name);
+    const urdf::LinkConstSharedPtr child =
+        model->getLink(joint->child_link_name);
     KDL::RigidBodyInertia inertia = KDL::RigidBodyInertia::Zero();
     if (child->inertial) {
       const urdf::Inertial& i = *child->inertial;
@@ -272,14 +273,14 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml,
           !std::isfinite(i.ixz) || !std::isfinite(i.iyz)) {
         fail("link " + Quoted(child->name) + " has a non-finite inertia");
       }
-      if (i.mass < 0) fail("link " + Quoted(child->name) + " has a negative mass");
+      if (i.mass < 0)
+        fail("link " + Quoted(child->name) + " has a negative mass");
       inertia = ToKdl(i);
       if (i.mass > 0) robot.has_inertia_ = true;
     }
     chain.addSegment(KDL::Segment(child->name, kdl_joint, origin, inertia));
     robot.links_.push_back(child->name);
-    robot.segments_up_to_.push_back(
-        static_cast<int>(chain.getNrOfSegments()));
+    robot.segments_up_to_.push_back(static_cast<int>(chain.getNrOfSegments()));
   }
   if (robot.joints_.empty()) {
     fail("the chain from " + Quoted(base) + " to " + Quoted(robot.tip()) +

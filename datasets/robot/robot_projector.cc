@@ -59,9 +59,10 @@ void RobotProjector::Fill(Dataset* data, int threads) const {
     }
   };
   const int64_t size = data->size();
-  int workers = threads > 0 ? threads
-                            : static_cast<int>(std::max(
-                                  1u, std::thread::hardware_concurrency()));
+  int workers =
+      threads > 0
+          ? threads
+          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   workers = static_cast<int>(std::clamp<int64_t>(size / 2000, 1, workers));
   std::vector<std::thread> pool;
   for (int t = 1; t < workers; ++t) {

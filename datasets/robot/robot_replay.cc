@@ -62,9 +62,9 @@ RobotReplay ReplayOnRobot(const RobotModel& robot, const JointPolicy& policy,
     if (a.size() != dof || !a.allFinite()) {
       throw InputError("the policy's action is not finite during the replay");
     }
-    return Eigen::VectorXd(
-        projector.pseudo_inverse() * (v + options.tracking_gain * (p - here)) +
-        projector.projection() * a);
+    return Eigen::VectorXd(projector.pseudo_inverse() *
+                               (v + options.tracking_gain * (p - here)) +
+                           projector.projection() * a);
   };
   RobotReplay replay;
   replay.t.resize(steps + 1);

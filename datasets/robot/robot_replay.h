@@ -38,10 +38,10 @@ struct RobotReplayOptions {
 
 struct RobotReplay {
   VectorXd t;
-  RowMatrix q;           // samples × dof
-  RowMatrix points;      // samples × 3·links: every chain link's origin
-  RowMatrix target;      // samples × 3: p*(t)
-  VectorXd task_error;   // ‖p* − p‖
+  RowMatrix q;          // samples × dof
+  RowMatrix points;     // samples × 3·links: every chain link's origin
+  RowMatrix target;     // samples × 3: p*(t)
+  VectorXd task_error;  // ‖p* − p‖
 };
 
 // Throws InputError for invalid options (start outside the limits, a

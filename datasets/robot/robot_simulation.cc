@@ -28,7 +28,8 @@ void RobotStartBox(const RobotModel& robot, const Eigen::VectorXd& centre,
     const double margin = 0.05 * (j.upper - j.lower);
     (*low)[i] = std::max((*low)[i], j.lower + margin);
     (*high)[i] = std::min((*high)[i], j.upper - margin);
-    if ((*low)[i] > (*high)[i]) (*low)[i] = (*high)[i] = 0.5 * (j.lower + j.upper);
+    if ((*low)[i] > (*high)[i])
+      (*low)[i] = (*high)[i] = 0.5 * (j.lower + j.upper);
   }
 }
 
@@ -68,7 +69,8 @@ class RobotSchedule {
 
  private:
   void Draw(Random* rng) {
-    index_ = static_cast<int>(rng->UniformInt(static_cast<int64_t>(pool_.size())));
+    index_ =
+        static_cast<int>(rng->UniformInt(static_cast<int64_t>(pool_.size())));
   }
   ConstraintScheduleOptions options_;
   std::vector<RobotConstraint> pool_;
@@ -132,9 +134,9 @@ Dataset SimulateRobotRmrc(const RobotModel& robot, const Policy& policy,
       (options.weight.rows() != dim || options.weight.cols() != dim ||
        !options.weight.isApprox(options.weight.transpose(), 0) ||
        Eigen::LLT<Eigen::MatrixXd>(options.weight).info() != Eigen::Success)) {
-    throw InputError("rmrc: the weight W must be a symmetric positive definite " +
-                     std::to_string(dim) + "×" + std::to_string(dim) +
-                     " matrix");
+    throw InputError(
+        "rmrc: the weight W must be a symmetric positive definite " +
+        std::to_string(dim) + "×" + std::to_string(dim) + " matrix");
   }
   RobotSchedule schedule(options.schedule, robot);
   Random rng(options.seed);
@@ -173,13 +175,13 @@ Dataset SimulateRobotRmrc(const RobotModel& robot, const Policy& policy,
         const Eigen::VectorXd command =
             velocity + options.tracking_gain *
                            (target - position).cwiseProduct(PositionMask(c));
-        u_task =
-            projector.DampedPseudoInverse(options.singularity_damping) *
-            command;
+        u_task = projector.DampedPseudoInverse(options.singularity_damping) *
+                 command;
       }
       Eigen::VectorXd u = u_null;
       if (options.noise > 0) {
-        for (int i = 0; i < dim; ++i) u[i] += options.noise * noise_rng.Normal();
+        for (int i = 0; i < dim; ++i)
+          u[i] += options.noise * noise_rng.Normal();
       }
       internal::StoreSample(n, traj, t, q, u, projector.projection(), a, policy,
                             &data);
@@ -246,8 +248,8 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
       const Eigen::VectorXd error =
           (goal - position).cwiseProduct(PositionMask(c));
       const Eigen::VectorXd rate_error = velocity - jacobian * qdot;
-      target = options.stiffness * error + options.task_damping * rate_error -
-               bias;
+      target =
+          options.stiffness * error + options.task_damping * rate_error - bias;
     }
     const Eigen::MatrixXd mass = robot.MassMatrix(q);
     const Eigen::VectorXd forces =
@@ -273,20 +275,20 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
   // sub-steps are at least what keeps |λ| h ≤ 1 there.
   int substeps = options.substeps;
   {
-    const Eigen::VectorXd centre =
-        0.5 * (shared.start_low + shared.start_high);
-    const double lightest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
-                                robot.MassMatrix(centre))
-                                .eigenvalues()
-                                .minCoeff();
+    const Eigen::VectorXd centre = 0.5 * (shared.start_low + shared.start_high);
+    const double lightest =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(robot.MassMatrix(centre))
+            .eigenvalues()
+            .minCoeff();
     if (!(lightest > 0)) {
-      ThrowInputError(robot.source(), "the mass matrix is not positive definite");
+      ThrowInputError(robot.source(),
+                      "the mass matrix is not positive definite");
     }
-    const double fastest =
-        options.mass_model.damping / lightest + std::sqrt(1.0 / lightest) +
-        options.task_damping + std::sqrt(options.stiffness);
-    substeps = std::max(
-        substeps, static_cast<int>(std::ceil(shared.dt * fastest)));
+    const double fastest = options.mass_model.damping / lightest +
+                           std::sqrt(1.0 / lightest) + options.task_damping +
+                           std::sqrt(options.stiffness);
+    substeps =
+        std::max(substeps, static_cast<int>(std::ceil(shared.dt * fastest)));
     substeps = std::min(substeps, 100000);
   }
   const double h = shared.dt / substeps;

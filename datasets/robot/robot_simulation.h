@@ -44,8 +44,7 @@ Dataset SimulateRobotRmrc(const RobotModel& robot, const Policy& policy,
 // options.mass_model's damping is the joint friction D (its masses and
 // gravity are the planar arm's and are not used: the URDF's inertias and
 // gravity (0, 0, −9.81) in the base frame are). Needs inertias.
-Dataset SimulateRobotForceControl(const RobotModel& robot,
-                                  const Policy& policy,
+Dataset SimulateRobotForceControl(const RobotModel& robot, const Policy& policy,
                                   const RmrcOptions& shared,
                                   const ForceControlOptions& options);
 

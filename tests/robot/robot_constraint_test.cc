@@ -19,8 +19,7 @@ using testing::ShippedRobot;
 using testing::ShippedRobots;
 
 TEST(RobotConstraint, NamesGiveTheirRows) {
-  const RobotModel robot =
-      RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
+  const RobotModel robot = RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
   const Eigen::VectorXd q = robot.MidConfiguration();
   Eigen::MatrixXd full, j;
   robot.Jacobian(q, robot.tip_index(), &full);
@@ -57,10 +56,9 @@ TEST(RobotConstraint, NamesGiveTheirRows) {
 }
 
 TEST(RobotConstraint, UnknownNamesAndLinksAreInputErrors) {
-  const RobotModel robot =
-      RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
-  for (const char* name : {"elbow", "hand+", "link:", "link:panda_hand",
-                           "HAND", "hand+wrist"}) {
+  const RobotModel robot = RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
+  for (const char* name :
+       {"elbow", "hand+", "link:", "link:panda_hand", "HAND", "hand+wrist"}) {
     try {
       RobotConstraint::Parse(name, robot);
       FAIL() << name;
@@ -153,7 +151,8 @@ TEST(RobotConstraint, ProjectionAnnihilatesTheTaskAndIsIdempotent) {
 TEST(RobotConstraint, BiasIsTheTaskAccelerationAtZeroJointAcceleration) {
   const RobotModel robot =
       RobotModel::FromUrdfFile(ShippedRobot("iiwa14.urdf"));
-  const RobotConstraint c = RobotConstraint::Parse("hand+hand_orientation", robot);
+  const RobotConstraint c =
+      RobotConstraint::Parse("hand+hand_orientation", robot);
   Random rng(6);
   const Eigen::VectorXd q = RandomConfiguration(robot, &rng);
   const Eigen::VectorXd qdot = rng.NormalVector(7);

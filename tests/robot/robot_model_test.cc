@@ -4,7 +4,6 @@
 #include "datasets/robot/robot_model.h"
 
 #include <gtest/gtest.h>
-#include <kdl_parser/kdl_parser.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -14,6 +13,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/tree.hpp>
+#include <kdl_parser/kdl_parser.hpp>
 
 #include "base/error.h"
 #include "datasets/random.h"
@@ -72,8 +72,7 @@ Eigen::Matrix4d Pose(const RobotModel& robot, const Eigen::VectorXd& q,
 }
 
 TEST(RobotModel, PandaEqualsFrankasModifiedDhTable) {
-  const RobotModel robot =
-      RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
+  const RobotModel robot = RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
   ASSERT_EQ(robot.dof(), 7);
   EXPECT_EQ(robot.base(), "panda_link0");
   EXPECT_EQ(robot.tip(), "panda_link8");
@@ -105,9 +104,9 @@ TEST(RobotModel, Iiwa14EqualsKukasDhTable) {
     // KUKA's table: d = 0.36, 0, 0.42, 0, 0.4, 0, 0.126, a = 0 (the last d
     // reaches the flange), in the modified convention; the URDF's
     // iiwa_link_7 sits 0.045 before the flange.
-    const auto dh = ModifiedDh({0, 0, 0, 0, 0, 0, 0},
-                               {0.36, 0, 0.42, 0, 0.4, 0, 0.126},
-                               {0, -h, h, h, -h, -h, h}, 0, q);
+    const auto dh =
+        ModifiedDh({0, 0, 0, 0, 0, 0, 0}, {0.36, 0, 0.42, 0, 0.4, 0, 0.126},
+                   {0, -h, h, h, -h, -h, h}, 0, q);
     EXPECT_LT((Pose(robot, q, robot.tip_index()) - dh[7]).cwiseAbs().maxCoeff(),
               1e-9);
     // The joints' centres: joint 2 at d1, joint 4 at d1 + d3, 6 at d1+d3+d5.
@@ -120,8 +119,7 @@ TEST(RobotModel, Iiwa14EqualsKukasDhTable) {
 }
 
 TEST(RobotModel, JointLimitsAndNames) {
-  const RobotModel robot =
-      RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
+  const RobotModel robot = RobotModel::FromUrdfFile(ShippedRobot("panda.urdf"));
   EXPECT_EQ(robot.joints()[3].name, "panda_joint4");
   EXPECT_DOUBLE_EQ(robot.joints()[3].lower, -3.0718);
   EXPECT_DOUBLE_EQ(robot.joints()[3].upper, -0.0698);
@@ -218,7 +216,8 @@ TEST(RobotModel, ConversionEqualsKdlParser) {
       const Eigen::Matrix4d pose = Pose(robot, q, robot.tip_index());
       for (int r = 0; r < 3; ++r) {
         EXPECT_NEAR(pose(r, 3), frame.p(r), 1e-12);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(pose(r, c), frame.M(r, c), 1e-12);
+        for (int c = 0; c < 3; ++c)
+          EXPECT_NEAR(pose(r, c), frame.M(r, c), 1e-12);
       }
       KDL::Jacobian kj(robot.dof());
       jac_solver.JntToJac(kq, kj);
@@ -304,11 +303,11 @@ TEST(RobotModel, NamesWithSlashesBaseAndTipAndPrismaticJoints) {
   EXPECT_LT((p - Eigen::Vector3d(0.7, 0, 0)).norm(), 1e-15);
   Eigen::MatrixXd j;
   robot.Jacobian(Eigen::Vector2d(0.3, 0.2), robot.tip_index(), &j);
-  EXPECT_LT((j - NumericJacobian(robot, Eigen::Vector2d(0.3, 0.2),
-                                 robot.tip_index()))
-                .cwiseAbs()
-                .maxCoeff(),
-            1e-7);
+  EXPECT_LT(
+      (j - NumericJacobian(robot, Eigen::Vector2d(0.3, 0.2), robot.tip_index()))
+          .cwiseAbs()
+          .maxCoeff(),
+      1e-7);
   // The root as base: the fixed joint adds a link but no joint.
   const RobotModel from_root =
       RobotModel::FromUrdfString(xml, "wam.urdf", "", "/wam/tool");

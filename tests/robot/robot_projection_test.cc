@@ -74,7 +74,8 @@ Eigen::MatrixXd ReferenceProjection(const Eigen::MatrixXd& j) {
 }
 
 // The pool used below, and its rows from the DH Jacobians.
-const char kPool[] = "[hand, hand_z+hand_orientation, 'link:panda_link4', none]";
+const char kPool[] =
+    "[hand, hand_z+hand_orientation, 'link:panda_link4', none]";
 Eigen::MatrixXd PoolJacobian(int index, const Eigen::VectorXd& q) {
   const Eigen::MatrixXd hand = PandaDhJacobian(q, 8);
   switch (index) {
@@ -129,10 +130,9 @@ TEST(RobotProjection, GenerateWritesTheNOfIndependentKinematics) {
     ASSERT_LT(c, 4);
     ++seen[c];
     const Eigen::MatrixXd reference = ReferenceProjection(PoolJacobian(c, q));
-    worst = std::max(worst,
-                     (Eigen::MatrixXd(d.Projection(n)) - reference)
-                         .cwiseAbs()
-                         .maxCoeff());
+    worst = std::max(
+        worst,
+        (Eigen::MatrixXd(d.Projection(n)) - reference).cwiseAbs().maxCoeff());
     // u = N a.
     EXPECT_LT((d.u.row(n).transpose() - reference * d.a.row(n).transpose())
                   .cwiseAbs()
@@ -321,8 +321,8 @@ TEST(RobotProjection, BadInputThroughTheApp) {
   d.constraint.clear();
   WriteDataset(dir + "/plain.csv", d);
   ExpectSolveError(dir,
-                   "data: " + dir + "/plain.csv" + head.substr(head.find('\n')) +
-                       "constraints: [hand]\n",
+                   "data: " + dir + "/plain.csv" +
+                       head.substr(head.find('\n')) + "constraints: [hand]\n",
                    "no 'constraint' column");
 }
 
@@ -361,8 +361,8 @@ TEST(RobotProjection, ForceControlOnTheIiwa) {
   // RAC: N = M(I − A⁺A)M⁻¹ with A = J M⁻¹... so J M⁻¹ N = 0 for the
   // active constraint.
   const RobotModel robot = RobotModel::FromUrdfFile(spec.robot.urdf);
-  const auto pool = ParseRobotConstraints(
-      {"hand", "hand_orientation", "none"}, robot);
+  const auto pool =
+      ParseRobotConstraints({"hand", "hand_orientation", "none"}, robot);
   for (int64_t n = 0; n < d.size(); ++n) {
     const Eigen::VectorXd q = d.x.row(n).transpose();
     Eigen::MatrixXd j;
