@@ -57,6 +57,10 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 # OpenBLAS, not another BLAS.
 set(BLA_VENDOR OpenBLAS)
 find_package(BLAS REQUIRED)
+# Robots from URDF (datasets/robot/): urdfdom parses the file, Orocos KDL
+# computes kinematics and dynamics (cmake/FindRobotKinematics.cmake).
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(RobotKinematics REQUIRED)
 
 # One version number: project(VERSION) above, generated into
 # <build>/generated/nullspace/version.h (installed as nullspace/version.h).
@@ -109,7 +113,7 @@ target_link_libraries(nullspace
          nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp glog::glog nanoflann::nanoflann FastFloat::fast_float
           Threads::Threads
-          BLAS::BLAS PkgConfig::HDF5)
+          BLAS::BLAS PkgConfig::HDF5 RobotKinematics::RobotKinematics)
 nullspace_warnings(nullspace)
 # The row builder's exp loop calls libmvec's vector exp (see the file).
 set_source_files_properties(problems/projected_gradient_rows.cc PROPERTIES
@@ -148,6 +152,15 @@ if(NULLSPACE_BUILD_TESTS)
   nullspace_warnings(nullspace_tests)
   target_link_libraries(nullspace_tests PRIVATE nullspace glog::glog GTest::gtest
                         GTest::gtest_main PkgConfig::HDF5)
+  # kdl_parser (libkdl-parser-dev), the ROS converter from URDF to KDL, only
+  # as the reference that the library's own conversion is checked against:
+  # its Debian build links roscpp and libpython (0.2 s more at every start),
+  # too heavy for the library and the app.
+  find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+  find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+  target_include_directories(nullspace_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR})
+  target_link_libraries(nullspace_tests PRIVATE ${KDL_PARSER_LIBRARY} tinyxml2
+                        tinyxml)
   target_compile_definitions(nullspace_tests PRIVATE
     NULLSPACE_APP="$<TARGET_FILE:nullspace_app>"
     NULLSPACE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -196,6 +209,8 @@ if(NULLSPACE_BUILD_BENCH)
     nullspace_warnings(${name})
     target_link_libraries(${name} PRIVATE nullspace benchmark::benchmark
                           glog::glog)
+    target_compile_definitions(${name} PRIVATE
+      NULLSPACE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
 endif()
 
@@ -243,4 +258,5 @@ write_basic_package_version_file(
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/nullspaceConfigVersion.cmake
+              cmake/FindRobotKinematics.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nullspace)

@@ -6,6 +6,7 @@
 #include "base/stopwatch.h"
 #include "datasets/dataset.h"
 #include "datasets/recording.h"
+#include "datasets/robot/robot_projector.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
 #include "solvers/streaming_solve.h"
@@ -43,6 +44,7 @@ DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
   DatasetRequirements required;
   required.u = true;
   required.projection = spec.projection == ProjectionMode::kKnown;
+  required.constraint = spec.projection == ProjectionMode::kRobot;
   required.traj = spec.method == Method::kIntegrate;
   return required;
 }
@@ -53,7 +55,26 @@ ProjectionMode ResolveProjection(const ProblemSpec& spec, const Dataset& data) {
                                : ProjectionMode::kUnknown;
 }
 
+void RecordRobotProjection(const ProblemSpec& spec, SolveResult* result) {
+  result->model.projection = "robot";
+  result->model.training["robot"] = {{"urdf", spec.robot.urdf},
+                                     {"base", spec.robot.base},
+                                     {"tip", spec.robot.tip},
+                                     {"constraints", spec.constraints}};
+}
+
 SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
+  if (spec.projection == ProjectionMode::kRobot) {
+    // N of every sample from the robot, then the known-projection path.
+    Dataset with_projection = data;
+    RobotProjector(spec.robot, spec.constraints, spec.path)
+        .Fill(&with_projection, spec.solver.threads);
+    ProblemSpec known = spec;
+    known.projection = ProjectionMode::kKnown;
+    SolveResult result = Solve(known, with_projection);
+    RecordRobotProjection(spec, &result);
+    return result;
+  }
   data.Validate();
   if (!data.has_u()) {
     ThrowInputError(data.path, "no action columns u1…uD (needed for training)");

@@ -42,6 +42,10 @@ DatasetRequirements RequirementsFor(const ProblemSpec& spec);
 // Resolves `projection: auto` against the data: known when N is present.
 ProjectionMode ResolveProjection(const ProblemSpec& spec, const Dataset& data);
 
+// Marks a model as trained with `projection: robot` (its model file records
+// the robot and the constraint names).
+void RecordRobotProjection(const ProblemSpec& spec, SolveResult* result);
+
 // Runs the problem on spec.data: streamed when ShouldStream(spec) (large
 // files, method potential without a robust loss), else read whole and passed
 // to the overload below. Throws InputError for bad files and data.
