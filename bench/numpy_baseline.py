@@ -16,6 +16,14 @@ R the number of residual rows (N·D with the projection known, the samples
 with u ≠ 0 without), λ the model file's "regularization". nullspace truncates its Gaussians at ψ < 1e-8 (see
 docs/performance.md); the difference is far below the nUPE reported.
 
+With --method policy it fits a general policy a(x) = Wᵀφ(x) instead
+(normalised Gaussian features φ_k = ψ_k/Σ_j ψ_j, centres and width from the
+model file) the way a user writes CCL's ccl_learnp_pi objective: the dense
+Kronecker design matrix (rows kron(φ_n, N_n,i) with the projection known,
+one row kron(φ_n, c_n û_n) without, c_n = ‖u_n‖/max ‖u‖ as nullspace weighs
+the inconsistency residual), then numpy.linalg.solve on the ridge normal
+equations (BᵀB + λ·R·I) w = Bᵀy.
+
 Prints one JSON line: {"seconds": ..., "cpu_seconds": ..., "nupe": ...,
 "peak_mb": ...} (cpu_seconds: of the fit, all threads).
 """
@@ -50,6 +58,62 @@ def basis_gradients(x, centres, width):
     return -psi[:, :, None] * diff / width**2
 
 
+def features(x, centres, width):
+    """φ[n, k]: normalised Gaussians at x_n."""
+    diff = x[:, None, :] - centres[None, :, :]
+    psi = np.exp(-0.5 * np.sum(diff * diff, axis=2) / width**2)
+    return psi / psi.sum(axis=1, keepdims=True)
+
+
+def fit_policy(args):
+    model = json.load(open(args.model))
+    centres = np.array(model["model"]["centres"])
+    width = float(model["model"]["width"])
+    ridge = float(model["hyperparameters"].get("regularization", 1e-8))
+    dim = centres.shape[1]
+    k = centres.shape[0]
+    train = load(args.train)
+    test = load(args.test)
+    x = columns(train, "x", dim)
+    u = columns(train, "u", dim)
+    n = x.shape[0]
+    if args.projection == "known":
+        projection = np.stack([train[f"N{r + 1}_{c + 1}"]
+                               for r in range(dim) for c in range(dim)],
+                              axis=1).reshape(n, dim, dim)
+
+    start = time.perf_counter()
+    cpu_start = time.process_time()
+    phi = features(x, centres, width)  # n × K
+    if args.projection == "known":
+        # Row (n, i), column (k, d): φ_k(x_n) N_n[i, d].
+        design = np.einsum("nk,nid->nikd", phi, projection).reshape(n * dim,
+                                                                    k * dim)
+        target = u.reshape(-1)
+    else:
+        norms = np.linalg.norm(u, axis=1)
+        keep = norms > 1e-12 * norms.max()
+        weight = norms[keep] / norms.max()
+        directions = weight[:, None] * u[keep] / norms[keep, None]
+        design = np.einsum("nk,nd->nkd", phi[keep], directions).reshape(
+            -1, k * dim)
+        target = weight * norms[keep]
+    normal = design.T @ design + ridge * design.shape[0] * np.eye(k * dim)
+    weights = np.linalg.solve(normal, design.T @ target).reshape(k, dim)
+    seconds = time.perf_counter() - start
+    cpu_seconds = time.process_time() - cpu_start
+
+    x_test = columns(test, "x", dim)
+    a_test = columns(test, "a", dim)
+    predicted = features(x_test, centres, width) @ weights
+    variance = np.sum(np.var(a_test, axis=0))
+    nupe = float(np.mean(np.sum((a_test - predicted) ** 2, axis=1)) / variance)
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(json.dumps({"seconds": seconds, "cpu_seconds": cpu_seconds,
+                      "nupe": nupe, "peak_mb": peak_mb}))
+    return 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--train", required=True)
@@ -57,7 +121,11 @@ def main():
     parser.add_argument("--model", required=True, help="nullspace model file")
     parser.add_argument("--projection", choices=["known", "unknown"],
                         default="known")
+    parser.add_argument("--method", choices=["potential", "policy"],
+                        default="potential")
     args = parser.parse_args()
+    if args.method == "policy":
+        return fit_policy(args)
 
     model = json.load(open(args.model))
     centres = np.array(model["model"]["centres"])

@@ -76,7 +76,7 @@ void AddLowerGramBlas(const double* a, int rows, int cols, int lda, double* c,
 
 void AddTransposeTimes(const double* a, int rows, int cols, int lda,
                        const double* y, double* b) {
-  if (rows <= 0 || cols <= 0) return;
+  if (rows <= 0 || cols <= 0 || y == nullptr) return;
   cblas_dgemv(CblasRowMajor, CblasTrans, rows, cols, 1.0, a, lda, y, 1, 1.0, b,
               1);
 }

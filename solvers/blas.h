@@ -39,7 +39,7 @@ void AddNormalEquationsBlock(const double* a, int rows, int cols, int lda,
 void AddLowerGramBlas(const double* a, int rows, int cols, int lda, double* c,
                       int ldc);
 
-// b += Aᵀy alone by OpenBLAS' dgemv (same layouts).
+// b += Aᵀy alone by OpenBLAS' dgemv (same layouts; nothing when y is null).
 void AddTransposeTimes(const double* a, int rows, int cols, int lda,
                        const double* y, double* b);
 

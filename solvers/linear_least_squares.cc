@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "solvers/blas.h"
+#include "solvers/kronecker_normal_equations.h"
 
 namespace nullspace {
 namespace {
@@ -91,6 +92,10 @@ int ResolveThreadCount(int threads) {
 std::vector<NormalEquations> AccumulatePartNormalEquations(
     const LinearRows& rows, const std::vector<int>& part, int parts,
     int threads) {
+  // Kronecker-structured rows (the policies') sum fewer products.
+  if (const auto* kronecker = dynamic_cast<const KroneckerRows*>(&rows)) {
+    return AccumulateKroneckerParts(*kronecker, part, parts, threads);
+  }
   const int64_t s = rows.num_samples();
   const int p = rows.num_parameters();
   CHECK(part.empty() || static_cast<int64_t>(part.size()) == s);
@@ -238,6 +243,9 @@ double SquaredResidual(const NormalEquations& equations, const VectorXd& w) {
 }
 
 double SquaredResidual(const LinearRows& rows, const VectorXd& w, int threads) {
+  if (const auto* kronecker = dynamic_cast<const KroneckerRows*>(&rows)) {
+    return KroneckerSquaredResidual(*kronecker, w, threads);
+  }
   const int64_t s = rows.num_samples();
   const int p = rows.num_parameters();
   CHECK_EQ(w.size(), p);

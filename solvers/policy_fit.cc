@@ -3,8 +3,10 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -13,11 +15,12 @@
 #include "models/kmeans.h"
 #include "models/local_linear_policy.h"
 #include "models/rbf_policy.h"
-#include "problems/linear_rows.h"
+#include "problems/kronecker_rows.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
+#include "solvers/solver_path.h"
 
 namespace nullspace {
 namespace {
@@ -32,6 +35,15 @@ const std::vector<double> kWidthFactors = {
 // Ridge candidates, as multiples of tr(BᵀB)/(P·R) (the shared convention).
 const std::vector<double> kRidgeFactors = {1e-2, 1e-4,  1e-6,
                                            1e-8, 1e-10, 1e-12};
+constexpr int64_t kMinSearchSamples = 2000;
+// `centres: auto` for an RBF policy: the potentials' rule per parameter
+// (AutoCentreCount), with at most this many weights K·D. The cost is
+// N·D(D+1)/2·K²/2 for the accumulation and 90 ridge solves of (K·D)³/3 in
+// the search; past ~700 weights the search's solves alone cost more than
+// the final fit at N = 10⁵ (D = 7: 100 centres; the unbounded rule gave 420
+// and 727 s at N = 10⁵, issue 21). Constant in N beyond ~800 samples, so
+// the cost stays linear in N.
+constexpr int kMaxAutoPolicyWeights = 700;
 
 std::string Format(const char* format, double value) {
   char buffer[64];
@@ -47,33 +59,38 @@ std::string Indent(const std::string& text) {
   return out;
 }
 
-// PolicyResiduals as LinearRows for a model that is linear in θ with
-// per-sample features f_n (F values): the rows of sample n are
-// √s_n kron(f_n, r_j) with targets √s_n y_j, s_n an optional weight.
-// Holds `residuals` by pointer: it must outlive the rows.
-class PolicyRows : public LinearRows {
+// The features of a model linear in θ at a state x.
+using FeatureMap = std::function<void(const double* x, double* features)>;
+
+// PolicyResiduals as KroneckerRows (problems/kronecker_rows.h) for a model
+// that is linear in θ with per-sample features f_n: the rows of sample n are
+// √s_n kron(f_n, r_j) with targets √s_n y_j, s_n an optional weight. The
+// features are computed when asked for (a search touches only its
+// subsample). Holds `residuals` by pointer: it must outlive the rows.
+class PolicyRows : public KroneckerRows {
  public:
   // `samples` selects samples of `residuals` (empty: all); `weights`, when
-  // not empty, has one entry per sample of `residuals`.
-  PolicyRows(const PolicyResiduals* residuals, RowMatrix features,
+  // not empty, has one entry per selected sample.
+  PolicyRows(const PolicyResiduals* residuals, int features, FeatureMap map,
              VectorXd weights = VectorXd(), std::vector<int64_t> samples = {})
       : r_(residuals),
-        features_(std::move(features)),
+        features_(features),
+        map_(std::move(map)),
         weights_(std::move(weights)),
         samples_(std::move(samples)) {
-    CHECK_EQ(features_.rows(), r_->size());
     if (samples_.empty()) {
       samples_.resize(static_cast<size_t>(r_->size()));
       std::iota(samples_.begin(), samples_.end(), int64_t{0});
     }
+    CHECK(weights_.size() == 0 ||
+          weights_.size() == static_cast<Eigen::Index>(samples_.size()));
     for (int64_t n : samples_) {
       max_rows_ = std::max<int>(max_rows_, static_cast<int>(r_->RowCount(n)));
     }
   }
 
-  int num_parameters() const override {
-    return static_cast<int>(features_.cols()) * r_->dim;
-  }
+  int num_features() const override { return features_; }
+  int block_dim() const override { return r_->dim; }
   int64_t num_samples() const override {
     return static_cast<int64_t>(samples_.size());
   }
@@ -81,19 +98,16 @@ class PolicyRows : public LinearRows {
   int NumRows(int64_t n) const override {
     return static_cast<int>(r_->RowCount(samples_[n]));
   }
-  void Rows(int64_t n, double* jacobian, double* target) const override {
+  void Factors(int64_t n, double* features, double* block,
+               double* target) const override {
     const int64_t s = samples_[n];
-    const double scale = weights_.size() > 0 ? std::sqrt(weights_(s)) : 1.0;
+    map_(r_->x.row(s).data(), features);
+    const double scale = weights_.size() > 0 ? std::sqrt(weights_(n)) : 1.0;
     const int dim = r_->dim;
-    const Eigen::Index f_count = features_.cols();
-    const int p = num_parameters();
     int row = 0;
     for (int64_t j = r_->begin[s]; j < r_->begin[s + 1]; ++j, ++row) {
-      double* out = jacobian + static_cast<ptrdiff_t>(row) * p;
-      for (Eigen::Index k = 0; k < f_count; ++k) {
-        const double fk = scale * features_(s, k);
-        for (int d = 0; d < dim; ++d) out[k * dim + d] = fk * r_->rows(j, d);
-      }
+      for (int d = 0; d < dim; ++d)
+        block[row * dim + d] = scale * r_->rows(j, d);
       target[row] = scale * r_->targets(j);
     }
   }
@@ -102,22 +116,12 @@ class PolicyRows : public LinearRows {
 
  private:
   const PolicyResiduals* r_;
-  RowMatrix features_;
+  int features_;
+  FeatureMap map_;
   VectorXd weights_;
   std::vector<int64_t> samples_;
   int max_rows_ = 0;
 };
-
-RowMatrix RbfFeatures(const PolicyResiduals& r, const RowMatrix& centres,
-                      double width, bool normalised) {
-  const RbfPolicy probe(GaussianRbf(centres, width),
-                        RowMatrix::Zero(centres.rows(), r.dim), normalised);
-  RowMatrix features(r.size(), centres.rows());
-  for (int64_t n = 0; n < r.size(); ++n) {
-    probe.Features(r.x.row(n).data(), features.row(n).data());
-  }
-  return features;
-}
 
 // The local fits of one width: for field k, features [x − c_k; 1] and
 // weights w_k(x_n), over the samples the field sees (w > 1e-12).
@@ -128,11 +132,10 @@ std::vector<std::unique_ptr<PolicyRows>> LocalRows(const PolicyResiduals& r,
   const int dim = r.dim;
   const double scale = -0.5 / (width * width);
   for (Eigen::Index c = 0; c < centres.rows(); ++c) {
-    RowMatrix local(r.size(), dim + 1);
-    local.leftCols(dim) = r.x.rowwise() - centres.row(c);
-    local.col(dim).setOnes();
     const VectorXd w =
-        (scale * local.leftCols(dim).rowwise().squaredNorm()).array().exp();
+        (scale * (r.x.rowwise() - centres.row(c)).rowwise().squaredNorm())
+            .array()
+            .exp();
     std::vector<int64_t> seen;
     for (int64_t n = 0; n < r.size(); ++n) {
       if (w(n) > 1e-12) seen.push_back(n);
@@ -141,8 +144,16 @@ std::vector<std::unique_ptr<PolicyRows>> LocalRows(const PolicyResiduals& r,
       out.push_back(nullptr);  // no data in this field
       continue;
     }
-    out.push_back(
-        std::make_unique<PolicyRows>(&r, std::move(local), w, std::move(seen)));
+    VectorXd seen_weights(static_cast<Eigen::Index>(seen.size()));
+    for (size_t i = 0; i < seen.size(); ++i) seen_weights(i) = w(seen[i]);
+    const VectorXd centre = centres.row(c).transpose();
+    out.push_back(std::make_unique<PolicyRows>(
+        &r, dim + 1,
+        [centre, dim](const double* x, double* f) {
+          for (int d = 0; d < dim; ++d) f[d] = x[d] - centre(d);
+          f[dim] = 1.0;
+        },
+        std::move(seen_weights), std::move(seen)));
   }
   return out;
 }
@@ -305,7 +316,25 @@ int AutoLocalModels(const PolicyResiduals& r) {
   return static_cast<int>(std::clamp<int64_t>(k, 1, 100));
 }
 
+// The RBF policy's features (normalised or not) at width `width`.
+std::unique_ptr<PolicyRows> MakeRbfRows(const PolicyResiduals& r,
+                                        const RowMatrix& centres, double width,
+                                        bool normalised) {
+  auto probe = std::make_shared<const RbfPolicy>(
+      GaussianRbf(centres, width), RowMatrix::Zero(centres.rows(), r.dim),
+      normalised);
+  return std::make_unique<PolicyRows>(
+      &r, static_cast<int>(centres.rows()),
+      [probe](const double* x, double* f) { probe->Features(x, f); });
+}
+
 }  // namespace
+
+std::unique_ptr<KroneckerRows> RbfPolicyRows(const PolicyResiduals& residuals,
+                                             const RowMatrix& centres,
+                                             double width, bool normalised) {
+  return MakeRbfRows(residuals, centres, width, normalised);
+}
 
 PolicyFitOptions PolicyFitOptionsFromSpec(const ProblemSpec& spec) {
   PolicyFitOptions o;
@@ -363,8 +392,10 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   fit.centres_auto = !options.centres.has_value();
   const int asked = options.centres ? *options.centres
                     : options.type == ModelType::kRbf
-                        ? AutoCentreCount(r.rows.rows() / dim, dim)
+                        ? std::min(AutoCentreCount(r.rows.rows() / dim, dim),
+                                   std::max(1, kMaxAutoPolicyWeights / dim))
                         : AutoLocalModels(r);
+  const auto centres_start = std::chrono::steady_clock::now();
   KMeansOptions kmeans;
   kmeans.seed = options.seed;
   const RowMatrix centres = KMeansCentres(r.x, asked, kmeans);
@@ -372,27 +403,50 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   fit.length_scale = MeanNearestCentreDistance(centres, r.x);
 
   std::string details;
+  const auto search_start = std::chrono::steady_clock::now();
+  auto fit_start = search_start;
   if (options.type == ModelType::kRbf) {
     HyperparameterSearchOptions search;
     search.width_factors = kWidthFactors;
     search.ridge_factors = kRidgeFactors;
-    // Every width: with this fine grid the policies' held-out error has
-    // local minima (the sinusoid toy stops at a bad one).
-    search.width_patience = 0;
+    // A bounded subsample: 8 samples per weight, 2000…20 000 (each costs
+    // the same in the Kronecker accumulation, whatever its rows).
+    const int weights = fit.centres * dim;
+    search.max_samples =
+        std::clamp<int64_t>(int64_t{8} * weights, kMinSearchSamples, 20000);
+    // Every width while the whole data set is searched: with this fine grid
+    // the held-out error of small data sets has local minima (the sinusoid
+    // toy stops at a bad one). On a subsample of a larger one the shared
+    // rule (two widths without gain) — measured on the 7-link arm, N = 10⁵,
+    // K = 100: the same width as the whole grid (unknown projection), a
+    // wider one with a better test nUPE (known: 3.7e-4 against 5.3e-4),
+    // at a third of the search's cost.
+    search.width_patience = r.size() > search.max_samples ? 2 : 0;
     search.validation_fraction = options.validation_fraction;
     search.seed = options.seed;
     search.threads = options.solver.threads;
     const HyperparameterChoice choice = SearchHyperparameters(
         [&](double width) -> std::unique_ptr<LinearRows> {
-          return std::make_unique<PolicyRows>(
-              &r, RbfFeatures(r, centres, width, options.normalised));
+          return MakeRbfRows(r, centres, width, options.normalised);
         },
         fit.length_scale, options.width, options.regularization, search,
         r.path);
-    const PolicyRows rows(
-        &r, RbfFeatures(r, centres, choice.width, options.normalised));
+    fit_start = std::chrono::steady_clock::now();
+    const std::unique_ptr<PolicyRows> rows =
+        MakeRbfRows(r, centres, choice.width, options.normalised);
+    // Without a robust loss a large problem goes to the normal equations
+    // (solvers/solver_path.h's rule; Kronecker-structured,
+    // solvers/kronecker_normal_equations.h), small ones to Ceres.
+    const SolverPathChoice path = ChooseSolverPath(
+        options.solver, r.rows.rows(), rows->num_parameters(), 1.0, r.path);
+    SolverSpec final_solver = options.solver;
+    if (path.path == SolverPath::kNormalEquations) {
+      final_solver.linear_solver = LinearSolverKind::kNormalEquations;
+    }
     const FinalLinearFit final_fit =
-        FitLinearRowsFinal(rows, choice.ridge, options.solver, r.path);
+        FitLinearRowsFinal(*rows, choice.ridge, final_solver, r.path);
+    fit.training["path"] = ToString(path.path);
+    fit.training["path_reason"] = path.reason;
     fit.width = choice.width;
     fit.regularization = choice.ridge;
     fit.width_auto = choice.width_searched;
@@ -400,16 +454,19 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
     fit.validated = choice.validated;
     fit.validation_error = choice.validation_error;
     fit.converged = final_fit.converged;
-    fit.training = final_fit.training;
+    fit.training.update(final_fit.training);
     fit.model = std::make_shared<RbfPolicy>(
         GaussianRbf(centres, choice.width),
         RowMatrix(Eigen::Map<const RowMatrix>(final_fit.w.data(),
                                               centres.rows(), dim)),
         options.normalised);
-    details = Indent(choice.Describe()) + Indent(final_fit.report);
+    details = Indent(choice.Describe()) +
+              "  solver path: " + ToString(path.path) + " (" + path.reason +
+              ")\n" + Indent(final_fit.report);
   } else {
     FitLocalLinear(r, options, centres, &fit, &details);
   }
+  const auto fit_end = std::chrono::steady_clock::now();
   fit.training_rms = ResidualRms(*fit.model, r);
   fit.training["training_rms"] = fit.training_rms;
 
@@ -433,6 +490,19 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
         << (fit.regularization_auto ? " (auto)" : " (given)") << "\n";
   }
   out << details;
+  {
+    auto seconds = [](auto from, auto to) {
+      return std::chrono::duration<double>(to - from).count();
+    };
+    char line[160];
+    std::snprintf(line, sizeof(line),
+                  "  time: centres %.3f s, hyper-parameter search %.3f s, "
+                  "final fit %.3f s\n",
+                  seconds(centres_start, search_start),
+                  seconds(search_start, fit_start),
+                  seconds(fit_start, fit_end));
+    out << line;
+  }
   out << "  training RMS residual: " << Format("%.4g", fit.training_rms)
       << "\n";
   fit.report = out.str();

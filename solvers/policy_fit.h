@@ -39,6 +39,7 @@
 #include <string>
 
 #include "models/policy_model.h"
+#include "problems/kronecker_rows.h"
 #include "problems/problem_file.h"
 #include "solvers/policy_residuals.h"
 
@@ -84,6 +85,12 @@ struct PolicyFit {
 // no residuals to fit (e.g. every u is zero).
 PolicyFit FitPolicy(const PolicyResiduals& residuals,
                     const PolicyFitOptions& options);
+
+// The RBF policy's residual rows (θ = W row-major, K×D) over `centres` at
+// `width`, as the fit uses them; `residuals` must outlive them.
+std::unique_ptr<KroneckerRows> RbfPolicyRows(const PolicyResiduals& residuals,
+                                             const RowMatrix& centres,
+                                             double width, bool normalised);
 
 // RMS of R_n a(x_n) − y_n over all rows.
 double ResidualRms(const PolicyModel& model, const PolicyResiduals& residuals);
