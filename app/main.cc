@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <gflags/gflags.h>
+#include <malloc.h>
 #include <glog/logging.h>
 
 #include "app/commands.h"
@@ -258,6 +259,14 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   nullspace::LimitBlasIdleSpinning();
+  // The fits allocate and free many matrices of P² doubles (4 MB at 700
+  // weights: every fold's normal equations, every width). glibc gives
+  // such blocks back to the system and takes fresh pages for the next,
+  // each page a fault (costly in a VM): with `method: policy`, N = 10⁴,
+  // 700 weights, the faults and the copies into fresh pages were 40 % of
+  // the search. Keep blocks up to 1 GiB in the heap for reuse.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 1;  // warnings and errors only, unless -v / GLOG_v
   google::InitGoogleLogging(argv[0]);

@@ -16,6 +16,17 @@ numpy command alone runs with OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset.
 
 Writes the results as JSON (workdir/results.json), a markdown table and a
 log-log plot (docs/images/performance.png).
+
+--method policy (issue 21): the same for `method: policy` on a 7-link arm
+with a limit-cycle policy (`--policy limit_cycle`, not a gradient), K = 100
+centres, projection known and unknown (the unknown-projection training
+file has no N columns, as a user's would not), against
+`numpy_baseline.py --method policy` (the ccl_learnp_pi objective with a
+dense Kronecker design matrix); --repeat R runs the target case N = 10⁵
+R times, ours and numpy alternating. Results in workdir/policy.json.
+
+  python3 bench/scale_benchmark.py --method policy --workdir /tmp/policy \
+      --only 1e4,1e5,1e6 --repeat 5 --plot docs/images/policy_performance.png
 """
 import argparse
 import json
@@ -78,6 +89,150 @@ def generate(nullspace, path, samples, seed):
                     "--output", path], check=True, stdout=subprocess.DEVNULL)
 
 
+def generate_policy(nullspace, path, samples, seed, with_projection):
+    if os.path.exists(path):
+        return
+    full = path if with_projection else path + ".full.csv"
+    if not os.path.exists(full):
+        subprocess.run([nullspace, "generate", "arm", "--links", "7",
+                        "--policy", "limit_cycle", "--trajectories",
+                        str(max(1, samples // 100)), "--steps",
+                        str(min(samples, 100)), "--seed", str(seed),
+                        "--output", full], check=True,
+                       stdout=subprocess.DEVNULL)
+    if not with_projection:
+        # traj, t, x1…x7, u1…u7 only.
+        with open(full) as source, open(path, "w") as out:
+            for line in source:
+                out.write(",".join(line.rstrip("\n").split(",")[:16]) + "\n")
+        os.remove(full)
+
+
+def run_policy_case(nullspace, workdir, samples, centres, projection, test,
+                    with_numpy):
+    train = os.path.join(workdir, f"train_{projection}_{samples}.csv")
+    known = projection == "known"
+    if known:
+        generate_policy(nullspace, train, samples, 1, True)
+    else:
+        generate_policy(nullspace, train, samples, 1, False)
+    name = f"policy_n{samples}_k{centres}_{projection}"
+    problem = os.path.join(workdir, name + ".yaml")
+    model = os.path.join(workdir, name + ".json")
+    with open(problem, "w") as f:
+        f.write(f"data: {train}\nmethod: policy\nprojection: {projection}\n"
+                f"model:\n  centres: {centres}\noutput: {model}\n")
+    load = os.getloadavg()[0]
+    seconds, peak, out, err, status = run_measured([nullspace, "solve", problem])
+    if status != 0:
+        print(f"{name}: solve failed: {err}", file=sys.stderr)
+        return None
+    training = json.load(open(model))["training"]
+    row = {"method": "policy", "samples": samples, "centres": centres,
+           "projection": projection, "seconds": seconds,
+           "cpu_seconds": run_measured.cpu_seconds, "load_average": load,
+           "peak_mb": peak, "nupe": nupe(nullspace, model, test),
+           "path": training.get("path", "?"),
+           "phases": re.findall(r"time: .*", out)[-1:] or [""]}
+    # numpy's dense design is N·D·K·D (known) or N·K·D (unknown) doubles,
+    # held about twice.
+    numpy_bytes = 16 * samples * centres * 7 * (7 if known else 1)
+    if with_numpy and numpy_bytes <= (8 << 30):
+        command = ["/usr/bin/python3", os.path.join(HERE, "numpy_baseline.py"),
+                   "--method", "policy", "--train", train, "--test", test,
+                   "--model", model, "--projection", projection]
+        n_seconds, n_peak, n_out, n_err, n_status = run_measured(command)
+        if n_status == 0:
+            baseline = json.loads(n_out.strip().splitlines()[-1])
+            row.update({"numpy_seconds": baseline["seconds"],
+                        "numpy_cpu_seconds": baseline["cpu_seconds"],
+                        "numpy_process_seconds": n_seconds,
+                        "numpy_peak_mb": n_peak, "numpy_nupe": baseline["nupe"],
+                        "numpy_load_average": os.getloadavg()[0]})
+        else:
+            print(f"{name}: numpy failed: {n_err[-500:]}", file=sys.stderr)
+    print(json.dumps(row), flush=True)
+    return row
+
+
+def policy_main(args, nullspace):
+    test = os.path.join(args.workdir, "policy_test.csv")
+    generate_policy(nullspace, test, 5000, 2, True)
+    sizes = [int(float(v)) for v in (args.only or "1e4,1e5,1e6").split(",")]
+    results_path = os.path.join(args.workdir, "policy.json")
+    results = json.load(open(results_path)) if os.path.exists(results_path) else []
+    for samples in sizes:
+        for projection in ("unknown", "known"):
+            row = run_policy_case(nullspace, args.workdir, samples, 100,
+                                  projection, test, not args.no_numpy)
+            if row:
+                results.append(row)
+                json.dump(results, open(results_path, "w"), indent=1)
+    for r in range(args.repeat):
+        for projection in ("unknown", "known"):
+            row = run_policy_case(nullspace, args.workdir, 100000, 100,
+                                  projection, test, True)
+            if row:
+                row["repeat"] = r
+                results.append(row)
+                json.dump(results, open(results_path, "w"), indent=1)
+    print(policy_markdown(results))
+    if args.plot:
+        policy_plot(results, args.plot)
+    return 0
+
+
+def policy_markdown(results):
+    lines = ["| N | projection | ours s (whole process) | ours CPU s | ours MiB "
+             "| ours nUPE | numpy fit s | numpy CPU s | numpy MiB | numpy nUPE "
+             "| numpy / ours (wall) | load |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in results:
+        if r.get("method") != "policy":
+            continue
+        numpy = ("| %.2f | %.2f | %.0f | %.3e | %.1f× " % (
+            r["numpy_seconds"], r["numpy_cpu_seconds"], r["numpy_peak_mb"],
+            r["numpy_nupe"], r["numpy_seconds"] / r["seconds"])
+            if "numpy_seconds" in r else "| – | – | – | – | – ")
+        lines.append("| %d | %s | %.2f | %.2f | %.0f | %.3e %s| %.1f |" % (
+            r["samples"], r["projection"], r["seconds"], r["cpu_seconds"],
+            r["peak_mb"], r["nupe"], numpy, r["load_average"]))
+    return "\n".join(lines) + "\n"
+
+
+def policy_plot(results, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for projection, marker in (("known", "o"), ("unknown", "^")):
+        best = {}
+        for r in results:
+            if r.get("method") == "policy" and r["projection"] == projection:
+                best.setdefault(r["samples"], []).append(r)
+        ns = sorted(best)
+        if not ns:
+            continue
+        med = lambda rs, key: sorted(x[key] for x in rs)[len(rs) // 2]
+        ax.loglog(ns, [med(best[n], "seconds") for n in ns], marker + "-",
+                  label=f"nullspace solve, policy, {projection} (whole process)")
+        with_numpy = [n for n in ns
+                      if any("numpy_seconds" in x for x in best[n])]
+        ax.loglog(with_numpy,
+                  [med([x for x in best[n] if "numpy_seconds" in x],
+                       "numpy_seconds") for n in with_numpy],
+                  marker + "--", label=f"numpy fit, {projection} (loading excluded)")
+        ref = ns[-1]
+        ax.loglog(ns, [med(best[ref], "seconds") * n / ref for n in ns], ":",
+                  color="gray")
+    ax.set_xlabel("samples N (7-link arm, limit cycle, D = 7, K = 100)")
+    ax.set_ylabel("seconds (shared machine, medians)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def nupe(nullspace, model, test):
     out = subprocess.run([nullspace, "evaluate", "--model", model, "--data",
                           test], check=True, capture_output=True, text=True)
@@ -96,9 +251,16 @@ def main():
                              "(10^7 is 10 GB of CSV)")
     parser.add_argument("--only", default="",
                         help="comma-separated N values to run")
+    parser.add_argument("--method", default="potential",
+                        choices=["potential", "policy"])
+    parser.add_argument("--repeat", type=int, default=0,
+                        help="policy: the N = 1e5 case this many more times")
+    parser.add_argument("--no-numpy", action="store_true")
     args = parser.parse_args()
     nullspace = os.path.abspath(args.nullspace)
     os.makedirs(args.workdir, exist_ok=True)
+    if args.method == "policy":
+        return policy_main(args, nullspace)
     grid = list(DEFAULT_GRID)
     for value in filter(None, args.large.split(",")):
         grid.append((int(float(value)), 200, "known", False))
