@@ -102,9 +102,9 @@ def generate_policy(nullspace, path, samples, seed, with_projection):
                        stdout=subprocess.DEVNULL)
     if not with_projection:
         # traj, t, x1…x7, u1…u7 only.
-        with open(full) as source, open(path, "w") as out:
-            for line in source:
-                out.write(",".join(line.rstrip("\n").split(",")[:16]) + "\n")
+        with open(path, "w") as out:
+            subprocess.run(["cut", "-d,", "-f1-16", full], stdout=out,
+                           check=True)
         os.remove(full)
 
 

@@ -59,6 +59,32 @@ Dataset GenerateToyFromFlags(const GenerateFlags& flags, std::string* summary) {
   return data;
 }
 
+Dataset GenerateRevisitsFromFlags(const GenerateFlags& flags,
+                                  std::string* summary) {
+  for (const std::string& flag : flags.Given()) {
+    if (flag != "policy" && flag != "dim" && flag != "trajectories" &&
+        flag != "steps" && flag != "noise" && flag != "seed") {
+      throw InputError("--" + flag +
+                       " does not apply to the revisit preset (its flags "
+                       "are --dim, --policy, --trajectories, --steps, "
+                       "--noise, --seed)");
+    }
+  }
+  RevisitOptions options;
+  if (flags.dim) options.dim = *flags.dim;
+  if (flags.policy) options.policy.kind = ParsePolicyKind(*flags.policy);
+  if (flags.trajectories) options.points = *flags.trajectories;
+  if (flags.steps) options.visits = *flags.steps;
+  if (flags.noise) options.noise = *flags.noise;
+  options.seed = flags.seed.value_or(1);
+  Dataset data = GenerateRevisits(options);
+  if (summary != nullptr) {
+    *summary = "(" + std::to_string(options.points) +
+               " points revisited, D = " + std::to_string(data.dim) + ")";
+  }
+  return data;
+}
+
 }  // namespace
 
 std::vector<std::string> GenerateFlags::Given() const {
@@ -174,6 +200,7 @@ std::string GenerateSummary(const GenerateSpec& spec, const Dataset& data,
 Dataset GenerateFromPreset(const std::string& preset,
                            const GenerateFlags& flags, std::string* summary) {
   if (preset == "toy") return GenerateToyFromFlags(flags, summary);
+  if (preset == "revisit") return GenerateRevisitsFromFlags(flags, summary);
   GenerateSpec spec;
   std::string what = preset;
   if (preset == "seed") {
@@ -196,7 +223,7 @@ Dataset GenerateFromPreset(const std::string& preset,
     spec.rmrc.schedule.constraints = {"random"};
   } else {
     throw InputError("unknown preset '" + preset +
-                     "' (expected seed, toy, arm or point)");
+                     "' (expected seed, toy, arm, point or revisit)");
   }
   ApplyGenerateFlags(flags, preset == "seed", &spec);
   Dataset data = GenerateFromSpec(spec);

@@ -89,4 +89,41 @@ Dataset GenerateToy(const ToyOptions& options) {
   return data;
 }
 
+Dataset GenerateRevisits(const RevisitOptions& options) {
+  if (options.dim < 2) throw InputError("revisit: --dim must be at least 2");
+  const int visits = options.visits > 0 ? options.visits : options.dim + 1;
+  if (options.points < 1 || options.visits < 0) {
+    throw InputError("revisit: need at least one point and one visit");
+  }
+  if (!(options.noise >= 0) || !std::isfinite(options.noise)) {
+    throw InputError("revisit: noise must be ≥ 0");
+  }
+  const int dim = options.dim;
+  const std::unique_ptr<Policy> policy = MakePolicy(options.policy, dim);
+  Random rng(options.seed);
+  Random noise_rng(NoiseSeed(options.seed));
+  Dataset data = internal::AllocateDataset(
+      dim, int64_t{options.points} * visits, policy->has_potential());
+  NullSpaceProjection projector;
+  int64_t n = 0;
+  for (int p = 0; p < options.points; ++p) {
+    Eigen::VectorXd x(dim);
+    for (int d = 0; d < dim; ++d) x[d] = rng.Uniform(-1.0, 1.0);
+    const Eigen::VectorXd a = policy->Action(x);
+    for (int v = 0; v < visits; ++v, ++n) {
+      const int rank = 1 + static_cast<int>(rng.Uniform() * (dim - 1));
+      Eigen::MatrixXd constraint(rank, dim);
+      for (int i = 0; i < rank; ++i) {
+        for (int d = 0; d < dim; ++d) constraint(i, d) = rng.Normal();
+      }
+      projector.Compute(constraint);
+      Eigen::VectorXd u = projector.projection() * a;
+      for (int d = 0; d < dim; ++d) u[d] += options.noise * noise_rng.Normal();
+      internal::StoreSample(n, p, v, x, u, projector.projection(), a, *policy,
+                            &data);
+    }
+  }
+  return data;
+}
+
 }  // namespace nullspace

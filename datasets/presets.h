@@ -73,6 +73,23 @@ struct ToyOptions {
 
 Dataset GenerateToy(const ToyOptions& options);
 
+// Revisits (issue 21): `points` states x ~ U[−1, 1]^dim, each visited
+// `visits` times under a constraint of its own, A ~ N(0, 1)^{k×dim} with k
+// uniform in 1…dim−1, N = I − A⁺A, u = N a(x) + noise·ε; traj is the point,
+// t the visit. Rows of one point share their state exactly, so Euclid
+// reconstruction (`method: euclid`, tolerance 0) sees every point under
+// `visits` different constraints: a point is resolved in full when its
+// observations span R^dim, which needs visits ≥ dim (default dim + 1).
+struct RevisitOptions {
+  PolicySpec policy;  // any policy of datasets/generate_spec.h
+  int dim = 3;
+  int points = 200;
+  int visits = 0;  // 0: dim + 1
+  double noise = 0.0;
+  uint64_t seed = 1;
+};
+Dataset GenerateRevisits(const RevisitOptions& options);
+
 }  // namespace nullspace
 
 #endif  // NULLSPACE_DATASETS_PRESETS_H_
