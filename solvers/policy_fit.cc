@@ -467,7 +467,10 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
     FitLocalLinear(r, options, centres, &fit, &details);
   }
   const auto fit_end = std::chrono::steady_clock::now();
-  fit.training_rms = ResidualRms(*fit.model, r);
+  // The RBF fit's rows are the residuals: their RMS is already known.
+  fit.training_rms = fit.training.contains("rms_residual")
+                         ? fit.training["rms_residual"].get<double>()
+                         : ResidualRms(*fit.model, r);
   fit.training["training_rms"] = fit.training_rms;
 
   std::ostringstream out;
