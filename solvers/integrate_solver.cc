@@ -22,6 +22,7 @@
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
 #include "solvers/rkhs_penalty.h"
+#include "solvers/solver_path.h"
 
 namespace nullspace {
 
@@ -155,7 +156,15 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   SolveResult result;
   VectorXd w;
   nlohmann::json training;
-  if (spec.solver.linear_solver == LinearSolverKind::kNormalEquations) {
+  // Without a robust loss a large problem takes the normal equations with
+  // the offsets eliminated per trajectory (CentredTrajectoryRows: each
+  // trajectory's rows centred, the Schur complement of its offset), by the
+  // auto rule of solvers/solver_path.h; Ceres (DENSE_SCHUR) otherwise.
+  const bool normal_equations =
+      spec.solver.linear_solver == LinearSolverKind::kNormalEquations ||
+      ChooseSolverPath(spec.solver, rows_total, v_count, 1.0, data.path).path ==
+          SolverPath::kNormalEquations;
+  if (normal_equations) {
     if (spec.solver.loss != LossKind::kNone) {
       ThrowInputError(spec.path,
                       "linear_solver: normal_equations has no robust loss; "
