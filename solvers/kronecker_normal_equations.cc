@@ -4,8 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <mutex>
+#include <memory>
 #include <numeric>
 #include <thread>
 
@@ -171,63 +170,15 @@ class KroneckerAccumulator {
 std::vector<NormalEquations> AccumulateKroneckerParts(
     const KroneckerRows& rows, const std::vector<int>& part, int parts,
     int threads) {
-  const int64_t s = rows.num_samples();
-  const int p = rows.num_parameters();
-  CHECK(part.empty() || static_cast<int64_t>(part.size()) == s);
-  CHECK_GE(parts, 1);
-  std::vector<std::vector<int64_t>> members(parts);
-  if (part.empty()) {
-    members[0].resize(s);
-    std::iota(members[0].begin(), members[0].end(), int64_t{0});
-  } else {
-    for (int64_t n = 0; n < s; ++n) {
-      CHECK_LT(part[n], parts);
-      if (part[n] >= 0) members[part[n]].push_back(n);
-    }
-  }
-  int64_t used = 0;
-  for (const auto& m : members) used += static_cast<int64_t>(m.size());
-  const int count = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(ResolveThreadCount(threads), used / 256)));
-  std::vector<NormalEquations> sums(parts, NormalEquations(p));
-  // As AccumulatePartNormalEquations: thread t sums slice t of every part;
-  // threads 1… add theirs in thread order (no dependence on timing).
-  std::mutex mutex;
-  std::condition_variable turn;
-  std::vector<int> merged(parts, 0);
-  auto work = [&](int t) {
-    KroneckerAccumulator accumulator(rows);
-    NormalEquations scratch(t == 0 ? 0 : p);
-    for (int k = 0; k < parts; ++k) {
-      const std::vector<int64_t>& m = members[k];
-      const int64_t size = static_cast<int64_t>(m.size());
-      const int64_t* begin = m.data() + size * t / count;
-      const int64_t* end = m.data() + size * (t + 1) / count;
-      if (t == 0) {
-        accumulator.Add(begin, end, &sums[k]);
-        std::lock_guard<std::mutex> lock(mutex);
-        merged[k] = 1;
-        turn.notify_all();
-        continue;
-      }
-      scratch.lhs.setZero();
-      scratch.rhs.setZero();
-      scratch.yy = 0.0;
-      scratch.samples = scratch.rows = 0;
-      accumulator.Add(begin, end, &scratch);
-      std::unique_lock<std::mutex> lock(mutex);
-      turn.wait(lock, [&] { return merged[k] == t; });
-      sums[k].Add(scratch);
-      ++merged[k];
-      turn.notify_all();
-    }
-  };
-  const SingleThreadedBlas single_threaded_blas;
-  std::vector<std::thread> workers;
-  for (int t = 1; t < count; ++t) workers.emplace_back(work, t);
-  work(0);
-  for (std::thread& w : workers) w.join();
-  return sums;
+  return SumPartsOnThreads(
+      rows.num_samples(), rows.num_parameters(), part, parts, threads,
+      [&rows]() -> SampleAdder {
+        auto accumulator = std::make_shared<KroneckerAccumulator>(rows);
+        return [accumulator](const int64_t* begin, const int64_t* end,
+                             NormalEquations* sums) {
+          accumulator->Add(begin, end, sums);
+        };
+      });
 }
 
 double KroneckerSquaredResidual(const KroneckerRows& rows, const VectorXd& w,

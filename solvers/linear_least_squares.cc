@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -89,15 +91,11 @@ int ResolveThreadCount(int threads) {
   return hardware > 0 ? static_cast<int>(hardware) : 1;
 }
 
-std::vector<NormalEquations> AccumulatePartNormalEquations(
-    const LinearRows& rows, const std::vector<int>& part, int parts,
-    int threads) {
-  // Kronecker-structured rows (the policies') sum fewer products.
-  if (const auto* kronecker = dynamic_cast<const KroneckerRows*>(&rows)) {
-    return AccumulateKroneckerParts(*kronecker, part, parts, threads);
-  }
-  const int64_t s = rows.num_samples();
-  const int p = rows.num_parameters();
+std::vector<NormalEquations> SumPartsOnThreads(
+    int64_t samples, int parameters, const std::vector<int>& part, int parts,
+    int threads, const std::function<SampleAdder()>& make_adder) {
+  const int64_t s = samples;
+  const int p = parameters;
   CHECK(part.empty() || static_cast<int64_t>(part.size()) == s);
   CHECK_GE(parts, 1);
   // Each part's samples, ascending.
@@ -127,7 +125,7 @@ std::vector<NormalEquations> AccumulatePartNormalEquations(
   std::condition_variable turn;
   std::vector<int> merged(parts, 0);  // threads whose slice part k holds
   auto work = [&](int t) {
-    BlockAccumulator accumulator(rows);
+    const SampleAdder add = make_adder();
     NormalEquations scratch(t == 0 ? 0 : p);
     for (int k = 0; k < parts; ++k) {
       const std::vector<int64_t>& m = members[k];
@@ -135,7 +133,7 @@ std::vector<NormalEquations> AccumulatePartNormalEquations(
       const int64_t* begin = m.data() + size * t / count;
       const int64_t* end = m.data() + size * (t + 1) / count;
       if (t == 0) {
-        accumulator.Add(begin, end, &sums[k]);
+        add(begin, end, &sums[k]);
         std::lock_guard<std::mutex> lock(mutex);
         merged[k] = 1;
         turn.notify_all();
@@ -145,7 +143,7 @@ std::vector<NormalEquations> AccumulatePartNormalEquations(
       scratch.rhs.setZero();
       scratch.yy = 0.0;
       scratch.samples = scratch.rows = 0;
-      accumulator.Add(begin, end, &scratch);
+      add(begin, end, &scratch);
       std::unique_lock<std::mutex> lock(mutex);
       turn.wait(lock, [&] { return merged[k] == t; });
       sums[k].Add(scratch);
@@ -158,11 +156,29 @@ std::vector<NormalEquations> AccumulatePartNormalEquations(
   for (int t = 1; t < count; ++t) workers.emplace_back(work, t);
   work(0);
   for (std::thread& w : workers) w.join();
-  // Only the lower triangles were updated: mirror them.
+  // Only the lower triangles need be updated: mirror them.
   for (NormalEquations& part_sums : sums) {
     part_sums.lhs = part_sums.lhs.selfadjointView<Eigen::Lower>();
   }
   return sums;
+}
+
+std::vector<NormalEquations> AccumulatePartNormalEquations(
+    const LinearRows& rows, const std::vector<int>& part, int parts,
+    int threads) {
+  // Kronecker-structured rows (the policies') sum fewer products.
+  if (const auto* kronecker = dynamic_cast<const KroneckerRows*>(&rows)) {
+    return AccumulateKroneckerParts(*kronecker, part, parts, threads);
+  }
+  return SumPartsOnThreads(
+      rows.num_samples(), rows.num_parameters(), part, parts, threads,
+      [&rows]() -> SampleAdder {
+        auto accumulator = std::make_shared<BlockAccumulator>(rows);
+        return [accumulator](const int64_t* begin, const int64_t* end,
+                             NormalEquations* sums) {
+          accumulator->Add(begin, end, sums);
+        };
+      });
 }
 
 void AccumulateNormalEquations(const LinearRows& rows,

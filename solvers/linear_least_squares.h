@@ -20,6 +20,7 @@
 #define NULLSPACE_SOLVERS_LINEAR_LEAST_SQUARES_H_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,17 @@ void AccumulateNormalEquations(const LinearRows& rows,
 std::vector<NormalEquations> AccumulatePartNormalEquations(
     const LinearRows& rows, const std::vector<int>& part, int parts,
     int threads);
+// The driver of the accumulations above, for any way of summing samples:
+// `make_adder` is called once per thread; the adder it returns adds the
+// samples [begin, end) (indices, ascending) into a NormalEquations (at
+// least its lower triangle, which is mirrored at the end). Parts, threads
+// and the fixed merge order as for AccumulatePartNormalEquations.
+using SampleAdder = std::function<void(const int64_t* begin, const int64_t* end,
+                                       NormalEquations* sums)>;
+std::vector<NormalEquations> SumPartsOnThreads(
+    int64_t samples, int parameters, const std::vector<int>& part, int parts,
+    int threads, const std::function<SampleAdder()>& make_adder);
+
 // Convenience: all samples.
 NormalEquations AccumulateNormalEquations(const LinearRows& rows,
                                           int threads = 0);
