@@ -24,6 +24,17 @@ set(NULLSPACE_RUNTIME_SOURCES
   models/rbf_potential.cc)
 
 set(NULLSPACE_SOURCES
+  datasets/column_mapping.cc
+  datasets/hdf5_reader.cc
+  datasets/recording.cc
+  datasets/robot/robot_constraint.cc
+  datasets/robot/robot_model.cc
+  datasets/robot/robot_projector.cc
+  datasets/robot/robot_replay.cc
+  datasets/robot/robot_simulation.cc
+  datasets/velocity_estimate.cc
+  problems/column_mapping_file.cc
+  solvers/kronecker_normal_equations.cc
   base/output_set.cc
   base/progress.cc
   base/yaml_reader.cc
@@ -84,6 +95,16 @@ set(NULLSPACE_SOURCES
   solvers/streaming_solve.cc)
 
 set(NULLSPACE_PUBLIC_HEADERS
+  datasets/column_mapping.h
+  datasets/hdf5_reader.h
+  datasets/recording.h
+  datasets/robot/robot_constraint.h
+  datasets/robot/robot_model.h
+  datasets/robot/robot_projector.h
+  datasets/robot/robot_replay.h
+  datasets/robot/robot_simulation.h
+  datasets/robot/robot_source.h
+  datasets/velocity_estimate.h
   base/error.h
   base/matrix.h
   datasets/arm_dynamics.h
@@ -115,6 +136,9 @@ set(NULLSPACE_PUBLIC_HEADERS
   solvers/streaming_solve.h)
 
 set(NULLSPACE_INTERNAL_HEADERS
+  problems/column_mapping_file.h
+  problems/kronecker_rows.h
+  solvers/kronecker_normal_equations.h
   base/argument_check.h
   base/output_checks.h
   base/output_set.h

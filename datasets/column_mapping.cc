@@ -10,12 +10,14 @@ namespace {
 
 // The quantity a default column name belongs to, by the interface's grammar
 // (as DatasetFromCsv reads it): 'x', 'u', 'a' (letter and a digit), 'N'
-// (N, digit, at least 4 characters: N1_1), 't', 'j' (traj), 'p' (phi); 0 for
+// (N, digit, at least 4 characters: N1_1), 't', 'j' (traj), 'p' (phi),
+// 'c' (constraint); 0 for
 // names the data set does not use.
 char DefaultQuantity(const std::string& name) {
   if (name == "t") return 't';
   if (name == "traj") return 'j';
   if (name == "phi") return 'p';
+  if (name == "constraint") return 'c';  // projection: robot
   if (name.size() >= 2 &&
       (name[0] == 'x' || name[0] == 'u' || name[0] == 'a') && name[1] >= '0' &&
       name[1] <= '9') {

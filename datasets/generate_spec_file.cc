@@ -194,6 +194,7 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
   bool has_start = false;
   // Which keys were given (a default YAML::Node tests true).
   bool has_arm = false, has_policy = false, has_pool = false;
+  bool has_robot = false;
   in.ForEachKey(
       root, "",
       {{"preset", [](const YAML::Node&) {}},
@@ -255,6 +256,7 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
        {"robot",
         [&](const YAML::Node& n) {
           robot_node = n;
+          has_robot = true;
           in.ForEachKey(
               n, "robot",
               {{"urdf",
@@ -437,7 +439,7 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
 
   // A robot replaces the planar arm; its defaults replace the preset's.
   std::unique_ptr<RobotModel> robot;
-  if (robot_node) {
+  if (has_robot) {
     if (has_arm) in.Fail(robot_node, "robot", "conflicts with 'arm'");
     if (preset == "point") {
       in.Fail(robot_node, "robot", "conflicts with 'preset: point'");

@@ -168,8 +168,8 @@ TEST(ProblemFile, AppReportsMissingDataFileAndUnknownKey) {
   EXPECT_EQ(result.status, 1);
   EXPECT_EQ(result.err, "error: " + unknown +
                             ":3:1: 'sovler' is not a known key (known here: "
-                            "columns, data, integration, method, model, output, "
-                            "projection, reconstructed, seed, solver, "
+                            "columns, constraints, data, integration, method, model, output, "
+                            "projection, reconstructed, robot, seed, solver, "
                             "tolerance)\n");
 }
 
