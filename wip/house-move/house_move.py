@@ -2,7 +2,7 @@
 """Issue 16's folder moves and <nullspace/…> include prefix, for nullspace.
 
 Run from the top of a worktree (clean, everything merged):
-    bash /work/tools/house_move.sh
+    bash wip/house-move/house_move.sh
 It (1) git-mv's the files by concept (explicit table, then folder/pattern
 rules for files the table does not know, then tests beside their units in a
 mirrored tree), (2) rewrites every #include of a project header: public

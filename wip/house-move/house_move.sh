@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 16's folder moves and include rewrite; see house_move.py. Run at the
-# top of a clean nullspace worktree:  bash $(dirname "$0")/house_move.sh
+# top of a clean nullspace worktree:  bash wip/house-move/house_move.sh
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 python3 "$here/house_move.py"
