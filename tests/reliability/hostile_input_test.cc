@@ -369,7 +369,21 @@ TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
 // Issue 15 item 16: predict streams, so its memory does not grow with the
 // input: 4 million rows (8 MB of text; 32 MB as doubles, 96 MB as the output
 // table when held whole) through a pipe, peak resident memory under 60 MB.
+// GCC says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+#define NULLSPACE_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NULLSPACE_TEST_UNDER_ASAN 1
+#endif
+#endif
+
 TEST_F(HostileInput, PredictMemoryDoesNotGrowWithTheInput) {
+#ifdef NULLSPACE_TEST_UNDER_ASAN
+  // AddressSanitizer's shadow memory and quarantine inflate the peak RSS
+  // that this bound is about; the Release build measures it.
+  GTEST_SKIP() << "peak memory is not meaningful under AddressSanitizer";
+#endif
   const std::string model = WriteSmallModel(dir_ + "/model1.json", 1);
   int to_child[2];
   ASSERT_EQ(pipe(to_child), 0);
