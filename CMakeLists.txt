@@ -69,15 +69,25 @@ configure_file(cmake/version.h.in ${NULLSPACE_GENERATED_DIR}/nullspace/version.h
                @ONLY)
 
 # Warnings on every target; NULLSPACE_WERROR makes them errors (CI).
-option(NULLSPACE_WERROR "Treat compiler warnings as errors" OFF)
+# CI sets it through the environment (NULLSPACE_WERROR=ON), so that the
+# README's own build command is the one it runs.
+set(nullspace_werror_default OFF)
+if(DEFINED ENV{NULLSPACE_WERROR})
+  set(nullspace_werror_default $ENV{NULLSPACE_WERROR})
+endif()
+option(NULLSPACE_WERROR "Treat compiler warnings as errors"
+       ${nullspace_werror_default})
 function(nullspace_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   if(NULLSPACE_WERROR)
     # GCC 12 reports a 16-byte SSE store in Eigen's inlined assignment as an
     # over-read (tests/policy/euclid_reconstruction_test.cc): a known false
     # positive, left a warning.
+    # Clang's note that a requested `omp simd` loop was not vectorised
+    # (problems/projected_gradient_rows.cc) is advice, not a defect.
     target_compile_options(${target} PRIVATE -Werror
-      $<$<CXX_COMPILER_ID:GNU>:-Wno-error=stringop-overread>)
+      $<$<CXX_COMPILER_ID:GNU>:-Wno-error=stringop-overread>
+      $<$<CXX_COMPILER_ID:Clang>:-Wno-error=pass-failed>)
   endif()
 endfunction()
 

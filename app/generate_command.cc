@@ -117,6 +117,7 @@ bool IsSet(const char* flag) {
 // what they do).
 GenerateFlags GivenFlags() {
   GenerateFlags flags;
+  flags.show_progress = true;
   if (IsSet("potential")) flags.potential = FLAGS_potential;
   if (IsSet("policy")) flags.policy = FLAGS_policy;
   if (IsSet("seed")) flags.seed = FLAGS_seed;
@@ -184,8 +185,7 @@ int RunGenerate(const std::vector<std::string>& positional) {
   std::fprintf(out->is_standard_output() ? stderr : stdout,
                "wrote %lld samples %s to %s\n",
                static_cast<long long>(data.size()), summary.c_str(),
-               out->is_standard_output() ? "standard output"
-                                         : output.c_str());
+               out->is_standard_output() ? "standard output" : output.c_str());
   return 0;
 }
 

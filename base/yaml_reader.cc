@@ -1,6 +1,10 @@
 #include "base/yaml_reader.h"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <set>
+#include <sstream>
 #include <vector>
 
 #include "base/error.h"
@@ -49,24 +53,88 @@ void YamlReader::ForEachKey(const YAML::Node& node, const std::string& section,
   }
 }
 
+namespace {
+
+// Records, for each document the parser reads, where it starts and whether it
+// holds anything but a null.
+class DocumentOutline : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start;  // of the document, then of its first content
+    bool has_content = false;
+  };
+  std::vector<Document> documents;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    documents.push_back({mark, false});
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    Content(mark);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Content(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&,
+                       YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Content(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Content(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Content(const YAML::Mark& mark) {
+    if (documents.empty() || documents.back().has_content) return;
+    documents.back().start = mark;
+    documents.back().has_content = true;
+  }
+};
+
+// More documents than any real file holds: yaml-cpp 0.7 reads an empty
+// document forever, without consuming anything, when a stray flow indicator
+// (',' or ']') stands at the top level, so YAML::LoadAll never returns there.
+constexpr size_t kMaxDocuments = 64;
+
+void ThrowAt(const std::string& path, const YAML::Mark& mark, int column,
+             const std::string& message) {
+  ThrowInputError(path, mark.line >= 0 ? mark.line + 1 : 0, column, message);
+}
+
+}  // namespace
+
 YAML::Node LoadYamlDocument(const std::string& text, const std::string& path) {
-  std::vector<YAML::Node> documents;
+  YAML::Node first;
+  DocumentOutline outline;
   try {
-    documents = YAML::LoadAll(text);
+    first = YAML::Load(text);
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    while (outline.documents.size() <= kMaxDocuments &&
+           parser.HandleNextDocument(outline)) {
+    }
   } catch (const YAML::Exception& e) {
-    ThrowInputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
-                    e.mark.column >= 0 ? e.mark.column + 1 : 0,
-                    "not valid YAML: " + e.msg);
+    ThrowAt(path, e.mark, e.mark.column >= 0 ? e.mark.column + 1 : 0,
+            "not valid YAML: " + e.msg);
+  }
+  if (outline.documents.size() > kMaxDocuments) {
+    ThrowAt(path, outline.documents.front().start, 0,
+            "not valid YAML: the parser cannot read past this line "
+            "(a stray ',', ']' or '}'?)");
   }
   // An empty document after a trailing "---" holds nothing to ignore.
-  for (size_t i = 1; i < documents.size(); ++i) {
-    if (documents[i].IsNull()) continue;
-    const YAML::Mark mark = documents[i].Mark();
-    ThrowInputError(path, mark.line >= 0 ? mark.line + 1 : 0, 0,
-                    "not valid here: a second YAML document (after '---'); "
-                    "a file holds one");
+  for (size_t i = 1; i < outline.documents.size(); ++i) {
+    if (!outline.documents[i].has_content) continue;
+    ThrowAt(path, outline.documents[i].start, 0,
+            "not valid here: a second YAML document (after '---'); "
+            "a file holds one");
   }
-  return documents.empty() ? YAML::Node() : documents.front();
+  return first;
 }
 
 std::string ResolveRelativeTo(const std::string& file,

@@ -7,6 +7,7 @@
 
 #include "base/argument_check.h"
 #include "base/error.h"
+#include "base/progress.h"
 #include "datasets/constraint_schedule.h"
 #include "datasets/null_space_projection.h"
 #include "datasets/random.h"
@@ -184,7 +185,11 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
       };
   const double h = shared.dt / options.substeps;
   int64_t n = 0;
+  Progress progress(shared.progress_label,
+                    static_cast<int64_t>(shared.trajectories) * shared.steps,
+                    "samples");
   for (int traj = 0; traj < shared.trajectories; ++traj) {
+    progress.Set(n);
     Eigen::VectorXd q = rng.UniformVector(shared.start_low, shared.start_high);
     Eigen::VectorXd qdot = Eigen::VectorXd::Zero(dim);
     schedule.Start(&rng);
@@ -220,6 +225,7 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
       if (schedule.Advance(shared.dt, &rng)) start_target(t + shared.dt);
     }
   }
+  progress.Set(n);
   return data;
 }
 

@@ -163,6 +163,7 @@ void ApplyGenerateFlags(const GenerateFlags& flags, bool seed_preset,
   }
   if (flags.policy) spec->policy.kind = ParsePolicyKind(*flags.policy);
   RmrcOptions& rmrc = spec->rmrc;
+  if (flags.show_progress) rmrc.progress_label = "generate: simulating";
   if (flags.seed) rmrc.seed = *flags.seed;
   if (flags.trajectories) rmrc.trajectories = *flags.trajectories;
   if (flags.steps) rmrc.steps = *flags.steps;

@@ -43,6 +43,8 @@ struct GenerateFlags {
   std::optional<std::string> control;    // rmrc | force
   std::optional<std::string> weighting;  // force: rac | osf
   std::optional<double> gravity;         // force
+  // Not a flag: the command line's run shows a progress line.
+  bool show_progress = false;
 
   // The names of the flags given ("trajectories", …).
   std::vector<std::string> Given() const;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/progress.h"
 #include "datasets/null_space_projection.h"
 #include "datasets/random.h"
 #include "datasets/simulation_util.h"
@@ -55,7 +56,11 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
   Eigen::MatrixXd base_jacobian, selection, jacobian;
   Eigen::VectorXd position, target, velocity, command, u_task(dim), u;
   int64_t n = 0;
+  Progress progress(options.progress_label,
+                    static_cast<int64_t>(options.trajectories) * options.steps,
+                    "samples");
   for (int traj = 0; traj < options.trajectories; ++traj) {
+    progress.Set(n);
     Eigen::VectorXd x =
         rng.UniformVector(options.start_low, options.start_high);
     schedule.Start(&rng);
@@ -115,6 +120,7 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
       if (schedule.Advance(options.dt, &rng)) restart_target = true;
     }
   }
+  progress.Set(n);
   return data;
 }
 

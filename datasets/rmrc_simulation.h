@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "base/matrix.h"
@@ -60,6 +61,9 @@ struct RmrcOptions {
   double singularity_damping = 0.1;
   // Seed of the random numbers (starts, constraints, noise).
   uint64_t seed = 1;
+  // Label of a progress line on standard error while simulating (drawn on
+  // a terminal only, base/progress.h); empty: none.
+  std::string progress_label;
 };
 
 // Extra per-sample quantities for tests and diagnostics.

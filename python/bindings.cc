@@ -15,6 +15,7 @@
 //     are immutable after fit or load: evaluating models from several
 //     Python threads at once is safe. Solves from several threads run one
 //     at a time (each uses every core already).
+//   - Progress lines (base/progress.h) go to the "nullspace" logger.
 //   - InputError (bad input, base/error.h) becomes ValueError with the same
 //     message the command line prints after "error: ".
 #include <pybind11/numpy.h>
@@ -34,6 +35,7 @@
 
 #include "base/error.h"
 #include "base/matrix.h"
+#include "base/progress.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "datasets/generate_flags.h"
@@ -617,6 +619,18 @@ PYBIND11_MODULE(_nullspace, m) {
   // after a short timeout (solvers/blas.h) instead of competing with the
   // solver's threads; unless OPENBLAS_THREAD_TIMEOUT is set.
   LimitBlasIdleSpinning();
+  // Progress lines go to the "nullspace" logger (DEBUG while the work runs,
+  // INFO for the last line), never to the terminal.
+  SetProgressSink([](const std::string& line, bool last) {
+    py::gil_scoped_acquire gil;
+    try {
+      py::module_::import("logging")
+          .attr("getLogger")("nullspace")
+          .attr(last ? "info" : "debug")(line);
+    } catch (const py::error_already_set&) {
+      // A failing log handler must not stop the solve.
+    }
+  });
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

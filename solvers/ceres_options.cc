@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/progress.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/solver_choice.h"
 
@@ -60,16 +61,40 @@ bool Converged(const ceres::Solver::Summary& summary) {
          summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
 }
 
+namespace {
+
+// Advances a progress line by one per Ceres iteration.
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  explicit ProgressCallback(Progress* progress) : progress_(progress) {}
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary&) override {
+    progress_->Advance();
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  Progress* progress_;
+};
+
+}  // namespace
+
 void SolveQuietly(const ceres::Solver::Options& options,
-                  ceres::Problem* problem, ceres::Solver::Summary* summary) {
+                  ceres::Problem* problem, ceres::Solver::Summary* summary,
+                  const std::string& progress_label) {
+  // Ceres usually stops long before max_num_iterations: no percentage.
+  Progress progress(progress_label, 0, "iterations");
+  ProgressCallback callback(&progress);
+  ceres::Solver::Options with_progress = options;
+  with_progress.callbacks.push_back(&callback);
   if (FLAGS_v > 0) {
-    ceres::Solve(options, problem, summary);
+    ceres::Solve(with_progress, problem, summary);
     return;
   }
   // Ceres logs a failed solve at ERROR; raise the floor around the call.
   const int before = FLAGS_minloglevel;
   FLAGS_minloglevel = std::max(before, google::GLOG_FATAL);
-  ceres::Solve(options, problem, summary);
+  ceres::Solve(with_progress, problem, summary);
   FLAGS_minloglevel = before;
 }
 

@@ -76,9 +76,11 @@ std::string DescribeSummary(const ceres::Solver::Summary& summary,
 
 // ceres::Solve without Ceres' own glog lines (e.g. "E… Terminating: …"):
 // the summary says it all and goes into the report. With -v / GLOG_v > 0
-// Ceres' logging is left on.
+// Ceres' logging is left on. A solve longer than a second shows a progress
+// line (base/progress.h) with `progress_label`, one step per iteration.
 void SolveQuietly(const ceres::Solver::Options& options,
-                  ceres::Problem* problem, ceres::Solver::Summary* summary);
+                  ceres::Problem* problem, ceres::Solver::Summary* summary,
+                  const std::string& progress_label = "solve: Ceres fit");
 
 }  // namespace nullspace
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "base/error.h"
+#include "base/progress.h"
 #include "models/json_fields.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/ceres_options.h"
@@ -19,9 +20,14 @@ FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
                                   bool ceres_from_zero) {
   FinalLinearFit fit;
   char line[512];
-  const NormalEquations all = AccumulateNormalEquations(rows, solver.threads);
-  if (all.rows == 0) ThrowInputError(path, "no equations to fit");
-  RidgeSolution least_squares = SolveRidge(all, ridge);
+  NormalEquations all;
+  RidgeSolution least_squares;
+  {
+    ProgressTicker ticker("solve: final fit (normal equations)");
+    all = AccumulateNormalEquations(rows, solver.threads);
+    if (all.rows == 0) ThrowInputError(path, "no equations to fit");
+    least_squares = SolveRidge(all, ridge);
+  }
   if (!least_squares.ok && solver.loss != LossKind::kNone) {
     // Only a starting point / fallback for the robust fit: regularise it
     // enough to exist.

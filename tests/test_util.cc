@@ -1,9 +1,11 @@
 #include "tests/test_util.h"
 
+#include <pty.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -28,7 +30,8 @@ std::string TempDir() {
   return dir;
 }
 
-std::string WriteTempFile(const std::string& name, const std::string& contents) {
+std::string WriteTempFile(const std::string& name,
+                          const std::string& contents) {
   const std::string path = TempDir() + "/" + name;
   std::ofstream out(path, std::ios::binary);
   out << contents;
@@ -67,6 +70,37 @@ AppResult RunApp(const std::string& arguments) {
   }
   result.out = ReadFile(stem + ".out");
   result.err = ReadFile(stem + ".err");
+  return result;
+}
+
+AppResult RunAppOnTerminal(const std::string& arguments) {
+  const std::string command = std::string(NULLSPACE_APP) + " " + arguments;
+  int terminal = -1;
+  const pid_t child = forkpty(&terminal, nullptr, nullptr, nullptr);
+  AppResult result;
+  if (child < 0) return result;
+  if (child == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Read until the child closes the terminal (EIO on Linux).
+  char buffer[4096];
+  for (;;) {
+    const ssize_t got = read(terminal, buffer, sizeof(buffer));
+    if (got > 0) {
+      result.out.append(buffer, static_cast<size_t>(got));
+    } else if (got < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;
+    }
+  }
+  close(terminal);
+  int raw = 0;
+  if (waitpid(child, &raw, 0) == child) {
+    if (WIFEXITED(raw)) result.status = WEXITSTATUS(raw);
+    if (WIFSIGNALED(raw)) result.signal = WTERMSIG(raw);
+  }
   return result;
 }
 

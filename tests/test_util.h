@@ -15,13 +15,16 @@ bool FileExists(const std::string& path);
 std::string ReadFile(const std::string& path);
 
 struct AppResult {
-  int status = -1;      // exit status; -1 when killed by a signal
-  int signal = 0;       // the signal, when killed
-  std::string out;      // stdout
-  std::string err;      // stderr
+  int status = -1;  // exit status; -1 when killed by a signal
+  int signal = 0;   // the signal, when killed
+  std::string out;  // stdout
+  std::string err;  // stderr
 };
 // Runs `nullspace <arguments>` (a shell-quoted argument string).
 AppResult RunApp(const std::string& arguments);
+// As RunApp, with standard output and error on one pseudo-terminal (as in an
+// interactive shell): `out` holds both, `err` is empty.
+AppResult RunAppOnTerminal(const std::string& arguments);
 
 }  // namespace nullspace::testing
 

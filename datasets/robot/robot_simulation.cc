@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/progress.h"
 #include "datasets/arm_dynamics.h"
 #include "datasets/null_space_projection.h"
 #include "datasets/random.h"
@@ -146,7 +147,11 @@ Dataset SimulateRobotRmrc(const RobotModel& robot, const Policy& policy,
   Eigen::MatrixXd jacobian;
   Eigen::VectorXd position, target, velocity;
   int64_t n = 0;
+  Progress progress(options.progress_label,
+                    static_cast<int64_t>(options.trajectories) * options.steps,
+                    "samples");
   for (int traj = 0; traj < options.trajectories; ++traj) {
+    progress.Set(n);
     Eigen::VectorXd q =
         rng.UniformVector(options.start_low, options.start_high);
     schedule.Start(&rng);
@@ -196,6 +201,7 @@ Dataset SimulateRobotRmrc(const RobotModel& robot, const Policy& policy,
       if (schedule.Advance(options.dt, &rng)) restart_target = true;
     }
   }
+  progress.Set(n);
   return data;
 }
 
@@ -293,7 +299,11 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
   }
   const double h = shared.dt / substeps;
   int64_t n = 0;
+  Progress progress(shared.progress_label,
+                    static_cast<int64_t>(shared.trajectories) * shared.steps,
+                    "samples");
   for (int traj = 0; traj < shared.trajectories; ++traj) {
+    progress.Set(n);
     Eigen::VectorXd q = rng.UniformVector(shared.start_low, shared.start_high);
     Eigen::VectorXd qdot = Eigen::VectorXd::Zero(dim);
     schedule.Start(&rng);
@@ -326,6 +336,7 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
       if (schedule.Advance(shared.dt, &rng)) start_target(t + shared.dt);
     }
   }
+  progress.Set(n);
   return data;
 }
 

@@ -1,7 +1,9 @@
 """fit on arrays against `nullspace solve` on the same data as CSV, model
 files, and input errors."""
 import json
+import os
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -308,3 +310,28 @@ def write_test_csv(path, data):
         for row in zip(*columns):
             out.write(",".join(repr(float(v)) for v in row) + "\n")
     return columns
+
+
+def test_progress_lines_go_to_logging(tmp_path):
+    # In a fresh interpreter: the first-draw delay is read once per process.
+    script = tmp_path / "progress.py"
+    script.write_text(
+        "import logging, nullspace\n"
+        "records = []\n"
+        "class Keep(logging.Handler):\n"
+        "    def emit(self, record):\n"
+        "        records.append((record.levelname, record.getMessage()))\n"
+        "log = logging.getLogger('nullspace')\n"
+        "log.addHandler(Keep())\n"
+        "log.setLevel(logging.DEBUG)\n"
+        "d = nullspace.generate('seed', trajectories=20, steps=30)\n"
+        "nullspace.fit(d['x'], d['u'], N=d['N'])\n"
+        "for level, message in records:\n"
+        "    print(level, message)\n")
+    env = dict(os.environ, NULLSPACE_PROGRESS_DELAY="0")
+    run = subprocess.run([sys.executable, str(script)], env=env,
+                         capture_output=True, text=True, check=True)
+    lines = run.stdout.splitlines()
+    assert any(line.startswith("INFO solve: hyper-parameter search")
+               for line in lines), run.stdout
+    assert "\r" not in run.stderr and "search" not in run.stderr, run.stderr

@@ -1,6 +1,7 @@
 // End-to-end tests of `nullspace generate`.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 
 #include "datasets/dataset.h"
@@ -13,6 +14,7 @@ namespace {
 using testing::FileExists;
 using testing::ReadFile;
 using testing::RunApp;
+using testing::RunAppOnTerminal;
 using testing::TempDir;
 
 std::string Out(const std::string& name) { return TempDir() + "/" + name; }
@@ -89,6 +91,30 @@ TEST(GenerateCommandTest, FlagsChangeTheData) {
   EXPECT_EQ(arm.size(), 21);
   EXPECT_FALSE(arm.has_phi());
   EXPECT_NEAR(arm.t[1], 0.01, 1e-15);
+}
+
+// Issue 15 item 17: the simulation draws a progress line on a terminal (here
+// from the start: NULLSPACE_PROGRESS_DELAY=0), and nothing into a pipe.
+TEST(GenerateCommandTest, ShowsProgressOnATerminalOnly) {
+  const std::string arguments =
+      "generate seed --trajectories 20 --steps 50 --output " + Out("p.csv");
+  setenv("NULLSPACE_PROGRESS_DELAY", "0", 1);
+  const testing::AppResult shown = RunAppOnTerminal(arguments);
+  const testing::AppResult piped = RunApp(arguments);
+  unsetenv("NULLSPACE_PROGRESS_DELAY");
+  ASSERT_EQ(shown.status, 0) << shown.out;
+  EXPECT_NE(shown.out.find("\rgenerate: simulating"), std::string::npos)
+      << shown.out;
+  EXPECT_NE(shown.out.find("100%  1000/1000 samples"), std::string::npos)
+      << shown.out;
+  EXPECT_NE(shown.out.find("wrote 1000 samples"), std::string::npos);
+  ASSERT_EQ(piped.status, 0) << piped.err;
+  EXPECT_EQ(piped.err.find("simulating"), std::string::npos) << piped.err;
+  EXPECT_EQ(piped.out.find('\r'), std::string::npos) << piped.out;
+  // Without the override, a run this short draws nothing.
+  const testing::AppResult quick = RunAppOnTerminal(arguments);
+  ASSERT_EQ(quick.status, 0) << quick.out;
+  EXPECT_EQ(quick.out.find("simulating"), std::string::npos) << quick.out;
 }
 
 TEST(GenerateCommandTest, ErrorsAreOneLineAndLeaveNoFile) {

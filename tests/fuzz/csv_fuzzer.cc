@@ -2,9 +2,9 @@
 //
 // Any input must end in a table or an InputError; anything else (another
 // exception, a crash, a sanitizer report, a hang) is a bug. On success the
-// table's invariants are checked, every value must survive the writer's
-// number format exactly, and DatasetFromCsv must either throw InputError or
-// return a data set that passes Validate().
+// table's invariants are checked, every value of a named column must survive
+// the writer's number format exactly, and DatasetFromCsv must either throw
+// InputError or return a data set that passes Validate().
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -39,6 +39,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Check(table.lines[r] > table.header_line);
     for (int64_t c = 0; c < table.values.cols(); ++c) {
       const double v = table.values(r, c);
+      // A column without a name is skipped unparsed and holds NaN.
+      if (table.columns[c].empty()) {
+        Check(std::isnan(v));
+        continue;
+      }
       Check(std::isfinite(v));
       std::string text;
       nullspace::AppendCsvNumber(v, &text);

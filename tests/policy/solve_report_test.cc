@@ -151,33 +151,26 @@ TEST(SolveReport, OneFoldOfFiveIsSaidSo) {
             std::string::npos);
 }
 
-}  // namespace
-}  // namespace nullspace
-
-namespace nullspace {
-namespace {
-
 // Progress lines (base/progress.h) on a terminal, nothing in a pipe: the
-// solve runs once under script(1)'s pseudo-terminal and once through a pipe.
+// solve runs once on a pseudo-terminal and once through a pipe.
 TEST(SolveReport, ProgressOnATerminalOnly) {
-  if (std::system("command -v script >/dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "script(1) is not installed";
-  }
   const SolveRun piped = GenerateAndSolve(
       "progress", "seed --trajectories 10 --steps 20",
       "method: potential\nprojection: known\nsolver:\n  threads: 1\n");
   ASSERT_EQ(piped.result.status, 0) << piped.result.err;
   EXPECT_EQ(piped.result.err.find('\r'), std::string::npos);
   EXPECT_EQ(piped.result.err.find("hyper-parameter search"), std::string::npos);
+  // On a terminal (drawn from the start: NULLSPACE_PROGRESS_DELAY=0).
   const std::string problem = testing::TempDir() + "/progress/problem.yaml";
-  const std::string log = testing::TempDir() + "/progress/tty.log";
-  const std::string command = std::string("script -qec \"") + NULLSPACE_APP +
-                              " solve '" + problem + "'\" /dev/null > '" + log +
-                              "' 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0);
-  const std::string tty = testing::ReadFile(log);
-  EXPECT_NE(tty.find("\rsolve: hyper-parameter search"), std::string::npos)
-      << tty;
+  setenv("NULLSPACE_PROGRESS_DELAY", "0", 1);
+  const testing::AppResult tty =
+      testing::RunAppOnTerminal("solve '" + problem + "'");
+  unsetenv("NULLSPACE_PROGRESS_DELAY");
+  ASSERT_EQ(tty.status, 0) << tty.out;
+  EXPECT_NE(tty.out.find("\rsolve: hyper-parameter search"), std::string::npos)
+      << tty.out;
+  EXPECT_NE(tty.out.find("\rsolve: Ceres fit  1 iterations"), std::string::npos)
+      << tty.out;
 }
 
 }  // namespace

@@ -71,7 +71,9 @@ TEST(RkhsPenaltyTest, WhiteningIsOrthonormalInTheKernelMetric) {
     const VectorXd w = white.transform * v;
     EXPECT_NEAR(w.dot(kernel * w), v.squaredNorm(),
                 std::max(tolerance, 1e-9) * v.squaredNorm());
-    if (width == 0.2) EXPECT_EQ(white.kept, basis.size());
+    if (width == 0.2) {
+      EXPECT_EQ(white.kept, basis.size());
+    }
   }
 }
 

@@ -339,6 +339,18 @@ TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
       RunApp("generate --spec '" + spec + "' --output '" + out_ + "'"), spec));
   EXPECT_FALSE(testing::FileExists(out_));
 
+  // A stray flow indicator at the top level: yaml-cpp 0.7's LoadAll reads
+  // empty documents from it forever (found by the problem fuzzer).
+  for (const std::string& text :
+       {std::string(",[ {c: d}]}]]]"), std::string(",\n"),
+        std::string("data: a.csv\n---\n]\n")}) {
+    const std::string stray = WriteTempFile("stray.yaml", text);
+    const testing::AppResult result = RunApp("solve '" + stray + "'");
+    EXPECT_TRUE(FailsCleanly(result, stray)) << text;
+    EXPECT_NE(result.err.find("not valid YAML"), std::string::npos)
+        << result.err;
+  }
+
   const std::string points = WriteTempFile("dup_points.csv", "x1\n0\n");
   const std::string model_text =
       "{\"format\": \"nullspace-model\", \"version\": 1, \"method\": "
