@@ -19,24 +19,16 @@ std::string Magnitude(double value) {
 // `symbol`) is outside kSmallestScale … kLargestScale.
 void CheckScale(const std::string& path, double largest, const char* what,
                 const char* symbol) {
-  if (largest > kLargestScale) {
-    ThrowInputError(path, std::string("the ") + what +
-                              " are too large for double precision "
-                              "(largest |" +
-                              symbol + "| " + Magnitude(largest) +
-                              ", at most " + Magnitude(kLargestScale) +
-                              " accepted): rescale " + symbol +
-                              " (change its units)");
-  }
-  if (largest > 0.0 && largest < kSmallestScale) {
-    ThrowInputError(path, std::string("the ") + what +
-                              " are too small for double precision "
-                              "(largest |" +
-                              symbol + "| " + Magnitude(largest) +
-                              ", at least " + Magnitude(kSmallestScale) +
-                              " needed): rescale " + symbol +
-                              " (change its units)");
-  }
+  const bool too_large = largest > kLargestScale;
+  if (!too_large && !(largest > 0.0 && largest < kSmallestScale)) return;
+  ThrowInputError(
+      path,
+      std::string("the ") + what + " are too " +
+          (too_large ? "large" : "small") + " for double precision (largest |" +
+          symbol + "| " + Magnitude(largest) +
+          (too_large ? ", at most " + Magnitude(kLargestScale) + " accepted"
+                     : ", at least " + Magnitude(kSmallestScale) + " needed") +
+          "): rescale " + symbol + " (change its units)");
 }
 
 double LargestMagnitude(const RowMatrix& m) {
