@@ -2,6 +2,9 @@
 //
 // Dispatches to the subcommands in app/*_command.cc. Every failure caused by
 // input ends here as one line "error: ..." on stderr and exit status 1.
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
 #include <cctype>
 #include <cerrno>
 #include <climits>

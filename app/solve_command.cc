@@ -42,7 +42,9 @@ int RunSolve(const std::vector<std::string>& positional) {
   }
   // Every output is checked, and its temporary file made, before the work;
   // the model and the reconstruction are then replaced together.
-  OutputSet outputs({positional[0], spec.data});
+  std::vector<std::string> inputs = DataFiles(spec);
+  inputs.push_back(positional[0]);
+  OutputSet outputs(inputs);
   AtomicFile& model_file = outputs.Add(spec.output);
   AtomicFile* reconstruction_file =
       spec.reconstructed.empty() ? nullptr : &outputs.Add(spec.reconstructed);

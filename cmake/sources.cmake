@@ -54,6 +54,7 @@ set(NULLSPACE_SOURCES
   datasets/presets.cc
   datasets/random.cc
   datasets/rmrc_simulation.cc
+  datasets/shards.cc
   datasets/simulation_util.cc
   datasets/task_constraint.cc
   datasets/training_checks.cc
@@ -123,6 +124,7 @@ set(NULLSPACE_PUBLIC_HEADERS
   datasets/presets.h
   datasets/random.h
   datasets/rmrc_simulation.h
+  datasets/shards.h
   datasets/task_constraint.h
   models/gaussian_rbf.h
   models/local_linear_policy.h

@@ -13,6 +13,7 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/yaml_reader.h"
+#include "datasets/shards.h"
 #include "problems/column_mapping_file.h"
 
 namespace nullspace {
@@ -240,8 +241,16 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
         root, "",
         {{"data",
           [&](const YAML::Node& n) {
-            spec.data = in.Scalar(n, "data");
-            if (spec.data.empty()) in.Fail(n, "data", "must name a file");
+            // One file, or a list of shard files (datasets/shards.h).
+            if (n.IsSequence()) {
+              if (n.size() == 0) in.Fail(n, "data", "must name a file");
+              for (const YAML::Node& shard : n)
+                spec.data_shards.push_back(in.Scalar(shard, "data"));
+            } else {
+              spec.data_shards = {in.Scalar(n, "data")};
+            }
+            for (const std::string& shard : spec.data_shards)
+              if (shard.empty()) in.Fail(n, "data", "must name a file");
             has_data = true;
           }},
          {"columns",
@@ -409,10 +418,18 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
     }
   }
   spec.robot.urdf = ResolveRelativeTo(path, spec.robot.urdf);
-  spec.data = ResolveRelativeTo(path, spec.data);
+  for (std::string& shard : spec.data_shards)
+    shard = ResolveRelativeTo(path, shard);
+  spec.data_shards = ExpandShardPatterns(path, spec.data_shards);
+  spec.data = spec.data_shards.front();
   spec.reconstructed = ResolveRelativeTo(path, spec.reconstructed);
   spec.output = ResolveRelativeTo(path, output);
   return spec;
+}
+
+std::vector<std::string> DataFiles(const ProblemSpec& spec) {
+  if (spec.data_shards.empty()) return {spec.data};
+  return spec.data_shards;
 }
 
 ProblemSpec ReadProblemFile(const std::string& path) {

@@ -72,7 +72,10 @@ struct SolverSpec {
 
 struct ProblemSpec {
   std::string path;  // the problem file itself
-  std::string data;  // resolved data path
+  std::string data;  // resolved data path (the first shard's when several)
+  // Every data file, resolved and globs expanded (datasets/shards.h); empty
+  // in a spec built by hand: then `data` alone.
+  std::vector<std::string> data_shards;
   // `columns:`: which columns or datasets hold x, u, … (default: the
   // interface's names).
   ColumnMapping columns;
@@ -88,6 +91,9 @@ struct ProblemSpec {
   RobotSource robot;                     // projection: robot (urdf resolved)
   std::vector<std::string> constraints;  // what `constraint` indexes
 };
+
+// The data files of `spec`: data_shards, or `data` when that is empty.
+std::vector<std::string> DataFiles(const ProblemSpec& spec);
 
 // Reads and validates a problem file. Throws InputError.
 ProblemSpec ReadProblemFile(const std::string& path);

@@ -5,8 +5,8 @@
 #include "base/error.h"
 #include "base/stopwatch.h"
 #include "datasets/dataset.h"
-#include "datasets/recording.h"
 #include "datasets/robot/robot_projector.h"
+#include "datasets/shards.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
 #include "solvers/streaming_solve.h"
@@ -106,7 +106,7 @@ SolveResult Solve(const ProblemSpec& spec) {
     return result;
   }
   const Dataset data =
-      ReadRecording(spec.data, RequirementsFor(spec), spec.columns);
+      ReadShards(DataFiles(spec), RequirementsFor(spec), spec.columns);
   const double read_seconds = SecondsSince(start);
   SolveResult result = Solve(spec, data);
   result.summary.read_seconds = read_seconds;

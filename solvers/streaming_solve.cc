@@ -20,6 +20,7 @@
 #include "datasets/hdf5_reader.h"
 #include "datasets/recording.h"
 #include "datasets/robot/robot_projector.h"
+#include "datasets/shards.h"
 #include "datasets/training_checks.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
@@ -45,17 +46,17 @@ Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
   return data;
 }
 
-// One chunk of rows as a validated Dataset; null at the end of the file.
-std::unique_ptr<Dataset> ReadChunk(CsvReader* reader,
-                                   const std::vector<std::string>* columns,
-                                   int64_t rows,
+// One chunk of rows as a validated Dataset; null at the end of the data.
+// Chunks come from one shard at a time (datasets/shards.h), so errors name
+// that shard.
+std::unique_ptr<Dataset> ReadChunk(ShardReader* reader, int64_t rows,
                                    const DatasetRequirements& required,
                                    const RobotProjector* robot, int threads) {
   CsvTable table;
-  table.path = reader->path();
-  table.columns = *columns;  // renamed by the column mapping
-  table.header_line = reader->header_line();
   if (reader->Read(rows, &table.values, &table.lines) == 0) return nullptr;
+  table.path = reader->path();
+  table.columns = reader->columns();  // renamed by the column mapping
+  table.header_line = reader->header_line();
   return std::make_unique<Dataset>(
       ChunkDataset(table, required, robot, threads));
 }
@@ -88,10 +89,15 @@ bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
     return false;
   }
   // Velocities estimated along trajectories and HDF5 files are read whole.
-  if (spec.columns.derivative() || IsHdf5File(spec.data)) return false;
-  struct stat info;
-  if (stat(spec.data.c_str(), &info) != 0) return false;
-  return static_cast<int64_t>(info.st_size) >= options.min_bytes;
+  if (spec.columns.derivative()) return false;
+  int64_t bytes = 0;  // over all shards
+  for (const std::string& path : DataFiles(spec)) {
+    if (IsHdf5File(path)) return false;
+    struct stat info;
+    if (stat(path.c_str(), &info) != 0) return false;
+    bytes += static_cast<int64_t>(info.st_size);
+  }
+  return bytes >= options.min_bytes;
 }
 
 SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
@@ -112,12 +118,13 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   const int threads = spec.solver.threads;
 
   // Pass 1: validation, statistics and the reservoir.
-  CsvReader reader(spec.data);
-  std::vector<std::string> mapped;  // the header renamed by spec.columns
-  MapCsvReader(&reader, spec.columns, &mapped);
+  ShardReader reader(DataFiles(spec), spec.columns);
+  const int64_t header_line = reader.header_line();  // the first shard's
+  const std::vector<std::string> mapped = reader.columns();
   const int columns = static_cast<int>(reader.columns().size());
   RowMatrix reservoir(0, columns);
   std::vector<int64_t> reservoir_lines;
+  std::vector<int64_t> reservoir_index;  // position in the data (all shards)
   std::mt19937_64 rng(spec.seed);
   int64_t total = 0;
   double traces = 0.0;
@@ -127,11 +134,11 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   int dim = 0;
   {
     CsvTable table;
-    table.path = reader.path();
     table.columns = mapped;
-    table.header_line = reader.header_line();
     Progress progress("solve: pass 1 (read)", 0, "rows");
     while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
+      table.path = reader.path();
+      table.header_line = reader.header_line();
       progress.Advance(table.values.rows());
       const Dataset chunk =
           ChunkDataset(table, required, robot.get(), threads);
@@ -157,12 +164,14 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                 columns);
           reservoir.row(total) = table.values.row(r);
           reservoir_lines.push_back(table.lines[r]);
+          reservoir_index.push_back(total);
         } else {
           std::uniform_int_distribution<int64_t> pick(0, total);
           const int64_t j = pick(rng);
           if (j < options.reservoir) {
             reservoir.row(j) = table.values.row(r);
             reservoir_lines[j] = table.lines[r];
+            reservoir_index[j] = total;
           }
         }
       }
@@ -178,13 +187,13 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   CsvTable kept;
   kept.path = spec.data;
   kept.columns = mapped;
-  kept.header_line = reader.header_line();
+  kept.header_line = header_line;
   {
     const int64_t m = std::min<int64_t>(total, options.reservoir);
     std::vector<int64_t> order(m);
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
-      return reservoir_lines[a] < reservoir_lines[b];
+      return reservoir_index[a] < reservoir_index[b];
     });
     kept.values.resize(m, columns);
     kept.lines.resize(m);
@@ -309,16 +318,15 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   double near_total = 0.0;
   int64_t chunks = 0;
   {
-    CsvReader again(spec.data);
-    MapCsvReader(&again, spec.columns, &mapped);
-    auto next = std::async(std::launch::async, ReadChunk, &again, &mapped,
+    ShardReader again(DataFiles(spec), spec.columns);
+    auto next = std::async(std::launch::async, ReadChunk, &again,
                            options.chunk_rows, required, robot.get(), threads);
     Progress progress("solve: pass 2 (normal equations)", total, "rows");
     while (true) {
       std::unique_ptr<Dataset> chunk = next.get();
       if (chunk == nullptr) break;
       progress.Advance(chunk->size());
-      next = std::async(std::launch::async, ReadChunk, &again, &mapped,
+      next = std::async(std::launch::async, ReadChunk, &again,
                         options.chunk_rows, required, robot.get(), threads);
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
