@@ -126,6 +126,17 @@ add_executable(nullspace_app ${APP_SOURCES})
 set_target_properties(nullspace_app PROPERTIES OUTPUT_NAME nullspace)
 target_link_libraries(nullspace_app PRIVATE nullspace gflags glog::glog)
 nullspace_warnings(nullspace_app)
+# Open MPI (libopenmpi-dev, openmpi-bin): `mpirun -np P nullspace solve`
+# spreads one solve over P processes (app/processes.h, docs/scaling.md).
+# Only the app links MPI; the library talks to base/communicator.h.
+find_package(MPI COMPONENTS CXX QUIET)
+option(NULLSPACE_MPI "Build the app for mpirun (when MPI is found)" ${MPI_CXX_FOUND})
+if(NULLSPACE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(nullspace_app PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(nullspace_app PRIVATE NULLSPACE_WITH_MPI=1
+                           OMPI_SKIP_MPICXX=1)
+endif()
 
 # Examples of embedding the library: each examples/*.cc is one program
 # (examples/consumer/ is a separate outside project, not built here).
@@ -164,6 +175,11 @@ if(NULLSPACE_BUILD_TESTS)
   target_compile_definitions(nullspace_tests PRIVATE
     NULLSPACE_APP="$<TARGET_FILE:nullspace_app>"
     NULLSPACE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  if(NULLSPACE_MPI)
+    # tests/mpi/: the app under mpirun.
+    target_compile_definitions(nullspace_tests PRIVATE
+      NULLSPACE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   add_dependencies(nullspace_tests nullspace_app)
   include(GoogleTest)
   gtest_discover_tests(nullspace_tests DISCOVERY_TIMEOUT 120

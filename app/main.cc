@@ -4,6 +4,7 @@
 // input ends here as one line "error: ..." on stderr and exit status 1.
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#include <malloc.h>
 
 #include <cctype>
 #include <cerrno>
@@ -18,11 +19,8 @@
 #include <string>
 #include <vector>
 
-#include <gflags/gflags.h>
-#include <malloc.h>
-#include <glog/logging.h>
-
 #include "app/commands.h"
+#include "app/processes.h"
 #include "base/error.h"
 #include "nullspace/version.h"
 #include "solvers/blas.h"
@@ -274,14 +272,19 @@ int main(int argc, char** argv) {
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 1;  // warnings and errors only, unless -v / GLOG_v
   google::InitGoogleLogging(argv[0]);
+  // Under mpirun, one of P processes (app/processes.h).
+  nullspace::Processes processes(&argc, &argv);
   try {
     return nullspace::Main(argc, argv);
   } catch (const nullspace::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-  } catch (const std::bad_alloc&) {
+    if (processes.PrintsError(e)) std::fprintf(stderr, "error: %s\n", e.what());
+    processes.EndJobAfter(e);
+  } catch (const std::bad_alloc& e) {
     std::fprintf(stderr, "error: out of memory\n");
+    processes.EndJobAfter(e);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    processes.EndJobAfter(e);
   }
   return 1;
 }

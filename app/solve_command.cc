@@ -2,8 +2,10 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
+#include <memory>
 
 #include "app/commands.h"
+#include "base/communicator.h"
 #include "base/error.h"
 #include "base/output_set.h"
 #include "datasets/csv.h"
@@ -35,42 +37,56 @@ int RunSolve(const std::vector<std::string>& positional) {
     throw InputError(
         "solve takes one problem file (see nullspace solve --help)");
   }
-  ProblemSpec spec = ReadProblemFile(positional[0]);
-  if (!FLAGS_output.empty()) spec.output = FLAGS_output;
-  if (!gflags::GetCommandLineFlagInfoOrDie("threads").is_default) {
-    spec.solver.threads = FLAGS_threads;  // range checked in main.cc
-  }
-  // Every output is checked, and its temporary file made, before the work;
-  // the model and the reconstruction are then replaced together.
-  std::vector<std::string> inputs = DataFiles(spec);
-  inputs.push_back(positional[0]);
-  OutputSet outputs(inputs);
-  AtomicFile& model_file = outputs.Add(spec.output);
-  AtomicFile* reconstruction_file =
-      spec.reconstructed.empty() ? nullptr : &outputs.Add(spec.reconstructed);
-  // With the model on standard output, the report goes to standard error.
-  std::FILE* report = model_file.is_standard_output() ? stderr : stdout;
+  // Under mpirun every process reads the problem and solves; rank 0 alone
+  // owns the outputs (base/communicator.h).
+  Communicator& world = World();
+  const bool writes = world.rank() == 0;
+  ProblemSpec spec;
+  std::unique_ptr<OutputSet> outputs;
+  AtomicFile* model_file = nullptr;
+  AtomicFile* reconstruction_file = nullptr;
+  world.Agree([&] {
+    spec = ReadProblemFile(positional[0]);
+    if (!FLAGS_output.empty()) spec.output = FLAGS_output;
+    if (!gflags::GetCommandLineFlagInfoOrDie("threads").is_default) {
+      spec.solver.threads = FLAGS_threads;  // range checked in main.cc
+    }
+    if (!writes) return;
+    // Every output is checked, and its temporary file made, before the
+    // work; the model and the reconstruction are then replaced together.
+    std::vector<std::string> inputs = DataFiles(spec);
+    inputs.push_back(positional[0]);
+    outputs = std::make_unique<OutputSet>(inputs);
+    model_file = &outputs->Add(spec.output);
+    if (!spec.reconstructed.empty())
+      reconstruction_file = &outputs->Add(spec.reconstructed);
+  });
   // Large files for method potential without a robust loss are streamed
   // (solvers/streaming_solve.h); everything else is read whole.
   const SolveResult result = Solve(spec);
-  const bool reconstructed =
-      reconstruction_file != nullptr && result.reconstruction.rows() > 0;
-  if (reconstructed) {
-    WriteCsv(reconstruction_file, result.reconstruction_columns,
-             result.reconstruction);
-  } else if (reconstruction_file != nullptr) {
-    outputs.Remove(*reconstruction_file);
-  }
-  WriteModelFile(&model_file, result.model);
-  outputs.Commit();
-  std::fputs(result.summary.FullReport().c_str(), report);
-  std::fprintf(report, "model written to %s\n",
-               model_file.is_standard_output() ? "standard output"
-                                               : spec.output.c_str());
-  if (reconstructed) {
-    std::fprintf(report, "reconstruction written to %s\n",
-                 spec.reconstructed.c_str());
-  }
+  world.Agree([&] {
+    if (!writes) return;
+    // With the model on standard output, the report goes to standard error.
+    std::FILE* report = model_file->is_standard_output() ? stderr : stdout;
+    const bool reconstructed =
+        reconstruction_file != nullptr && result.reconstruction.rows() > 0;
+    if (reconstructed) {
+      WriteCsv(reconstruction_file, result.reconstruction_columns,
+               result.reconstruction);
+    } else if (reconstruction_file != nullptr) {
+      outputs->Remove(*reconstruction_file);
+    }
+    WriteModelFile(model_file, result.model);
+    outputs->Commit();
+    std::fputs(result.summary.FullReport().c_str(), report);
+    std::fprintf(report, "model written to %s\n",
+                 model_file->is_standard_output() ? "standard output"
+                                                  : spec.output.c_str());
+    if (reconstructed) {
+      std::fprintf(report, "reconstruction written to %s\n",
+                   spec.reconstructed.c_str());
+    }
+  });
   return 0;
 }
 

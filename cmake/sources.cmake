@@ -35,6 +35,7 @@ set(NULLSPACE_SOURCES
   datasets/velocity_estimate.cc
   problems/column_mapping_file.cc
   solvers/kronecker_normal_equations.cc
+  base/communicator.cc
   base/output_set.cc
   base/progress.cc
   base/yaml_reader.cc
@@ -52,6 +53,7 @@ set(NULLSPACE_SOURCES
   datasets/policy.cc
   datasets/policy_replay.cc
   datasets/presets.cc
+  datasets/priority_sample.cc
   datasets/random.cc
   datasets/rmrc_simulation.cc
   datasets/shards.cc
@@ -142,6 +144,8 @@ set(NULLSPACE_INTERNAL_HEADERS
   problems/kronecker_rows.h
   solvers/kronecker_normal_equations.h
   base/argument_check.h
+  base/communicator.h
+  datasets/priority_sample.h
   base/output_checks.h
   base/output_set.h
   base/signal_cleanup.h

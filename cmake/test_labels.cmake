@@ -15,7 +15,7 @@ set(nullspace_e2e_patterns
   "^PolicyApp\\." "^AtomicOutput\\." "^HostileInput\\." "^EdgeCase\\."
   "^GenerateCommandTest\\." "^PotentialEndToEnd\\." "^ForceCommandTest\\."
   "^CsvMalformed\\.App" "^ProblemFile\\.App" "^GenerateSpecFileTest\\.Command"
-  "^VersionTest\\.App")
+  "^VersionTest\\.App" "^MpiSolve\\.")
 set(nullspace_accuracy_patterns
   "^SeedAccuracyTest\\." "CclToy\\." "^PotentialSolverTest\\.AutoSettings"
   "^PolicyFit\\.RbfPolicyFits" "^PolicyFit\\.HuberLoss"

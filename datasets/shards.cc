@@ -1,9 +1,11 @@
 #include "datasets/shards.h"
 
 #include <glob.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 #include <utility>
 
@@ -80,8 +82,13 @@ std::vector<std::string> ExpandShardPatterns(
   return paths;
 }
 
-ShardReader::ShardReader(std::vector<std::string> paths, ColumnMapping mapping)
-    : paths_(std::move(paths)), mapping_(std::move(mapping)) {
+ShardReader::ShardReader(std::vector<std::string> paths, ColumnMapping mapping,
+                         std::vector<std::string> columns,
+                         std::string first_path)
+    : paths_(std::move(paths)),
+      mapping_(std::move(mapping)),
+      columns_(std::move(columns)),
+      first_path_(std::move(first_path)) {
   if (paths_.empty()) throw InputError("no data files");
   Open(0);
 }
@@ -95,15 +102,15 @@ void ShardReader::Open(int shard) {
   reader_ = std::make_unique<CsvReader>(paths_[shard]);
   std::vector<std::string> names;  // renamed by the mapping
   MapCsvReader(reader_.get(), mapping_, &names);
-  if (shard == 0) {
+  if (columns_.empty()) {
     columns_ = names;
-    from_.resize(names.size());
-    for (size_t i = 0; i < names.size(); ++i) from_[i] = static_cast<int>(i);
-    permuted_ = false;
+    first_path_ = paths_[shard];
+  }
+  if (from_.empty()) {
+    from_.resize(columns_.size());
     const auto traj = std::find(columns_.begin(), columns_.end(), "traj");
     traj_column_ =
         traj == columns_.end() ? -1 : static_cast<int>(traj - columns_.begin());
-    return;
   }
   // Same names as the first shard, in any order.
   const std::set<std::string> first(columns_.begin(), columns_.end());
@@ -112,7 +119,7 @@ void ShardReader::Open(int shard) {
     if (here.count(name) == 0) {
       ThrowInputError(paths_[shard], reader_->header_line(), 0,
                       "no column '" + name + "', which the first shard (" +
-                          paths_[0] +
+                          first_path_ +
                           ") has: shards must have the same "
                           "columns");
     }
@@ -121,7 +128,7 @@ void ShardReader::Open(int shard) {
     if (first.count(name) == 0) {
       ThrowInputError(paths_[shard], reader_->header_line(), 0,
                       "column '" + name + "' is not in the first shard (" +
-                          paths_[0] + "): shards must have the same columns");
+                          first_path_ + "): shards must have the same columns");
     }
   }
   permuted_ = false;
@@ -171,6 +178,31 @@ int64_t ShardReader::Read(int64_t max_rows, RowMatrix* values,
     }
     Open(shard_ + 1);
   }
+}
+
+std::pair<int, int> ShardsOfProcess(const std::vector<std::string>& paths,
+                                    int rank, int size) {
+  std::vector<double> bytes(paths.size(), 1.0);
+  for (size_t k = 0; k < paths.size(); ++k) {
+    struct stat info;
+    if (stat(paths[k].c_str(), &info) == 0)
+      bytes[k] = std::max(1.0, static_cast<double>(info.st_size));
+  }
+  const double total = std::accumulate(bytes.begin(), bytes.end(), 0.0);
+  // Shard k goes to the process whose share of the bytes holds its middle.
+  int begin = static_cast<int>(paths.size()), end = 0;
+  double before = 0.0;
+  for (size_t k = 0; k < paths.size(); ++k) {
+    const int owner = std::min(
+        size - 1, static_cast<int>(size * (before + bytes[k] / 2) / total));
+    before += bytes[k];
+    if (owner == rank) {
+      begin = std::min(begin, static_cast<int>(k));
+      end = static_cast<int>(k) + 1;
+    }
+  }
+  if (end == 0) begin = end = 0;
+  return {begin, end};
 }
 
 Dataset ReadShards(const std::vector<std::string>& paths,

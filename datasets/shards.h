@@ -16,6 +16,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "base/matrix.h"
@@ -36,9 +37,13 @@ std::vector<std::string> ExpandShardPatterns(
 class ShardReader {
  public:
   // Opens the first shard (at least one path); every shard's header is
-  // renamed by `mapping` (datasets/recording.h). Throws InputError.
+  // renamed by `mapping` (datasets/recording.h). Rows come in the first
+  // shard's column order, or in `columns` (the header of `first_path`, an
+  // earlier shard another process reads) when given. Throws InputError.
   explicit ShardReader(std::vector<std::string> paths,
-                       ColumnMapping mapping = {});
+                       ColumnMapping mapping = {},
+                       std::vector<std::string> columns = {},
+                       std::string first_path = {});
   ~ShardReader();
 
   // The first shard's header; every row is returned in this order.
@@ -65,6 +70,7 @@ class ShardReader {
   std::vector<std::string> paths_;
   ColumnMapping mapping_;
   std::vector<std::string> columns_;
+  std::string first_path_;  // whose header columns_ is
   int shard_ = 0;
   std::unique_ptr<CsvReader> reader_;
   std::vector<int> from_;  // column i of the output is the shard's from_[i]
@@ -73,6 +79,12 @@ class ShardReader {
   int traj_column_ = -1;  // in the output order; -1: no trajectories
   std::unordered_map<int64_t, int> traj_shard_;  // id → shard it is in
 };
+
+// The shards process `rank` of `size` reads: a contiguous range
+// [first, second) of `paths`, balanced by file size (whole shards, so whole
+// trajectories); empty when there are fewer shards than processes.
+std::pair<int, int> ShardsOfProcess(const std::vector<std::string>& paths,
+                                    int rank, int size);
 
 // Reads every shard as one Dataset: each shard as ReadRecording reads it
 // (CSV or HDF5, `mapping` applied, errors naming the shard), then the

@@ -8,7 +8,7 @@ packages=(
   libgflags-dev libgoogle-glog-dev libunwind-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libnanoflann-dev libopenblas-dev
-  libfast-float-dev libhdf5-dev
+  libfast-float-dev libhdf5-dev libopenmpi-dev openmpi-bin
   liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev
   clang libclang-rt-14-dev clang-format
   python3 python3-numpy python3-matplotlib

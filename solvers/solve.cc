@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "base/communicator.h"
 #include "base/error.h"
 #include "base/stopwatch.h"
 #include "datasets/dataset.h"
@@ -96,8 +97,15 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
 
 SolveResult Solve(const ProblemSpec& spec) {
   const Clock::time_point start = Clock::now();
-  if (ShouldStream(spec)) {
+  // Under mpirun (base/communicator.h) the streamed path is spread over the
+  // processes whatever the data's size; other problems run on rank 0.
+  Communicator& world = World();
+  StreamingOptions any_size;
+  any_size.min_bytes = 0;
+  if (ShouldStream(spec) ||
+      (world.size() > 1 && ShouldStream(spec, any_size))) {
     SolveResult result = SolvePotentialStreaming(spec);
+    if (world.rank() != 0) return result;
     const ProjectionMode projection = result.model.projection == "known"
                                           ? ProjectionMode::kKnown
                                           : ProjectionMode::kUnknown;
@@ -105,11 +113,23 @@ SolveResult Solve(const ProblemSpec& spec) {
     result.summary.streamed = true;
     return result;
   }
-  const Dataset data =
-      ReadShards(DataFiles(spec), RequirementsFor(spec), spec.columns);
-  const double read_seconds = SecondsSince(start);
-  SolveResult result = Solve(spec, data);
-  result.summary.read_seconds = read_seconds;
+  SolveResult result;
+  world.Agree([&] {
+    if (world.rank() != 0) return;
+    const Dataset data =
+        ReadShards(DataFiles(spec), RequirementsFor(spec), spec.columns);
+    const double read_seconds = SecondsSince(start);
+    result = Solve(spec, data);
+    result.summary.read_seconds = read_seconds;
+  });
+  if (world.size() > 1 && world.rank() == 0) {
+    result.summary.solver_report =
+        "processes: " + std::to_string(world.size()) +
+        " started, but this problem runs on one process (rank 0): only "
+        "method potential with an rbf model and no robust loss, on CSV data "
+        "without u: derivative, is spread over processes\n" +
+        result.summary.solver_report;
+  }
   return result;
 }
 

@@ -12,12 +12,14 @@
 #include <numeric>
 #include <random>
 
+#include "base/communicator.h"
 #include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "datasets/hdf5_reader.h"
+#include "datasets/priority_sample.h"
 #include "datasets/recording.h"
 #include "datasets/robot/robot_projector.h"
 #include "datasets/shards.h"
@@ -105,34 +107,58 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   const auto start = std::chrono::steady_clock::now();
   CHECK_GT(options.chunk_rows, 0);
   CHECK_GT(options.reservoir, 0);
+  // On P processes (base/communicator.h) each reads its own shards; rank 0
+  // places the centres, searches and solves.
+  Communicator& world = World();
+  const bool root = world.rank() == 0;
   DatasetRequirements required;
   required.u = true;
   required.projection = spec.projection == ProjectionMode::kKnown;
   required.constraint = spec.projection == ProjectionMode::kRobot;
   // projection: robot computes N per chunk from the URDF.
   std::unique_ptr<RobotProjector> robot;
-  if (required.constraint) {
-    robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
-                                             spec.path);
-  }
   const int threads = spec.solver.threads;
+  const std::vector<std::string> all_files = DataFiles(spec);
+  const std::pair<int, int> mine =
+      ShardsOfProcess(all_files, world.rank(), world.size());
+  const std::vector<std::string> my_files(all_files.begin() + mine.first,
+                                          all_files.begin() + mine.second);
 
-  // Pass 1: validation, statistics and the reservoir.
-  ShardReader reader(DataFiles(spec), spec.columns);
-  const int64_t header_line = reader.header_line();  // the first shard's
-  const std::vector<std::string> mapped = reader.columns();
-  const int columns = static_cast<int>(reader.columns().size());
-  RowMatrix reservoir(0, columns);
-  std::vector<int64_t> reservoir_lines;
-  std::vector<int64_t> reservoir_index;  // position in the data (all shards)
-  std::mt19937_64 rng(spec.seed);
+  // Every process reads rows in the first shard's (mapped) column order.
+  std::vector<std::string> mapped;
+  int64_t header_line = 1;
+  world.Agree([&] {
+    if (required.constraint) {
+      robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
+                                               spec.path);
+    }
+    if (!root) return;
+    CsvReader first(all_files.front());
+    MapCsvReader(&first, spec.columns, &mapped);
+    header_line = first.header_line();
+  });
+  if (world.size() > 1) {
+    std::string names;
+    for (const std::string& name : mapped) names += name + '\n';
+    world.Broadcast(&names);
+    mapped.clear();
+    for (size_t at = 0, end; (end = names.find('\n', at)) != std::string::npos;
+         at = end + 1)
+      mapped.push_back(names.substr(at, end - at));
+  }
+
+  // Pass 1: validation, statistics and the sample, on each process' shards.
+  const int columns = static_cast<int>(mapped.size());
+  PrioritySample reservoir(options.reservoir, columns, spec.seed);
   int64_t total = 0;
   double traces = 0.0;
   double largest_u = 0.0;
   double squared_u = 0.0;  // Σ‖u‖², for ActionScale
   double largest_x = 0.0, largest_u_entry = 0.0;  // for CheckDataScale
   int dim = 0;
-  {
+  world.Agree([&] {
+    if (my_files.empty()) return;
+    ShardReader reader(my_files, spec.columns, mapped, all_files.front());
     CsvTable table;
     table.columns = mapped;
     Progress progress("solve: pass 1 (read)", 0, "rows");
@@ -140,8 +166,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       table.path = reader.path();
       table.header_line = reader.header_line();
       progress.Advance(table.values.rows());
-      const Dataset chunk =
-          ChunkDataset(table, required, robot.get(), threads);
+      const Dataset chunk = ChunkDataset(table, required, robot.get(), threads);
       dim = chunk.dim;
       if (chunk.has_projection()) {
         for (int64_t n = 0; n < chunk.size(); ++n)
@@ -154,152 +179,186 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         largest_u = std::max(largest_u, chunk.u.rowwise().norm().maxCoeff());
         squared_u += chunk.u.squaredNorm();
       }
-      for (int64_t r = 0; r < table.values.rows(); ++r, ++total) {
-        if (total < options.reservoir) {
-          if (total >= reservoir.rows())
-            reservoir.conservativeResize(
-                std::min<int64_t>(
-                    options.reservoir,
-                    std::max<int64_t>(2 * reservoir.rows(), 1024)),
-                columns);
-          reservoir.row(total) = table.values.row(r);
-          reservoir_lines.push_back(table.lines[r]);
-          reservoir_index.push_back(total);
-        } else {
-          std::uniform_int_distribution<int64_t> pick(0, total);
-          const int64_t j = pick(rng);
-          if (j < options.reservoir) {
-            reservoir.row(j) = table.values.row(r);
-            reservoir_lines[j] = table.lines[r];
-            reservoir_index[j] = total;
-          }
-        }
-      }
+      const int shard = mine.first + reader.shard();
+      for (int64_t r = 0; r < table.values.rows(); ++r, ++total)
+        reservoir.Offer(table.values.row(r).data(), shard, table.lines[r]);
     }
+  });
+  if (world.size() > 1) {
+    std::vector<double> sums = {static_cast<double>(total), traces, squared_u};
+    world.AllSum(&sums);
+    std::vector<double> maxima = {largest_u, largest_x, largest_u_entry,
+                                  static_cast<double>(dim)};
+    world.AllMax(&maxima);
+    total = std::llround(sums[0]);
+    traces = sums[1];
+    squared_u = sums[2];
+    largest_u = maxima[0];
+    largest_x = maxima[1];
+    largest_u_entry = maxima[2];
+    dim = static_cast<int>(maxima[3]);
+    // The union of the samples, cut to the reservoir size, on rank 0.
+    const std::vector<std::string> samples =
+        world.GatherToRoot(reservoir.Serialize());
+    for (size_t r = 1; r < samples.size(); ++r) reservoir.Merge(samples[r]);
   }
-  if (total == 0) ThrowInputError(spec.data, "no samples");
-  // The rules of the in-memory path (datasets/training_checks.h): the
-  // magnitudes over the whole file, the rest on the reservoir.
-  CheckDataScale(spec.data, largest_u_entry, largest_x);
   const double pass1_seconds = SecondsSince(start);
-
-  // The reservoir in file order (keeps trajectories together).
-  CsvTable kept;
-  kept.path = spec.data;
-  kept.columns = mapped;
-  kept.header_line = header_line;
-  {
-    const int64_t m = std::min<int64_t>(total, options.reservoir);
-    std::vector<int64_t> order(m);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
-      return reservoir_index[a] < reservoir_index[b];
-    });
-    kept.values.resize(m, columns);
-    kept.lines.resize(m);
-    for (int64_t i = 0; i < m; ++i) {
-      kept.values.row(i) = reservoir.row(order[i]);
-      kept.lines[i] = reservoir_lines[order[i]];
-    }
-  }
-  reservoir.resize(0, 0);
-  const Dataset sample = ChunkDataset(kept, required, robot.get(), threads);
-  if (!sample.has_u()) {
-    ThrowInputError(spec.data, "no action columns u1…uD (needed for training)");
-  }
-  const ProjectionMode projection = ResolveProjection(spec, sample);
-  const bool known = projection == ProjectionMode::kKnown ||
-                     projection == ProjectionMode::kRobot;
-  if (known && !sample.has_projection()) {
-    ThrowInputError(spec.data, "'projection: known' needs the N columns");
-  }
-  if (!(largest_u > 0.0)) {
-    ThrowInputError(spec.data,
-                    "every action u is zero: the data carry no information "
-                    "about the policy");
-  }
   const double threshold = 1e-12 * largest_u;
   // The unknown residual's weight scale over the whole file, as ActionScale
   // gives in memory (problems/potential_rows.h).
-  const double action_scale = std::sqrt(squared_u / static_cast<double>(total));
-  if (known && !robot) required.projection = true;
-  {
-    TrainingChecks checks;
-    checks.known_projection = known;
-    CheckTrainingData(sample, checks);
-  }
+  const double action_scale =
+      total > 0 ? std::sqrt(squared_u / static_cast<double>(total)) : 0.0;
 
+  // Centres and the search on the sample (rank 0), then shared.
   std::string report;
   char line[512];
-  std::snprintf(line, sizeof(line),
-                "method: potential, projection %s, %lld samples, D = %d "
-                "(streamed: %lld rows per chunk, reservoir of %lld)\n",
-                known ? "known" : "unknown", static_cast<long long>(total), dim,
-                static_cast<long long>(options.chunk_rows),
-                static_cast<long long>(sample.size()));
-  report += line;
+  bool known = false;
+  bool rkhs = false;
+  RbfCentres centres;
+  HyperparameterChoice choice;
+  RkhsWhitening white;
+  int64_t sample_size = 0;
+  world.Agree([&] {
+    if (!root) return;
+    if (total == 0) ThrowInputError(spec.data, "no samples");
+    // The rules of the in-memory path (datasets/training_checks.h): the
+    // magnitudes over the whole data, the rest on the sample.
+    CheckDataScale(spec.data, largest_u_entry, largest_x);
+    // The sample in data order (keeps trajectories together).
+    CsvTable kept;
+    kept.path = spec.data;
+    kept.columns = mapped;
+    kept.header_line = header_line;
+    reservoir.InDataOrder(&kept.values, &kept.lines);
+    const Dataset sample = ChunkDataset(kept, required, robot.get(), threads);
+    sample_size = sample.size();
+    if (!sample.has_u()) {
+      ThrowInputError(spec.data,
+                      "no action columns u1…uD (needed for training)");
+    }
+    const ProjectionMode projection = ResolveProjection(spec, sample);
+    known = projection == ProjectionMode::kKnown ||
+            projection == ProjectionMode::kRobot;
+    if (known && !sample.has_projection()) {
+      ThrowInputError(spec.data, "'projection: known' needs the N columns");
+    }
+    if (!(largest_u > 0.0)) {
+      ThrowInputError(spec.data,
+                      "every action u is zero: the data carry no information "
+                      "about the policy");
+    }
+    {
+      TrainingChecks checks;
+      checks.known_projection = known;
+      CheckTrainingData(sample, checks);
+    }
+    std::snprintf(line, sizeof(line),
+                  "method: potential, projection %s, %lld samples, D = %d "
+                  "(streamed: %lld rows per chunk, reservoir of %lld)\n",
+                  known ? "known" : "unknown", static_cast<long long>(total),
+                  dim, static_cast<long long>(options.chunk_rows),
+                  static_cast<long long>(sample.size()));
+    report += line;
+    if (world.size() > 1) {
+      std::snprintf(line, sizeof(line),
+                    "processes: %d (mpirun), %d shards, rank 0 reads %d\n",
+                    world.size(), static_cast<int>(all_files.size()),
+                    mine.second - mine.first);
+      report += line;
+    }
 
-  // Centres and the search on the reservoir.
-  int64_t sample_left_out = 0;
-  const std::vector<int64_t> sample_active =
-      ActiveSamples(sample, known, threshold, &sample_left_out);
-  RowMatrix points;
-  if (known) {
-    points = sample.x;
-  } else {
-    if (sample_active.empty()) {
-      ThrowInputError(spec.data, "the reservoir sample has no u ≠ 0");
-    }
-    points.resize(static_cast<int64_t>(sample_active.size()), dim);
-    for (size_t i = 0; i < sample_active.size(); ++i)
-      points.row(i) = sample.x.row(sample_active[i]);
-  }
-  // Equations for the auto centre count: scaled up from the reservoir.
-  const double scale_up =
-      static_cast<double>(total) / static_cast<double>(sample.size());
-  const int64_t equations =
-      known
-          ? std::max<int64_t>(1, std::llround(traces))
-          : std::max<int64_t>(1, std::llround(scale_up * sample_active.size()));
-  const RbfCentres centres =
-      PlaceRbfCentres(spec, points, equations, RbfCentresOptions());
-  report += centres.Describe();
-  const int p = static_cast<int>(centres.centres.rows());
-  std::vector<std::unique_ptr<GaussianRbf>> bases;
-  HyperparameterSearchOptions search;
-  search.seed = spec.seed;
-  search.threads = spec.solver.threads;
-  search.max_samples =
-      SearchSampleBudget(search.max_samples, known ? dim : 1, p);
-  if (sample.has_traj()) {
-    // Hold out whole trajectories, as FitPotential does.
+    int64_t sample_left_out = 0;
+    const std::vector<int64_t> sample_active =
+        ActiveSamples(sample, known, threshold, &sample_left_out);
+    RowMatrix points;
     if (known) {
-      search.groups = sample.traj;
+      points = sample.x;
     } else {
-      for (int64_t n : sample_active) search.groups.push_back(sample.traj[n]);
+      if (sample_active.empty()) {
+        ThrowInputError(spec.data, "the reservoir sample has no u ≠ 0");
+      }
+      points.resize(static_cast<int64_t>(sample_active.size()), dim);
+      for (size_t i = 0; i < sample_active.size(); ++i)
+        points.row(i) = sample.x.row(sample_active[i]);
     }
+    // Equations for the auto centre count: scaled up from the reservoir.
+    const double scale_up =
+        static_cast<double>(total) / static_cast<double>(sample.size());
+    const int64_t equations =
+        known ? std::max<int64_t>(1, std::llround(traces))
+              : std::max<int64_t>(
+                    1, std::llround(scale_up * sample_active.size()));
+    centres = PlaceRbfCentres(spec, points, equations, RbfCentresOptions());
+    report += centres.Describe();
+    const int p = static_cast<int>(centres.centres.rows());
+    std::vector<std::unique_ptr<GaussianRbf>> bases;
+    HyperparameterSearchOptions search;
+    search.seed = spec.seed;
+    search.threads = spec.solver.threads;
+    search.max_samples =
+        SearchSampleBudget(search.max_samples, known ? dim : 1, p);
+    if (sample.has_traj()) {
+      // Hold out whole trajectories, as FitPotential does.
+      if (known) {
+        search.groups = sample.traj;
+      } else {
+        for (int64_t n : sample_active) search.groups.push_back(sample.traj[n]);
+      }
+    }
+    // The same penalty as FitPotential would use (solvers/rkhs_penalty.h).
+    rkhs = UseRkhsPenalty(spec.model, equations, p);
+    // Known projections in rank(N_n) rows (problems/projection_factors.h),
+    // as FitPotential does.
+    const ProjectionFactors sample_factors =
+        known ? FactorProjections(sample, spec.solver.threads)
+              : ProjectionFactors();
+    choice = SearchHyperparameters(
+        [&](double width) -> std::unique_ptr<LinearRows> {
+          bases.push_back(
+              std::make_unique<GaussianRbf>(centres.centres, width));
+          return InPenaltyCoordinates(
+              MakePotentialRows(bases.back().get(), &sample, known,
+                                known ? std::vector<int64_t>{} : sample_active,
+                                action_scale, &sample_factors),
+              *bases.back(), rkhs);
+        },
+        centres.length_scale, spec.model.width, spec.model.regularization,
+        search, spec.data);
+    bases.clear();
+    report += DescribePenalty(rkhs);
+    report += choice.Describe();
+    if (rkhs) {
+      white = WhitenRbfBasis(GaussianRbf(centres.centres, choice.width));
+      report += white.Describe();
+    }
+  });
+  if (world.size() > 1) {
+    // known, rkhs, width, K, D, the centres, T's shape and T.
+    std::vector<double> shared = {static_cast<double>(known),
+                                  static_cast<double>(rkhs),
+                                  choice.width,
+                                  static_cast<double>(centres.centres.rows()),
+                                  static_cast<double>(centres.centres.cols()),
+                                  static_cast<double>(white.transform.rows()),
+                                  static_cast<double>(white.transform.cols())};
+    shared.insert(shared.end(), centres.centres.data(),
+                  centres.centres.data() + centres.centres.size());
+    shared.insert(shared.end(), white.transform.data(),
+                  white.transform.data() + white.transform.size());
+    world.Broadcast(&shared);
+    known = shared[0] != 0.0;
+    rkhs = shared[1] != 0.0;
+    choice.width = shared[2];
+    const double* at = shared.data() + 7;
+    centres.centres = Eigen::Map<const RowMatrix>(
+        at, static_cast<int64_t>(shared[3]), static_cast<int64_t>(shared[4]));
+    at += centres.centres.size();
+    white.transform = Eigen::Map<const MatrixXd>(
+        at, static_cast<int64_t>(shared[5]), static_cast<int64_t>(shared[6]));
+    white.kept = static_cast<int>(white.transform.cols());
   }
-  // The same penalty as FitPotential would use (solvers/rkhs_penalty.h).
-  const bool rkhs = UseRkhsPenalty(spec.model, equations, p);
-  // Known projections in rank(N_n) rows (problems/projection_factors.h), as
-  // FitPotential does.
-  const ProjectionFactors sample_factors =
-      known ? FactorProjections(sample, spec.solver.threads)
-            : ProjectionFactors();
-  const HyperparameterChoice choice = SearchHyperparameters(
-      [&](double width) -> std::unique_ptr<LinearRows> {
-        bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
-        return InPenaltyCoordinates(
-            MakePotentialRows(bases.back().get(), &sample, known,
-                              known ? std::vector<int64_t>{} : sample_active,
-                              action_scale, &sample_factors),
-            *bases.back(), rkhs);
-      },
-      centres.length_scale, spec.model.width, spec.model.regularization, search,
-      spec.data);
-  bases.clear();
-  report += DescribePenalty(rkhs);
-  report += choice.Describe();
+  if (known && !robot) required.projection = true;
+  const int p = static_cast<int>(centres.centres.rows());
   const double search_seconds = SecondsSince(start) - pass1_seconds;
 
   // Pass 2: the normal equations, chunk by chunk; the next chunk is parsed
@@ -310,15 +369,14 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     ordered_centres.row(i) = centres.centres.row(order[i]);
   const GaussianRbf ordered(ordered_centres, choice.width);
   const GaussianRbf plain(centres.centres, choice.width);
-  const RkhsWhitening white = rkhs ? WhitenRbfBasis(plain) : RkhsWhitening();
   NormalEquations sums(rkhs ? white.kept : p);
-  if (rkhs) report += white.Describe();
   SparseAccumulationStats stats;
   int64_t left_out = 0;
   double near_total = 0.0;
   int64_t chunks = 0;
-  {
-    ShardReader again(DataFiles(spec), spec.columns);
+  world.Agree([&] {
+    if (my_files.empty()) return;
+    ShardReader again(my_files, spec.columns, mapped, all_files.front());
     auto next = std::async(std::launch::async, ReadChunk, &again,
                            options.chunk_rows, required, robot.get(), threads);
     Progress progress("solve: pass 2 (normal equations)", total, "rows");
@@ -354,78 +412,128 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       stats.batches += chunk_stats.batches;
       ++chunks;
     }
+  });
+  double reduction_seconds = 0.0, reduction_bytes = 0.0;
+  if (world.size() > 1) {
+    // The reduction: K² + K + 8 doubles per process (docs/scaling.md).
+    std::vector<double> packed(sums.lhs.data(),
+                               sums.lhs.data() + sums.lhs.size());
+    packed.insert(packed.end(), sums.rhs.data(),
+                  sums.rhs.data() + sums.rhs.size());
+    for (double v :
+         {sums.yy, static_cast<double>(sums.samples),
+          static_cast<double>(sums.rows), static_cast<double>(left_out),
+          near_total, static_cast<double>(stats.jacobian_nonzeros),
+          static_cast<double>(stats.batches), static_cast<double>(chunks)})
+      packed.push_back(v);
+    const double before = SecondsSince(start);
+    world.SumToRoot(packed.data(), static_cast<int64_t>(packed.size()));
+    // Rank 0's wait: the slowest process' pass 2 and the messages.
+    reduction_seconds = SecondsSince(start) - before;
+    reduction_bytes = static_cast<double>(packed.size() * sizeof(double));
+    const int64_t k = sums.rhs.size();
+    sums.lhs = Eigen::Map<const MatrixXd>(packed.data(), k, k);
+    sums.rhs = Eigen::Map<const VectorXd>(packed.data() + k * k, k);
+    const double* rest = packed.data() + k * k + k;
+    sums.yy = rest[0];
+    sums.samples = std::llround(rest[1]);
+    sums.rows = std::llround(rest[2]);
+    left_out = std::llround(rest[3]);
+    near_total = rest[4];
+    stats.jacobian_nonzeros = std::llround(rest[5]);
+    stats.batches = std::llround(rest[6]);
+    chunks = std::llround(rest[7]);
   }
-  const double pass2_seconds =
-      SecondsSince(start) - pass1_seconds - search_seconds;
-  if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
-  const RidgeSolution solution = SolveRidge(sums, choice.ridge);
-  if (!solution.ok) ThrowInputError(spec.data, solution.message);
-  const double near_mean = near_total / std::max<int64_t>(sums.samples, 1);
-  const double squared = SquaredResidual(sums, solution.w);
-  const double rms = std::sqrt(squared / static_cast<double>(sums.rows));
-  const double relative = sums.yy > 0.0 ? squared / sums.yy : 0.0;
-  if (!known) {
-    std::snprintf(line, sizeof(line),
-                  "samples with u = 0 left out: %lld (no direction)\n",
-                  static_cast<long long>(left_out));
+  // The solve and the model on rank 0.
+  auto finish = [&]() -> SolveResult {
+    const std::string reason =
+        world.size() > 1 ? "mpirun: spread over " +
+                               std::to_string(world.size()) + " processes"
+                         : "auto: large file, no robust loss";
+    const double pass2_seconds =
+        SecondsSince(start) - pass1_seconds - search_seconds;
+    if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
+    const RidgeSolution solution = SolveRidge(sums, choice.ridge);
+    if (!solution.ok) ThrowInputError(spec.data, solution.message);
+    const double near_mean = near_total / std::max<int64_t>(sums.samples, 1);
+    const double squared = SquaredResidual(sums, solution.w);
+    const double rms = std::sqrt(squared / static_cast<double>(sums.rows));
+    const double relative = sums.yy > 0.0 ? squared / sums.yy : 0.0;
+    if (!known) {
+      std::snprintf(line, sizeof(line),
+                    "samples with u = 0 left out: %lld (no direction)\n",
+                    static_cast<long long>(left_out));
+      report += line;
+    }
+    std::snprintf(
+        line, sizeof(line),
+        "solver path: streaming_normal_equations (%s)\ntruncated RBF: radius "
+        "%.4g (cut-off %.0e), %.1f centres per "
+        "sample, %.4g Jacobian non-zeros (never stored)\n"
+        "passes: 1 (validate + reservoir) %.2f s, search %.2f s, 2 (normal "
+        "equations, %lld chunks) %.2f s\n",
+        reason.c_str(), TruncationRadius(choice.width, kRbfCutoff), kRbfCutoff,
+        near_mean, static_cast<double>(stats.jacobian_nonzeros), pass1_seconds,
+        search_seconds, static_cast<long long>(chunks), pass2_seconds);
     report += line;
-  }
-  std::snprintf(
-      line, sizeof(line),
-      "solver path: streaming_normal_equations (auto: large file, no robust "
-      "loss)\ntruncated RBF: radius %.4g (cut-off %.0e), %.1f centres per "
-      "sample, %.4g Jacobian non-zeros (never stored)\n"
-      "passes: 1 (validate + reservoir) %.2f s, search %.2f s, 2 (normal "
-      "equations, %lld chunks) %.2f s\n",
-      TruncationRadius(choice.width, kRbfCutoff), kRbfCutoff, near_mean,
-      static_cast<double>(stats.jacobian_nonzeros), pass1_seconds,
-      search_seconds, static_cast<long long>(chunks), pass2_seconds);
-  report += line;
-  std::snprintf(line, sizeof(line),
-                "training fit: RMS residual %.6e, relative squared residual "
-                "%.6e over %lld rows\n",
-                rms, relative, static_cast<long long>(sums.rows));
-  report += line;
+    if (world.size() > 1) {
+      std::snprintf(line, sizeof(line),
+                    "reduction: %.4g bytes per process (K² + K + 8 doubles), "
+                    "%.3f s on rank 0 (waiting for the slowest included)\n",
+                    reduction_bytes, reduction_seconds);
+      report += line;
+    }
+    std::snprintf(line, sizeof(line),
+                  "training fit: RMS residual %.6e, relative squared residual "
+                  "%.6e over %lld rows\n",
+                  rms, relative, static_cast<long long>(sums.rows));
+    report += line;
 
-  VectorXd w(p);
-  if (rkhs) {
-    w = white.transform * solution.w;
-  } else {
-    for (int i = 0; i < p; ++i) w(order[i]) = solution.w(i);
-  }
+    VectorXd w(p);
+    if (rkhs) {
+      w = white.transform * solution.w;
+    } else {
+      for (int i = 0; i < p; ++i) w(order[i]) = solution.w(i);
+    }
+    SolveResult result;
+    result.converged = true;
+    result.report = report;
+    result.model.method = "potential";
+    result.model.projection = known ? "known" : "unknown";
+    result.model.model = std::make_shared<RbfPotential>(
+        GaussianRbf(centres.centres, choice.width), w);
+    nlohmann::json hyper = choice.ToJson();
+    hyper["centres"] = p;
+    hyper["centres_auto"] = !spec.model.centres;
+    hyper["centres_source"] = centres.source;
+    hyper["penalty"] = PenaltyName(rkhs);
+    hyper["loss"] = ToString(spec.solver.loss);
+    hyper["loss_scale"] = spec.solver.loss_scale;
+    hyper["seed"] = spec.seed;
+    result.model.hyperparameters = hyper;
+    nlohmann::json& training = result.model.training;
+    training["solver"] = "normal_equations";
+    training["path"] = "streaming_normal_equations";
+    training["path_reason"] = reason;
+    training["chunk_rows"] = options.chunk_rows;
+    training["reservoir"] = sample_size;
+    training["truncation_radius"] = TruncationRadius(choice.width, kRbfCutoff);
+    training["near_fraction"] = near_mean / p;
+    training["jacobian_nonzeros"] = stats.jacobian_nonzeros;
+    training["converged"] = true;
+    training["rows"] = sums.rows;
+    training["rms_residual"] = rms;
+    training["relative_residual"] = relative;
+    training["samples"] = total;
+    training["samples_left_out"] = left_out;
+    training["fit_seconds"] = SecondsSince(start);
+    if (robot) RecordRobotProjection(spec, &result);
+    return result;
+  };
   SolveResult result;
-  result.converged = true;
-  result.report = report;
-  result.model.method = "potential";
-  result.model.projection = known ? "known" : "unknown";
-  result.model.model = std::make_shared<RbfPotential>(
-      GaussianRbf(centres.centres, choice.width), w);
-  nlohmann::json hyper = choice.ToJson();
-  hyper["centres"] = p;
-  hyper["centres_auto"] = !spec.model.centres;
-  hyper["centres_source"] = centres.source;
-  hyper["penalty"] = PenaltyName(rkhs);
-  hyper["loss"] = ToString(spec.solver.loss);
-  hyper["loss_scale"] = spec.solver.loss_scale;
-  hyper["seed"] = spec.seed;
-  result.model.hyperparameters = hyper;
-  nlohmann::json& training = result.model.training;
-  training["solver"] = "normal_equations";
-  training["path"] = "streaming_normal_equations";
-  training["path_reason"] = "auto: large file, no robust loss";
-  training["chunk_rows"] = options.chunk_rows;
-  training["reservoir"] = sample.size();
-  training["truncation_radius"] = TruncationRadius(choice.width, kRbfCutoff);
-  training["near_fraction"] = near_mean / p;
-  training["jacobian_nonzeros"] = stats.jacobian_nonzeros;
-  training["converged"] = true;
-  training["rows"] = sums.rows;
-  training["rms_residual"] = rms;
-  training["relative_residual"] = relative;
-  training["samples"] = total;
-  training["samples_left_out"] = left_out;
-  training["fit_seconds"] = SecondsSince(start);
-  if (robot) RecordRobotProjection(spec, &result);
+  world.Agree([&] {
+    if (root) result = finish();
+  });
   return result;
 }
 
