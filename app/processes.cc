@@ -1,9 +1,13 @@
 #include "app/processes.h"
 
+#include <algorithm>
 #include <climits>
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+#include "base/compensated_sum.h"
+#include "solvers/blas.h"
 
 #ifdef NULLSPACE_WITH_MPI
 #include <mpi.h>
@@ -25,21 +29,18 @@ class MpiCommunicator : public Communicator {
   int rank() const override { return rank_; }
   int size() const override { return size_; }
 
-  // Binary tree: at step s, rank r (a multiple of 2s) adds rank r+s's
-  // partial sums to its own.
   void SumToRoot(double* values, int64_t count) override {
-    std::vector<double> other;
-    for (int step = 1; step < size_; step *= 2) {
-      if (rank_ % (2 * step) == step) {
-        Send(values, count, rank_ - step);
-        return;
+    Tree(values, count, [&](const double* other) {
+      for (int64_t i = 0; i < count; ++i) values[i] += other[i];
+    });
+  }
+  void CompensatedSumToRoot(double* packed, int64_t count) override {
+    Tree(packed, 2 * count, [&](const double* other) {
+      for (int64_t i = 0; i < count; ++i) {
+        AddDoubleDouble(&packed[i], &packed[count + i], other[i],
+                        other[count + i]);
       }
-      if (rank_ % (2 * step) == 0 && rank_ + step < size_) {
-        other.resize(static_cast<size_t>(count));
-        Receive(other.data(), count, rank_ + step);
-        for (int64_t i = 0; i < count; ++i) values[i] += other[i];
-      }
-    }
+    });
   }
 
   void Broadcast(std::vector<double>* values) override {
@@ -93,6 +94,24 @@ class MpiCommunicator : public Communicator {
  private:
   static constexpr long long kPiece = 1 << 26;  // doubles per message
 
+  // Binary tree: at step s, rank r (a multiple of 2s) combines rank r+s's
+  // partial result into its own; the pattern depends on P alone.
+  template <typename Combine>
+  void Tree(double* values, int64_t count, Combine combine) {
+    std::vector<double> other;
+    for (int step = 1; step < size_; step *= 2) {
+      if (rank_ % (2 * step) == step) {
+        Send(values, count, rank_ - step);
+        return;
+      }
+      if (rank_ % (2 * step) == 0 && rank_ + step < size_) {
+        other.resize(static_cast<size_t>(count));
+        Receive(other.data(), count, rank_ + step);
+        combine(other.data());
+      }
+    }
+  }
+
   void Send(const double* values, int64_t count, int to) {
     for (int64_t at = 0; at < count; at += kPiece) {
       MPI_Send(values + at,
@@ -136,6 +155,12 @@ Processes::Processes(int* argc, char*** argv) {
   MPI_Init(argc, argv);
   world_ = std::make_unique<MpiCommunicator>();
   SetWorld(world_.get());
+  // mpirun binds each process to a core, and OpenBLAS then starts one
+  // thread, where a plain run has one per core: set the plain run's count
+  // so that rank 0's Cholesky factors round as in a plain run.
+  // OPENBLAS_NUM_THREADS set by the user wins.
+  if (world_->size() > 1 && std::getenv("OPENBLAS_NUM_THREADS") == nullptr)
+    SetBlasThreads(0);
 #else
   (void)argc;
   (void)argv;

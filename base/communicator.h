@@ -47,6 +47,13 @@ class Communicator {
     (void)values;
     (void)count;
   }
+  // As SumToRoot for `count` double-double numbers packed as [hi…, lo…]
+  // (base/compensated_sum.h, 2 × count doubles): the sum does not depend
+  // on P either, to the last bit of the rounded total.
+  virtual void CompensatedSumToRoot(double* packed, int64_t count) {
+    (void)packed;
+    (void)count;
+  }
   // Every process gets rank 0's value (resized as needed).
   virtual void Broadcast(std::vector<double>* values) { (void)values; }
   virtual void Broadcast(std::string* bytes) { (void)bytes; }

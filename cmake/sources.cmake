@@ -145,6 +145,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/kronecker_normal_equations.h
   base/argument_check.h
   base/communicator.h
+  base/compensated_sum.h
   datasets/priority_sample.h
   base/output_checks.h
   base/output_set.h

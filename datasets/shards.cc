@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "base/error.h"
+#include "datasets/hdf5_reader.h"
 #include "datasets/recording.h"
 
 namespace nullspace {
@@ -211,7 +212,15 @@ Dataset ReadShards(const std::vector<std::string>& paths,
   if (paths.empty()) throw InputError("no data files");
   std::vector<Dataset> parts;
   std::unordered_map<int64_t, size_t> traj_shard;  // id → shard it is in
+  std::vector<std::string> first_columns;  // the first CSV shard's header
   for (size_t k = 0; k < paths.size(); ++k) {
+    if (paths.size() > 1 && !IsHdf5File(paths[k])) {
+      // The header against the first shard's, naming the column that
+      // differs (ShardReader's check).
+      const ShardReader header({paths[k]}, mapping, first_columns,
+                               paths.front());
+      if (first_columns.empty()) first_columns = header.columns();
+    }
     parts.push_back(ReadRecording(paths[k], required, mapping));
     const Dataset& part = parts.back();
     const Dataset& first = parts.front();

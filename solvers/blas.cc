@@ -4,10 +4,12 @@
 // include path) declares the CBLAS calls and openblas_set/get_num_threads.
 #include <cblas.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "solvers/lower_gram_kernel.h"
 
@@ -111,6 +113,12 @@ SingleThreadedBlas::~SingleThreadedBlas() {
   if (--single_threaded_holders == 0) {
     openblas_set_num_threads(saved_blas_threads);
   }
+}
+
+void SetBlasThreads(int threads) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  openblas_set_num_threads(threads > 0 ? threads
+                                       : static_cast<int>(std::max(1u, cores)));
 }
 
 void LimitBlasIdleSpinning() {

@@ -75,6 +75,13 @@ class SingleThreadedBlas {
 // restarts the pool with it. OPENBLAS_THREAD_TIMEOUT set by the user wins.
 void LimitBlasIdleSpinning();
 
+// OpenBLAS' own thread count for the calls outside SingleThreadedBlas; 0:
+// one per core of the machine, what an unbound process starts with.
+// Multi-threaded dpotrf rounds differently with another count, so a process
+// that mpirun bound to one core (app/processes.cc) sets this to match a
+// plain run and gets the same centres, search and solve.
+void SetBlasThreads(int threads);
+
 }  // namespace nullspace
 
 #endif  // NULLSPACE_SOLVERS_BLAS_H_

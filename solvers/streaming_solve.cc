@@ -13,6 +13,7 @@
 #include <random>
 
 #include "base/communicator.h"
+#include "base/compensated_sum.h"
 #include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
@@ -156,6 +157,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   double squared_u = 0.0;  // Σ‖u‖², for ActionScale
   double largest_x = 0.0, largest_u_entry = 0.0;  // for CheckDataScale
   int dim = 0;
+  CompensatedSum pass1_sums(2);  // Σ trace N, Σ‖u‖²
   world.Agree([&] {
     if (my_files.empty()) return;
     ShardReader reader(my_files, spec.columns, mapped, all_files.front());
@@ -168,31 +170,40 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       progress.Advance(table.values.rows());
       const Dataset chunk = ChunkDataset(table, required, robot.get(), threads);
       dim = chunk.dim;
+      // Σ trace N and Σ‖u‖² per chunk, summed exactly (base/compensated_sum.h).
+      double part[2] = {0.0, 0.0};
       if (chunk.has_projection()) {
         for (int64_t n = 0; n < chunk.size(); ++n)
-          traces += chunk.Projection(n).trace();
+          part[0] += chunk.Projection(n).trace();
       }
       largest_x = std::max(largest_x, chunk.x.cwiseAbs().maxCoeff());
       if (chunk.has_u()) {
         largest_u_entry =
             std::max(largest_u_entry, chunk.u.cwiseAbs().maxCoeff());
         largest_u = std::max(largest_u, chunk.u.rowwise().norm().maxCoeff());
-        squared_u += chunk.u.squaredNorm();
+        part[1] = chunk.u.squaredNorm();
       }
+      pass1_sums.Add(0, part, 2);
       const int shard = mine.first + reader.shard();
       for (int64_t r = 0; r < table.values.rows(); ++r, ++total)
         reservoir.Offer(table.values.row(r).data(), shard, table.lines[r]);
     }
   });
+  {
+    std::vector<double> packed = pass1_sums.Packed();
+    world.CompensatedSumToRoot(packed.data(), 2);
+    std::vector<double> rounded = RoundPacked(packed, 2);
+    world.Broadcast(&rounded);
+    traces = rounded[0];
+    squared_u = rounded[1];
+  }
   if (world.size() > 1) {
-    std::vector<double> sums = {static_cast<double>(total), traces, squared_u};
+    std::vector<double> sums = {static_cast<double>(total)};
     world.AllSum(&sums);
     std::vector<double> maxima = {largest_u, largest_x, largest_u_entry,
                                   static_cast<double>(dim)};
     world.AllMax(&maxima);
     total = std::llround(sums[0]);
-    traces = sums[1];
-    squared_u = sums[2];
     largest_u = maxima[0];
     largest_x = maxima[1];
     largest_u_entry = maxima[2];
@@ -370,6 +381,17 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   const GaussianRbf ordered(ordered_centres, choice.width);
   const GaussianRbf plain(centres.centres, choice.width);
   NormalEquations sums(rkhs ? white.kept : p);
+  // Each chunk's sums are added exactly (base/compensated_sum.h), so that
+  // any split over processes gives the same totals: Σ BᵀB, Σ Bᵀy, Σ‖y‖².
+  const int64_t k = sums.rhs.size();
+  CompensatedSum exact(k * k + k + 1);
+  auto add_exactly = [&](const NormalEquations& part) {
+    exact.Add(0, part.lhs.data(), k * k);
+    exact.Add(k * k, part.rhs.data(), k);
+    exact.Add(k * k + k, &part.yy, 1);
+    sums.samples += part.samples;
+    sums.rows += part.rows;
+  };
   SparseAccumulationStats stats;
   int64_t left_out = 0;
   double near_total = 0.0;
@@ -398,15 +420,17 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
             MakePotentialRows(&plain, chunk.get(), known, active, action_scale,
                               &factors),
             white.transform);
-        sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
+        add_exactly(AccumulateNormalEquations(rows, spec.solver.threads));
         ++chunks;
         continue;
       }
       const TruncatedPotentialRows rows(&ordered, chunk.get(), known, active,
                                         kRbfCutoff, action_scale, &factors);
       SparseAccumulationStats chunk_stats;
-      AccumulateSparseNormalEquations(rows, spec.solver.threads, &sums,
+      NormalEquations part(static_cast<int>(k));
+      AccumulateSparseNormalEquations(rows, spec.solver.threads, &part,
                                       &chunk_stats);
+      add_exactly(part);
       near_total += chunk_stats.mean_near * rows.num_samples();
       stats.jacobian_nonzeros += chunk_stats.jacobian_nonzeros;
       stats.batches += chunk_stats.batches;
@@ -414,35 +438,34 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     }
   });
   double reduction_seconds = 0.0, reduction_bytes = 0.0;
-  if (world.size() > 1) {
-    // The reduction: K² + K + 8 doubles per process (docs/scaling.md).
-    std::vector<double> packed(sums.lhs.data(),
-                               sums.lhs.data() + sums.lhs.size());
-    packed.insert(packed.end(), sums.rhs.data(),
-                  sums.rhs.data() + sums.rhs.size());
-    for (double v :
-         {sums.yy, static_cast<double>(sums.samples),
-          static_cast<double>(sums.rows), static_cast<double>(left_out),
-          near_total, static_cast<double>(stats.jacobian_nonzeros),
-          static_cast<double>(stats.batches), static_cast<double>(chunks)})
-      packed.push_back(v);
+  {
+    // The reduction: 2 (K² + K + 1) doubles per process (docs/scaling.md).
+    std::vector<double> packed = exact.Packed();
     const double before = SecondsSince(start);
-    world.SumToRoot(packed.data(), static_cast<int64_t>(packed.size()));
+    world.CompensatedSumToRoot(packed.data(), exact.size());
+    std::vector<double> counts = {static_cast<double>(sums.samples),
+                                  static_cast<double>(sums.rows),
+                                  static_cast<double>(left_out),
+                                  near_total,
+                                  static_cast<double>(stats.jacobian_nonzeros),
+                                  static_cast<double>(stats.batches),
+                                  static_cast<double>(chunks)};
+    world.SumToRoot(counts.data(), static_cast<int64_t>(counts.size()));
     // Rank 0's wait: the slowest process' pass 2 and the messages.
     reduction_seconds = SecondsSince(start) - before;
-    reduction_bytes = static_cast<double>(packed.size() * sizeof(double));
-    const int64_t k = sums.rhs.size();
-    sums.lhs = Eigen::Map<const MatrixXd>(packed.data(), k, k);
-    sums.rhs = Eigen::Map<const VectorXd>(packed.data() + k * k, k);
-    const double* rest = packed.data() + k * k + k;
-    sums.yy = rest[0];
-    sums.samples = std::llround(rest[1]);
-    sums.rows = std::llround(rest[2]);
-    left_out = std::llround(rest[3]);
-    near_total = rest[4];
-    stats.jacobian_nonzeros = std::llround(rest[5]);
-    stats.batches = std::llround(rest[6]);
-    chunks = std::llround(rest[7]);
+    reduction_bytes =
+        static_cast<double>((packed.size() + counts.size()) * sizeof(double));
+    const std::vector<double> total_sums = RoundPacked(packed, exact.size());
+    sums.lhs = Eigen::Map<const MatrixXd>(total_sums.data(), k, k);
+    sums.rhs = Eigen::Map<const VectorXd>(total_sums.data() + k * k, k);
+    sums.yy = total_sums[static_cast<size_t>(k * k + k)];
+    sums.samples = std::llround(counts[0]);
+    sums.rows = std::llround(counts[1]);
+    left_out = std::llround(counts[2]);
+    near_total = counts[3];
+    stats.jacobian_nonzeros = std::llround(counts[4]);
+    stats.batches = std::llround(counts[5]);
+    chunks = std::llround(counts[6]);
   }
   // The solve and the model on rank 0.
   auto finish = [&]() -> SolveResult {
@@ -477,10 +500,11 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         search_seconds, static_cast<long long>(chunks), pass2_seconds);
     report += line;
     if (world.size() > 1) {
-      std::snprintf(line, sizeof(line),
-                    "reduction: %.4g bytes per process (K² + K + 8 doubles), "
-                    "%.3f s on rank 0 (waiting for the slowest included)\n",
-                    reduction_bytes, reduction_seconds);
+      std::snprintf(
+          line, sizeof(line),
+          "reduction: %.4g bytes per process (2 (K² + K + 1) + 7 doubles), "
+          "%.3f s on rank 0 (waiting for the slowest included)\n",
+          reduction_bytes, reduction_seconds);
       report += line;
     }
     std::snprintf(line, sizeof(line),

@@ -123,22 +123,28 @@ TEST_F(MpiSolve, ModelOnTwoAndThreeProcessesEqualsOneProcessModel) {
   WriteProblem(dir, "whole", "whole.csv");
   for (int p : {1, 2, 3})
     WriteProblem(dir, "shards" + std::to_string(p), "'part-*.csv'");
-  const testing::AppResult one = testing::RunApp("solve " + dir + "/whole.yaml");
+  const testing::AppResult one =
+      testing::RunApp("solve " + dir + "/whole.yaml");
   ASSERT_EQ(one.status, 0) << one.err;
   for (int p : {1, 2, 3}) {
     const std::string name = "shards" + std::to_string(p);
-    const testing::AppResult run = RunMpi(p, "solve " + dir + "/" + name + ".yaml");
+    const testing::AppResult run =
+        RunMpi(p, "solve " + dir + "/" + name + ".yaml");
     ASSERT_EQ(run.status, 0) << run.err;
     if (p > 1) {
       EXPECT_NE(run.out.find("processes: " + std::to_string(p)),
                 std::string::npos)
           << run.out;
     }
-    EXPECT_LT(PredictionDifference(dir + "/" + name + ".json",
-                                   dir + "/whole.json"),
-              1e-8)
+    EXPECT_LT(
+        PredictionDifference(dir + "/" + name + ".json", dir + "/whole.json"),
+        1e-8)
         << p << " processes";
   }
+  // The streamed sums are added exactly (base/compensated_sum.h): 2 and 3
+  // processes give the same model to the last bits.
+  EXPECT_LT(PredictionDifference(dir + "/shards2.json", dir + "/shards3.json"),
+            1e-14);
 }
 
 TEST_F(MpiSolve, BadShardOnRankOneIsOneErrorLineAndNoModel) {
@@ -162,8 +168,7 @@ TEST_F(MpiSolve, BadShardOnRankOneIsOneErrorLineAndNoModel) {
       RunMpi(3, "solve " + dir + "/missing.yaml");
   EXPECT_EQ(missing.status, 1) << missing.err;
   EXPECT_EQ(ErrorLines(missing.err), 1) << missing.err;
-  EXPECT_NE(missing.err.find("nowhere.csv"), std::string::npos)
-      << missing.err;
+  EXPECT_NE(missing.err.find("nowhere.csv"), std::string::npos) << missing.err;
   EXPECT_FALSE(testing::FileExists(dir + "/missing.json"));
 }
 
@@ -176,8 +181,7 @@ TEST_F(MpiSolve, OtherMethodsRunOnOneProcessAndSaySo) {
       "  centres: 20\nsolver:\n  threads: 1\n  loss: huber\n");
   const testing::AppResult run = RunMpi(2, "solve " + dir + "/huber.yaml");
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.out.find("runs on one process"), std::string::npos)
-      << run.out;
+  EXPECT_NE(run.out.find("runs on one process"), std::string::npos) << run.out;
   EXPECT_TRUE(testing::FileExists(dir + "/huber.json"));
 }
 
