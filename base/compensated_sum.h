@@ -12,6 +12,7 @@
 #ifndef NULLSPACE_BASE_COMPENSATED_SUM_H_
 #define NULLSPACE_BASE_COMPENSATED_SUM_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
