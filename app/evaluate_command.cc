@@ -10,6 +10,7 @@
 #include "datasets/recording.h"
 #include "models/model_file.h"
 #include "problems/column_mapping_file.h"
+#include "solvers/method_solvers.h"
 
 DECLARE_string(model);
 DECLARE_string(data);
@@ -29,10 +30,55 @@ const char kEvaluateUsage[] =
     "  nCPE             needs a1…aD and N1_1…ND_D\n"
     "  nOCE             needs u1…uD and N1_1…ND_D (no ground truth)\n"
     "  potential_error  needs phi and a potential model\n"
+    "For a component model (v̂ of raw commands):\n"
+    "  nNPE             needs u1…uD (the raw commands)\n"
+    "  nUPE_v           needs v1…vD\n"
+    "For a constraint model (N̂ = I − AᵀA):\n"
+    "  nPOE             needs u1…uD (null-space motions)\n"
+    "  nPPE             needs a1…aD and N1_1…ND_D\n"
     "\n"
     "  --columns MAPPING  which columns (or HDF5 datasets) hold x, u, N, …,\n"
     "                     as a problem file's columns: key, e.g.\n"
     "                     '{x: q, u: derivative, t: time}' (docs/recordings.md)\n";
+
+namespace {
+
+// The metrics of component and constraint models (docs/metrics.md).
+template <typename Metric>
+int EvaluateRawModels(const ModelFile& model, const Dataset& data,
+                      const Metric& metric) {
+  if (model.constraint) {
+    const bool can = data.has_u() || (data.has_a() && data.has_projection());
+    if (!can) {
+      ThrowInputError(FLAGS_data,
+                      "has nothing to evaluate a constraint model against "
+                      "(needs u1…uD, or a1…aD and N1_1…ND_D)");
+    }
+    const RowMatrix projections = PredictProjections(*model.constraint, data);
+    std::printf("samples %lld\n", static_cast<long long>(data.size()));
+    if (data.has_u()) metric("nPOE", [&] { return Npoe(data.u, projections); });
+    if (data.has_a() && data.has_projection()) {
+      metric("nPPE",
+             [&] { return Nppe(data.a, data.projection, projections); });
+    }
+    return 0;
+  }
+  if (!data.has_u() && !data.has_v()) {
+    ThrowInputError(FLAGS_data,
+                    "has nothing to evaluate a component model against "
+                    "(needs u1…uD or v1…vD)");
+  }
+  const RowMatrix v = PredictComponent(*model.model, data.x);
+  if (!v.allFinite()) {
+    ThrowInputError(FLAGS_model, "the model's predictions are not finite");
+  }
+  std::printf("samples %lld\n", static_cast<long long>(data.size()));
+  if (data.has_u()) metric("nNPE", [&] { return Nnpe(data.u, v); });
+  if (data.has_v()) metric("nUPE_v", [&] { return Nupe(data.v, v); });
+  return 0;
+}
+
+}  // namespace
 
 int RunEvaluate(const std::vector<std::string>& positional) {
   if (!positional.empty()) {
@@ -54,6 +100,16 @@ int RunEvaluate(const std::vector<std::string>& positional) {
                                     FLAGS_model + " has dimension " +
                                     std::to_string(model.dim()));
   }
+  auto metric = [&](const char* name, auto compute) {
+    try {
+      std::printf("%s %.6e\n", name, compute());
+    } catch (const InputError& e) {
+      ThrowInputError(FLAGS_data, e.what());
+    }
+  };
+  if (model.method == "component" || model.constraint) {
+    return EvaluateRawModels(model, data, metric);
+  }
   const bool potential = model.model->has_potential();
   const bool observed = data.has_u() && data.has_projection();
   if (!data.has_a() && !(data.has_phi() && potential) && !observed) {
@@ -70,13 +126,6 @@ int RunEvaluate(const std::vector<std::string>& positional) {
   if (!predicted.allFinite() || !phi.allFinite()) {
     ThrowInputError(FLAGS_model, "the model's predictions are not finite");
   }
-  auto metric = [&](const char* name, auto compute) {
-    try {
-      std::printf("%s %.6e\n", name, compute());
-    } catch (const InputError& e) {
-      ThrowInputError(FLAGS_data, e.what());
-    }
-  };
   std::printf("samples %lld\n", static_cast<long long>(data.size()));
   if (data.has_a()) {
     metric("nUPE", [&] { return Nupe(data.a, predicted); });

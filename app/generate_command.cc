@@ -15,6 +15,7 @@
 #include "datasets/generate_flags.h"
 #include "datasets/generate_spec.h"
 #include "datasets/generate_spec_file.h"
+#include "datasets/raw_presets.h"
 
 DECLARE_string(output);
 
@@ -45,6 +46,11 @@ DEFINE_double(target_speed, -1, "generate: speed of the task target.");
 DEFINE_string(control, "", "generate: rmrc or force.");
 DEFINE_string(weighting, "", "generate force: rac or osf.");
 DEFINE_double(gravity, 0, "generate force: gravity along -y.");
+DEFINE_string(record, "",
+              "generate: 'raw' records raw commands u = u_task + N a (with "
+              "the true v = N a in v columns).");
+DEFINE_int32(task_row, 0,
+             "generate two_link_task: the selected row, 0 (x) or 1 (y).");
 
 namespace nullspace {
 
@@ -73,6 +79,13 @@ const char kGenerateUsage[] =
     "  arm     a planar arm of --links unit links (3) or --lengths L1,L2,..;\n"
     "          --policy (quadratic) centred at 0, starts U[-1,1]^n\n"
     "  point   a free point x in R^--dim (2) under random:K constraints\n"
+    "  component_toy  CCL's component-learning toy: --samples raw commands\n"
+    "          (500), one fixed random constraint with a task part,\n"
+    "          --noise 0.01, --policy linear|limit_cycle|sinusoid\n"
+    "  parabola  CCL's parabola constraint A ∝ [4x1, -1] along\n"
+    "          --trajectories (40) x --steps (25), a = -x\n"
+    "  two_link_task  two-link arm, A = Λ J(q) selecting hand row\n"
+    "          --task_row (0: x, 1: y), with J columns\n"
     "  revisit --trajectories states x ~ U[-1,1]^--dim (3), each visited\n"
     "          --steps times (D+1) under its own random constraint of rank\n"
     "          1..D-1 (for method: euclid); --policy as for point\n"
@@ -105,7 +118,10 @@ const char kGenerateUsage[] =
     "                         --target_speed (0.2) instead of being held\n"
     "  --control KIND         rmrc (velocity control, seed eq. 3) | force\n"
     "                         (seed eq. 4; --weighting rac | osf, --gravity "
-    "G)\n";
+    "G)\n"
+    "  --record raw           rmrc presets and specs: record the raw command\n"
+    "                         u = u_task + N a (+ noise), the true v = N a\n"
+    "                         in v columns (docs/raw.md)\n";
 
 namespace {
 
@@ -138,6 +154,8 @@ GenerateFlags GivenFlags() {
   if (IsSet("control")) flags.control = FLAGS_control;
   if (IsSet("weighting")) flags.weighting = FLAGS_weighting;
   if (IsSet("gravity")) flags.gravity = FLAGS_gravity;
+  if (IsSet("record")) flags.record = FLAGS_record;
+  if (IsSet("task_row")) flags.task_row = FLAGS_task_row;
   return flags;
 }
 
@@ -167,7 +185,10 @@ int RunGenerate(const std::vector<std::string>& positional) {
     ApplyGenerateFlags(flags, false, &spec);
     if (output.empty()) throw InputError("generate needs --output FILE");
     out = &outputs.Add(output);
-    data = GenerateFromSpec(spec);
+    if (flags.task_row) {
+      throw InputError("--task_row belongs to the two_link_task preset");
+    }
+    data = GenerateRecording(spec, flags.record);
     summary = GenerateSummary(spec, data, FLAGS_spec);
   } else {
     if (positional.empty()) {

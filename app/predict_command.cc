@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gflags/gflags.h>
 
@@ -14,6 +15,7 @@
 #include "base/output_set.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "models/constraint_model.h"
 #include "models/model_file.h"
 
 DECLARE_string(model);
@@ -27,9 +29,11 @@ const char kPredictUsage[] =
     "--output OUT.csv\n"
     "\n"
     "Evaluates a model at the x columns of POINTS.csv and writes OUT.csv with\n"
-    "columns x1…xD, a1…aD and, for potential models, phi. '-' as --input\n"
-    "reads standard input, as --output writes standard output. The input is\n"
-    "streamed: memory does not grow with its size.\n";
+    "columns x1…xD, a1…aD and, for potential models, phi; for a component\n"
+    "model x1…xD, v1…vD; for a constraint model x1…xD, N1_1…ND_D and the\n"
+    "rows A1_1…Ak_D (a task-row model needs the J columns in POINTS.csv).\n"
+    "'-' as --input reads standard input, as --output writes standard\n"
+    "output. The input is streamed: memory does not grow with its size.\n";
 
 namespace {
 
@@ -37,6 +41,68 @@ namespace {
 constexpr int64_t kChunkValues = int64_t{1} << 16;
 // Output text buffered before it goes to the file.
 constexpr size_t kWriteBytes = size_t{1} << 20;
+
+// The predicted columns after x1…xD: their names and, per point, values.
+std::vector<std::string> PredictedColumns(const ModelFile& model) {
+  const int dim = model.dim();
+  std::vector<std::string> columns;
+  auto add_matrix = [&](const char* prefix, int rows) {
+    for (int r = 1; r <= rows; ++r) {
+      for (int c = 1; c <= dim; ++c) {
+        columns.push_back(prefix + std::to_string(r) + "_" + std::to_string(c));
+      }
+    }
+  };
+  if (model.constraint) {
+    add_matrix("N", dim);
+    add_matrix("A", model.constraint->rows());
+    return columns;
+  }
+  const char* prefix = model.method == "component" ? "v" : "a";
+  for (int d = 1; d <= dim; ++d) columns.push_back(prefix + std::to_string(d));
+  if (model.model->has_potential()) columns.push_back("phi");
+  return columns;
+}
+
+// Values of PredictedColumns at sample n; false where a constraint model's
+// rows are rank deficient.
+bool PredictAt(const ModelFile& model, const Dataset& points, int64_t n,
+               std::vector<double>* values) {
+  const double* x = points.x.row(n).data();
+  if (model.constraint) {
+    const ConstraintModel& constraint = *model.constraint;
+    const int dim = constraint.dim();
+    const double* j = constraint.needs_task_jacobian()
+                          ? points.task_jacobian.row(n).data()
+                          : nullptr;
+    RowMatrix a;
+    if (!constraint.Rows(x, j, &a)) return false;
+    const RowMatrix projection =
+        RowMatrix::Identity(dim, dim) - a.transpose() * a;
+    values->assign(projection.data(), projection.data() + projection.size());
+    values->insert(values->end(), a.data(), a.data() + a.size());
+    return true;
+  }
+  const int dim = model.dim();
+  const std::vector<std::string> predicted = PredictedColumns(model);
+  values->resize(static_cast<size_t>(dim + (potential ? 1 : 0)));
+  model.model->Evaluate(x, values->data());
+  if (potential) values->back() = model.model->Potential(x);
+  return true;
+}
+
+// A task-row constraint model needs the task Jacobian columns.
+void CheckTaskJacobian(const ModelFile& model, const Dataset& points) {
+  if (!model.constraint || !model.constraint->needs_task_jacobian()) return;
+  if (!points.has_task_jacobian() ||
+      points.task_rows != model.constraint->task_rows()) {
+    ThrowInputError(FLAGS_input,
+                    "the constraint model selects task rows: the points need "
+                    "the task Jacobian columns J1_1…J" +
+                        std::to_string(model.constraint->task_rows()) + "_" +
+                        std::to_string(model.dim()));
+  }
+}
 
 }  // namespace
 
@@ -56,7 +122,7 @@ int RunPredict(const std::vector<std::string>& positional) {
   AtomicFile& out = outputs.Add(FLAGS_output);
   const ModelFile model = ReadModelFile(FLAGS_model);
   const int dim = model.dim();
-  const bool potential = model.model->has_potential();
+  const std::vector<std::string> predicted = PredictedColumns(model);
 
   CsvReader reader(FLAGS_input);
   CsvTable table;
@@ -65,7 +131,7 @@ int RunPredict(const std::vector<std::string>& positional) {
   table.header_line = reader.header_line();
   const int64_t chunk_rows = std::max<int64_t>(
       1, kChunkValues / std::max<int64_t>(1, table.columns.size()));
-  std::vector<double> a(static_cast<size_t>(dim));
+  std::vector<double> values;
   std::string text;
   for (bool first = true;; first = false) {
     const int64_t rows = reader.Read(chunk_rows, &table.values, &table.lines);
@@ -84,20 +150,21 @@ int RunPredict(const std::vector<std::string>& positional) {
         ThrowInputError(FLAGS_input,
                         "no samples: the file has a header but no data rows");
       }
-      for (const char* prefix : {"x", "a"}) {
-        for (int d = 1; d <= dim; ++d) {
-          text += (text.empty() ? "" : ",") + std::string(prefix) +
-                  std::to_string(d);
-        }
+      for (int d = 1; d <= dim; ++d) {
+        text += (d > 1 ? ",x" : "x") + std::to_string(d);
       }
-      text += potential ? ",phi\n" : "\n";
+      for (const std::string& name : predicted) text += "," + name;
+      text += "\n";
     }
+    CheckTaskJacobian(model, points);
     for (int64_t n = 0; n < points.size(); ++n) {
       const double* x = points.x.row(n).data();
-      model.model->Evaluate(x, a.data());
-      const double phi = potential ? model.model->Potential(x) : 0.0;
-      bool finite = std::isfinite(phi);
-      for (const double value : a) finite = finite && std::isfinite(value);
+      if (!PredictAt(model, points, n, &values)) {
+        ThrowInputError(FLAGS_input, points.LineOf(n), 0,
+                        "the learnt constraint rows are rank deficient here");
+      }
+      bool finite = true;
+      for (const double value : values) finite = finite && std::isfinite(value);
       if (!finite) {
         ThrowInputError(FLAGS_input, points.LineOf(n), 0,
                         "the model's prediction is not finite here");
@@ -106,13 +173,9 @@ int RunPredict(const std::vector<std::string>& positional) {
         if (d > 0) text += ',';
         AppendCsvNumber(x[d], &text);
       }
-      for (const double value : a) {
+      for (const double value : values) {
         text += ',';
         AppendCsvNumber(value, &text);
-      }
-      if (potential) {
-        text += ',';
-        AppendCsvNumber(phi, &text);
       }
       text += '\n';
       if (text.size() >= kWriteBytes) {

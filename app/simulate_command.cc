@@ -285,6 +285,11 @@ int RunSimulate(const std::vector<std::string>& positional) {
                                      " but the seed experiment's arm has " +
                                      std::to_string(arm.links()) + " joints");
   }
+  if (model.method == "component" || model.method == "constraint") {
+    ThrowInputError(FLAGS_model, "is a " + model.method +
+                                     " model, not a policy: simulate needs a "
+                                     "policy or potential model");
+  }
   const std::shared_ptr<const PolicyModel> learnt_model = model.model;
   FunctionPolicy::PotentialFunction learnt_potential;
   if (learnt_model->has_potential()) {

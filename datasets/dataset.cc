@@ -41,8 +41,8 @@ std::optional<int> ParseIndex(const std::string& text) {
 using VectorColumns = std::map<int, int>;
 
 struct ColumnMap {
-  VectorColumns x, u, a;
-  std::map<std::pair<int, int>, int> projection;
+  VectorColumns x, u, a, v;
+  std::map<std::pair<int, int>, int> projection, jacobian;
   int traj = -1, t = -1, phi = -1, constraint = -1;
 };
 
@@ -60,7 +60,8 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
     } else if (name == "constraint") {
       map.constraint = column;
     } else if (name.size() >= 2 &&
-               (name[0] == 'x' || name[0] == 'u' || name[0] == 'a') &&
+               (name[0] == 'x' || name[0] == 'u' || name[0] == 'a' ||
+                name[0] == 'v') &&
                name[1] >= '0' && name[1] <= '9') {
       const auto index = ParseIndex(name.substr(1));
       if (!index) {
@@ -70,10 +71,13 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
       }
       if (*index > kMaxDim) ThrowTooLarge(table, header_line, column, name);
       VectorColumns& target =
-          name[0] == 'x' ? map.x : (name[0] == 'u' ? map.u : map.a);
+          name[0] == 'x'   ? map.x
+          : name[0] == 'u' ? map.u
+          : name[0] == 'v' ? map.v
+                           : map.a;
       target[*index] = column;
-    } else if (name.size() >= 4 && name[0] == 'N' && name[1] >= '0' &&
-               name[1] <= '9') {
+    } else if (name.size() >= 4 && (name[0] == 'N' || name[0] == 'J') &&
+               name[1] >= '0' && name[1] <= '9') {
       const size_t underscore = name.find('_');
       const auto row = underscore == std::string::npos
                            ? std::nullopt
@@ -84,13 +88,13 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
       if (!row || !col) {
         ThrowInputError(table.path, header_line, column + 1,
                         "column '" + name +
-                            "' is not of the form N{row}_{col} with indices "
-                            "from 1");
+                            "' is not of the form " + name.substr(0, 1) +
+                            "{row}_{col} with indices from 1");
       }
       if (*row > kMaxDim || *col > kMaxDim) {
         ThrowTooLarge(table, header_line, column, name);
       }
-      map.projection[{*row, *col}] = column;
+      (name[0] == 'N' ? map.projection : map.jacobian)[{*row, *col}] = column;
     }
   }
   return map;
@@ -247,6 +251,40 @@ Dataset DatasetFromCsv(const CsvTable& table,
                                     std::to_string(dim) +
                                     " (needed for 'projection: known')");
   }
+  if (!map.v.empty()) {
+    CheckVectorColumns(table, map.v, "v", dim);
+    gathers.push_back({&data.v, VectorOrder(map.v, dim)});
+  }
+  if (!map.jacobian.empty()) {
+    int rows = 0;
+    for (const auto& [index, column] : map.jacobian) {
+      if (index.second > dim) {
+        ThrowInputError(table.path, header_line, column + 1,
+                        "task Jacobian column '" +
+                            table.columns[static_cast<size_t>(column)] +
+                            "' exceeds the state dimension D = " +
+                            std::to_string(dim));
+      }
+      rows = std::max(rows, index.first);
+    }
+    std::vector<int> order;
+    for (int r = 1; r <= rows; ++r) {
+      for (int c = 1; c <= dim; ++c) {
+        const auto it = map.jacobian.find({r, c});
+        if (it == map.jacobian.end()) {
+          ThrowInputError(table.path, "column 'J" + std::to_string(r) + "_" +
+                                          std::to_string(c) +
+                                          "' is missing (all of J1_1…J" +
+                                          std::to_string(rows) + "_" +
+                                          std::to_string(dim) +
+                                          " are needed)");
+        }
+        order.push_back(it->second);
+      }
+    }
+    data.task_rows = rows;
+    gathers.push_back({&data.task_jacobian, order});
+  }
   if (map.traj >= 0) {
     data.traj.resize(static_cast<size_t>(table.values.rows()));
     for (int64_t n = 0; n < table.values.rows(); ++n) {
@@ -316,6 +354,9 @@ Dataset Dataset::Subset(const std::vector<int64_t>& rows) const {
   pick(u, &out.u);
   pick(projection, &out.projection);
   pick(a, &out.a);
+  pick(v, &out.v);
+  pick(task_jacobian, &out.task_jacobian);
+  out.task_rows = task_rows;
   if (has_t()) {
     out.t.resize(n);
     for (int64_t i = 0; i < n; ++i) out.t(i) = t(rows[i]);
@@ -351,8 +392,14 @@ void Dataset::Validate() const {
   check(!has_phi() || phi.size() == n, "phi must have N entries");
   check(!has_constraint() || static_cast<int64_t>(constraint.size()) == n,
         "constraint must have N entries");
+  check(!has_v() || (v.rows() == n && v.cols() == dim), "v must be N×D");
+  check(!has_task_jacobian() || (task_jacobian.rows() == n &&
+                                 task_jacobian.cols() ==
+                                     int64_t{task_rows} * dim),
+        "J must be N×(m·D)");
   check(AllFinite(x) && AllFinite(u) && AllFinite(projection) && AllFinite(a) &&
-            AllFinite(t) && AllFinite(phi),
+            AllFinite(t) && AllFinite(phi) && AllFinite(v) &&
+            AllFinite(task_jacobian),
         "values must be finite");
 }
 
@@ -377,6 +424,12 @@ std::vector<std::string> DatasetColumns(const Dataset& data) {
   if (data.has_a()) add("a");
   if (data.has_phi()) columns.push_back("phi");
   if (data.has_constraint()) columns.push_back("constraint");
+  if (data.has_v()) add("v");
+  for (int r = 1; r <= data.task_rows && data.has_task_jacobian(); ++r) {
+    for (int c = 1; c <= data.dim; ++c) {
+      columns.push_back("J" + std::to_string(r) + "_" + std::to_string(c));
+    }
+  }
   return columns;
 }
 
@@ -409,6 +462,8 @@ RowMatrix DatasetValues(const Dataset& data) {
     }
     ++c;
   }
+  if (data.has_v()) put(data.v);
+  if (data.has_task_jacobian()) put(data.task_jacobian);
   return values;
 }
 

@@ -3,7 +3,8 @@
 // the projection N of every sample, trajectory ids, times and ground truth.
 //
 // Invariants (checked by `DatasetFromCsv` and `Dataset::Validate`): every
-// present matrix has one row per sample; `x`, `u` and `a` have D columns;
+// present matrix has one row per sample; `x`, `u`, `a` and `v` have D
+// columns;
 // `projection` has D·D columns, row-major, so sample n's N is
 // `Projection(n)`; all values are finite.
 #ifndef NULLSPACE_DATASETS_DATASET_H_
@@ -33,6 +34,12 @@ struct Dataset {
   // Index into the problem's `constraints:` list of the task constraint
   // active at each sample (column `constraint`; empty when absent).
   std::vector<int64_t> constraint;
+  RowMatrix v;                 // N×D true null-space component of a raw
+                               // command (columns v1…vD; empty when absent)
+  // N×(m·D) task Jacobians J(x_n), row-major m×D (columns J{row}_{col});
+  // the rows a `constraint: {form: task}` selection chooses from.
+  RowMatrix task_jacobian;
+  int task_rows = 0;           // m (0 when absent)
   std::vector<int64_t> lines;  // file line of each sample (may be empty)
 
   int64_t size() const { return x.rows(); }
@@ -43,6 +50,8 @@ struct Dataset {
   bool has_a() const { return a.rows() > 0; }
   bool has_phi() const { return phi.size() > 0; }
   bool has_constraint() const { return !constraint.empty(); }
+  bool has_v() const { return v.rows() > 0; }
+  bool has_task_jacobian() const { return task_jacobian.rows() > 0; }
 
   // Sample n's D×D projection, N(r, c) = column "N{r+1}_{c+1}".
   Eigen::Map<const RowMatrix> Projection(int64_t n) const {
@@ -50,6 +59,11 @@ struct Dataset {
   }
   Eigen::Map<RowMatrix> Projection(int64_t n) {
     return Eigen::Map<RowMatrix>(projection.row(n).data(), dim, dim);
+  }
+  // Sample n's m×D task Jacobian.
+  Eigen::Map<const RowMatrix> TaskJacobian(int64_t n) const {
+    return Eigen::Map<const RowMatrix>(task_jacobian.row(n).data(), task_rows,
+                                       dim);
   }
 
   // The file line of sample n (n + 2 when unknown: header on line 1).

@@ -7,6 +7,7 @@
 #include "datasets/force_control.h"
 #include "datasets/policy.h"
 #include "datasets/presets.h"
+#include "datasets/raw_presets.h"
 
 namespace nullspace {
 namespace {
@@ -112,6 +113,8 @@ std::vector<std::string> GenerateFlags::Given() const {
   add(control, "control");
   add(weighting, "weighting");
   add(gravity, "gravity");
+  add(record, "record");
+  add(task_row, "task_row");
   return given;
 }
 
@@ -202,6 +205,10 @@ Dataset GenerateFromPreset(const std::string& preset,
                            const GenerateFlags& flags, std::string* summary) {
   if (preset == "toy") return GenerateToyFromFlags(flags, summary);
   if (preset == "revisit") return GenerateRevisitsFromFlags(flags, summary);
+  if (IsRawPreset(preset)) return GenerateRawPreset(preset, flags, summary);
+  if (flags.task_row) {
+    throw InputError("--task_row belongs to the two_link_task preset");
+  }
   GenerateSpec spec;
   std::string what = preset;
   if (preset == "seed") {
@@ -224,10 +231,11 @@ Dataset GenerateFromPreset(const std::string& preset,
     spec.rmrc.schedule.constraints = {"random"};
   } else {
     throw InputError("unknown preset '" + preset +
-                     "' (expected seed, toy, arm, point or revisit)");
+                     "' (expected seed, toy, arm, point, revisit, "
+                     "component_toy, parabola or two_link_task)");
   }
   ApplyGenerateFlags(flags, preset == "seed", &spec);
-  Dataset data = GenerateFromSpec(spec);
+  Dataset data = GenerateRecording(spec, flags.record);
   if (summary != nullptr) *summary = GenerateSummary(spec, data, what);
   return data;
 }

@@ -43,6 +43,8 @@ struct GenerateFlags {
   std::optional<std::string> control;    // rmrc | force
   std::optional<std::string> weighting;  // force: rac | osf
   std::optional<double> gravity;         // force
+  std::optional<std::string> record;     // raw (datasets/raw_presets.h)
+  std::optional<int> task_row;           // two_link_task: 0 (x) or 1 (y)
   // Not a flag: the command line's run shows a progress line.
   bool show_progress = false;
 
@@ -56,7 +58,9 @@ struct GenerateFlags {
 void ApplyGenerateFlags(const GenerateFlags& flags, bool seed_preset,
                         GenerateSpec* spec);
 
-// Simulates PRESET (seed, toy, arm or point) adjusted by `flags`.
+// Simulates PRESET (seed, toy, arm, point, revisit, or a raw-command preset
+// of datasets/raw_presets.h) adjusted by `flags`; --record raw records the
+// raw commands of the rmrc presets.
 // `summary` (may be null) receives what `generate` reports after "wrote N
 // samples ", e.g. "(40 trajectories x 40 steps, D = 3, rmrc control) of
 // seed (quadratic)". Throws InputError.

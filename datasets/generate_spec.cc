@@ -116,7 +116,10 @@ int SpecDimension(const GenerateSpec& spec) {
 
 namespace {
 
-Dataset GenerateOnRobot(const GenerateSpec& spec) {
+Dataset GenerateOnRobot(const GenerateSpec& spec, RmrcTrace* trace) {
+  if (trace != nullptr) {
+    throw InputError("raw recording is not available on a robot model yet");
+  }
   const RobotModel robot = RobotModel::FromSource(spec.robot);
   PolicySpec policy_spec = spec.policy;
   if (policy_spec.centre.size() == 0) {
@@ -141,8 +144,8 @@ Dataset GenerateOnRobot(const GenerateSpec& spec) {
 
 }  // namespace
 
-Dataset GenerateFromSpec(const GenerateSpec& spec) {
-  if (!spec.robot.empty()) return GenerateOnRobot(spec);
+Dataset GenerateFromSpec(const GenerateSpec& spec, RmrcTrace* trace) {
+  if (!spec.robot.empty()) return GenerateOnRobot(spec, trace);
   const int dim = SpecDimension(spec);
   if (dim < 1 || dim > 1000) {
     throw InputError("the state dimension must be between 1 and 1000");
@@ -162,9 +165,12 @@ Dataset GenerateFromSpec(const GenerateSpec& spec) {
   }
   if (spec.control == ControlKind::kForce) {
     if (!arm) throw InputError("force control needs an arm (link lengths)");
+    if (trace != nullptr) {
+      throw InputError("raw recording is for velocity (rmrc) control");
+    }
     return SimulateForceControl(*arm, *policy, rmrc, spec.force);
   }
-  return SimulateRmrc(arm.get(), dim, *policy, rmrc);
+  return SimulateRmrc(arm.get(), dim, *policy, rmrc, trace);
 }
 
 }  // namespace nullspace

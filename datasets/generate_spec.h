@@ -85,8 +85,10 @@ struct GenerateSpec {
 
 int SpecDimension(const GenerateSpec& spec);
 
-// Throws InputError for an inconsistent spec.
-Dataset GenerateFromSpec(const GenerateSpec& spec);
+// Throws InputError for an inconsistent spec. `trace` (RMRC control only;
+// InputError for force control) receives the per-sample extras, e.g. the
+// task commands for raw recording.
+Dataset GenerateFromSpec(const GenerateSpec& spec, RmrcTrace* trace = nullptr);
 
 }  // namespace nullspace
 

@@ -103,6 +103,59 @@ double Noce(const RowMatrix& observed, const RowMatrix& estimate,
                     "the observed action u");
 }
 
+namespace {
+
+// N̂_n applied to row n of m.
+RowMatrix ApplyProjections(const RowMatrix& projection, const RowMatrix& m) {
+  const int dim = static_cast<int>(m.cols());
+  CHECK_EQ(projection.rows(), m.rows());
+  CHECK_EQ(projection.cols(), int64_t{dim} * dim);
+  RowMatrix out(m.rows(), dim);
+  for (int64_t i = 0; i < m.rows(); ++i) {
+    out.row(i) = (Eigen::Map<const RowMatrix>(projection.row(i).data(), dim,
+                                              dim) *
+                  m.row(i).transpose())
+                     .transpose();
+  }
+  return out;
+}
+
+}  // namespace
+
+double Npoe(const RowMatrix& u, const RowMatrix& estimated_projection) {
+  CHECK_GT(u.rows(), 0);
+  return Normalised((u - ApplyProjections(estimated_projection, u)).squaredNorm(),
+                    u.rows(), TotalVariance(u), "nPOE",
+                    "the observed action u");
+}
+
+double Nppe(const RowMatrix& a, const RowMatrix& projection,
+            const RowMatrix& estimated_projection) {
+  CHECK_GT(a.rows(), 0);
+  const RowMatrix truth = ApplyProjections(projection, a);
+  return Normalised(
+      (truth - ApplyProjections(estimated_projection, a)).squaredNorm(),
+      a.rows(), TotalVariance(truth), "nPPE",
+      "the constrained true policy N a");
+}
+
+double Nnpe(const RowMatrix& u, const RowMatrix& estimated_component) {
+  CHECK_EQ(u.rows(), estimated_component.rows());
+  CHECK_EQ(u.cols(), estimated_component.cols());
+  CHECK_GT(u.rows(), 0);
+  double sum = 0.0;
+  for (int64_t i = 0; i < u.rows(); ++i) {
+    const Eigen::VectorXd v = estimated_component.row(i).transpose();
+    const double vv = v.squaredNorm();
+    const Eigen::VectorXd projected =
+        vv > 0.0 ? Eigen::VectorXd(v * (v.dot(u.row(i).transpose()) / vv))
+                 : Eigen::VectorXd::Zero(v.size());
+    sum += (projected - v).squaredNorm();
+  }
+  return Normalised(sum, u.rows(), TotalVariance(u), "nNPE",
+                    "the observed action u");
+}
+
 double PotentialError(const VectorXd& truth, const VectorXd& estimate) {
   CheckSizes(truth.size() == estimate.size(), truth.size(), "potential error");
   const double scale = ScaleOf(

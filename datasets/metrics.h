@@ -5,6 +5,12 @@
 //   nCPE = Σ‖N_n (a_n − â_n)‖² / (N · Σ_d var_d(N a))
 //   potential error = RMS of φ − φ̂ after removing the best constant offset
 //   nOCE = Σ‖u_n − N_n â_n‖² / (N · Σ_d var_d(u))  (no ground truth needed)
+// For learnt constraints and null-space components (raw data, no ground
+// truth needed for the first and third):
+//   nPOE = Σ‖u_n − N̂_n u_n‖² / (N · Σ_d var_d(u))
+//   nPPE = Σ‖N_n a_n − N̂_n a_n‖² / (N · Σ_d var_d(N a))
+//   nNPE = Σ‖P_v̂ u_n − v̂_n‖² / (N · Σ_d var_d(u)),  P_v = v vᵀ/‖v‖²
+// and nUPE of v (Nupe(v, v̂)) when the data has v columns.
 // A zero normaliser (constant ground truth or observed actions) or a value
 // beyond double range is reported as an InputError, never as NaN or
 // infinity; nUPE, nCPE and the potential error are computed on scaled
@@ -33,6 +39,18 @@ double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
 // exactly. `observed` and `estimate` are N×D, `projection` N×D².
 double Noce(const RowMatrix& observed, const RowMatrix& estimate,
             const RowMatrix& projection);
+// Normalised projected observation error of an estimated projection N̂
+// (N×D², as Dataset's N columns) on observations u.
+double Npoe(const RowMatrix& u, const RowMatrix& estimated_projection);
+
+// Normalised projected policy error: true policy a, true and estimated
+// projections.
+double Nppe(const RowMatrix& a, const RowMatrix& projection,
+            const RowMatrix& estimated_projection);
+
+// Normalised null-space projection error of an estimated component v̂ on raw
+// commands u (v̂_n = 0 contributes ‖v̂_n‖² = 0, P_0 = 0).
+double Nnpe(const RowMatrix& u, const RowMatrix& estimated_component);
 
 // RMS difference of two potentials after removing the best constant offset
 // (their mean difference).

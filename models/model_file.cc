@@ -152,7 +152,8 @@ nlohmann::json ModelFileToJson(const ModelFile& file) {
           {"projection", file.projection},
           {"hyperparameters", file.hyperparameters},
           {"training", file.training},
-          {"model", PolicyModelToJson(*file.model)}};
+          {"model", file.constraint ? file.constraint->ToJson()
+                                    : PolicyModelToJson(*file.model)}};
 }
 
 ModelFile ModelFileFromJson(const nlohmann::json& json,
@@ -174,7 +175,8 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
   ModelFile file;
   file.method = JsonString(json, "method", path);
   if (file.method != "potential" && file.method != "integrate" &&
-      file.method != "policy" && file.method != "euclid") {
+      file.method != "policy" && file.method != "euclid" &&
+      file.method != "component" && file.method != "constraint") {
     ThrowInputError(path, "unknown method '" + file.method + "'");
   }
   const int64_t dim = JsonInteger(json, "dim", path);
@@ -189,11 +191,16 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
   if (json.contains("hyperparameters"))
     file.hyperparameters = json["hyperparameters"];
   if (json.contains("training")) file.training = json["training"];
-  file.model = PolicyModelFromJson(JsonField(json, "model", path), path);
-  if (file.model->dim() != dim) {
+  if (file.method == "constraint") {
+    file.constraint = std::make_shared<const ConstraintModel>(
+        ConstraintModel::FromJson(JsonField(json, "model", path), path));
+  } else {
+    file.model = PolicyModelFromJson(JsonField(json, "model", path), path);
+  }
+  if (file.dim() != dim) {
     ThrowInputError(path, "field 'dim' is " + std::to_string(dim) +
                               " but the model has dimension " +
-                              std::to_string(file.model->dim()));
+                              std::to_string(file.dim()));
   }
   return file;
 }

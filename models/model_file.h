@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "models/constraint_model.h"
 #include "models/policy_model.h"
 
 namespace nullspace {
@@ -25,13 +26,20 @@ inline constexpr const char* kModelFormat = "nullspace-model";
 inline constexpr int kModelVersion = 1;
 
 struct ModelFile {
-  std::string method;      // potential | integrate | policy | euclid
+  std::string method;      // potential | integrate | policy | euclid |
+                           // component | constraint
   std::string projection;  // known | unknown (as used in training)
+  // The learnt policy; for method component, v(x) = N(x)a(x) (an
+  // rbf_policy predicting v); null for method constraint.
   std::shared_ptr<const PolicyModel> model;
+  // method constraint only: the learnt constraint rows A(x).
+  std::shared_ptr<const ConstraintModel> constraint;
   nlohmann::json hyperparameters = nlohmann::json::object();
   nlohmann::json training = nlohmann::json::object();
 
-  int dim() const { return model ? model->dim() : 0; }
+  int dim() const {
+    return model ? model->dim() : (constraint ? constraint->dim() : 0);
+  }
 };
 
 // A model's "model" object (including "type") and back. FromJson throws

@@ -27,7 +27,15 @@ struct EnumName {
 const EnumName<Method> kMethods[] = {{Method::kPotential, "potential"},
                                      {Method::kIntegrate, "integrate"},
                                      {Method::kPolicy, "policy"},
-                                     {Method::kEuclid, "euclid"}};
+                                     {Method::kEuclid, "euclid"},
+                                     {Method::kComponent, "component"},
+                                     {Method::kConstraint, "constraint"}};
+const EnumName<ConstraintForm> kConstraintForms[] = {
+    {ConstraintForm::kConstant, "constant"},
+    {ConstraintForm::kState, "state"},
+    {ConstraintForm::kTask, "task"}};
+const EnumName<Observations> kObservations[] = {
+    {Observations::kNullSpace, "null_space"}, {Observations::kRaw, "raw"}};
 const EnumName<ProjectionMode> kProjections[] = {
     {ProjectionMode::kAuto, "auto"},
     {ProjectionMode::kKnown, "known"},
@@ -204,6 +212,14 @@ const char* ToString(LossKind v) { return NameOf(kLosses, v); }
 const char* ToString(ModelType v) { return NameOf(kModelTypes, v); }
 const char* ToString(PenaltyKind v) { return NameOf(kPenalties, v); }
 const char* ToString(LinearSolverKind v) { return NameOf(kLinearSolvers, v); }
+const char* ToString(ConstraintForm v) { return NameOf(kConstraintForms, v); }
+const char* ToString(Observations v) { return NameOf(kObservations, v); }
+bool FromString(const std::string& s, ConstraintForm* v) {
+  return ValueOf(kConstraintForms, s, v);
+}
+bool FromString(const std::string& s, Observations* v) {
+  return ValueOf(kObservations, s, v);
+}
 bool FromString(const std::string& s, Method* v) {
   return ValueOf(kMethods, s, v);
 }
@@ -255,7 +271,40 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
           }},
          {"projection",
           [&](const YAML::Node& n) {
-            spec.projection = in.Choice(n, "projection", kProjections);
+            // A model file name: a learnt constraint's N(x) (method:
+            // constraint), used as a known projection.
+            const std::string text = in.Scalar(n, "projection");
+            if (text.size() > 5 && text.substr(text.size() - 5) == ".json") {
+              spec.projection = ProjectionMode::kKnown;
+              spec.projection_model = text;
+            } else {
+              spec.projection = in.Choice(n, "projection", kProjections);
+            }
+          }},
+         {"observations",
+          [&](const YAML::Node& n) {
+            spec.observations = in.Choice(n, "observations", kObservations);
+          }},
+         {"constraint",
+          [&](const YAML::Node& c) {
+            in.ForEachKey(
+                c, "constraint",
+                {{"form",
+                  [&](const YAML::Node& n) {
+                    spec.constraint.form =
+                        in.Choice(n, "constraint.form", kConstraintForms);
+                  }},
+                 {"rows",
+                  [&](const YAML::Node& n) {
+                    if (!in.IsAuto(n)) {
+                      spec.constraint.rows = in.Integer(
+                          n, "constraint.rows", 1, "a count >= 1 or auto");
+                    }
+                  }},
+                 {"starts", [&](const YAML::Node& n) {
+                    spec.constraint.starts = in.Integer(
+                        n, "constraint.starts", 1, "an integer >= 1");
+                  }}});
           }},
          {"integration",
           [&](const YAML::Node& n) {
@@ -411,6 +460,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
   spec.robot.urdf = ResolveRelativeTo(path, spec.robot.urdf);
   spec.data = ResolveRelativeTo(path, spec.data);
   spec.reconstructed = ResolveRelativeTo(path, spec.reconstructed);
+  spec.projection_model = ResolveRelativeTo(path, spec.projection_model);
   spec.output = ResolveRelativeTo(path, output);
   return spec;
 }

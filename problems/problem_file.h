@@ -16,7 +16,24 @@
 
 namespace nullspace {
 
-enum class Method { kPotential, kIntegrate, kPolicy, kEuclid };
+enum class Method {
+  kPotential,
+  kIntegrate,
+  kPolicy,
+  kEuclid,
+  kComponent,  // null-space component learning from raw commands
+  kConstraint  // constraint learning from null-space motions
+};
+// method: constraint — how the rows A(x) depend on the state.
+enum class ConstraintForm {
+  kConstant,  // A constant (closed form)
+  kState,     // A(x) from an RBF model of the rows
+  kTask,      // A(x) = Λ(x) J(x), J from the data's J columns
+};
+// What the `u` columns hold: the null-space part (the default) or the raw
+// command u_task + N a (policy and potential then run component →
+// constraint → the method with the learnt N).
+enum class Observations { kNullSpace, kRaw };
 // kRobot: N at each sample from the robot model (`robot:`) and the
 // sample's `constraint` index into `constraints:`.
 enum class ProjectionMode { kAuto, kKnown, kUnknown, kRobot };
@@ -43,6 +60,8 @@ const char* ToString(LossKind loss);
 const char* ToString(ModelType type);
 const char* ToString(PenaltyKind penalty);
 const char* ToString(LinearSolverKind kind);
+const char* ToString(ConstraintForm form);
+const char* ToString(Observations observations);
 // Each returns false for an unknown name.
 bool FromString(const std::string& name, Method* method);
 bool FromString(const std::string& name, ProjectionMode* mode);
@@ -51,6 +70,8 @@ bool FromString(const std::string& name, LossKind* loss);
 bool FromString(const std::string& name, ModelType* type);
 bool FromString(const std::string& name, PenaltyKind* penalty);
 bool FromString(const std::string& name, LinearSolverKind* kind);
+bool FromString(const std::string& name, ConstraintForm* form);
+bool FromString(const std::string& name, Observations* observations);
 
 // The `model:` section. An empty optional means `auto`.
 struct ModelSpec {
@@ -70,6 +91,13 @@ struct SolverSpec {
   LinearSolverKind linear_solver = LinearSolverKind::kAuto;
 };
 
+// The `constraint:` section (method: constraint).
+struct ConstraintSpec {
+  ConstraintForm form = ConstraintForm::kConstant;
+  std::optional<int> rows;  // k; empty: auto (held-out choice)
+  int starts = 4;           // form state/task: initial guesses tried
+};
+
 struct ProblemSpec {
   std::string path;  // the problem file itself
   std::string data;  // resolved data path
@@ -83,6 +111,11 @@ struct ProblemSpec {
   std::string reconstructed;  // euclid: resolved path, empty for none
   ModelSpec model;
   SolverSpec solver;
+  ConstraintSpec constraint;
+  Observations observations = Observations::kNullSpace;
+  // `projection: FILE.json`: a constraint model whose N(x) is the known
+  // projection (resolved path; projection is then kKnown).
+  std::string projection_model;
   std::string output;                    // resolved path of the model file
   unsigned seed = 1;                     // k-means and validation splits
   RobotSource robot;                     // projection: robot (urdf resolved)

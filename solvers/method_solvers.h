@@ -17,6 +17,24 @@ SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
                         ProjectionMode projection);
 // method: euclid (solvers/euclid_solver.cc)
 SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data);
+// method: component (solvers/component_solver.cc)
+SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data);
+// method: constraint (solvers/constraint_solver.cc)
+SolveResult SolveConstraint(const ProblemSpec& spec, const Dataset& data);
+
+// v̂(x_n) of a component model at the rows of x.
+RowMatrix PredictComponent(const PolicyModel& model, const RowMatrix& x);
+// N̂(x_n) of a constraint model at the samples (N×D², as the N columns).
+// Throws InputError when a task-row model meets data without J columns or
+// the rows are rank deficient at a sample.
+RowMatrix PredictProjections(const ConstraintModel& model,
+                             const Dataset& points);
+// Report lines (and training entries) of nPOE on `motions` and, when the
+// data has a and N columns, nPPE.
+std::string DescribeConstraintMetrics(const Dataset& data,
+                                      const RowMatrix& motions,
+                                      const RowMatrix& projections,
+                                      nlohmann::json* training);
 
 }  // namespace nullspace
 

@@ -9,6 +9,7 @@
 #include "datasets/robot/robot_projector.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
+#include "solvers/raw_pipeline.h"
 #include "solvers/streaming_solve.h"
 
 namespace nullspace {
@@ -27,6 +28,10 @@ SolveResult SolveMethod(const ProblemSpec& spec, const Dataset& data,
       return SolvePolicy(spec, data, projection);
     case Method::kEuclid:
       return SolveEuclid(spec, data);
+    case Method::kComponent:
+      return SolveComponent(spec, data);
+    case Method::kConstraint:
+      return SolveConstraint(spec, data);
   }
   ThrowInputError(spec.path, "unknown method");
 }
@@ -43,7 +48,8 @@ void Summarise(const ProblemSpec& spec, ProjectionMode projection,
 DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
   DatasetRequirements required;
   required.u = true;
-  required.projection = spec.projection == ProjectionMode::kKnown;
+  required.projection = spec.projection == ProjectionMode::kKnown &&
+                        !UsesLearntProjection(spec);
   required.constraint = spec.projection == ProjectionMode::kRobot;
   required.traj = spec.method == Method::kIntegrate;
   return required;
@@ -75,6 +81,7 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
     RecordRobotProjection(spec, &result);
     return result;
   }
+  if (UsesLearntProjection(spec)) return SolveWithLearntProjection(spec, data);
   data.Validate();
   if (!data.has_u()) {
     ThrowInputError(data.path, "no action columns u1…uD (needed for training)");
@@ -84,7 +91,9 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
     ThrowInputError(data.path, "'projection: known' needs the N columns");
   }
   TrainingChecks checks;
-  checks.known_projection = projection == ProjectionMode::kKnown;
+  checks.known_projection = projection == ProjectionMode::kKnown &&
+                            spec.method != Method::kComponent &&
+                            spec.method != Method::kConstraint;
   checks.trajectories = spec.method == Method::kIntegrate;
   CheckTrainingData(data, checks);
   const Clock::time_point start = Clock::now();
@@ -96,7 +105,7 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
 
 SolveResult Solve(const ProblemSpec& spec) {
   const Clock::time_point start = Clock::now();
-  if (ShouldStream(spec)) {
+  if (!UsesLearntProjection(spec) && ShouldStream(spec)) {
     SolveResult result = SolvePotentialStreaming(spec);
     const ProjectionMode projection = result.model.projection == "known"
                                           ? ProjectionMode::kKnown

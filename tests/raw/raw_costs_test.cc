@@ -1,0 +1,106 @@
+// Analytic Jacobians of the component and constraint costs against Ceres'
+// numeric differentiation (ceres::GradientChecker), and the residuals
+// against their definitions.
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+
+#include "base/matrix.h"
+#include "problems/component_residual.h"
+#include "problems/constraint_residual.h"
+
+namespace nullspace {
+namespace {
+
+bool Check(const ceres::CostFunction& cost, double* w) {
+  const std::vector<const ceres::Manifold*>* manifolds = nullptr;
+  ceres::GradientChecker checker(&cost, manifolds, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults results;
+  double* parameters[] = {w};
+  const bool ok = checker.Probe(parameters, 1e-7, &results);
+  if (!ok) ADD_FAILURE() << results.error_log;
+  return ok;
+}
+
+TEST(ComponentCostTest, JacobianMatchesNumericDifferences) {
+  srand(3);
+  const RowMatrix features = RowMatrix::Random(7, 5).cwiseAbs();
+  const RowMatrix u = RowMatrix::Random(7, 3);
+  RowMatrix w = RowMatrix::Random(5, 3);
+  const ComponentCost cost(features, u, 1, 6, 1e-9);
+  EXPECT_TRUE(Check(cost, w.data()));
+}
+
+TEST(ComponentCostTest, ResidualIsTheNormOfPvuMinusV) {
+  const Eigen::Vector3d u(0.3, -1.2, 0.7), v(0.5, 0.1, -0.4);
+  const double r = ComponentResidual(u.data(), v.data(), 3, 0.0, nullptr);
+  const Eigen::Vector3d pv = v * v.dot(u) / v.squaredNorm();
+  EXPECT_NEAR(std::abs(r), (pv - v).norm(), 1e-14);
+}
+
+struct ConstraintCase {
+  int dim, rows, task_rows;
+  bool task;
+};
+
+class ConstraintCostTest : public ::testing::TestWithParam<ConstraintCase> {};
+
+TEST_P(ConstraintCostTest, JacobianMatchesNumericDifferences) {
+  const ConstraintCase c = GetParam();
+  srand(5 + c.dim + c.rows);
+  const int samples = 6, features_count = 4;
+  const RowMatrix features =
+      RowMatrix::Random(samples, features_count).cwiseAbs();
+  const RowMatrix u = RowMatrix::Random(samples, c.dim);
+  const RowMatrix jacobian = RowMatrix::Random(samples, c.task_rows * c.dim);
+  ConstraintSamples s;
+  s.features = &features;
+  s.motions = &u;
+  s.task_jacobian = c.task ? &jacobian : nullptr;
+  s.rows = c.rows;
+  s.task_rows = c.task_rows;
+  RowMatrix w = RowMatrix::Random(features_count, c.rows * c.task_rows);
+  const ConstraintCost cost(s, 0, samples);
+  EXPECT_TRUE(Check(cost, w.data()));
+}
+
+// r = P_M u equals AᵀA u for the orthonormalised rows A, so ‖r‖ = ‖A u‖.
+TEST_P(ConstraintCostTest, ResidualIsTheAnnihilatedPart) {
+  const ConstraintCase c = GetParam();
+  const RowMatrix features = RowMatrix::Constant(1, 1, 1.0);
+  const RowMatrix u = RowMatrix::Random(1, c.dim);
+  const RowMatrix jacobian = RowMatrix::Random(1, c.task_rows * c.dim);
+  ConstraintSamples s;
+  s.features = &features;
+  s.motions = &u;
+  s.task_jacobian = c.task ? &jacobian : nullptr;
+  s.rows = c.rows;
+  s.task_rows = c.task_rows;
+  const RowMatrix w = RowMatrix::Random(1, c.rows * c.task_rows);
+  Eigen::VectorXd r(c.dim);
+  ASSERT_TRUE(ConstraintResidual(s, 0, w.data(), r.data(), nullptr));
+  RowMatrix m = Eigen::Map<const RowMatrix>(w.data(), c.rows, c.task_rows);
+  if (c.task) {
+    m = m * Eigen::Map<const RowMatrix>(jacobian.data(), c.task_rows, c.dim);
+  }
+  const Eigen::MatrixXd q = m.transpose().householderQr().householderQ();
+  const Eigen::MatrixXd a = q.leftCols(c.rows).transpose();
+  EXPECT_LT((r - a.transpose() * a * u.row(0).transpose()).norm(), 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Forms, ConstraintCostTest,
+                         ::testing::Values(ConstraintCase{2, 1, 2, false},
+                                           ConstraintCase{3, 2, 3, false},
+                                           ConstraintCase{4, 2, 4, false},
+                                           ConstraintCase{3, 1, 2, true},
+                                           ConstraintCase{4, 2, 3, true}));
+
+TEST(ConstraintPriorCostTest, JacobianMatchesNumericDifferences) {
+  Eigen::VectorXd w = Eigen::VectorXd::Random(6);
+  const ConstraintPriorCost cost(Eigen::VectorXd::Random(6), 0.7);
+  EXPECT_TRUE(Check(cost, w.data()));
+}
+
+}  // namespace
+}  // namespace nullspace

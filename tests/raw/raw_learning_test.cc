@@ -1,0 +1,234 @@
+// Component and constraint learning: exact recovery on noise-free data,
+// accuracy on the CCL toy set-ups (fixed seeds, thresholds set with margin
+// over measured values), and degenerate data reported as InputErrors.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "base/error.h"
+#include "datasets/metrics.h"
+#include "datasets/raw_presets.h"
+#include "models/rbf_policy.h"
+#include "solvers/component_fit.h"
+#include "solvers/constraint_fit.h"
+#include "solvers/method_solvers.h"
+#include "solvers/solve.h"
+
+namespace nullspace {
+namespace {
+
+ProblemSpec Spec(Method method) {
+  ProblemSpec spec;
+  spec.path = "problem.yaml";
+  spec.data = "data.csv";
+  spec.method = method;
+  spec.solver.threads = 1;
+  return spec;
+}
+
+// Motions u_n = N a_n under one constant constraint (k rows, D columns).
+Dataset ConstantConstraintData(int dim, int rows, int samples,
+                               RowMatrix* truth) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd a_rows(rows, dim);
+  for (int64_t i = 0; i < a_rows.size(); ++i) a_rows.data()[i] = normal(rng);
+  const Eigen::MatrixXd q = a_rows.transpose().householderQr().householderQ();
+  const Eigen::MatrixXd n =
+      Eigen::MatrixXd::Identity(dim, dim) -
+      q.leftCols(rows) * q.leftCols(rows).transpose();
+  *truth = n;
+  Dataset data;
+  data.path = "data.csv";
+  data.dim = dim;
+  data.x.resize(samples, dim);
+  data.u.resize(samples, dim);
+  for (int s = 0; s < samples; ++s) {
+    Eigen::VectorXd x(dim), a(dim);
+    for (int d = 0; d < dim; ++d) x[d] = normal(rng), a[d] = normal(rng);
+    data.x.row(s) = x.transpose();
+    data.u.row(s) = (n * a).transpose();
+  }
+  return data;
+}
+
+double MaxProjectionError(const ConstraintModel& model, const Dataset& data,
+                          const RowMatrix& truth) {
+  double worst = 0.0;
+  RowMatrix n;
+  for (int64_t s = 0; s < data.size(); ++s) {
+    EXPECT_TRUE(model.Projection(data.x.row(s).data(), nullptr, &n));
+    worst = std::max(worst, (n - truth).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+TEST(ConstraintFitTest, ConstantFormRecoversNoiseFreeProjectionExactly) {
+  for (const auto [dim, rows] : {std::pair{3, 1}, {4, 2}, {5, 3}}) {
+    RowMatrix truth;
+    const Dataset data = ConstantConstraintData(dim, rows, 100, &truth);
+    ProblemSpec spec = Spec(Method::kConstraint);
+    spec.constraint.rows = rows;
+    const ConstraintFit fit = FitConstraint(spec, data, data.u);
+    EXPECT_LT(MaxProjectionError(*fit.model, data, truth), 1e-8)
+        << dim << " " << rows;
+  }
+}
+
+TEST(ConstraintFitTest, RowsAutoFindsTheNumberOfRows) {
+  for (const auto [dim, rows] : {std::pair{3, 1}, {4, 2}, {4, 3}}) {
+    RowMatrix truth;
+    const Dataset data = ConstantConstraintData(dim, rows, 200, &truth);
+    const ConstraintFit fit =
+        FitConstraint(Spec(Method::kConstraint), data, data.u);
+    EXPECT_EQ(fit.rows, rows) << fit.report;
+    EXPECT_LT(MaxProjectionError(*fit.model, data, truth), 1e-8);
+  }
+}
+
+TEST(ConstraintFitTest, StateFormRecoversAConstantConstraint) {
+  RowMatrix truth;
+  const Dataset data = ConstantConstraintData(3, 1, 300, &truth);
+  ProblemSpec spec = Spec(Method::kConstraint);
+  spec.constraint.form = ConstraintForm::kState;
+  spec.constraint.rows = 1;
+  spec.model.centres = 10;
+  const ConstraintFit fit = FitConstraint(spec, data, data.u);
+  EXPECT_LT(MaxProjectionError(*fit.model, data, truth), 1e-6) << fit.report;
+}
+
+TEST(ConstraintFitTest, StateFormLearnsTheParabolaConstraint) {
+  const Dataset train = GenerateParabola({});
+  ParabolaOptions test_options;
+  test_options.seed = 2;
+  const Dataset test = GenerateParabola(test_options);
+  ProblemSpec spec = Spec(Method::kConstraint);
+  spec.constraint.form = ConstraintForm::kState;
+  const ConstraintFit fit = FitConstraint(spec, train, train.u);
+  EXPECT_EQ(fit.rows, 1);
+  const RowMatrix projections = PredictProjections(*fit.model, test);
+  const double nppe = Nppe(test.a, test.projection, projections);
+  const double npoe = Npoe(test.u, projections);
+  RecordProperty("parabola_nPPE", std::to_string(nppe));
+  EXPECT_LT(nppe, 1e-3) << fit.report;
+  EXPECT_LT(npoe, 1e-3);
+}
+
+TEST(ConstraintFitTest, TaskFormSelectsTheHandRow) {
+  for (const int row : {0, 1}) {
+    TwoLinkTaskOptions options;
+    options.task_row = row;
+    const Dataset train = GenerateTwoLinkTask(options);
+    options.seed = 2;
+    const Dataset test = GenerateTwoLinkTask(options);
+    ProblemSpec spec = Spec(Method::kConstraint);
+    spec.constraint.form = ConstraintForm::kTask;
+    spec.constraint.rows = 1;
+    const ConstraintFit fit = FitConstraint(spec, train, train.u);
+    const double nppe =
+        Nppe(test.a, test.projection, PredictProjections(*fit.model, test));
+    EXPECT_LT(nppe, 1e-4) << fit.report;
+  }
+}
+
+TEST(ConstraintFitTest, DegenerateDataAreInputErrors) {
+  RowMatrix truth;
+  Dataset data = ConstantConstraintData(3, 1, 50, &truth);
+  ProblemSpec spec = Spec(Method::kConstraint);
+  spec.constraint.rows = 3;  // k >= D
+  EXPECT_THROW(FitConstraint(spec, data, data.u), InputError);
+  spec.constraint.rows = 1;
+  const RowMatrix zero = RowMatrix::Zero(data.size(), 3);
+  EXPECT_THROW(FitConstraint(spec, data, zero), InputError);
+  // Parallel motions span one dimension: one row of three is not determined.
+  RowMatrix parallel(data.size(), 3);
+  for (int64_t s = 0; s < data.size(); ++s) {
+    parallel.row(s) << 1.0 + s, 2.0 + 2.0 * s, -1.0 - s;
+  }
+  EXPECT_THROW(FitConstraint(spec, data, parallel), InputError);
+  spec.constraint.form = ConstraintForm::kTask;  // no J columns
+  EXPECT_THROW(FitConstraint(spec, data, data.u), InputError);
+}
+
+// v = Wᵀb(x) of a known RBF model; u = v + a task part orthogonal to v.
+TEST(ComponentFitTest, RecoversAGeneratingRbfComponentExactly) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  RowMatrix centres(9, 2);
+  for (int i = 0; i < 9; ++i) centres.row(i) << -1 + (i % 3), -1 + (i / 3);
+  const GaussianRbf basis(centres, 0.8);
+  RowMatrix w(9, 2);
+  for (int64_t i = 0; i < w.size(); ++i) w.data()[i] = 1.0 + 0.5 * uniform(rng);
+  const RbfPolicy truth(basis, w, true);
+  Dataset data;
+  data.path = "data.csv";
+  data.dim = 2;
+  const int samples = 300;
+  data.x.resize(samples, 2);
+  data.u.resize(samples, 2);
+  data.v.resize(samples, 2);
+  for (int s = 0; s < samples; ++s) {
+    const Eigen::Vector2d x(uniform(rng), uniform(rng));
+    Eigen::Vector2d v;
+    truth.Evaluate(x.data(), v.data());
+    const Eigen::Vector2d perpendicular(-v[1], v[0]);
+    data.x.row(s) = x.transpose();
+    data.v.row(s) = v.transpose();
+    data.u.row(s) = (v + uniform(rng) * perpendicular).transpose();
+  }
+  ProblemSpec spec = Spec(Method::kComponent);
+  spec.model.width = 0.8;
+  spec.model.regularization = 0.0;
+  spec.solver.max_iterations = 200;
+  ComponentFitOptions options;
+  options.centres = centres;
+  const ComponentFit fit = FitComponent(spec, data, options);
+  const RowMatrix v = PredictComponent(*fit.model, data.x);
+  EXPECT_LT((v - data.v).cwiseAbs().maxCoeff(), 1e-8) << fit.report;
+}
+
+TEST(ComponentFitTest, LearnsTheCclToyComponents) {
+  for (const ToyPolicy policy : {ToyPolicy::kLinear, ToyPolicy::kLimitCycle}) {
+    ComponentToyOptions options;
+    options.policy = policy;
+    const Dataset train = GenerateComponentToy(options);
+    options.seed = 2;  // same seed family, new points and constraint
+    const Dataset test = GenerateComponentToy(options);
+    const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
+    const double train_nupe = Nupe(train.v, PredictComponent(*fit.model, train.x));
+    RecordProperty(std::string("nUPE_v_") + ToyPolicyName(policy),
+                   std::to_string(train_nupe));
+    EXPECT_LT(train_nupe, 0.02) << fit.report;
+    (void)test;
+  }
+}
+
+TEST(ComponentFitTest, ZeroCommandsAreAnInputError) {
+  Dataset data;
+  data.path = "data.csv";
+  data.dim = 2;
+  data.x = RowMatrix::Random(10, 2);
+  data.u = RowMatrix::Zero(10, 2);
+  EXPECT_THROW(FitComponent(Spec(Method::kComponent), data), InputError);
+}
+
+TEST(RawPipelineTest, PolicyFromRawCommandsRunsEveryStage) {
+  ComponentToyOptions options;
+  options.policy = ToyPolicy::kLinear;
+  const Dataset train = GenerateComponentToy(options);
+  ProblemSpec spec = Spec(Method::kPolicy);
+  spec.observations = Observations::kRaw;
+  const SolveResult result = Solve(spec, train);
+  EXPECT_NE(result.report.find("stage 1 of 3"), std::string::npos);
+  EXPECT_NE(result.report.find("stage 3 of 3"), std::string::npos);
+  EXPECT_TRUE(result.model.training.contains("stages"));
+  // The learnt N̂ applied to the learnt policy matches N a.
+  RowMatrix predicted(train.size(), 2);
+  for (int64_t s = 0; s < train.size(); ++s) {
+    result.model.model->Evaluate(train.x.row(s).data(), predicted.row(s).data());
+  }
+  EXPECT_LT(Ncpe(train.a, predicted, train.projection), 0.05) << result.report;
+}
+
+}  // namespace
+}  // namespace nullspace
