@@ -31,7 +31,8 @@ void PutProjection(const Eigen::MatrixXd& p, Dataset* data, int64_t n) {
 void SetComponent(Dataset* data) {
   data->v.resize(data->size(), data->dim);
   for (int64_t n = 0; n < data->size(); ++n) {
-    data->v.row(n) = (data->Projection(n) * data->a.row(n).transpose()).transpose();
+    data->v.row(n) =
+        (data->Projection(n) * data->a.row(n).transpose()).transpose();
   }
 }
 

@@ -1,9 +1,9 @@
 #include "models/constraint_model.h"
 
-#include <cmath>
+#include <glog/logging.h>
 
 #include <Eigen/Cholesky>
-#include <glog/logging.h>
+#include <cmath>
 
 #include "base/error.h"
 #include "models/json_fields.h"
@@ -65,8 +65,7 @@ RowMatrix ConstraintModel::RowSpace(const double* x,
   const RowMatrix lambda =
       Eigen::Map<const RowMatrix>(flat.data(), rows_, task_rows_);
   if (form_ != "task") return lambda;
-  return lambda *
-         Eigen::Map<const RowMatrix>(task_jacobian, task_rows_, dim_);
+  return lambda * Eigen::Map<const RowMatrix>(task_jacobian, task_rows_, dim_);
 }
 
 bool ConstraintModel::Rows(const double* x, const double* task_jacobian,
@@ -83,13 +82,10 @@ bool ConstraintModel::Projection(const double* x, const double* task_jacobian,
 }
 
 nlohmann::json ConstraintModel::ToJson() const {
-  nlohmann::json json = {{"type", "rbf_constraint"},
-                         {"form", form_},
-                         {"rows", rows_},
-                         {"task_rows", task_rows_},
-                         {"dim", dim_},
-                         {"normalised", true},
-                         {"weights", MatrixToJson(weights_)}};
+  nlohmann::json json = {
+      {"type", "rbf_constraint"},         {"form", form_}, {"rows", rows_},
+      {"task_rows", task_rows_},          {"dim", dim_},   {"normalised", true},
+      {"weights", MatrixToJson(weights_)}};
   if (basis_) {
     json["width"] = basis_->width();
     json["centres"] = MatrixToJson(basis_->centres());
@@ -101,8 +97,10 @@ ConstraintModel ConstraintModel::FromJson(const nlohmann::json& json,
                                           const std::string& path) {
   const std::string type = JsonString(json, "type", path);
   if (type != "rbf_constraint") {
-    ThrowInputError(path, "a constraint model must have type "
-                          "'rbf_constraint', not '" + type + "'");
+    ThrowInputError(path,
+                    "a constraint model must have type "
+                    "'rbf_constraint', not '" +
+                        type + "'");
   }
   const std::string form = JsonString(json, "form", path);
   if (form != "constant" && form != "state" && form != "task") {

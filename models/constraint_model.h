@@ -14,10 +14,9 @@
 #ifndef NULLSPACE_MODELS_CONSTRAINT_MODEL_H_
 #define NULLSPACE_MODELS_CONSTRAINT_MODEL_H_
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "base/matrix.h"
 #include "models/gaussian_rbf.h"

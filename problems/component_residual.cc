@@ -1,8 +1,8 @@
 #include "problems/component_residual.h"
 
-#include <cmath>
-
 #include <glog/logging.h>
+
+#include <cmath>
 
 namespace nullspace {
 
@@ -38,8 +38,8 @@ ComponentCost::ComponentCost(const RowMatrix& features,
       static_cast<int>(features.cols() * commands.cols()));
 }
 
-bool ComponentCost::Evaluate(double const* const* parameters,
-                             double* residuals, double** jacobians) const {
+bool ComponentCost::Evaluate(double const* const* parameters, double* residuals,
+                             double** jacobians) const {
   const int k = static_cast<int>(features_.cols());
   const int dim = static_cast<int>(commands_.cols());
   const Eigen::Map<const RowMatrix> w(parameters[0], k, dim);
@@ -48,10 +48,9 @@ bool ComponentCost::Evaluate(double const* const* parameters,
   for (int64_t n = begin_; n < end_; ++n) {
     const int i = static_cast<int>(n - begin_);
     v.noalias() = w.transpose() * features_.row(n).transpose();
-    residuals[i] =
-        ComponentResidual(commands_.row(n).data(), v.data(), dim,
-                          epsilon_squared_,
-                          jacobian != nullptr ? gradient.data() : nullptr);
+    residuals[i] = ComponentResidual(
+        commands_.row(n).data(), v.data(), dim, epsilon_squared_,
+        jacobian != nullptr ? gradient.data() : nullptr);
     if (jacobian != nullptr) {
       double* row = jacobian + static_cast<int64_t>(i) * k * dim;
       const double* b = features_.row(n).data();

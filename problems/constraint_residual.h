@@ -40,8 +40,7 @@ struct ConstraintSamples {
 class ConstraintCost : public ceres::CostFunction {
  public:
   // Samples [begin, end); requires 0 <= begin < end <= S (CHECKed).
-  ConstraintCost(const ConstraintSamples& samples, int64_t begin,
-                 int64_t end);
+  ConstraintCost(const ConstraintSamples& samples, int64_t begin, int64_t end);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;

@@ -2,12 +2,11 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-
-#include <Eigen/Cholesky>
 
 #include "base/error.h"
 #include "problems/component_residual.h"
@@ -116,8 +115,10 @@ RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis,
 }
 
 nlohmann::json ComponentFit::Hyperparameters() const {
-  return {{"type", "rbf_policy"},      {"normalised", true},
-          {"centres", centres},        {"width", width},
+  return {{"type", "rbf_policy"},
+          {"normalised", true},
+          {"centres", centres},
+          {"width", width},
           {"regularization", regularization},
           {"centres_auto", centres_auto},
           {"width_auto", width_auto},
@@ -154,14 +155,15 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   if (spec.model.width) {
     widths = {*spec.model.width};
   } else {
-    for (double f : options.width_factors) widths.push_back(f * placed.length_scale);
+    for (double f : options.width_factors)
+      widths.push_back(f * placed.length_scale);
     fit.width_auto = true;
   }
   fit.regularization_auto = !spec.model.regularization;
 
   // Held-out split (same helper as the linear fits' search).
-  const std::vector<char> held = HeldOutMask(s, options.validation_fraction,
-                                             spec.seed);
+  const std::vector<char> held =
+      HeldOutMask(s, options.validation_fraction, spec.seed);
   std::vector<int64_t> train, validation;
   for (int64_t n = 0; n < s; ++n) (held[n] ? validation : train).push_back(n);
   const RowMatrix u_train = Rows(data.u, train);

@@ -32,10 +32,11 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
                            {"objective", fit.training_error},
                            {"iterations", fit.iterations},
                            {"converged", fit.converged}};
-  std::string report = "method: component (raw commands, residual "
-                       "‖P_v u − v‖), " +
-                       std::to_string(data.size()) + " samples in " +
-                       data.path + "\n" + fit.report;
+  std::string report =
+      "method: component (raw commands, residual "
+      "‖P_v u − v‖), " +
+      std::to_string(data.size()) + " samples in " + data.path + "\n" +
+      fit.report;
   char line[160];
   const double nnpe = Nnpe(data.u, v);
   result.model.training["nNPE"] = nnpe;
@@ -44,8 +45,8 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
   if (data.has_v()) {
     const double nupe = Nupe(data.v, v);
     result.model.training["nUPE_v"] = nupe;
-    std::snprintf(line, sizeof line, "  training nUPE of v (true v columns) %.4e\n",
-                  nupe);
+    std::snprintf(line, sizeof line,
+                  "  training nUPE of v (true v columns) %.4e\n", nupe);
     report += line;
   }
   result.report = report;

@@ -2,14 +2,13 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
 #include "base/error.h"
 #include "problems/constraint_residual.h"
@@ -48,9 +47,8 @@ RowMatrix SmallestEigenvectors(const Eigen::MatrixXd& scatter, int k,
 
 // The orthogonal k×k R maximising tr(R W Tᵀ): W rotated onto T.
 RowMatrix AlignTo(const RowMatrix& w, const RowMatrix& target) {
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(target * w.transpose(),
-                                        Eigen::ComputeFullU |
-                                            Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(
+      target * w.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose() * w;
 }
 
@@ -184,8 +182,8 @@ class Fitter {
     m_ = task_ ? data.task_rows : dim_;
     if (task_) jacobian_ = data.task_jacobian;
     c_ = TaskMotions(u_, task_ ? &jacobian_ : nullptr, m_);
-    const std::vector<char> held = HeldOutMask(
-        u_.rows(), options.validation_fraction, spec.seed);
+    const std::vector<char> held =
+        HeldOutMask(u_.rows(), options.validation_fraction, spec.seed);
     for (int64_t n = 0; n < u_.rows(); ++n) {
       (held[n] ? validation_ : train_).push_back(n);
     }
@@ -203,8 +201,8 @@ class Fitter {
     RowsResult result;
     const bool rbf = spec_.constraint.form != ConstraintForm::kConstant;
     if (!rbf) {
-      result.model = std::make_shared<ConstraintModel>(
-          "constant", dim_, k, m_, std::nullopt, constant);
+      result.model = std::make_shared<ConstraintModel>("constant", dim_, k, m_,
+                                                       std::nullopt, constant);
       result.centres = 0;
     } else {
       FitRbf(k, constant, &result);
@@ -217,8 +215,7 @@ class Fitter {
       const RowMatrix w_train =
           SmallestEigenvectors(c_train.transpose() * c_train, k, nullptr);
       result.validation_error =
-          Score(ConstraintModel("constant", dim_, k, m_, std::nullopt,
-                                w_train),
+          Score(ConstraintModel("constant", dim_, k, m_, std::nullopt, w_train),
                 validation_);
     }
     result.training_error = Score(*result.model, All());
@@ -262,7 +259,7 @@ class Fitter {
   // Best of the starts for one width and prior weight on the samples `rows`.
   Trial BestStart(const RowMatrix& features, const RowMatrix& centres,
                   const std::vector<int64_t>& rows, const RowMatrix& constant,
-                  int k, double ridge, int starts) const {
+                  int k, double ridge, int starts, bool final) const {
     const RowMatrix f = Rows(features, rows);
     const RowMatrix u = Rows(u_, rows);
     const RowMatrix c = Rows(c_, rows);
@@ -286,12 +283,15 @@ class Fitter {
       guesses.push_back(g);
     }
     guesses.resize(static_cast<size_t>(std::max(1, starts)));
+    // Every start gets the short refinement; the best is then refined to
+    // convergence (unless this is a candidate of the search).
     Trial best;
     for (const RowMatrix& guess : guesses) {
-      Trial t = Refine(samples, guess, prior, ridge, spec_.solver, starts == 1);
+      Trial t = Refine(samples, guess, prior, ridge, spec_.solver, true);
       if (t.objective < best.objective) best = std::move(t);
     }
-    return best;
+    if (!final || !std::isfinite(best.objective)) return best;
+    return Refine(samples, best.w, prior, ridge, spec_.solver, false);
   }
 
   void FitRbf(int k, const RowMatrix& constant, RowsResult* result) {
@@ -321,13 +321,12 @@ class Fitter {
       const RowMatrix features =
           NormalisedFeatureMatrix(GaussianRbf(placed.centres, width), data_.x);
       for (const double ridge : ridges) {
-        const Trial t = BestStart(features, placed.centres, train_, constant,
-                                  k, ridge, 1);
+        const Trial t = BestStart(features, placed.centres, train_, constant, k,
+                                  ridge, 1, false);
         double error = std::numeric_limits<double>::infinity();
         if (std::isfinite(t.objective)) {
-          const ConstraintModel model(
-              task_ ? "task" : "state", dim_, k, m_,
-              GaussianRbf(placed.centres, width), t.w);
+          const ConstraintModel model(task_ ? "task" : "state", dim_, k, m_,
+                                      GaussianRbf(placed.centres, width), t.w);
           error = Score(model, validation_);
         }
         char line[160];
@@ -351,19 +350,29 @@ class Fitter {
     const GaussianRbf basis(placed.centres, best_width);
     const RowMatrix features = NormalisedFeatureMatrix(basis, data_.x);
     const Trial t = BestStart(features, placed.centres, All(), constant, k,
-                              best_ridge, spec_.constraint.starts);
+                              best_ridge, spec_.constraint.starts, true);
     if (!std::isfinite(t.objective)) {
       ThrowInputError(data_.path,
                       "constraint learning: the rows are rank deficient at "
                       "some sample from every start (degenerate data)");
     }
-    result->model = std::make_shared<ConstraintModel>(
-        task_ ? "task" : "state", dim_, k, m_, basis, t.w);
+    result->model = std::make_shared<ConstraintModel>(task_ ? "task" : "state",
+                                                      dim_, k, m_, basis, t.w);
     result->width = best_width;
     result->regularization = best_ridge;
     result->converged = t.converged;
-    result->validation_error =
-        search ? best_error : std::numeric_limits<double>::quiet_NaN();
+    if (search) {
+      result->validation_error = best_error;
+    } else {  // fixed width and λ: still a held-out score (for rows: auto)
+      const Trial held = BestStart(features, placed.centres, train_, constant,
+                                   k, best_ridge, 1, false);
+      result->validation_error =
+          std::isfinite(held.objective)
+              ? Score(ConstraintModel(task_ ? "task" : "state", dim_, k, m_,
+                                      basis, held.w),
+                      validation_)
+              : std::numeric_limits<double>::infinity();
+    }
   }
 
   const ProblemSpec& spec_;
@@ -379,9 +388,13 @@ class Fitter {
 }  // namespace
 
 nlohmann::json ConstraintFit::Hyperparameters() const {
+  nlohmann::json errors = nlohmann::json::array();
+  for (const double e : rows_errors) {
+    errors.push_back(std::isfinite(e) ? nlohmann::json(e) : nlohmann::json());
+  }
   return {{"rows", rows},
           {"rows_auto", rows_auto},
-          {"rows_errors", rows_errors},
+          {"rows_errors", errors},
           {"centres", centres},
           {"width", width},
           {"regularization", regularization},
@@ -452,17 +465,15 @@ ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
   std::vector<int> candidates;
   if (spec.constraint.rows) {
     const int k = *spec.constraint.rows;
-    if (!determined(k) ||
-        (spec.constraint.form == ConstraintForm::kConstant &&
-         values.size() > k && !(values[k] > 1e-12 * top))) {
-      ThrowInputError(data.path,
-                      "the motions span only " + std::to_string(span) +
-                          " of " + std::to_string(m) +
-                          " dimensions: " + std::to_string(k) +
-                          " constraint rows are not determined (the data "
-                          "must span " +
-                          std::to_string(m - k) +
-                          "; too few or too similar samples)");
+    if (!determined(k) || (spec.constraint.form == ConstraintForm::kConstant &&
+                           values.size() > k && !(values[k] > 1e-12 * top))) {
+      ThrowInputError(
+          data.path,
+          "the motions span only " + std::to_string(span) + " of " +
+              std::to_string(m) + " dimensions: " + std::to_string(k) +
+              " constraint rows are not determined (the data "
+              "must span " +
+              std::to_string(m - k) + "; too few or too similar samples)");
     }
     candidates = {k};
   } else {
@@ -481,7 +492,8 @@ ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
                   "    k %d: held-out Σ‖Au‖²/Σ‖u‖² %.4e, training %.4e\n", k,
                   r.validation_error, r.training_error);
     search += line;
-    const bool pass = !fit.rows_auto || r.validation_error <= kRowsAutoThreshold;
+    const bool pass =
+        !fit.rows_auto || r.validation_error <= kRowsAutoThreshold;
     if (pass || chosen_k == 0) {
       if (pass || !chosen.model) {
         chosen = std::move(r);
@@ -518,11 +530,10 @@ ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
                 static_cast<long long>(fit.zero_motions));
   fit.report = line;
   if (fit.centres > 0) {
-    std::snprintf(line, sizeof line,
-                  ", %d centres, width %.4g, prior λ %.3g, %d start%s",
-                  fit.centres, fit.width, fit.regularization,
-                  spec.constraint.starts,
-                  spec.constraint.starts == 1 ? "" : "s");
+    std::snprintf(
+        line, sizeof line, ", %d centres, width %.4g, prior λ %.3g, %d start%s",
+        fit.centres, fit.width, fit.regularization, spec.constraint.starts,
+        spec.constraint.starts == 1 ? "" : "s");
     fit.report += line;
   }
   std::snprintf(line, sizeof line,

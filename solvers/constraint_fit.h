@@ -56,7 +56,7 @@ struct ConstraintFit {
   int centres = 0;
   double width = 0.0, regularization = 0.0;
   double validation_error = 0.0;  // held-out Σ‖Au‖²/Σ‖u‖² of the choice
-  double training_error = 0.0;    // Σ‖Au‖²/Σ‖u‖² over every sample
+  double training_error = 0.0;  // Σ‖Au‖²/Σ‖u‖² over every sample
   int64_t samples = 0, zero_motions = 0;
   bool converged = true;
   std::string report;

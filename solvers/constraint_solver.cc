@@ -15,8 +15,7 @@ RowMatrix PredictProjections(const ConstraintModel& model,
                              const Dataset& points) {
   const int dim = points.dim;
   if (model.needs_task_jacobian() &&
-      (!points.has_task_jacobian() ||
-       points.task_rows != model.task_rows())) {
+      (!points.has_task_jacobian() || points.task_rows != model.task_rows())) {
     ThrowInputError(points.path,
                     "the constraint model selects task rows: the data needs "
                     "the task Jacobian columns J1_1…J" +
@@ -33,7 +32,8 @@ RowMatrix PredictProjections(const ConstraintModel& model,
       ThrowInputError(points.path, points.LineOf(i), 0,
                       "the learnt constraint rows are rank deficient here");
     }
-    projections.row(i) = Eigen::Map<const Eigen::RowVectorXd>(n.data(), n.size());
+    projections.row(i) =
+        Eigen::Map<const Eigen::RowVectorXd>(n.data(), n.size());
   }
   return projections;
 }

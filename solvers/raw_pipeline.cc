@@ -20,10 +20,10 @@ RowMatrix Project(const RowMatrix& projections, const RowMatrix& u) {
   const int dim = static_cast<int>(u.cols());
   RowMatrix out(u.rows(), dim);
   for (int64_t n = 0; n < u.rows(); ++n) {
-    out.row(n) = (Eigen::Map<const RowMatrix>(projections.row(n).data(), dim,
-                                              dim) *
-                  u.row(n).transpose())
-                     .transpose();
+    out.row(n) =
+        (Eigen::Map<const RowMatrix>(projections.row(n).data(), dim, dim) *
+         u.row(n).transpose())
+            .transpose();
   }
   return out;
 }
@@ -107,8 +107,8 @@ PreparedData LearnProjectionFromRaw(const ProblemSpec& spec,
 
   const ConstraintFit constraint = FitConstraint(stage, data, v);
   const RowMatrix projections = PredictProjections(*constraint.model, data);
-  prepared.report += "stage 2 of 3, constraint from the component:\n" +
-                     constraint.report;
+  prepared.report +=
+      "stage 2 of 3, constraint from the component:\n" + constraint.report;
   nlohmann::json constraint_json = constraint.Hyperparameters();
   prepared.report +=
       DescribeConstraintMetrics(data, v, projections, &constraint_json);
@@ -139,9 +139,9 @@ PreparedData ApplyConstraintModel(const ProblemSpec& spec,
   prepared.data = data;
   prepared.data.projection = PredictProjections(*file.constraint, data);
   prepared.report = "projection: N̂(x) of the constraint model " +
-                    spec.projection_model + " (k = " +
-                    std::to_string(file.constraint->rows()) + ", form " +
-                    file.constraint->form() + ")\n";
+                    spec.projection_model +
+                    " (k = " + std::to_string(file.constraint->rows()) +
+                    ", form " + file.constraint->form() + ")\n";
   prepared.stages["projection_model"] = spec.projection_model;
   return prepared;
 }

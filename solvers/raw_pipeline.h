@@ -47,8 +47,7 @@ PreparedData LearnProjectionFromRaw(const ProblemSpec& spec,
 
 // Throws InputError when the file is not a constraint model of the data's
 // dimension.
-PreparedData ApplyConstraintModel(const ProblemSpec& spec,
-                                  const Dataset& data);
+PreparedData ApplyConstraintModel(const ProblemSpec& spec, const Dataset& data);
 
 }  // namespace nullspace
 

@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include <Eigen/QR>
+
 #include "base/error.h"
 #include "datasets/metrics.h"
 #include "datasets/raw_presets.h"
@@ -34,9 +36,8 @@ Dataset ConstantConstraintData(int dim, int rows, int samples,
   Eigen::MatrixXd a_rows(rows, dim);
   for (int64_t i = 0; i < a_rows.size(); ++i) a_rows.data()[i] = normal(rng);
   const Eigen::MatrixXd q = a_rows.transpose().householderQr().householderQ();
-  const Eigen::MatrixXd n =
-      Eigen::MatrixXd::Identity(dim, dim) -
-      q.leftCols(rows) * q.leftCols(rows).transpose();
+  const Eigen::MatrixXd n = Eigen::MatrixXd::Identity(dim, dim) -
+                            q.leftCols(rows) * q.leftCols(rows).transpose();
   *truth = n;
   Dataset data;
   data.path = "data.csv";
@@ -195,7 +196,8 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
     options.seed = 2;  // same seed family, new points and constraint
     const Dataset test = GenerateComponentToy(options);
     const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
-    const double train_nupe = Nupe(train.v, PredictComponent(*fit.model, train.x));
+    const double train_nupe =
+        Nupe(train.v, PredictComponent(*fit.model, train.x));
     RecordProperty(std::string("nUPE_v_") + ToyPolicyName(policy),
                    std::to_string(train_nupe));
     EXPECT_LT(train_nupe, 0.02) << fit.report;
@@ -225,7 +227,8 @@ TEST(RawPipelineTest, PolicyFromRawCommandsRunsEveryStage) {
   // The learnt N̂ applied to the learnt policy matches N a.
   RowMatrix predicted(train.size(), 2);
   for (int64_t s = 0; s < train.size(); ++s) {
-    result.model.model->Evaluate(train.x.row(s).data(), predicted.row(s).data());
+    result.model.model->Evaluate(train.x.row(s).data(),
+                                 predicted.row(s).data());
   }
   EXPECT_LT(Ncpe(train.a, predicted, train.projection), 0.05) << result.report;
 }
