@@ -162,6 +162,11 @@ RowMatrix Rows(const RowMatrix& m, const std::vector<int64_t>& rows) {
   return out;
 }
 
+// A k×m matrix as the one-feature weights 1×(k·m), row-major.
+RowMatrix Flat(const RowMatrix& m) {
+  return Eigen::Map<const RowMatrix>(m.data(), 1, m.size());
+}
+
 // One k: the constant solution, or the RBF fit with its search.
 struct RowsResult {
   std::shared_ptr<const ConstraintModel> model;
@@ -202,7 +207,7 @@ class Fitter {
     const bool rbf = spec_.constraint.form != ConstraintForm::kConstant;
     if (!rbf) {
       result.model = std::make_shared<ConstraintModel>("constant", dim_, k, m_,
-                                                       std::nullopt, constant);
+                                                       std::nullopt, Flat(constant));
       result.centres = 0;
     } else {
       FitRbf(k, constant, &result);
@@ -215,7 +220,8 @@ class Fitter {
       const RowMatrix w_train =
           SmallestEigenvectors(c_train.transpose() * c_train, k, nullptr);
       result.validation_error =
-          Score(ConstraintModel("constant", dim_, k, m_, std::nullopt, w_train),
+          Score(ConstraintModel("constant", dim_, k, m_, std::nullopt,
+                                Flat(w_train)),
                 validation_);
     }
     result.training_error = Score(*result.model, All());
