@@ -84,7 +84,7 @@ bool PredictAt(const ModelFile& model, const Dataset& points, int64_t n,
     return true;
   }
   const int dim = model.dim();
-  const std::vector<std::string> predicted = PredictedColumns(model);
+  const bool potential = model.model->has_potential();
   values->resize(static_cast<size_t>(dim + (potential ? 1 : 0)));
   model.model->Evaluate(x, values->data());
   if (potential) values->back() = model.model->Potential(x);

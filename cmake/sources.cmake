@@ -15,6 +15,7 @@ set(NULLSPACE_RUNTIME_SOURCES
   base/error.cc
   base/output_checks.cc
   base/signal_cleanup.cc
+  models/constraint_model.cc
   models/gaussian_rbf.cc
   models/json_fields.cc
   models/local_linear_policy.cc
@@ -53,12 +54,15 @@ set(NULLSPACE_SOURCES
   datasets/policy_replay.cc
   datasets/presets.cc
   datasets/random.cc
+  datasets/raw_presets.cc
   datasets/rmrc_simulation.cc
   datasets/simulation_util.cc
   datasets/task_constraint.cc
   datasets/training_checks.cc
   models/kmeans.cc
   problems/block_sparse_cost.cc
+  problems/component_residual.cc
+  problems/constraint_residual.cc
   problems/linear_rows_cost.cc
   problems/potential_rows.cc
   problems/problem_file.cc
@@ -72,6 +76,10 @@ set(NULLSPACE_SOURCES
   solvers/blas.cc
   solvers/ceres_linear_fit.cc
   solvers/ceres_options.cc
+  solvers/component_fit.cc
+  solvers/component_solver.cc
+  solvers/constraint_fit.cc
+  solvers/constraint_solver.cc
   solvers/euclid_reconstruction.cc
   solvers/euclid_solver.cc
   solvers/hyperparameter_search.cc
@@ -85,6 +93,7 @@ set(NULLSPACE_SOURCES
   solvers/policy_solver.cc
   solvers/potential_solver.cc
   solvers/rbf_centres.cc
+  solvers/raw_pipeline.cc
   solvers/rkhs_penalty.cc
   solvers/solve.cc
   solvers/solve_summary.cc
@@ -122,9 +131,11 @@ set(NULLSPACE_PUBLIC_HEADERS
   datasets/policy_replay.h
   datasets/presets.h
   datasets/random.h
+  datasets/raw_presets.h
   datasets/rmrc_simulation.h
   datasets/task_constraint.h
   models/gaussian_rbf.h
+  models/constraint_model.h
   models/local_linear_policy.h
   models/model_file.h
   models/policy_model.h
@@ -153,6 +164,8 @@ set(NULLSPACE_INTERNAL_HEADERS
   models/json_fields.h
   models/kmeans.h
   problems/block_sparse_cost.h
+  problems/component_residual.h
+  problems/constraint_residual.h
   problems/forwarding_rows.h
   problems/linear_rows.h
   problems/linear_rows_cost.h
@@ -168,6 +181,8 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/blas.h
   solvers/ceres_linear_fit.h
   solvers/ceres_options.h
+  solvers/component_fit.h
+  solvers/constraint_fit.h
   solvers/euclid_reconstruction.h
   solvers/hyperparameter_search.h
   solvers/integrate_solver.h
@@ -180,6 +195,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/policy_residuals.h
   solvers/potential_solver.h
   solvers/rbf_centres.h
+  solvers/raw_pipeline.h
   solvers/rkhs_penalty.h
   solvers/solver_choice.h
   solvers/solver_path.h

@@ -15,12 +15,14 @@ set(nullspace_e2e_patterns
   "^PolicyApp\\." "^AtomicOutput\\." "^HostileInput\\." "^EdgeCase\\."
   "^GenerateCommandTest\\." "^PotentialEndToEnd\\." "^ForceCommandTest\\."
   "^CsvMalformed\\.App" "^ProblemFile\\.App" "^GenerateSpecFileTest\\.Command"
-  "^VersionTest\\.App")
+  "^VersionTest\\.App" "^RawAppTest\\.")
 set(nullspace_accuracy_patterns
   "^SeedAccuracyTest\\." "CclToy\\." "^PotentialSolverTest\\.AutoSettings"
   "^PolicyFit\\.RbfPolicyFits" "^PolicyFit\\.HuberLoss"
   "^SolverPathTest\\.RobustSparse" "^IntegrateTest\\.Fits"
-  "^LargestNorm\\.Iterative")
+  "^LargestNorm\\.Iterative" "^ComponentFitTest\\.LearnsTheCclToy"
+  "^ConstraintFitTest\\.StateFormLearnsTheParabola"
+  "^ConstraintFitTest\\.TaskFormSelects")
 set(nullspace_slow_patterns
   "^SeedAccuracyTest\\.HuberLossResistsOutliers$"
   "^PlotScript\\.DrawsEveryFigureOfAnExperiment$")

@@ -11,20 +11,21 @@ namespace {
 // The quantity a default column name belongs to, by the interface's grammar
 // (as DatasetFromCsv reads it): 'x', 'u', 'a' (letter and a digit), 'N'
 // (N, digit, at least 4 characters: N1_1), 't', 'j' (traj), 'p' (phi),
-// 'c' (constraint); 0 for
-// names the data set does not use.
+// 'c' (constraint), 'v' (v1: raw data's true component) and 'J' (J1_1: task
+// Jacobians); 0 for names the data set does not use.
 char DefaultQuantity(const std::string& name) {
   if (name == "t") return 't';
   if (name == "traj") return 'j';
   if (name == "phi") return 'p';
   if (name == "constraint") return 'c';  // projection: robot
   if (name.size() >= 2 &&
-      (name[0] == 'x' || name[0] == 'u' || name[0] == 'a') && name[1] >= '0' &&
-      name[1] <= '9') {
+      (name[0] == 'x' || name[0] == 'u' || name[0] == 'a' || name[0] == 'v') &&
+      name[1] >= '0' && name[1] <= '9') {
     return name[0];
   }
-  if (name.size() >= 4 && name[0] == 'N' && name[1] >= '0' && name[1] <= '9') {
-    return 'N';
+  if (name.size() >= 4 && (name[0] == 'N' || name[0] == 'J') &&
+      name[1] >= '0' && name[1] <= '9') {
+    return name[0];
   }
   return 0;
 }

@@ -158,8 +158,8 @@ bool IsRawPreset(const std::string& preset) {
          preset == "two_link_task";
 }
 
-Dataset GenerateRawPreset(const std::string& preset,
-                          const GenerateFlags& flags, std::string* summary) {
+Dataset GenerateRawPreset(const std::string& preset, const GenerateFlags& flags,
+                          std::string* summary) {
   const bool toy = preset == "component_toy";
   for (const std::string& flag : flags.Given()) {
     const bool common = flag == "noise" || flag == "seed";
@@ -168,16 +168,15 @@ Dataset GenerateRawPreset(const std::string& preset,
         (!toy && (flag == "trajectories" || flag == "steps" || flag == "dt")) ||
         (preset == "two_link_task" && flag == "task_row");
     if (!allowed) {
-      throw InputError("--" + flag + " does not apply to the " + preset +
-                       " preset (" +
-                       (toy ? "its flags are --policy, --samples, --noise, "
-                              "--seed"
-                            : "its flags are --trajectories, --steps, --dt, "
-                              "--noise, --seed" +
-                                  std::string(preset == "two_link_task"
-                                                  ? ", --task_row"
-                                                  : "")) +
-                       "; it records raw commands already)");
+      throw InputError(
+          "--" + flag + " does not apply to the " + preset + " preset (" +
+          (toy ? "its flags are --policy, --samples, --noise, "
+                 "--seed"
+               : "its flags are --trajectories, --steps, --dt, "
+                 "--noise, --seed" +
+                     std::string(preset == "two_link_task" ? ", --task_row"
+                                                           : "")) +
+          "; it records raw commands already)");
     }
   }
   const uint64_t seed = flags.seed.value_or(1);

@@ -74,8 +74,8 @@ void RecordRawCommands(const RowMatrix& u_task, Dataset* data);
 bool IsRawPreset(const std::string& preset);
 // `generate PRESET` for them: the flags each takes (others are refused),
 // `summary` as GenerateFromPreset's. Throws InputError.
-Dataset GenerateRawPreset(const std::string& preset,
-                          const GenerateFlags& flags, std::string* summary);
+Dataset GenerateRawPreset(const std::string& preset, const GenerateFlags& flags,
+                          std::string* summary);
 
 // GenerateFromSpec, and with `record` "raw" the raw commands
 // (RecordRawCommands of the simulation's task commands). Throws InputError

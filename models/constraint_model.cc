@@ -1,10 +1,9 @@
 #include "models/constraint_model.h"
 
-#include <glog/logging.h>
-
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "base/argument_check.h"
 #include "base/error.h"
 #include "models/json_fields.h"
 
@@ -33,12 +32,17 @@ ConstraintModel::ConstraintModel(std::string form, int dim, int rows,
       task_rows_(task_rows),
       basis_(std::move(basis)),
       weights_(std::move(weights)) {
-  CHECK_GE(rows_, 1);
-  CHECK_GE(task_rows_, 1);
-  if (form_ != "task") CHECK_EQ(task_rows_, dim_);
-  CHECK_EQ(weights_.rows(), num_features());
-  CHECK_EQ(weights_.cols(), int64_t{rows_} * task_rows_);
-  if (basis_) CHECK_EQ(basis_->dim(), dim_);
+  RequireArgument(form_ == "constant" || form_ == "state" || form_ == "task",
+                  "ConstraintModel: form must be constant, state or task");
+  RequireArgument(dim_ >= 1 && rows_ >= 1 && task_rows_ >= 1,
+                  "ConstraintModel: dim, rows and task_rows must be >= 1");
+  RequireArgument(form_ == "task" || task_rows_ == dim_,
+                  "ConstraintModel: task_rows must equal dim unless form task");
+  RequireArgument(weights_.rows() == num_features() &&
+                      weights_.cols() == int64_t{rows_} * task_rows_,
+                  "ConstraintModel: weights must be K×(rows·task_rows)");
+  RequireArgument(!basis_ || basis_->dim() == dim_,
+                  "ConstraintModel: the basis must have dimension dim");
 }
 
 void ConstraintModel::Features(const double* x, double* features) const {

@@ -130,7 +130,6 @@ nlohmann::json ComponentFit::Hyperparameters() const {
 ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
                           const ComponentFitOptions& options) {
   const int64_t s = data.size();
-  const int dim = data.dim;
   if (s < 2) {
     ThrowInputError(data.path, "component learning needs at least 2 samples");
   }

@@ -39,11 +39,11 @@ SolveResult SolveWithLearntProjection(const ProblemSpec& spec,
                                       const Dataset& data) {
   const bool raw = spec.observations == Observations::kRaw;
   if (spec.method != Method::kPolicy && spec.method != Method::kPotential) {
-    ThrowInputError(spec.path,
-                    std::string(raw ? "'observations: raw'"
-                                    : "'projection: FILE.json'") +
-                        " is for methods policy and potential, not " +
-                        ToString(spec.method));
+    ThrowInputError(
+        spec.path,
+        std::string(raw ? "'observations: raw'" : "'projection: FILE.json'") +
+            " is for methods policy and potential, not " +
+            ToString(spec.method));
   }
   if (raw && !spec.projection_model.empty()) {
     ThrowInputError(spec.path,
