@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 
 #include "base/matrix.h"
 #include "problems/component_residual.h"
@@ -47,21 +48,47 @@ struct ConstraintCase {
 
 class ConstraintCostTest : public ::testing::TestWithParam<ConstraintCase> {};
 
+// ∂(P_M u)/∂W grows as 1/σ_min(M_n), and the checker's numeric Jacobian
+// (Ridders' extrapolation from steps of 1 % of each weight) is only exact
+// where M_n is far from rank deficient at that scale. A first random draw
+// for D = 3, k = 1, m = 2 had ‖M_n‖ ≈ 0.01 at two samples (‖Λ_n‖ = 0.03 at
+// one) and failed, although the analytic Jacobian there equals central
+// differences (h = 10⁻⁶, and Ceres' CENTRAL numeric Jacobian) to 10⁻⁸.
+// Weights and features are of order one, so a sample (its features and
+// task Jacobian) is redrawn until σ_min(M_n) ≥ 0.2: the test checks the
+// formula, not the step.
 TEST_P(ConstraintCostTest, JacobianMatchesNumericDifferences) {
   const ConstraintCase c = GetParam();
   srand(5 + c.dim + c.rows);
   const int samples = 6, features_count = 4;
-  const RowMatrix features =
-      RowMatrix::Random(samples, features_count).cwiseAbs();
+  RowMatrix features = RowMatrix::Random(samples, features_count).cwiseAbs();
   const RowMatrix u = RowMatrix::Random(samples, c.dim);
-  const RowMatrix jacobian = RowMatrix::Random(samples, c.task_rows * c.dim);
+  RowMatrix jacobian = RowMatrix::Random(samples, c.task_rows * c.dim);
+  RowMatrix w = RowMatrix::Random(features_count, c.rows * c.task_rows);
+  for (int n = 0; n < samples; ++n) {
+    for (int attempt = 0;; ++attempt) {
+      ASSERT_LT(attempt, 1000);
+      const Eigen::RowVectorXd flat = features.row(n) * w;
+      const Eigen::MatrixXd lambda =
+          Eigen::Map<const RowMatrix>(flat.data(), c.rows, c.task_rows);
+      const Eigen::MatrixXd m =
+          c.task ? Eigen::MatrixXd(
+                       lambda * Eigen::Map<const RowMatrix>(
+                                    jacobian.row(n).data(), c.task_rows, c.dim))
+                 : lambda;
+      const double smallest =
+          Eigen::JacobiSVD<Eigen::MatrixXd>(m).singularValues().minCoeff();
+      if (smallest >= 0.2) break;
+      features.row(n) = Eigen::RowVectorXd::Random(features_count).cwiseAbs();
+      jacobian.row(n) = Eigen::RowVectorXd::Random(c.task_rows * c.dim);
+    }
+  }
   ConstraintSamples s;
   s.features = &features;
   s.motions = &u;
   s.task_jacobian = c.task ? &jacobian : nullptr;
   s.rows = c.rows;
   s.task_rows = c.task_rows;
-  RowMatrix w = RowMatrix::Random(features_count, c.rows * c.task_rows);
   const ConstraintCost cost(s, 0, samples);
   EXPECT_TRUE(Check(cost, w.data()));
 }
