@@ -16,6 +16,7 @@
 #include "solvers/component_fit.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/rbf_centres.h"
+#include "solvers/state_index.h"
 
 namespace nullspace {
 namespace {
@@ -206,8 +207,8 @@ class Fitter {
     RowsResult result;
     const bool rbf = spec_.constraint.form != ConstraintForm::kConstant;
     if (!rbf) {
-      result.model = std::make_shared<ConstraintModel>("constant", dim_, k, m_,
-                                                       std::nullopt, Flat(constant));
+      result.model = std::make_shared<ConstraintModel>(
+          "constant", dim_, k, m_, std::nullopt, Flat(constant));
       result.centres = 0;
     } else {
       FitRbf(k, constant, &result);
@@ -219,10 +220,9 @@ class Fitter {
       const RowMatrix c_train = Rows(c_, train_);
       const RowMatrix w_train =
           SmallestEigenvectors(c_train.transpose() * c_train, k, nullptr);
-      result.validation_error =
-          Score(ConstraintModel("constant", dim_, k, m_, std::nullopt,
-                                Flat(w_train)),
-                validation_);
+      result.validation_error = Score(
+          ConstraintModel("constant", dim_, k, m_, std::nullopt, Flat(w_train)),
+          validation_);
     }
     result.training_error = Score(*result.model, All());
     return result;
@@ -391,6 +391,51 @@ class Fitter {
   std::vector<int64_t> train_, validation_;
 };
 
+// Revisited states whose motions c_n (in the rows' m-dimensional space)
+// span more than m − k dimensions: with one constraint at a state they lie
+// in its (m − k)-dimensional null space. Sets the fit's counts; returns the
+// warning line (empty when every revisit is consistent).
+std::string CheckRevisits(const Dataset& used, const RowMatrix& c, int k,
+                          ConstraintFit* fit) {
+  const int m = static_cast<int>(c.cols());
+  const StateIndex index(used.x);
+  double worst = 0.0;
+  int64_t worst_row = -1;
+  for (const StateGroup& group : GroupStates(index, 0.0)) {
+    if (group.rows.size() < 2) continue;
+    ++fit->revisited_states;
+    RowMatrix motions(static_cast<int64_t>(group.rows.size()), m);
+    for (size_t i = 0; i < group.rows.size(); ++i) {
+      motions.row(static_cast<int64_t>(i)) = c.row(group.rows[i]);
+    }
+    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(motions)
+                                      .singularValues();  // descending
+    const double total = sigma.squaredNorm();
+    if (!(total > 0.0)) continue;
+    const int keep = std::max(0, m - k);
+    const double outside = sigma.size() > keep
+                               ? sigma.tail(sigma.size() - keep).squaredNorm()
+                               : 0.0;
+    const double share = outside / total;
+    if (share > kInconsistentShare) {
+      ++fit->inconsistent_states;
+      if (share > worst) worst = share, worst_row = group.rows.front();
+    }
+  }
+  if (fit->inconsistent_states == 0) return "";
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "  warning: the constraint is inconsistent between visits of "
+                "the same state: at %lld of %lld revisited states the motions "
+                "span more than m − k = %d dimensions (worst at line %lld: "
+                "%.3g of their energy outside); no single A(x) explains "
+                "them\n",
+                static_cast<long long>(fit->inconsistent_states),
+                static_cast<long long>(fit->revisited_states), m - k,
+                static_cast<long long>(used.LineOf(worst_row)), worst);
+  return line;
+}
+
 }  // namespace
 
 nlohmann::json ConstraintFit::Hyperparameters() const {
@@ -402,6 +447,8 @@ nlohmann::json ConstraintFit::Hyperparameters() const {
           {"rows_auto", rows_auto},
           {"rows_errors", errors},
           {"centres", centres},
+          {"revisited_states", revisited_states},
+          {"inconsistent_states", inconsistent_states},
           {"width", width},
           {"regularization", regularization},
           {"validation_error", std::isfinite(validation_error)
@@ -518,6 +565,9 @@ ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
                   fit.rows_errors.front(), kRowsAutoThreshold);
     warning = line;
   }
+  warning += CheckRevisits(
+      used, TaskMotions(u, task ? &used.task_jacobian : nullptr, m), chosen_k,
+      &fit);
   fit.model = chosen.model;
   fit.rows = chosen_k;
   fit.centres = chosen.centres;

@@ -58,10 +58,18 @@ struct ConstraintFit {
   double validation_error = 0.0;  // held-out Σ‖Au‖²/Σ‖u‖² of the choice
   double training_error = 0.0;  // Σ‖Au‖²/Σ‖u‖² over every sample
   int64_t samples = 0, zero_motions = 0;
+  // Revisited states (exactly equal x, two or more motions) whose motions
+  // span more than m − k dimensions: one A(x) cannot annihilate them, the
+  // constraint differs between the visits (reported as a warning).
+  int64_t revisited_states = 0, inconsistent_states = 0;
   bool converged = true;
   std::string report;
   nlohmann::json Hyperparameters() const;
 };
+
+// Energy share of a revisited state's motions outside their best
+// (m − k)-dimensional subspace above which the visits are inconsistent.
+inline constexpr double kInconsistentShare = 0.05;
 
 // `motions`: the null-space motions (data.u, or a learnt component v̂ at
 // data.x). Throws InputError naming data.path on degenerate data (every

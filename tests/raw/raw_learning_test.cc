@@ -3,9 +3,9 @@
 // over measured values), and degenerate data reported as InputErrors.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <Eigen/QR>
+#include <cmath>
+#include <random>
 
 #include "base/error.h"
 #include "datasets/metrics.h"
@@ -65,7 +65,7 @@ double MaxProjectionError(const ConstraintModel& model, const Dataset& data,
 }
 
 TEST(ConstraintFitTest, ConstantFormRecoversNoiseFreeProjectionExactly) {
-  for (const auto [dim, rows] : {std::pair{3, 1}, {4, 2}, {5, 3}}) {
+  for (const auto& [dim, rows] : {std::pair{3, 1}, {4, 2}, {5, 3}}) {
     RowMatrix truth;
     const Dataset data = ConstantConstraintData(dim, rows, 100, &truth);
     ProblemSpec spec = Spec(Method::kConstraint);
@@ -77,7 +77,7 @@ TEST(ConstraintFitTest, ConstantFormRecoversNoiseFreeProjectionExactly) {
 }
 
 TEST(ConstraintFitTest, RowsAutoFindsTheNumberOfRows) {
-  for (const auto [dim, rows] : {std::pair{3, 1}, {4, 2}, {4, 3}}) {
+  for (const auto& [dim, rows] : {std::pair{3, 1}, {4, 2}, {4, 3}}) {
     RowMatrix truth;
     const Dataset data = ConstantConstraintData(dim, rows, 200, &truth);
     const ConstraintFit fit =
@@ -149,6 +149,48 @@ TEST(ConstraintFitTest, DegenerateDataAreInputErrors) {
   EXPECT_THROW(FitConstraint(spec, data, parallel), InputError);
   spec.constraint.form = ConstraintForm::kTask;  // no J columns
   EXPECT_THROW(FitConstraint(spec, data, data.u), InputError);
+}
+
+// Every state visited four times, D = 2, k = 1: under one constraint
+// (A = e₁) the motions lie on its null-space line e₂; with the row
+// switched between visits (e₁, e₂, e₁, e₂) they span the plane — reported
+// as a warning with the counts, the fit finite.
+TEST(ConstraintFitTest, InconsistentRevisitsAreReported) {
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> size(0.5, 1.5);
+  for (const bool consistent : {true, false}) {
+    Dataset data;
+    data.path = "data.csv";
+    data.dim = 2;
+    const int states = 30, visits = 4;
+    data.x.resize(states * visits, 2);
+    data.u.resize(states * visits, 2);
+    for (int s = 0; s < states; ++s) {
+      const Eigen::Vector2d x(normal(rng), normal(rng));
+      for (int v = 0; v < visits; ++v) {
+        const double speed = (v < 2 ? 1.0 : -1.0) * size(rng);
+        const bool along_first = !consistent && v % 2 == 1;
+        data.x.row(s * visits + v) = x.transpose();
+        data.u.row(s * visits + v) = along_first ? Eigen::RowVector2d(speed, 0)
+                                                 : Eigen::RowVector2d(0, speed);
+      }
+    }
+    ProblemSpec spec = Spec(Method::kConstraint);
+    spec.constraint.rows = 1;
+    const ConstraintFit fit = FitConstraint(spec, data, data.u);
+    EXPECT_EQ(fit.revisited_states, states);
+    EXPECT_TRUE(std::isfinite(fit.training_error));
+    if (consistent) {
+      EXPECT_EQ(fit.inconsistent_states, 0);
+      EXPECT_EQ(fit.report.find("inconsistent"), std::string::npos);
+    } else {
+      EXPECT_EQ(fit.inconsistent_states, states);
+      EXPECT_NE(fit.report.find("warning: the constraint is inconsistent"),
+                std::string::npos)
+          << fit.report;
+    }
+  }
 }
 
 // v = Wᵀb(x) of a known RBF model; u = v + a task part orthogonal to v.
