@@ -88,7 +88,8 @@ TEST(ProblemFile, RejectsEveryBadInputNamingKeyAndPlace) {
       {"data: d.csv\nmethod: potential\nmodel:\n  widht: 1\n",
        "/p/problem.yaml:4:3", "'model.widht' is not a known key"},
       {"data: d.csv\nmethod: potenial\n", "/p/problem.yaml:2:9",
-       "'method' must be 'potential', 'integrate', 'policy' or 'euclid'"},
+       "'method' must be 'potential', 'integrate', 'policy', 'euclid', "
+       "'component' or 'constraint'"},
       {"method: potential\n", "/p/problem.yaml", "'data' is missing"},
       {"data: d.csv\n", "/p/problem.yaml", "'method' is missing"},
       {"data: d.csv\nmethod: potential\nmodel:\n  width: -1\n",
@@ -168,7 +169,8 @@ TEST(ProblemFile, AppReportsMissingDataFileAndUnknownKey) {
   EXPECT_EQ(result.status, 1);
   EXPECT_EQ(result.err, "error: " + unknown +
                             ":3:1: 'sovler' is not a known key (known here: "
-                            "columns, constraints, data, integration, method, model, output, "
+                            "columns, constraint, constraints, data, integration, method, "
+                            "model, observations, output, "
                             "projection, reconstructed, robot, seed, solver, "
                             "tolerance)\n");
 }
