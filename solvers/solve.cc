@@ -10,6 +10,7 @@
 #include "datasets/shards.h"
 #include "datasets/training_checks.h"
 #include "solvers/method_solvers.h"
+#include "solvers/raw_pipeline.h"
 #include "solvers/streaming_solve.h"
 
 namespace nullspace {
@@ -28,6 +29,10 @@ SolveResult SolveMethod(const ProblemSpec& spec, const Dataset& data,
       return SolvePolicy(spec, data, projection);
     case Method::kEuclid:
       return SolveEuclid(spec, data);
+    case Method::kComponent:
+      return SolveComponent(spec, data);
+    case Method::kConstraint:
+      return SolveConstraint(spec, data);
   }
   ThrowInputError(spec.path, "unknown method");
 }
@@ -44,7 +49,8 @@ void Summarise(const ProblemSpec& spec, ProjectionMode projection,
 DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
   DatasetRequirements required;
   required.u = true;
-  required.projection = spec.projection == ProjectionMode::kKnown;
+  required.projection = spec.projection == ProjectionMode::kKnown &&
+                        !UsesLearntProjection(spec);
   required.constraint = spec.projection == ProjectionMode::kRobot;
   required.traj = spec.method == Method::kIntegrate;
   return required;
@@ -76,6 +82,7 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
     RecordRobotProjection(spec, &result);
     return result;
   }
+  if (UsesLearntProjection(spec)) return SolveWithLearntProjection(spec, data);
   data.Validate();
   if (!data.has_u()) {
     ThrowInputError(data.path, "no action columns u1…uD (needed for training)");
@@ -85,7 +92,9 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
     ThrowInputError(data.path, "'projection: known' needs the N columns");
   }
   TrainingChecks checks;
-  checks.known_projection = projection == ProjectionMode::kKnown;
+  checks.known_projection = projection == ProjectionMode::kKnown &&
+                            spec.method != Method::kComponent &&
+                            spec.method != Method::kConstraint;
   checks.trajectories = spec.method == Method::kIntegrate;
   CheckTrainingData(data, checks);
   const Clock::time_point start = Clock::now();
@@ -102,8 +111,9 @@ SolveResult Solve(const ProblemSpec& spec) {
   Communicator& world = World();
   StreamingOptions any_size;
   any_size.min_bytes = 0;
-  if (ShouldStream(spec) ||
-      (world.size() > 1 && ShouldStream(spec, any_size))) {
+  if (!UsesLearntProjection(spec) &&
+      (ShouldStream(spec) ||
+       (world.size() > 1 && ShouldStream(spec, any_size)))) {
     SolveResult result = SolvePotentialStreaming(spec);
     if (world.rank() != 0) return result;
     const ProjectionMode projection = result.model.projection == "known"
