@@ -65,53 +65,91 @@ def features(x, centres, width):
     return psi / psi.sum(axis=1, keepdims=True)
 
 
-def fit_policy(args):
-    model = json.load(open(args.model))
-    centres = np.array(model["model"]["centres"])
-    width = float(model["model"]["width"])
-    ridge = float(model["hyperparameters"].get("regularization", 1e-8))
-    dim = centres.shape[1]
-    k = centres.shape[0]
-    train = load(args.train)
-    test = load(args.test)
-    x = columns(train, "x", dim)
-    u = columns(train, "u", dim)
-    n = x.shape[0]
-    if args.projection == "known":
-        projection = np.stack([train[f"N{r + 1}_{c + 1}"]
-                               for r in range(dim) for c in range(dim)],
-                              axis=1).reshape(n, dim, dim)
+class Problem:
+    """The model file's centres, width and ridge and the in-memory data."""
 
-    start = time.perf_counter()
-    cpu_start = time.process_time()
-    phi = features(x, centres, width)  # n × K
-    if args.projection == "known":
+    def __init__(self, args):
+        model = json.load(open(args.model))
+        self.centres = np.array(model["model"]["centres"])
+        self.width = float(model["model"]["width"])
+        hyper = model["hyperparameters"]
+        self.ridge = float(hyper.get("regularization", 1e-8))
+        self.penalty = hyper.get("penalty", "ridge")
+        self.dim = dim = self.centres.shape[1]
+        train = load(args.train)
+        test = load(args.test)
+        self.x = columns(train, "x", dim)
+        self.u = columns(train, "u", dim)
+        self.n = self.x.shape[0]
+        self.known = args.projection == "known"
+        if self.known:
+            self.projection = np.stack(
+                [train[f"N{r + 1}_{c + 1}"]
+                 for r in range(dim) for c in range(dim)],
+                axis=1).reshape(self.n, dim, dim)
+        self.x_test = columns(test, "x", dim)
+        self.a_test = columns(test, "a", dim)
+
+    def report(self, seconds, cpu_seconds, predicted):
+        """Prints the JSON line of the module docstring."""
+        variance = np.sum(np.var(self.a_test, axis=0))
+        nupe = float(np.mean(np.sum((self.a_test - predicted) ** 2, axis=1))
+                     / variance)
+        peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        print(json.dumps({"seconds": seconds, "cpu_seconds": cpu_seconds,
+                          "nupe": nupe, "peak_mb": peak_mb}))
+
+
+def fit_policy(p):
+    """The ccl_learnp_pi objective: dense Kronecker design, normal equations."""
+    k, dim, n = p.centres.shape[0], p.dim, p.n
+    phi = features(p.x, p.centres, p.width)  # n × K
+    if p.known:
         # Row (n, i), column (k, d): φ_k(x_n) N_n[i, d].
-        design = np.einsum("nk,nid->nikd", phi, projection).reshape(n * dim,
-                                                                    k * dim)
-        target = u.reshape(-1)
+        design = np.einsum("nk,nid->nikd", phi, p.projection).reshape(
+            n * dim, k * dim)
+        target = p.u.reshape(-1)
     else:
-        norms = np.linalg.norm(u, axis=1)
+        norms = np.linalg.norm(p.u, axis=1)
         keep = norms > 1e-12 * norms.max()
         weight = norms[keep] / norms.max()
-        directions = weight[:, None] * u[keep] / norms[keep, None]
+        directions = weight[:, None] * p.u[keep] / norms[keep, None]
         design = np.einsum("nk,nd->nkd", phi[keep], directions).reshape(
             -1, k * dim)
         target = weight * norms[keep]
-    normal = design.T @ design + ridge * design.shape[0] * np.eye(k * dim)
+    normal = design.T @ design + p.ridge * design.shape[0] * np.eye(k * dim)
     weights = np.linalg.solve(normal, design.T @ target).reshape(k, dim)
-    seconds = time.perf_counter() - start
-    cpu_seconds = time.process_time() - cpu_start
+    return lambda x: features(x, p.centres, p.width) @ weights
 
-    x_test = columns(test, "x", dim)
-    a_test = columns(test, "a", dim)
-    predicted = features(x_test, centres, width) @ weights
-    variance = np.sum(np.var(a_test, axis=0))
-    nupe = float(np.mean(np.sum((a_test - predicted) ** 2, axis=1)) / variance)
-    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(json.dumps({"seconds": seconds, "cpu_seconds": cpu_seconds,
-                      "nupe": nupe, "peak_mb": peak_mb}))
-    return 0
+
+def fit_potential(p):
+    """The RBF potential through the projected-gradient residual."""
+    gradients = basis_gradients(p.x, p.centres, p.width)  # n × K × D
+    if p.known:
+        design = np.einsum("nrd,nkd->nrk", p.projection, gradients)
+        design = design.reshape(p.n * p.dim, -1)
+        target = p.u.reshape(-1)
+    else:
+        # As problems/potential_rows.h: samples with u ≠ 0, each row weighted
+        # by c = min(1, ‖u‖/s), s the RMS of ‖u‖ over all samples.
+        norms = np.linalg.norm(p.u, axis=1)
+        keep = norms > 1e-12 * norms.max()
+        scale = np.sqrt(np.sum(norms**2) / p.n)
+        weight = np.minimum(1.0, norms[keep] / scale)
+        directions = weight[:, None] * p.u[keep] / norms[keep, None]
+        design = np.einsum("nd,nkd->nk", directions, gradients[keep])
+        target = weight * norms[keep]
+    if p.penalty == "rkhs":
+        # λ‖φ‖²_H = λ wᵀΨw, Ψ the Gaussian kernel at the centres.
+        diff = p.centres[:, None, :] - p.centres[None, :, :]
+        penalty_matrix = np.exp(-0.5 * np.sum(diff * diff, axis=2)
+                                / p.width**2)
+    else:
+        penalty_matrix = np.eye(design.shape[1])
+    normal = design.T @ design + p.ridge * design.shape[0] * penalty_matrix
+    weights = np.linalg.solve(normal, design.T @ target)
+    return lambda x: np.einsum("nkd,k->nd",
+                               basis_gradients(x, p.centres, p.width), weights)
 
 
 def main():
@@ -124,62 +162,14 @@ def main():
     parser.add_argument("--method", choices=["potential", "policy"],
                         default="potential")
     args = parser.parse_args()
-    if args.method == "policy":
-        return fit_policy(args)
-
-    model = json.load(open(args.model))
-    centres = np.array(model["model"]["centres"])
-    width = float(model["model"]["width"])
-    ridge = float(model["hyperparameters"].get("regularization", 1e-8))
-    penalty = model["hyperparameters"].get("penalty", "ridge")
-    dim = centres.shape[1]
-    train = load(args.train)
-    test = load(args.test)
-    x = columns(train, "x", dim)
-    u = columns(train, "u", dim)
-    n = x.shape[0]
-    if args.projection == "known":
-        projection = np.stack([train[f"N{r + 1}_{c + 1}"]
-                               for r in range(dim) for c in range(dim)],
-                              axis=1).reshape(n, dim, dim)
-
+    problem = Problem(args)  # loading is not timed
+    fit = fit_policy if args.method == "policy" else fit_potential
     start = time.perf_counter()
     cpu_start = time.process_time()
-    gradients = basis_gradients(x, centres, width)  # n × K × D
-    if args.projection == "known":
-        design = np.einsum("nrd,nkd->nrk", projection, gradients)
-        design = design.reshape(n * dim, -1)
-        target = u.reshape(-1)
-    else:
-        # As problems/potential_rows.h: samples with u ≠ 0, each row weighted
-        # by c = min(1, ‖u‖/s), s the RMS of ‖u‖ over all samples.
-        norms = np.linalg.norm(u, axis=1)
-        keep = norms > 1e-12 * norms.max()
-        scale = np.sqrt(np.sum(norms**2) / n)
-        weight = np.minimum(1.0, norms[keep] / scale)
-        directions = weight[:, None] * u[keep] / norms[keep, None]
-        design = np.einsum("nd,nkd->nk", directions, gradients[keep])
-        target = weight * norms[keep]
-    if penalty == "rkhs":
-        # λ‖φ‖²_H = λ wᵀΨw, Ψ the Gaussian kernel at the centres.
-        diff = centres[:, None, :] - centres[None, :, :]
-        penalty_matrix = np.exp(-0.5 * np.sum(diff * diff, axis=2) / width**2)
-    else:
-        penalty_matrix = np.eye(design.shape[1])
-    normal = design.T @ design + ridge * design.shape[0] * penalty_matrix
-    weights = np.linalg.solve(normal, design.T @ target)
+    predict = fit(problem)
     seconds = time.perf_counter() - start
     cpu_seconds = time.process_time() - cpu_start
-
-    x_test = columns(test, "x", dim)
-    a_test = columns(test, "a", dim)
-    predicted = np.einsum("nkd,k->nd", basis_gradients(x_test, centres, width),
-                          weights)
-    variance = np.sum(np.var(a_test, axis=0))
-    nupe = float(np.mean(np.sum((a_test - predicted) ** 2, axis=1)) / variance)
-    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(json.dumps({"seconds": seconds, "cpu_seconds": cpu_seconds,
-                      "nupe": nupe, "peak_mb": peak_mb}))
+    problem.report(seconds, cpu_seconds, predict(problem.x_test))
     return 0
 
 

@@ -27,6 +27,16 @@ R times, ours and numpy alternating. Results in workdir/policy.json.
 
   python3 bench/scale_benchmark.py --method policy --workdir /tmp/policy \
       --only 1e4,1e5,1e6 --repeat 5 --plot docs/images/policy_performance.png
+
+--method integrate (arm, quadratic potential, K = 200) and --method euclid
+(`generate revisit`, D = 7, limit cycle, 8 visits per point, K = 100) time
+our solve alone (workdir/integrate.json, euclid.json); --plot-all PNG draws
+time against N for every method measured in --workdir:
+
+  python3 bench/scale_benchmark.py --method integrate --workdir /tmp/policy
+  python3 bench/scale_benchmark.py --method euclid --workdir /tmp/policy
+  python3 bench/scale_benchmark.py --workdir /tmp/policy \
+      --plot-all docs/images/methods_performance.png
 """
 import argparse
 import json
@@ -108,40 +118,36 @@ def generate_policy(nullspace, path, samples, seed, with_projection):
         os.remove(full)
 
 
-def run_policy_case(nullspace, workdir, samples, centres, projection, test,
-                    with_numpy):
-    train = os.path.join(workdir, f"train_{projection}_{samples}.csv")
-    known = projection == "known"
-    if known:
-        generate_policy(nullspace, train, samples, 1, True)
-    else:
-        generate_policy(nullspace, train, samples, 1, False)
-    name = f"policy_n{samples}_k{centres}_{projection}"
+def run_case(nullspace, workdir, name, problem_text, test, numpy_command=None,
+             numpy_env=None, numpy_bytes=0, numpy_limit=6 << 30):
+    """Writes workdir/name.yaml (with `output:` added), runs `nullspace solve`
+    on it and evaluates the model on `test`; then, when numpy_command is
+    given and its arrays (numpy_bytes) fit under numpy_limit, the numpy
+    baseline on the model file (numpy_command + ["--model", model]).
+    Returns the result row, or None when solve failed."""
     problem = os.path.join(workdir, name + ".yaml")
     model = os.path.join(workdir, name + ".json")
     with open(problem, "w") as f:
-        f.write(f"data: {train}\nmethod: policy\nprojection: {projection}\n"
-                f"model:\n  centres: {centres}\noutput: {model}\n")
+        f.write(problem_text + f"output: {model}\n")
     load = os.getloadavg()[0]
     seconds, peak, out, err, status = run_measured([nullspace, "solve", problem])
     if status != 0:
         print(f"{name}: solve failed: {err}", file=sys.stderr)
         return None
     training = json.load(open(model))["training"]
-    row = {"method": "policy", "samples": samples, "centres": centres,
-           "projection": projection, "seconds": seconds,
+    row = {"name": name, "seconds": seconds,
            "cpu_seconds": run_measured.cpu_seconds, "load_average": load,
            "peak_mb": peak, "nupe": nupe(nullspace, model, test),
-           "path": training.get("path", "?"),
-           "phases": re.findall(r"time: .*", out)[-1:] or [""]}
-    # numpy's dense design is N·D·K·D (known) or N·K·D (unknown) doubles,
-    # held about twice.
-    numpy_bytes = 16 * samples * centres * 7 * (7 if known else 1)
-    if with_numpy and numpy_bytes <= (8 << 30):
-        command = ["/usr/bin/python3", os.path.join(HERE, "numpy_baseline.py"),
-                   "--method", "policy", "--train", train, "--test", test,
-                   "--model", model, "--projection", projection]
-        n_seconds, n_peak, n_out, n_err, n_status = run_measured(command)
+           "path": training.get("path", training.get("solver", "?")),
+           "phases": re.findall(r"(?:time|passes): .*", out)[-1:] or [""],
+           "report": out}
+    if numpy_command and numpy_bytes > numpy_limit:
+        print(f"{name}: numpy skipped (would need ~{numpy_bytes >> 30} GiB)",
+              file=sys.stderr)
+    elif numpy_command:
+        command = numpy_command + ["--model", model]
+        n_seconds, n_peak, n_out, n_err, n_status = run_measured(command,
+                                                                 numpy_env)
         if n_status == 0:
             baseline = json.loads(n_out.strip().splitlines()[-1])
             row.update({"numpy_seconds": baseline["seconds"],
@@ -151,7 +157,36 @@ def run_policy_case(nullspace, workdir, samples, centres, projection, test,
                         "numpy_load_average": os.getloadavg()[0]})
         else:
             print(f"{name}: numpy failed: {n_err[-500:]}", file=sys.stderr)
-    print(json.dumps(row), flush=True)
+    print(json.dumps({k: v for k, v in row.items() if k != "report"}),
+          flush=True)
+    return row
+
+
+def numpy_baseline(method, train, test, projection):
+    return ["/usr/bin/python3", os.path.join(HERE, "numpy_baseline.py"),
+            "--method", method, "--train", train, "--test", test,
+            "--projection", projection]
+
+
+def run_policy_case(nullspace, workdir, samples, centres, projection, test,
+                    with_numpy):
+    train = os.path.join(workdir, f"train_{projection}_{samples}.csv")
+    known = projection == "known"
+    generate_policy(nullspace, train, samples, 1, known)
+    # numpy's dense design is N·D·K·D (known) or N·K·D (unknown) doubles,
+    # held about twice.
+    row = run_case(
+        nullspace, workdir, f"policy_n{samples}_k{centres}_{projection}",
+        f"data: {train}\nmethod: policy\nprojection: {projection}\n"
+        f"model:\n  centres: {centres}\n", test,
+        numpy_baseline("policy", train, test, projection) if with_numpy
+        else None,
+        numpy_bytes=16 * samples * centres * 7 * (7 if known else 1),
+        numpy_limit=8 << 30)
+    if row:
+        row.update({"method": "policy", "samples": samples,
+                    "centres": centres, "projection": projection})
+        row.pop("report")
     return row
 
 
@@ -233,6 +268,97 @@ def policy_plot(results, path):
     fig.savefig(path, dpi=110)
 
 
+def generate_revisits(nullspace, path, samples, seed):
+    """`generate revisit`, D = 7, limit cycle: samples/8 points, 8 visits."""
+    if os.path.exists(path):
+        return
+    subprocess.run([nullspace, "generate", "revisit", "--dim", "7",
+                    "--policy", "limit_cycle", "--trajectories",
+                    str(max(1, samples // 8)), "--steps", "8", "--seed",
+                    str(seed), "--output", path], check=True,
+                   stdout=subprocess.DEVNULL)
+
+
+def method_main(args, nullspace):
+    """--method integrate (7-link arm, quadratic potential, K = 200) or
+    --method euclid (revisit preset, D = 7, limit cycle, K = 100): our solve
+    alone at each N (no numpy baseline), results in workdir/METHOD.json."""
+    method = args.method
+    test = os.path.join(args.workdir, f"{method}_test.csv")
+    if method == "integrate":
+        generate(nullspace, test, 5000, 2)
+    else:
+        generate_revisits(nullspace, test, 5000, 2)
+    sizes = [int(float(v)) for v in (args.only or "1e4,1e5,1e6").split(",")]
+    results_path = os.path.join(args.workdir, f"{method}.json")
+    results = json.load(open(results_path)) if os.path.exists(results_path) else []
+    centres = 200 if method == "integrate" else 100
+    for samples in sizes:
+        train = os.path.join(args.workdir, f"{method}_train_{samples}.csv")
+        if method == "integrate":
+            generate(nullspace, train, samples, 1)
+        else:
+            generate_revisits(nullspace, train, samples, 1)
+        row = run_case(nullspace, args.workdir, f"{method}_n{samples}",
+                       f"data: {train}\nmethod: {method}\n"
+                       f"model:\n  centres: {centres}\n", test)
+        if row:
+            row.update({"method": method, "samples": samples,
+                        "centres": centres, "projection": "–"})
+            row.pop("report")
+            results.append(row)
+            json.dump(results, open(results_path, "w"), indent=1)
+    print(method_markdown(results))
+    return 0
+
+
+def method_markdown(results):
+    lines = ["| method | N | K | path | s (whole process) | CPU s | MiB | nUPE "
+             "| s per 10⁶ | load |",
+             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|"]
+    for r in results:
+        lines.append("| %s | %d | %d | %s | %.2f | %.2f | %.0f | %.3e | %.2f | "
+                     "%.1f |" % (r["method"], r["samples"], r["centres"],
+                                 r["path"], r["seconds"], r["cpu_seconds"],
+                                 r["peak_mb"], r["nupe"],
+                                 r["seconds"] * 1e6 / r["samples"],
+                                 r["load_average"]))
+    return "\n".join(lines) + "\n"
+
+
+def plot_all(workdir, path):
+    """Time vs N of every method measured in workdir (log-log, medians)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    series = {}
+    for name in ("results", "policy", "integrate", "euclid"):
+        file = os.path.join(workdir, name + ".json")
+        if not os.path.exists(file):
+            continue
+        for r in json.load(open(file)):
+            method = r.get("method", "potential")
+            if method == "potential" and r.get("centres") != 200:
+                continue
+            key = method + ("" if r.get("projection", "–") == "–"
+                            else ", " + r["projection"])
+            series.setdefault(key, {}).setdefault(r["samples"], []).append(
+                r["seconds"])
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for key, by_n in sorted(series.items()):
+        ns = sorted(by_n)
+        times = [sorted(by_n[n])[len(by_n[n]) // 2] for n in ns]
+        line, = ax.loglog(ns, times, "o-", label=key)
+        ax.loglog(ns, [times[-1] * n / ns[-1] for n in ns], ":",
+                  color=line.get_color(), alpha=0.5)
+    ax.set_xlabel("samples N (D = 7)")
+    ax.set_ylabel("seconds, whole `nullspace solve` (dotted: linear in N)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def nupe(nullspace, model, test):
     out = subprocess.run([nullspace, "evaluate", "--model", model, "--data",
                           test], check=True, capture_output=True, text=True)
@@ -252,15 +378,24 @@ def main():
     parser.add_argument("--only", default="",
                         help="comma-separated N values to run")
     parser.add_argument("--method", default="potential",
-                        choices=["potential", "policy"])
+                        choices=["potential", "policy", "integrate",
+                                 "euclid"])
+    parser.add_argument("--plot-all", default="",
+                        help="only draw time vs N of every method measured "
+                             "in --workdir into this PNG")
     parser.add_argument("--repeat", type=int, default=0,
                         help="policy: the N = 1e5 case this many more times")
     parser.add_argument("--no-numpy", action="store_true")
     args = parser.parse_args()
     nullspace = os.path.abspath(args.nullspace)
     os.makedirs(args.workdir, exist_ok=True)
+    if args.plot_all:
+        plot_all(args.workdir, args.plot_all)
+        return 0
     if args.method == "policy":
         return policy_main(args, nullspace)
+    if args.method in ("integrate", "euclid"):
+        return method_main(args, nullspace)
     grid = list(DEFAULT_GRID)
     for value in filter(None, args.large.split(",")):
         grid.append((int(float(value)), 200, "known", False))
@@ -277,47 +412,23 @@ def main():
     for samples, centres, projection, with_numpy in grid:
         train = os.path.join(args.workdir, f"train_{samples}.csv")
         generate(nullspace, train, samples, 1)
-        name = f"n{samples}_k{centres}_{projection}"
-        problem = os.path.join(args.workdir, name + ".yaml")
-        model = os.path.join(args.workdir, name + ".json")
-        with open(problem, "w") as f:
-            f.write(f"data: {train}\nmethod: potential\nprojection: {projection}\n"
-                    f"model:\n  centres: {centres}\noutput: {model}\n")
-        seconds, peak, out, err, status = run_measured([nullspace, "solve", problem])
-        if status != 0:
-            print(f"{name}: solve failed: {err}", file=sys.stderr)
-            continue
-        row = {"samples": samples, "centres": centres, "projection": projection,
-               "seconds": seconds, "cpu_seconds": run_measured.cpu_seconds,
-               "load_average": os.getloadavg()[0], "peak_mb": peak,
-               "nupe": nupe(nullspace, model, test),
-               "path": json.load(open(model))["training"].get("path", "?"),
-               "report": out}
         # numpy holds N·K·D doubles several times over (gradients, design):
         # skip it where that would crowd a shared 24 GiB machine.
-        numpy_bytes = 8 * samples * centres * 7 * 3
-        if with_numpy and numpy_bytes > (6 << 30):
-            print(f"{name}: numpy skipped (would need ~{numpy_bytes >> 30} GiB)",
-                  file=sys.stderr)
-            with_numpy = False
-        if with_numpy:
-            command = ["/usr/bin/python3", os.path.join(HERE, "numpy_baseline.py"),
-                       "--train", train, "--test", test, "--model", model,
-                       "--projection", projection]
-            n_seconds, n_peak, n_out, n_err, n_status = run_measured(command, numpy_env)
-            if n_status == 0:
-                baseline = json.loads(n_out.strip().splitlines()[-1])
-                row.update({"numpy_seconds": baseline["seconds"],
-                            "numpy_load_average": os.getloadavg()[0],
-                            "numpy_process_seconds": n_seconds,
-                            "numpy_peak_mb": n_peak, "numpy_nupe": baseline["nupe"]})
-            else:
-                print(f"{name}: numpy failed: {n_err[-500:]}", file=sys.stderr)
+        row = run_case(
+            nullspace, args.workdir, f"n{samples}_k{centres}_{projection}",
+            f"data: {train}\nmethod: potential\nprojection: {projection}\n"
+            f"model:\n  centres: {centres}\n", test,
+            numpy_baseline("potential", train, test, projection)
+            if with_numpy else None, numpy_env,
+            numpy_bytes=8 * samples * centres * 7 * 3)
+        if row is None:
+            continue
+        row.update({"samples": samples, "centres": centres,
+                    "projection": projection})
         results = [r for r in results if not (r["samples"] == samples and
                    r["centres"] == centres and r["projection"] == projection)]
         results.append(row)
         json.dump(results, open(results_path, "w"), indent=1)
-        print(json.dumps({k: v for k, v in row.items() if k != "report"}), flush=True)
     table = markdown(results)
     print(table)
     if args.output:

@@ -92,7 +92,11 @@ set(NULLSPACE_SOURCES
   solvers/solver_path.cc
   solvers/sparse_normal_equations.cc
   solvers/state_index.cc
-  solvers/streaming_solve.cc)
+  solvers/streaming_solve.cc
+  solvers/streamed_file.cc
+  solvers/policy_streaming.cc
+  solvers/model_size_check.cc
+  solvers/integrate_streaming.cc)
 
 set(NULLSPACE_PUBLIC_HEADERS
   datasets/column_mapping.h
@@ -133,7 +137,11 @@ set(NULLSPACE_PUBLIC_HEADERS
   problems/problem_file.h
   solvers/solve.h
   solvers/solve_summary.h
-  solvers/streaming_solve.h)
+  solvers/streaming_solve.h
+  solvers/streamed_file.h
+  solvers/policy_streaming.h
+  solvers/model_size_check.h
+  solvers/integrate_streaming.h)
 
 set(NULLSPACE_INTERNAL_HEADERS
   problems/column_mapping_file.h

@@ -28,6 +28,17 @@ ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
   options.gradient_tolerance = 1e-16;
   options.parameter_tolerance = 1e-10;
   options.num_threads = ResolveThreadCount(spec.threads);
+  // Ceres' Schur eliminator adds the eliminated chunks into the reduced
+  // system as its threads finish them (a lock per block): with several
+  // threads the sums' order, and so the last bits of the result, change
+  // from run to run (integrate, 10⁴ samples, 2 threads: weights up to 3e-5
+  // apart on its ill-conditioned system, docs/performance.md). One thread
+  // makes the Schur paths reproducible.
+  if (options.linear_solver_type == ceres::DENSE_SCHUR ||
+      options.linear_solver_type == ceres::SPARSE_SCHUR ||
+      options.linear_solver_type == ceres::ITERATIVE_SCHUR) {
+    options.num_threads = 1;
+  }
   options.minimizer_progress_to_stdout = false;
   options.logging_type = ceres::SILENT;
   return options;

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <thread>
 
+#include "solvers/linear_least_squares.h"
 #include "solvers/state_index.h"
 
 namespace nullspace {
@@ -105,19 +107,39 @@ EuclidReconstruction ReconstructPolicy(const RowMatrix& x, const RowMatrix& u,
   result.tolerance = options.tolerance;
   const StateIndex index(x);
   std::vector<StateGroup> groups = GroupStates(index, options.tolerance);
-  result.points.reserve(groups.size());
-  std::vector<double> residuals;
-  for (StateGroup& group : groups) {
-    RowMatrix observations(static_cast<Eigen::Index>(group.rows.size()),
-                           x.cols());
-    for (size_t i = 0; i < group.rows.size(); ++i) {
-      observations.row(static_cast<Eigen::Index>(i)) = u.row(group.rows[i]);
+  // The points' least squares on `threads` threads, each a contiguous
+  // range of points.
+  const int64_t count = static_cast<int64_t>(groups.size());
+  result.points.resize(groups.size());
+  auto solve_range = [&](int64_t begin, int64_t end) {
+    RowMatrix observations;
+    for (int64_t p = begin; p < end; ++p) {
+      StateGroup& group = groups[p];
+      observations.resize(static_cast<Eigen::Index>(group.rows.size()),
+                          x.cols());
+      for (size_t i = 0; i < group.rows.size(); ++i) {
+        observations.row(static_cast<Eigen::Index>(i)) = u.row(group.rows[i]);
+      }
+      EuclidPoint& point = result.points[p];
+      point = SolveEuclidPoint(observations, options);
+      point.state = std::move(group.state);
+      point.rows = std::move(group.rows);
+      point.extent = group.extent;
     }
-    EuclidPoint point = SolveEuclidPoint(observations, options);
-    point.state = std::move(group.state);
-    point.rows = std::move(group.rows);
-    point.extent = group.extent;
-
+  };
+  const int workers_count = static_cast<int>(std::max<int64_t>(
+      1, std::min<int64_t>(ResolveThreadCount(options.threads), count / 512)));
+  {
+    std::vector<std::thread> workers;
+    for (int t = 1; t < workers_count; ++t) {
+      workers.emplace_back(solve_range, count * t / workers_count,
+                           count * (t + 1) / workers_count);
+    }
+    solve_range(0, count / workers_count);
+    for (std::thread& w : workers) w.join();
+  }
+  std::vector<double> residuals;
+  for (const EuclidPoint& point : result.points) {
     if (point.rank == result.dim) {
       ++result.full_rank;
       result.max_condition = std::max(result.max_condition, point.condition);
@@ -135,7 +157,6 @@ EuclidReconstruction ReconstructPolicy(const RowMatrix& x, const RowMatrix& u,
       residuals.push_back(point.residual);
       result.max_residual = std::max(result.max_residual, point.residual);
     }
-    result.points.push_back(std::move(point));
   }
   if (!residuals.empty()) {
     std::nth_element(residuals.begin(),

@@ -45,6 +45,10 @@ struct EuclidOptions {
   // Points whose condition number exceeds this are reported as
   // ill-conditioned (near-parallel constraints amplify noise by about κ).
   double ill_conditioned = 1e6;
+  // Threads for the per-point least squares (0: all cores). The result does
+  // not depend on it: each point is solved alone, the totals summed in
+  // point order.
+  int threads = 0;
 };
 
 // The reconstruction at one point. Invariants: policy and state have D

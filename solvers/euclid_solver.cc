@@ -16,6 +16,7 @@ namespace nullspace {
 SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data) {
   EuclidOptions options;
   options.tolerance = spec.tolerance;
+  options.threads = spec.solver.threads;
   const EuclidReconstruction reconstruction =
       ReconstructPolicy(data.x, data.u, options);
   if (reconstruction.full_rank + reconstruction.rank_deficient == 0) {

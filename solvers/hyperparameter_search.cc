@@ -114,9 +114,17 @@ std::vector<std::vector<HeldOutScore>> ScoreFolds(
   const int folds = static_cast<int>(train.size());
   std::vector<std::vector<HeldOutScore>> scores(
       folds, std::vector<HeldOutScore>(ridges.size()));
+  // Every (fold, ridge) pair is independent: the pairs are shared among
+  // threads, each solve single-threaded in BLAS. (Sharing folds only left
+  // one thread for the search of a wide model, where one fold is scored,
+  // and OpenBLAS' own threads then spun on sched_yield between its small
+  // calls: a quarter of the CPU samples of a policy solve, issue 21.)
+  const int pairs = folds * static_cast<int>(ridges.size());
   auto work = [&](int first, int stride) {
-    for (int f = first; f < folds; f += stride) {
-      for (size_t r = 0; r < ridges.size(); ++r) {
+    for (int i = first; i < pairs; i += stride) {
+      const int f = i / static_cast<int>(ridges.size());
+      const size_t r = static_cast<size_t>(i) % ridges.size();
+      {
         const RidgeSolution solution = SolveRidge(train[f], ridges[r]);
         HeldOutScore& score = scores[f][r];
         score.ok = solution.ok;
@@ -128,9 +136,9 @@ std::vector<std::vector<HeldOutScore>> ScoreFolds(
       }
     }
   };
-  const int count = std::max(1, std::min(ResolveThreadCount(threads), folds));
-  // Several folds at once: each solve on its own thread; one fold: LAPACK
-  // may use every core.
+  const int count = std::max(1, std::min(ResolveThreadCount(threads), pairs));
+  // Several solves at once: each on its own thread; one: LAPACK may use
+  // every core.
   std::optional<SingleThreadedBlas> single_threaded_blas;
   if (count > 1) single_threaded_blas.emplace();
   std::vector<std::thread> workers;

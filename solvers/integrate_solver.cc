@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "base/error.h"
+#include "base/stopwatch.h"
 #include "models/json_fields.h"
 #include "models/rbf_potential.h"
 #include "problems/ridge_cost.h"
@@ -26,30 +27,34 @@
 
 namespace nullspace {
 
-SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
-                         const IntegrateFitOptions& options) {
+IntegrateChoice ChooseIntegrate(const ProblemSpec& spec, const Dataset& data,
+                                const IntegrateFitOptions& options,
+                                int64_t file_rows, int64_t file_equations) {
   if (!data.has_u()) ThrowInputError(data.path, "no action columns u1…uD");
   if (spec.model.type != ModelType::kRbf) {
     ThrowInputError(spec.path,
                     "method 'integrate' supports model type 'rbf' only");
   }
-  std::string report;
+  IntegrateChoice out;
+  std::string& report = out.report;
   char line[512];
-  const std::vector<TrajectoryRange> all_trajs = SplitTrajectories(data);
-  std::vector<TrajectoryRange> trajs;
+  out.all_trajectories = SplitTrajectories(data);
+  std::vector<TrajectoryRange>& trajs = out.trajs;
   int64_t rows_total = 0;
-  for (const TrajectoryRange& traj : all_trajs) {
+  for (const TrajectoryRange& traj : out.all_trajectories) {
     if (traj.size() >= 2) {
       trajs.push_back(traj);
       rows_total += traj.size();
     }
   }
-  const int64_t single = static_cast<int64_t>(all_trajs.size() - trajs.size());
+  out.rows = rows_total;
+  const int64_t single =
+      static_cast<int64_t>(out.all_trajectories.size() - trajs.size());
   std::snprintf(line, sizeof(line),
                 "method: integrate (%s rule), %lld samples in %zu "
                 "trajectories, D = %d\n",
                 ToString(spec.integration), static_cast<long long>(data.size()),
-                all_trajs.size(), data.dim);
+                out.all_trajectories.size(), data.dim);
   report += line;
   if (single > 0) {
     std::snprintf(line, sizeof(line),
@@ -63,8 +68,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
                     "no trajectory has two or more samples: nothing to "
                     "integrate");
   }
-  const VectorXd values =
-      IntegrateAlongTrajectories(data, trajs, spec.integration);
+  out.values = IntegrateAlongTrajectories(data, trajs, spec.integration);
+  const VectorXd& values = out.values;
   if (!values.allFinite() || values.cwiseAbs().maxCoeff() == 0.0) {
     ThrowInputError(data.path,
                     "the integrated potential is zero along every trajectory "
@@ -78,9 +83,11 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
       for (int64_t t = traj.begin; t < traj.end; ++t)
         points.row(i++) = data.x.row(t);
   }
-  const int64_t equations = rows_total - static_cast<int64_t>(trajs.size());
-  const RbfCentres centres =
-      PlaceRbfCentres(spec, points, equations, options.centres);
+  const int64_t equations =
+      file_equations > 0 ? file_equations
+                         : rows_total - static_cast<int64_t>(trajs.size());
+  out.centres = PlaceRbfCentres(spec, points, equations, options.centres);
+  const RbfCentres& centres = out.centres;
   report += centres.Describe();
 
   const auto search_start = std::chrono::steady_clock::now();
@@ -97,10 +104,11 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   }
   // The penalty as for `potential` (solvers/rkhs_penalty.h); the
   // offsets are not penalised.
-  const bool rkhs = UseRkhsPenalty(spec.model, rows_total,
-                                   static_cast<int>(centres.centres.rows()));
+  out.rkhs = UseRkhsPenalty(spec.model, file_rows > 0 ? file_rows : rows_total,
+                            static_cast<int>(centres.centres.rows()));
+  const bool rkhs = out.rkhs;
   report += DescribePenalty(rkhs);
-  const HyperparameterChoice choice = SearchHyperparameters(
+  out.choice = SearchHyperparameters(
       [&](double width) -> std::unique_ptr<LinearRows> {
         bases.push_back(std::make_unique<GaussianRbf>(centres.centres, width));
         return InPenaltyCoordinates(
@@ -111,8 +119,39 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
       centres.length_scale, spec.model.width, spec.model.regularization, search,
       data.path);
   bases.clear();
-  report += choice.Describe();
+  report += out.choice.Describe();
+  out.search_seconds = SecondsSince(search_start);
+  return out;
+}
 
+nlohmann::json IntegrateHyperparameters(const ProblemSpec& spec,
+                                        const IntegrateFitOptions& options,
+                                        const IntegrateChoice& chosen) {
+  nlohmann::json hyper = chosen.choice.ToJson();
+  hyper["centres"] = chosen.centres.centres.rows();
+  hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
+  hyper["centres_source"] = chosen.centres.source;
+  hyper["integration"] = ToString(spec.integration);
+  hyper["penalty"] = PenaltyName(chosen.rkhs);
+  hyper["loss"] = ToString(spec.solver.loss);
+  hyper["loss_scale"] = spec.solver.loss_scale;
+  hyper["seed"] = spec.seed;
+  return hyper;
+}
+
+SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
+                         const IntegrateFitOptions& options) {
+  const IntegrateChoice chosen = ChooseIntegrate(spec, data, options);
+  std::string report = chosen.report;
+  char line[512];
+  const std::vector<TrajectoryRange>& all_trajs = chosen.all_trajectories;
+  const std::vector<TrajectoryRange>& trajs = chosen.trajs;
+  const int64_t rows_total = chosen.rows;
+  const int64_t single = static_cast<int64_t>(all_trajs.size() - trajs.size());
+  const VectorXd& values = chosen.values;
+  const RbfCentres& centres = chosen.centres;
+  const bool rkhs = chosen.rkhs;
+  const HyperparameterChoice& choice = chosen.choice;
   const auto fit_start = std::chrono::steady_clock::now();
   const GaussianRbf basis(centres.centres, choice.width);
   const int k_count = basis.size();
@@ -293,27 +332,18 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
 
   {
     const auto fit_end = std::chrono::steady_clock::now();
-    std::snprintf(
-        line, sizeof(line),
-        "time: hyper-parameter search %.3f s, final fit %.3f s\n",
-        std::chrono::duration<double>(fit_start - search_start).count(),
-        std::chrono::duration<double>(fit_end - fit_start).count());
+    std::snprintf(line, sizeof(line),
+                  "time: hyper-parameter search %.3f s, final fit %.3f s\n",
+                  chosen.search_seconds,
+                  std::chrono::duration<double>(fit_end - fit_start).count());
     report += line;
   }
   result.report = report;
   result.model.method = "integrate";
   result.model.projection = "unknown";
   result.model.model = std::make_shared<RbfPotential>(basis, w);
-  nlohmann::json hyper = choice.ToJson();
-  hyper["centres"] = centres.centres.rows();
-  hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
-  hyper["centres_source"] = centres.source;
-  hyper["integration"] = ToString(spec.integration);
-  hyper["penalty"] = PenaltyName(rkhs);
-  hyper["loss"] = ToString(spec.solver.loss);
-  hyper["loss_scale"] = spec.solver.loss_scale;
-  hyper["seed"] = spec.seed;
-  result.model.hyperparameters = hyper;
+  result.model.hyperparameters =
+      IntegrateHyperparameters(spec, options, chosen);
   result.model.training = training;
   return result;
 }

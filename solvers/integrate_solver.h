@@ -20,6 +20,7 @@
 
 #include "datasets/dataset.h"
 #include "problems/problem_file.h"
+#include "problems/trajectory_potential.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/rbf_centres.h"
 #include "solvers/rbf_fit_options.h"
@@ -28,6 +29,31 @@
 namespace nullspace {
 
 using IntegrateFitOptions = RbfFitOptions;  // solvers/rbf_fit_options.h
+
+// The first half of FitIntegrate: the trajectories, the integrated values
+// φ̃, the centres and the width/ridge search. `file_rows` and
+// `file_equations` (> 0) are the whole file's when `data` is a sample of it
+// (the streamed fit, solvers/integrate_streaming.h): they set the auto
+// centre count and the penalty as the whole data would.
+struct IntegrateChoice {
+  std::vector<TrajectoryRange> all_trajectories;  // SplitTrajectories
+  std::vector<TrajectoryRange> trajs;             // those with >= 2 samples
+  int64_t rows = 0;                               // samples in `trajs`
+  VectorXd values;                                // φ̃
+  RbfCentres centres;
+  bool rkhs = false;  // the RKHS penalty (solvers/rkhs_penalty.h)
+  HyperparameterChoice choice;
+  double search_seconds = 0.0;
+  std::string report;  // lines for `solve`
+};
+IntegrateChoice ChooseIntegrate(const ProblemSpec& spec, const Dataset& data,
+                                const IntegrateFitOptions& options,
+                                int64_t file_rows = 0,
+                                int64_t file_equations = 0);
+// The model file's "hyperparameters" of a fit from `chosen`.
+nlohmann::json IntegrateHyperparameters(const ProblemSpec& spec,
+                                        const IntegrateFitOptions& options,
+                                        const IntegrateChoice& chosen);
 
 // Throws InputError when the data cannot determine the model (no traj
 // column, no trajectory with two samples, singular system).

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "base/error.h"
+#include "base/stopwatch.h"
 #include "models/kmeans.h"
 #include "models/local_linear_policy.h"
 #include "models/rbf_policy.h"
@@ -372,6 +373,54 @@ double ResidualRms(const PolicyModel& model, const PolicyResiduals& r) {
              : 0.0;
 }
 
+int PolicyCentreCount(const PolicyFitOptions& options, int64_t equations,
+                      int dim) {
+  if (options.centres) return *options.centres;
+  return std::min(AutoCentreCount(equations / dim, dim),
+                  std::max(1, kMaxAutoPolicyWeights / dim));
+}
+
+RbfPolicyChoice ChooseRbfPolicy(const PolicyResiduals& r,
+                                const PolicyFitOptions& options,
+                                int64_t equations) {
+  const auto start = std::chrono::steady_clock::now();
+  const int dim = r.dim;
+  RbfPolicyChoice out;
+  out.asked = PolicyCentreCount(options, equations, dim);
+  KMeansOptions kmeans;
+  kmeans.seed = options.seed;
+  out.centres = KMeansCentres(r.x, out.asked, kmeans);
+  out.length_scale = MeanNearestCentreDistance(out.centres, r.x);
+  out.centres_seconds = SecondsSince(start);
+
+  HyperparameterSearchOptions search;
+  search.width_factors = kWidthFactors;
+  search.ridge_factors = kRidgeFactors;
+  // A bounded subsample: 8 samples per weight, 2000…20 000 (each costs
+  // the same in the Kronecker accumulation, whatever its rows).
+  const int weights = static_cast<int>(out.centres.rows()) * dim;
+  search.max_samples =
+      std::clamp<int64_t>(int64_t{8} * weights, kMinSearchSamples, 20000);
+  // Every width while the whole data set is searched: with this fine grid
+  // the held-out error of small data sets has local minima (the sinusoid
+  // toy stops at a bad one). On a subsample of a larger one the shared
+  // rule (two widths without gain) — measured on the 7-link arm, N = 10⁵,
+  // K = 100: the same width as the whole grid (unknown projection), a
+  // wider one with a better test nUPE (known: 3.7e-4 against 5.3e-4),
+  // at a third of the search's cost.
+  search.width_patience = r.size() > search.max_samples ? 2 : 0;
+  search.validation_fraction = options.validation_fraction;
+  search.seed = options.seed;
+  search.threads = options.solver.threads;
+  out.choice = SearchHyperparameters(
+      [&](double width) -> std::unique_ptr<LinearRows> {
+        return MakeRbfRows(r, out.centres, width, options.normalised);
+      },
+      out.length_scale, options.width, options.regularization, search, r.path);
+  out.search_seconds = SecondsSince(start) - out.centres_seconds;
+  return out;
+}
+
 PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   if (r.size() == 0 || r.rows.rows() == 0) {
     ThrowInputError(
@@ -390,48 +439,20 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   const int dim = r.dim;
 
   fit.centres_auto = !options.centres.has_value();
-  const int asked = options.centres ? *options.centres
-                    : options.type == ModelType::kRbf
-                        ? std::min(AutoCentreCount(r.rows.rows() / dim, dim),
-                                   std::max(1, kMaxAutoPolicyWeights / dim))
-                        : AutoLocalModels(r);
-  const auto centres_start = std::chrono::steady_clock::now();
-  KMeansOptions kmeans;
-  kmeans.seed = options.seed;
-  const RowMatrix centres = KMeansCentres(r.x, asked, kmeans);
-  fit.centres = static_cast<int>(centres.rows());
-  fit.length_scale = MeanNearestCentreDistance(centres, r.x);
-
+  const auto start = std::chrono::steady_clock::now();
+  double centres_seconds = 0.0, search_seconds = 0.0;
   std::string details;
-  const auto search_start = std::chrono::steady_clock::now();
-  auto fit_start = search_start;
+  int asked = 0;
+  RowMatrix centres;
   if (options.type == ModelType::kRbf) {
-    HyperparameterSearchOptions search;
-    search.width_factors = kWidthFactors;
-    search.ridge_factors = kRidgeFactors;
-    // A bounded subsample: 8 samples per weight, 2000…20 000 (each costs
-    // the same in the Kronecker accumulation, whatever its rows).
-    const int weights = fit.centres * dim;
-    search.max_samples =
-        std::clamp<int64_t>(int64_t{8} * weights, kMinSearchSamples, 20000);
-    // Every width while the whole data set is searched: with this fine grid
-    // the held-out error of small data sets has local minima (the sinusoid
-    // toy stops at a bad one). On a subsample of a larger one the shared
-    // rule (two widths without gain) — measured on the 7-link arm, N = 10⁵,
-    // K = 100: the same width as the whole grid (unknown projection), a
-    // wider one with a better test nUPE (known: 3.7e-4 against 5.3e-4),
-    // at a third of the search's cost.
-    search.width_patience = r.size() > search.max_samples ? 2 : 0;
-    search.validation_fraction = options.validation_fraction;
-    search.seed = options.seed;
-    search.threads = options.solver.threads;
-    const HyperparameterChoice choice = SearchHyperparameters(
-        [&](double width) -> std::unique_ptr<LinearRows> {
-          return MakeRbfRows(r, centres, width, options.normalised);
-        },
-        fit.length_scale, options.width, options.regularization, search,
-        r.path);
-    fit_start = std::chrono::steady_clock::now();
+    const RbfPolicyChoice chosen = ChooseRbfPolicy(r, options, r.rows.rows());
+    asked = chosen.asked;
+    centres = chosen.centres;
+    fit.length_scale = chosen.length_scale;
+    centres_seconds = chosen.centres_seconds;
+    search_seconds = chosen.search_seconds;
+    const HyperparameterChoice& choice = chosen.choice;
+    fit.centres = static_cast<int>(centres.rows());
     const std::unique_ptr<PolicyRows> rows =
         MakeRbfRows(r, centres, choice.width, options.normalised);
     // Without a robust loss a large problem goes to the normal equations
@@ -464,9 +485,17 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
               "  solver path: " + ToString(path.path) + " (" + path.reason +
               ")\n" + Indent(final_fit.report);
   } else {
+    asked = options.centres ? *options.centres : AutoLocalModels(r);
+    KMeansOptions kmeans;
+    kmeans.seed = options.seed;
+    centres = KMeansCentres(r.x, asked, kmeans);
+    fit.centres = static_cast<int>(centres.rows());
+    fit.length_scale = MeanNearestCentreDistance(centres, r.x);
+    centres_seconds = SecondsSince(start);
     FitLocalLinear(r, options, centres, &fit, &details);
   }
-  const auto fit_end = std::chrono::steady_clock::now();
+  const double fit_seconds =
+      SecondsSince(start) - centres_seconds - search_seconds;
   // The RBF fit's rows are the residuals: their RMS is already known.
   fit.training_rms = fit.training.contains("rms_residual")
                          ? fit.training["rms_residual"].get<double>()
@@ -494,16 +523,11 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   }
   out << details;
   {
-    auto seconds = [](auto from, auto to) {
-      return std::chrono::duration<double>(to - from).count();
-    };
     char line[160];
     std::snprintf(line, sizeof(line),
                   "  time: centres %.3f s, hyper-parameter search %.3f s, "
                   "final fit %.3f s\n",
-                  seconds(centres_start, search_start),
-                  seconds(search_start, fit_start),
-                  seconds(fit_start, fit_end));
+                  centres_seconds, search_seconds, fit_seconds);
     out << line;
   }
   out << "  training RMS residual: " << Format("%.4g", fit.training_rms)

@@ -41,6 +41,7 @@
 #include "models/policy_model.h"
 #include "problems/kronecker_rows.h"
 #include "problems/problem_file.h"
+#include "solvers/hyperparameter_search.h"
 #include "solvers/policy_residuals.h"
 
 namespace nullspace {
@@ -85,6 +86,27 @@ struct PolicyFit {
 // no residuals to fit (e.g. every u is zero).
 PolicyFit FitPolicy(const PolicyResiduals& residuals,
                     const PolicyFitOptions& options);
+
+// The number of centres FitPolicy asks k-means for with model rbf: the
+// given count, or `centres: auto` for `equations` residual rows.
+int PolicyCentreCount(const PolicyFitOptions& options, int64_t equations,
+                      int dim);
+
+// The first half of FitPolicy for model rbf: k-means++ centres on
+// residuals.x (PolicyCentreCount for `equations`, the residual rows of the
+// whole data, which may be more than `residuals` has) and the held-out
+// width/ridge search on a bounded subsample of `residuals`. The streamed
+// policy fit (solvers/policy_streaming.h) runs it on its reservoir.
+struct RbfPolicyChoice {
+  RowMatrix centres;
+  int asked = 0;              // centres asked for (fewer distinct states: less)
+  double length_scale = 0.0;  // mean nearest-centre distance
+  HyperparameterChoice choice;
+  double centres_seconds = 0.0, search_seconds = 0.0;
+};
+RbfPolicyChoice ChooseRbfPolicy(const PolicyResiduals& residuals,
+                                const PolicyFitOptions& options,
+                                int64_t equations);
 
 // The RBF policy's residual rows (θ = W row-major, K×D) over `centres` at
 // `width`, as the fit uses them; `residuals` must outlive them.

@@ -61,7 +61,8 @@ PolicyResiduals KnownProjectionResiduals(const Dataset& data) {
 }
 
 PolicyResiduals InconsistencyResiduals(const Dataset& data,
-                                       InconsistencyWeighting weighting) {
+                                       InconsistencyWeighting weighting,
+                                       double largest_norm) {
   CHECK(data.has_u());
   const int dim = data.dim;
   PolicyResiduals r = Empty(data.path,
@@ -71,7 +72,9 @@ PolicyResiduals InconsistencyResiduals(const Dataset& data,
                             dim);
   const int64_t n = data.size();
   const VectorXd norms = ActionNorms(data.u);
-  const double largest = n > 0 ? norms.maxCoeff() : 0.0;
+  const double largest = largest_norm > 0.0 ? largest_norm
+                         : n > 0            ? norms.maxCoeff()
+                                            : 0.0;
   std::vector<int64_t> kept;
   for (int64_t i = 0; i < n; ++i) {
     if (!IsZeroAction(norms(i), largest)) kept.push_back(i);

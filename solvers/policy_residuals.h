@@ -64,9 +64,13 @@ enum class InconsistencyWeighting {
 };
 
 PolicyResiduals KnownProjectionResiduals(const Dataset& data);
+// `largest_norm` > 0: max ‖u‖ over a larger data set that `data` is part
+// of (a chunk or sample of a streamed file), for c_n and the zero-action
+// rule; 0: over `data`.
 PolicyResiduals InconsistencyResiduals(
     const Dataset& data,
-    InconsistencyWeighting weighting = InconsistencyWeighting::kByNorm);
+    InconsistencyWeighting weighting = InconsistencyWeighting::kByNorm,
+    double largest_norm = 0.0);
 // One sample per point with rank >= 1 (rank-0 points are left out).
 PolicyResiduals ReconstructionResiduals(const EuclidReconstruction& r,
                                         const std::string& path);

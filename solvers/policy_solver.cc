@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "solvers/euclid_reconstruction.h"
 #include "solvers/method_solvers.h"
+#include "solvers/model_size_check.h"
 #include "solvers/policy_fit.h"
 #include "solvers/policy_residuals.h"
 #include "solvers/rbf_centres.h"
@@ -39,7 +40,13 @@ SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
                     "every observation u is zero: the data cannot determine "
                     "a policy");
   }
-  const PolicyFit fit = FitPolicy(residuals, PolicyFitOptionsFromSpec(spec));
+  const PolicyFitOptions options = PolicyFitOptionsFromSpec(spec);
+  if (options.type == ModelType::kRbf) {
+    CheckNormalEquationsFit(
+        spec, PolicyCentreCount(options, residuals.rows.rows(), data.dim),
+        residuals.size(), data.dim);
+  }
+  const PolicyFit fit = FitPolicy(residuals, options);
   const int64_t duplicates = CountDuplicateSamples(data);
 
   SolveResult result;

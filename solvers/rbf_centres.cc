@@ -6,6 +6,7 @@
 
 #include "base/error.h"
 #include "datasets/dataset.h"
+#include "solvers/model_size_check.h"
 
 namespace nullspace {
 
@@ -32,6 +33,7 @@ RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
     if (placed.requested < 1) {
       ThrowInputError(spec.path, "model.centres must be at least 1");
     }
+    CheckNormalEquationsFit(spec, placed.requested, points.rows(), 1);
     placed.centres = KMeansCentres(points, placed.requested, kmeans);
     placed.source = spec.model.centres ? "k-means++" : "k-means++ (auto count)";
   }

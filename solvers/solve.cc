@@ -8,7 +8,9 @@
 #include "datasets/recording.h"
 #include "datasets/robot/robot_projector.h"
 #include "datasets/training_checks.h"
+#include "solvers/integrate_streaming.h"
 #include "solvers/method_solvers.h"
+#include "solvers/policy_streaming.h"
 #include "solvers/streaming_solve.h"
 
 namespace nullspace {
@@ -97,7 +99,11 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
 SolveResult Solve(const ProblemSpec& spec) {
   const Clock::time_point start = Clock::now();
   if (ShouldStream(spec)) {
-    SolveResult result = SolvePotentialStreaming(spec);
+    SolveResult result = spec.method == Method::kPolicy
+                             ? SolvePolicyStreaming(spec)
+                         : spec.method == Method::kIntegrate
+                             ? SolveIntegrateStreaming(spec)
+                             : SolvePotentialStreaming(spec);
     const ProjectionMode projection = result.model.projection == "known"
                                           ? ProjectionMode::kKnown
                                           : ProjectionMode::kUnknown;

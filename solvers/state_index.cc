@@ -50,8 +50,7 @@ struct StateIndex::Tree {
   KdTree tree;
 };
 
-StateIndex::StateIndex(const RowMatrix& states)
-    : states_(states), tree_(std::make_unique<Tree>(states)) {
+StateIndex::StateIndex(const RowMatrix& states) : states_(states) {
   CHECK_GE(states.cols(), 1);
 }
 
@@ -62,6 +61,7 @@ std::vector<int64_t> StateIndex::Within(const double* query,
   CHECK(radius >= 0.0);
   std::vector<int64_t> rows;
   if (states_.rows() == 0) return rows;
+  std::call_once(built_, [&] { tree_ = std::make_unique<Tree>(states_); });
   // The tree compares squared distances with a strict '<': widen the
   // search radius a little and decide membership exactly below.
   double search = radius * radius * (1.0 + 1e-9);
@@ -83,9 +83,47 @@ std::vector<int64_t> StateIndex::Within(const double* query,
   return rows;
 }
 
+namespace {
+
+// Tolerance 0: rows with exactly equal states, found by sorting the rows by
+// state (ties by row), so each point's rows are a run in increasing order.
+std::vector<StateGroup> GroupEqualStates(const RowMatrix& x) {
+  const int64_t n = x.rows();
+  const Eigen::Index dim = x.cols();
+  std::vector<int64_t> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), int64_t{0});
+  std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
+    const double* ra = x.row(a).data();
+    const double* rb = x.row(b).data();
+    for (Eigen::Index d = 0; d < dim; ++d) {
+      if (ra[d] != rb[d]) return ra[d] < rb[d];
+    }
+    return a < b;
+  });
+  std::vector<StateGroup> groups;
+  for (int64_t i = 0; i < n;) {
+    int64_t j = i + 1;
+    while (j < n && x.row(order[j]) == x.row(order[i])) ++j;
+    StateGroup g;
+    g.rows.assign(order.begin() + i, order.begin() + j);
+    g.state = x.row(order[i]).transpose();
+    groups.push_back(std::move(g));
+    i = j;
+  }
+  // In order of their first row, as the search below gives them.
+  std::sort(groups.begin(), groups.end(),
+            [](const StateGroup& a, const StateGroup& b) {
+              return a.rows[0] < b.rows[0];
+            });
+  return groups;
+}
+
+}  // namespace
+
 std::vector<StateGroup> GroupStates(const StateIndex& index, double tolerance) {
   CHECK(tolerance >= 0.0);
   const RowMatrix& x = index.states();
+  if (tolerance == 0.0) return GroupEqualStates(x);
   const int64_t n = x.rows();
   std::vector<int64_t> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), int64_t{0});

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "base/matrix.h"
@@ -41,7 +42,9 @@ class StateIndex {
  private:
   struct Tree;
   const RowMatrix& states_;
-  std::unique_ptr<Tree> tree_;
+  // Built on the first Within: GroupStates with tolerance 0 sorts instead.
+  mutable std::once_flag built_;
+  mutable std::unique_ptr<Tree> tree_;
 };
 
 // One point: the rows seen at (about) the same state.
@@ -55,7 +58,8 @@ struct StateGroup {
 };
 
 // Groups the rows into points as described above. Groups are ordered by
-// their first row. tolerance must be >= 0 (CHECKed).
+// their first row. tolerance must be >= 0 (CHECKed). With tolerance 0 the
+// rows are sorted by state instead of searched (O(N log N), no tree).
 std::vector<StateGroup> GroupStates(const StateIndex& index, double tolerance);
 
 }  // namespace nullspace

@@ -32,33 +32,10 @@
 #include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
 #include "solvers/sparse_normal_equations.h"
+#include "solvers/streamed_file.h"
 
 namespace nullspace {
 namespace {
-
-// A table as a validated Dataset, with every sample's N from the robot
-// when the projection is `robot`.
-Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
-                     const RobotProjector* robot, int threads) {
-  Dataset data = DatasetFromCsv(table, required);
-  if (robot != nullptr) robot->Fill(&data, threads);
-  return data;
-}
-
-// One chunk of rows as a validated Dataset; null at the end of the file.
-std::unique_ptr<Dataset> ReadChunk(CsvReader* reader,
-                                   const std::vector<std::string>* columns,
-                                   int64_t rows,
-                                   const DatasetRequirements& required,
-                                   const RobotProjector* robot, int threads) {
-  CsvTable table;
-  table.path = reader->path();
-  table.columns = *columns;  // renamed by the column mapping
-  table.header_line = reader->header_line();
-  if (reader->Read(rows, &table.values, &table.lines) == 0) return nullptr;
-  return std::make_unique<Dataset>(
-      ChunkDataset(table, required, robot, threads));
-}
 
 // The samples of a chunk that take part: all (known, empty) or those with
 // ‖u‖ above the threshold.
@@ -79,7 +56,10 @@ std::vector<int64_t> ActiveSamples(const Dataset& chunk, bool known,
 }  // namespace
 
 bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
-  if (spec.method != Method::kPotential || spec.model.type != ModelType::kRbf ||
+  const bool streamable_method = spec.method == Method::kPotential ||
+                                 spec.method == Method::kPolicy ||
+                                 spec.method == Method::kIntegrate;
+  if (!streamable_method || spec.model.type != ModelType::kRbf ||
       spec.solver.loss != LossKind::kNone) {
     return false;
   }
@@ -97,107 +77,14 @@ bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
 SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                                     const StreamingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  CHECK_GT(options.chunk_rows, 0);
-  CHECK_GT(options.reservoir, 0);
-  DatasetRequirements required;
-  required.u = true;
-  required.projection = spec.projection == ProjectionMode::kKnown;
-  required.constraint = spec.projection == ProjectionMode::kRobot;
-  // projection: robot computes N per chunk from the URDF.
-  std::unique_ptr<RobotProjector> robot;
-  if (required.constraint) {
-    robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
-                                             spec.path);
-  }
-  const int threads = spec.solver.threads;
-
   // Pass 1: validation, statistics and the reservoir.
-  CsvReader reader(spec.data);
-  std::vector<std::string> mapped;  // the header renamed by spec.columns
-  MapCsvReader(&reader, spec.columns, &mapped);
-  const int columns = static_cast<int>(reader.columns().size());
-  RowMatrix reservoir(0, columns);
-  std::vector<int64_t> reservoir_lines;
-  std::mt19937_64 rng(spec.seed);
-  int64_t total = 0;
-  double traces = 0.0;
-  double largest_u = 0.0;
-  double squared_u = 0.0;  // Σ‖u‖², for ActionScale
-  double largest_x = 0.0, largest_u_entry = 0.0;  // for CheckDataScale
-  int dim = 0;
-  {
-    CsvTable table;
-    table.path = reader.path();
-    table.columns = mapped;
-    table.header_line = reader.header_line();
-    Progress progress("solve: pass 1 (read)", 0, "rows");
-    while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
-      progress.Advance(table.values.rows());
-      const Dataset chunk =
-          ChunkDataset(table, required, robot.get(), threads);
-      dim = chunk.dim;
-      if (chunk.has_projection()) {
-        for (int64_t n = 0; n < chunk.size(); ++n)
-          traces += chunk.Projection(n).trace();
-      }
-      largest_x = std::max(largest_x, chunk.x.cwiseAbs().maxCoeff());
-      if (chunk.has_u()) {
-        largest_u_entry =
-            std::max(largest_u_entry, chunk.u.cwiseAbs().maxCoeff());
-        largest_u = std::max(largest_u, chunk.u.rowwise().norm().maxCoeff());
-        squared_u += chunk.u.squaredNorm();
-      }
-      for (int64_t r = 0; r < table.values.rows(); ++r, ++total) {
-        if (total < options.reservoir) {
-          if (total >= reservoir.rows())
-            reservoir.conservativeResize(
-                std::min<int64_t>(
-                    options.reservoir,
-                    std::max<int64_t>(2 * reservoir.rows(), 1024)),
-                columns);
-          reservoir.row(total) = table.values.row(r);
-          reservoir_lines.push_back(table.lines[r]);
-        } else {
-          std::uniform_int_distribution<int64_t> pick(0, total);
-          const int64_t j = pick(rng);
-          if (j < options.reservoir) {
-            reservoir.row(j) = table.values.row(r);
-            reservoir_lines[j] = table.lines[r];
-          }
-        }
-      }
-    }
-  }
-  if (total == 0) ThrowInputError(spec.data, "no samples");
-  // The rules of the in-memory path (datasets/training_checks.h): the
-  // magnitudes over the whole file, the rest on the reservoir.
-  CheckDataScale(spec.data, largest_u_entry, largest_x);
-  const double pass1_seconds = SecondsSince(start);
-
-  // The reservoir in file order (keeps trajectories together).
-  CsvTable kept;
-  kept.path = spec.data;
-  kept.columns = mapped;
-  kept.header_line = reader.header_line();
-  {
-    const int64_t m = std::min<int64_t>(total, options.reservoir);
-    std::vector<int64_t> order(m);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
-      return reservoir_lines[a] < reservoir_lines[b];
-    });
-    kept.values.resize(m, columns);
-    kept.lines.resize(m);
-    for (int64_t i = 0; i < m; ++i) {
-      kept.values.row(i) = reservoir.row(order[i]);
-      kept.lines[i] = reservoir_lines[order[i]];
-    }
-  }
-  reservoir.resize(0, 0);
-  const Dataset sample = ChunkDataset(kept, required, robot.get(), threads);
-  if (!sample.has_u()) {
-    ThrowInputError(spec.data, "no action columns u1…uD (needed for training)");
-  }
+  StreamedFile file = ReadReservoir(spec, options);
+  const Dataset& sample = file.sample;
+  const int64_t total = file.total;
+  const int dim = file.dim;
+  const double traces = file.traces;
+  const double largest_u = file.largest_u;
+  const double pass1_seconds = file.seconds;
   const ProjectionMode projection = ResolveProjection(spec, sample);
   const bool known = projection == ProjectionMode::kKnown ||
                      projection == ProjectionMode::kRobot;
@@ -212,8 +99,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   const double threshold = 1e-12 * largest_u;
   // The unknown residual's weight scale over the whole file, as ActionScale
   // gives in memory (problems/potential_rows.h).
-  const double action_scale = std::sqrt(squared_u / static_cast<double>(total));
-  if (known && !robot) required.projection = true;
+  const double action_scale =
+      std::sqrt(file.squared_u / static_cast<double>(total));
+  if (known && !file.robot) file.required.projection = true;
   {
     TrainingChecks checks;
     checks.known_projection = known;
@@ -309,17 +197,10 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   double near_total = 0.0;
   int64_t chunks = 0;
   {
-    CsvReader again(spec.data);
-    MapCsvReader(&again, spec.columns, &mapped);
-    auto next = std::async(std::launch::async, ReadChunk, &again, &mapped,
-                           options.chunk_rows, required, robot.get(), threads);
+    ChunkStream stream(spec, file);
     Progress progress("solve: pass 2 (normal equations)", total, "rows");
-    while (true) {
-      std::unique_ptr<Dataset> chunk = next.get();
-      if (chunk == nullptr) break;
+    while (std::unique_ptr<Dataset> chunk = stream.Next()) {
       progress.Advance(chunk->size());
-      next = std::async(std::launch::async, ReadChunk, &again, &mapped,
-                        options.chunk_rows, required, robot.get(), threads);
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
       if (!known && active.empty()) continue;
@@ -417,7 +298,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   training["samples"] = total;
   training["samples_left_out"] = left_out;
   training["fit_seconds"] = SecondsSince(start);
-  if (robot) RecordRobotProjection(spec, &result);
+  if (file.robot) RecordRobotProjection(spec, &result);
   return result;
 }
 

@@ -37,9 +37,10 @@ struct StreamingOptions {
   int64_t min_bytes = int64_t{200} << 20;
 };
 
-// True when the problem can and should be streamed: method potential, model
-// rbf, loss none, linear_solver auto or normal_equations, and a data file
-// of at least options.min_bytes.
+// True when the problem can and should be streamed: method potential,
+// policy (solvers/policy_streaming.h) or integrate
+// (solvers/integrate_streaming.h), model rbf, loss none, linear_solver auto or
+// normal_equations, and a data file of at least options.min_bytes.
 bool ShouldStream(const ProblemSpec& spec,
                   const StreamingOptions& options = {});
 
