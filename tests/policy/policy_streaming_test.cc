@@ -69,7 +69,12 @@ TEST(PolicyStreamingTest, EqualsInMemoryFitKnownAndUnknown) {
   WriteDataset(path, RotationData(3000, 3));
   for (ProjectionMode projection :
        {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
-    const ProblemSpec spec = PolicySpec(path, projection);
+    // The searched ridge (~1e-16 on these noise-free data) leaves the
+    // weights as ill-conditioned as the data allow: two summation orders
+    // then differ far above 1e-8. A fixed ridge makes them comparable; the
+    // width is still searched.
+    ProblemSpec spec = PolicySpec(path, projection);
+    spec.model.regularization = 1e-6;
     StreamingOptions options;
     options.chunk_rows = 211;  // many chunks, the last one short
     const SolveResult streamed = SolvePolicyStreaming(spec, options);
@@ -79,8 +84,7 @@ TEST(PolicyStreamingTest, EqualsInMemoryFitKnownAndUnknown) {
     const RbfPolicy& b = Policy(whole);
     ASSERT_EQ(a.basis().centres(), b.basis().centres());
     ASSERT_EQ(a.basis().width(), b.basis().width());
-    ASSERT_EQ(streamed.model.hyperparameters["regularization"],
-              whole.model.hyperparameters["regularization"]);
+    ASSERT_EQ(streamed.model.hyperparameters["regularization"], 1e-6);
     const double difference =
         (a.weights() - b.weights()).cwiseAbs().maxCoeff() /
         b.weights().cwiseAbs().maxCoeff();
@@ -104,8 +108,8 @@ TEST(PolicyStreamingTest, ReservoirSmallerThanTheFileStillRecoversThePolicy) {
   const SolveResult streamed = SolvePolicyStreaming(spec, options);
   EXPECT_EQ(streamed.model.training["reservoir"], 1500);
   EXPECT_EQ(streamed.model.training["fitted_samples"], 6000);
-  // nUPE on the training states: the policy is recovered (an RBF of 30
-  // centres on a smooth field; measured 2e-4).
+  // nUPE on fresh states: the policy is recovered (an RBF of 30 centres on
+  // a smooth field).
   const Dataset test = RotationData(2000, 11);
   double error = 0.0;
   Eigen::Vector3d mean = test.a.colwise().mean().transpose();

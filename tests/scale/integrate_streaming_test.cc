@@ -44,7 +44,10 @@ TEST(IntegrateStreamingTest, EqualsInMemoryFitWhateverTheChunks) {
   data.traj[36] = 1000;
   const std::string path = testing::TempDir() + "/integrate_stream.csv";
   WriteDataset(path, data);
-  const ProblemSpec spec = IntegrateSpec(path);
+  // A fixed ridge: the searched one (~1e-17, noise-free data) leaves the
+  // system so ill-conditioned that two summation orders differ by 1e-5.
+  ProblemSpec spec = IntegrateSpec(path);
+  spec.model.regularization = 1e-8;
   const Dataset read = ReadDataset(path, {});
   const SolveResult whole = FitIntegrate(spec, read, IntegrateFitOptions());
   const auto& b = static_cast<const RbfPotential&>(*whole.model.model);
@@ -78,7 +81,7 @@ TEST(IntegrateStreamingTest, ReservoirOfWholeTrajectories) {
       SolveIntegrateStreaming(IntegrateSpec(path), options);
   EXPECT_EQ(streamed.model.training["reservoir"], 500);
   EXPECT_EQ(streamed.model.training["rows"], 2000);
-  // The quadratic potential's gradient is recovered (measured 1e-4).
+  // The quadratic potential's gradient is recovered.
   const Dataset test = Trajectories(20, 10, 9);
   const auto& model = static_cast<const RbfPotential&>(*streamed.model.model);
   double error = 0.0, variance = 0.0;
