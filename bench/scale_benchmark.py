@@ -327,7 +327,8 @@ def method_markdown(results):
 
 
 def plot_all(workdir, path):
-    """Time vs N of every method measured in workdir (log-log, medians)."""
+    """CPU time vs N of every method measured in workdir (log-log, medians;
+    CPU seconds, as the shared machine's load stretches the wall clock)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -343,7 +344,7 @@ def plot_all(workdir, path):
             key = method + ("" if r.get("projection", "–") == "–"
                             else ", " + r["projection"])
             series.setdefault(key, {}).setdefault(r["samples"], []).append(
-                r["seconds"])
+                r["cpu_seconds"])
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     for key, by_n in sorted(series.items()):
         ns = sorted(by_n)
@@ -352,7 +353,7 @@ def plot_all(workdir, path):
         ax.loglog(ns, [times[-1] * n / ns[-1] for n in ns], ":",
                   color=line.get_color(), alpha=0.5)
     ax.set_xlabel("samples N (D = 7)")
-    ax.set_ylabel("seconds, whole `nullspace solve` (dotted: linear in N)")
+    ax.set_ylabel("CPU seconds, whole `nullspace solve` (dotted: linear)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
