@@ -198,16 +198,10 @@ SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
   result.model.hyperparameters =
       IntegrateHyperparameters(spec, fit_options, chosen);
   nlohmann::json& training = result.model.training;
-  training["solver"] = "normal_equations";
-  training["path"] = "streaming_normal_equations";
-  training["path_reason"] = "auto: large file, no robust loss";
-  training["chunk_rows"] = options.chunk_rows;
-  training["reservoir"] = sample.size();
-  training["converged"] = true;
+  RecordStreamedTraining(file, &training);
   training["rows"] = rows_total;
   training["rms_residual"] = rms;
   training["relative_residual"] = relative;
-  training["samples"] = file.total;
   training["trajectories"] = trajectories;
   training["trajectories_left_out"] = single;
   training["fit_seconds"] = SecondsSince(start);

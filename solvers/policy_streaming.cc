@@ -26,23 +26,9 @@ SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
   StreamedFile file = ReadReservoir(spec, options);
   const Dataset& sample = file.sample;
   const int dim = file.dim;
-  const ProjectionMode projection = ResolveProjection(spec, sample);
-  const bool known = projection == ProjectionMode::kKnown ||
-                     projection == ProjectionMode::kRobot;
-  if (known && !sample.has_projection()) {
-    ThrowInputError(spec.data, "'projection: known' needs the N columns");
-  }
-  if (!(file.largest_u > 0.0)) {
-    ThrowInputError(spec.data,
-                    "every observation u is zero: the data cannot determine "
-                    "a policy");
-  }
-  if (known && !file.robot) file.required.projection = true;
-  {
-    TrainingChecks checks;
-    checks.known_projection = known;
-    CheckTrainingData(sample, checks);
-  }
+  const bool known = ResolveStreamedProjection(
+      spec, "every observation u is zero: the data cannot determine a policy",
+      &file);
   // The in-memory residuals (solvers/policy_solver.cc), with the
   // inconsistency weights of the whole file.
   auto residuals_of = [&](const Dataset& data) {
@@ -122,19 +108,13 @@ SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
       fit_options.normalised);
   result.model.hyperparameters = fit.Hyperparameters();
   nlohmann::json& training = result.model.training;
-  training["samples"] = file.total;
+  RecordStreamedTraining(file, &training);
   training["fitted_samples"] = fitted;
   training["zero_actions_left_out"] = left_out;
-  training["solver"] = "normal_equations";
-  training["path"] = "streaming_normal_equations";
-  training["path_reason"] = "auto: large file, no robust loss";
-  training["chunk_rows"] = options.chunk_rows;
-  training["reservoir"] = sample.size();
   training["rows"] = sums.rows;
   training["rms_residual"] = rms;
   training["training_rms"] = rms;
   training["relative_residual"] = relative;
-  training["converged"] = true;
   training["fit_seconds"] = SecondsSince(start);
 
   std::string report =

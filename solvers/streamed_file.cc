@@ -12,6 +12,7 @@
 #include "base/stopwatch.h"
 #include "datasets/recording.h"
 #include "datasets/training_checks.h"
+#include "solvers/solve.h"
 
 namespace nullspace {
 namespace {
@@ -248,6 +249,34 @@ StreamedFile ReadReservoir(const ProblemSpec& spec,
   }
   file.seconds = SecondsSince(start);
   return file;
+}
+
+bool ResolveStreamedProjection(const ProblemSpec& spec,
+                               const std::string& zero_actions,
+                               StreamedFile* file) {
+  const ProjectionMode projection = ResolveProjection(spec, file->sample);
+  const bool known = projection == ProjectionMode::kKnown ||
+                     projection == ProjectionMode::kRobot;
+  if (known && !file->sample.has_projection()) {
+    ThrowInputError(spec.data, "'projection: known' needs the N columns");
+  }
+  if (!(file->largest_u > 0.0)) ThrowInputError(spec.data, zero_actions);
+  if (known && !file->robot) file->required.projection = true;
+  TrainingChecks checks;
+  checks.known_projection = known;
+  CheckTrainingData(file->sample, checks);
+  return known;
+}
+
+void RecordStreamedTraining(const StreamedFile& file,
+                            nlohmann::json* training) {
+  (*training)["solver"] = "normal_equations";
+  (*training)["path"] = "streaming_normal_equations";
+  (*training)["path_reason"] = "auto: large file, no robust loss";
+  (*training)["chunk_rows"] = file.chunk_rows;
+  (*training)["reservoir"] = file.sample.size();
+  (*training)["samples"] = file.total;
+  (*training)["converged"] = true;
 }
 
 ChunkStream::ChunkStream(const ProblemSpec& spec, const StreamedFile& file)

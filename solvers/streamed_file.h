@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <future>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,18 @@ struct StreamedFile {
 // magnitudes out of range (CheckDataScale) or a file without u columns.
 StreamedFile ReadReservoir(const ProblemSpec& spec,
                            const StreamingOptions& options);
+
+// After pass 1 of a fit with a projection (potential, policy): resolves
+// `projection: auto` on the reservoir, checks the N columns (known), that
+// some u is non-zero (else `zero_actions` as the error) and the reservoir
+// by the in-memory training rules, and makes pass 2 require N when known.
+// Returns whether the projection is known (or robot).
+bool ResolveStreamedProjection(const ProblemSpec& spec,
+                               const std::string& zero_actions,
+                               StreamedFile* file);
+
+// The model file's "training" entries every streamed fit shares.
+void RecordStreamedTraining(const StreamedFile& file, nlohmann::json* training);
 
 // Pass 2: the file's chunks in order, each a validated Dataset.
 class ChunkStream {

@@ -85,28 +85,16 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   const double traces = file.traces;
   const double largest_u = file.largest_u;
   const double pass1_seconds = file.seconds;
-  const ProjectionMode projection = ResolveProjection(spec, sample);
-  const bool known = projection == ProjectionMode::kKnown ||
-                     projection == ProjectionMode::kRobot;
-  if (known && !sample.has_projection()) {
-    ThrowInputError(spec.data, "'projection: known' needs the N columns");
-  }
-  if (!(largest_u > 0.0)) {
-    ThrowInputError(spec.data,
-                    "every action u is zero: the data carry no information "
-                    "about the policy");
-  }
+  const bool known = ResolveStreamedProjection(
+      spec,
+      "every action u is zero: the data carry no information about the "
+      "policy",
+      &file);
   const double threshold = 1e-12 * largest_u;
   // The unknown residual's weight scale over the whole file, as ActionScale
   // gives in memory (problems/potential_rows.h).
   const double action_scale =
       std::sqrt(file.squared_u / static_cast<double>(total));
-  if (known && !file.robot) file.required.projection = true;
-  {
-    TrainingChecks checks;
-    checks.known_projection = known;
-    CheckTrainingData(sample, checks);
-  }
 
   std::string report;
   char line[512];
@@ -283,19 +271,13 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   hyper["seed"] = spec.seed;
   result.model.hyperparameters = hyper;
   nlohmann::json& training = result.model.training;
-  training["solver"] = "normal_equations";
-  training["path"] = "streaming_normal_equations";
-  training["path_reason"] = "auto: large file, no robust loss";
-  training["chunk_rows"] = options.chunk_rows;
-  training["reservoir"] = sample.size();
+  RecordStreamedTraining(file, &training);
   training["truncation_radius"] = TruncationRadius(choice.width, kRbfCutoff);
   training["near_fraction"] = near_mean / p;
   training["jacobian_nonzeros"] = stats.jacobian_nonzeros;
-  training["converged"] = true;
   training["rows"] = sums.rows;
   training["rms_residual"] = rms;
   training["relative_residual"] = relative;
-  training["samples"] = total;
   training["samples_left_out"] = left_out;
   training["fit_seconds"] = SecondsSince(start);
   if (file.robot) RecordRobotProjection(spec, &result);
