@@ -7,7 +7,8 @@
 //
 //   error: problem.yaml:7: model.centres: 200001 centres (100000 distinct
 //   states at most) give 100000 weights, whose normal equations need
-//   298 GiB (4 copies of 100000² doubles); this machine has 23 GiB
+//   298 GiB (4 copies of 100000² doubles); this machine has 24 GiB: ask
+//   for fewer centres (or centres: auto)
 //
 //   CheckNormalEquationsFit(spec, requested, samples, weights_per_centre);
 #ifndef NULLSPACE_SOLVERS_MODEL_SIZE_CHECK_H_
