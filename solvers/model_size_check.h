@@ -5,8 +5,8 @@
 // the process. The error names the problem file's `model.centres` line and
 // the memory the model would need:
 //
-//   error: problem.yaml:7: model.centres: 200001 centres (100000 distinct
-//   states at most) give 100000 weights, whose normal equations need
+//   error: problem.yaml:7: model.centres: 200001 centres (100000 states
+//   at most) give 100000 weights, whose normal equations need
 //   298 GiB (4 copies of 100000² doubles); this machine has 24 GiB: ask
 //   for fewer centres (or centres: auto)
 //
