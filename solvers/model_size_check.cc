@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 
 #include "base/error.h"
+#include "base/yaml_reader.h"
 #include "solvers/linear_least_squares.h"
 
 namespace nullspace {
@@ -26,7 +28,13 @@ double PhysicalMemoryBytes() {
 
 int64_t ProblemKeyLine(const std::string& path, const std::string& key) {
   try {
-    YAML::Node node = YAML::LoadFile(path);
+    std::ifstream in(path);
+    if (!in) return 0;
+    std::stringstream text;
+    text << in.rdbuf();
+    // The project's loader (base/yaml_reader.h): yaml-cpp's own can loop on
+    // some malformed files.
+    YAML::Node node = LoadYamlDocument(text.str(), path);
     std::istringstream parts(key);
     std::string part;
     while (std::getline(parts, part, '.')) {
