@@ -9,7 +9,9 @@
 #include "datasets/robot/robot_projector.h"
 #include "datasets/shards.h"
 #include "datasets/training_checks.h"
+#include "solvers/integrate_streaming.h"
 #include "solvers/method_solvers.h"
+#include "solvers/policy_streaming.h"
 #include "solvers/raw_pipeline.h"
 #include "solvers/streaming_solve.h"
 
@@ -49,8 +51,8 @@ void Summarise(const ProblemSpec& spec, ProjectionMode projection,
 DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
   DatasetRequirements required;
   required.u = true;
-  required.projection = spec.projection == ProjectionMode::kKnown &&
-                        !UsesLearntProjection(spec);
+  required.projection =
+      spec.projection == ProjectionMode::kKnown && !UsesLearntProjection(spec);
   required.constraint = spec.projection == ProjectionMode::kRobot;
   required.traj = spec.method == Method::kIntegrate;
   return required;
@@ -106,26 +108,41 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
 
 SolveResult Solve(const ProblemSpec& spec) {
   const Clock::time_point start = Clock::now();
-  // Under mpirun (base/communicator.h) the streamed path is spread over the
-  // processes whatever the data's size; other problems run on rank 0.
+  // Under mpirun (base/communicator.h) the streamed potential is spread over
+  // the processes whatever the data's size; other problems run on rank 0.
   Communicator& world = World();
   StreamingOptions any_size;
   any_size.min_bytes = 0;
-  if (!UsesLearntProjection(spec) &&
+  const bool streamed_potential =
+      spec.method == Method::kPotential && !UsesLearntProjection(spec) &&
       (ShouldStream(spec) ||
-       (world.size() > 1 && ShouldStream(spec, any_size)))) {
-    SolveResult result = SolvePotentialStreaming(spec);
-    if (world.rank() != 0) return result;
-    const ProjectionMode projection = result.model.projection == "known"
+       (world.size() > 1 && ShouldStream(spec, any_size)));
+  // policy and integrate over data too large to hold: streamed, on rank 0.
+  const bool streamed_alone = !streamed_potential &&
+                              spec.method != Method::kPotential &&
+                              !UsesLearntProjection(spec) && ShouldStream(spec);
+  // The streamed model's summary, as the in-memory Solve gives it.
+  const auto summarise_streamed = [&](SolveResult* result) {
+    const ProjectionMode projection = result->model.projection == "known"
                                           ? ProjectionMode::kKnown
                                           : ProjectionMode::kUnknown;
-    Summarise(spec, projection, SecondsSince(start), &result);
-    result.summary.streamed = true;
+    Summarise(spec, projection, SecondsSince(start), result);
+    result->summary.streamed = true;
+  };
+  if (streamed_potential) {
+    SolveResult result = SolvePotentialStreaming(spec);
+    if (world.rank() == 0) summarise_streamed(&result);
     return result;
   }
   SolveResult result;
   world.Agree([&] {
     if (world.rank() != 0) return;
+    if (streamed_alone) {
+      result = spec.method == Method::kPolicy ? SolvePolicyStreaming(spec)
+                                              : SolveIntegrateStreaming(spec);
+      summarise_streamed(&result);
+      return;
+    }
     const Dataset data =
         ReadShards(DataFiles(spec), RequirementsFor(spec), spec.columns);
     const double read_seconds = SecondsSince(start);

@@ -83,8 +83,16 @@ std::vector<int64_t> ActiveSamples(const Dataset& chunk, bool known,
 }  // namespace
 
 bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
-  if (spec.method != Method::kPotential || spec.model.type != ModelType::kRbf ||
+  const bool streamable_method = spec.method == Method::kPotential ||
+                                 spec.method == Method::kPolicy ||
+                                 spec.method == Method::kIntegrate;
+  if (!streamable_method || spec.model.type != ModelType::kRbf ||
       spec.solver.loss != LossKind::kNone) {
+    return false;
+  }
+  // policy and integrate stream one file (solvers/streamed_file.h); only
+  // potential reads shards and processes (base/communicator.h).
+  if (spec.method != Method::kPotential && DataFiles(spec).size() != 1) {
     return false;
   }
   if (spec.solver.linear_solver != LinearSolverKind::kAuto &&
