@@ -31,7 +31,8 @@ int RunSimulate(const std::vector<std::string>& positional);
 // simulate on a URDF robot (simulate_robot.cc): the robot of --robot or of
 // the model file, empty when neither names one.
 RobotSource RobotOfSimulation();
-int RunSimulateRobot(const RobotSource& robot);
+int RunSimulateRobot(const RobotSource& robot,
+                     const std::vector<std::string>& tasks);
 
 extern const char kSolveUsage[];
 extern const char kPredictUsage[];

@@ -42,7 +42,7 @@ const char kMainUsage[] =
     "usage:\n"
     "  nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]\n"
     "  nullspace predict --model MODEL.json --input POINTS.csv --output "
-    "OUT.csv\n"
+    "OUT.csv [--columns M]\n"
     "  nullspace evaluate --model MODEL.json --data TEST.csv [--columns M]\n"
     "  nullspace generate [PRESET] --output DATA.csv [flags]\n"
     "  nullspace simulate --model MODEL.json --output DIR [flags]\n"
@@ -65,7 +65,7 @@ std::vector<Command> Commands() {
       {"predict",
        "evaluate a model at the states of a CSV file",
        kPredictUsage,
-       {"model", "input", "output"},
+       {"model", "input", "output", "columns"},
        {},
        RunPredict},
       {"evaluate",

@@ -1,35 +1,47 @@
 // nullspace predict --model MODEL.json --input POINTS.csv --output OUT.csv
+//                   [--columns MAPPING]
 //
-// Streams: the input is read, evaluated and written in chunks of rows, so
-// memory does not depend on the input's size (an endless pipe is fine).
+// Streams: a CSV input is read, evaluated and written in chunks of rows, so
+// memory does not depend on the input's size (an endless pipe is fine). An
+// HDF5 input (datasets/hdf5_reader.h) is read whole. --columns maps the
+// recording's names to x (as a problem file's columns: key).
+#include <gflags/gflags.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <gflags/gflags.h>
 
 #include "app/commands.h"
 #include "base/error.h"
 #include "base/output_set.h"
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/hdf5_reader.h"
+#include "datasets/recording.h"
 #include "models/model_file.h"
+#include "problems/column_mapping_file.h"
 
 DECLARE_string(model);
 DECLARE_string(input);
 DECLARE_string(output);
+DECLARE_string(columns);
 
 namespace nullspace {
 
 const char kPredictUsage[] =
     "usage: nullspace predict --model MODEL.json --input POINTS.csv "
-    "--output OUT.csv\n"
+    "--output OUT.csv [--columns MAPPING]\n"
     "\n"
     "Evaluates a model at the x columns of POINTS.csv and writes OUT.csv with\n"
     "columns x1…xD, a1…aD and, for potential models, phi. '-' as --input\n"
-    "reads standard input, as --output writes standard output. The input is\n"
-    "streamed: memory does not grow with its size.\n";
+    "reads standard input, as --output writes standard output. A CSV input\n"
+    "is streamed: memory does not grow with its size; an HDF5 input is read\n"
+    "whole.\n"
+    "\n"
+    "  --columns MAPPING  which columns (or HDF5 datasets) hold x, as a\n"
+    "                     problem file's columns: key, e.g. '{x: q}' or\n"
+    "                     '{x: [q1, q2, q3]}' (docs/recordings.md)\n";
 
 namespace {
 
@@ -58,40 +70,34 @@ int RunPredict(const std::vector<std::string>& positional) {
   const int dim = model.dim();
   const bool potential = model.model->has_potential();
 
-  CsvReader reader(FLAGS_input);
-  CsvTable table;
-  table.path = reader.path();
-  table.columns = reader.columns();
-  table.header_line = reader.header_line();
-  const int64_t chunk_rows = std::max<int64_t>(
-      1, kChunkValues / std::max<int64_t>(1, table.columns.size()));
+  const ColumnMapping mapping =
+      FLAGS_columns.empty()
+          ? ColumnMapping()
+          : ParseColumnMappingText(FLAGS_columns, "--columns");
   std::vector<double> a(static_cast<size_t>(dim));
   std::string text;
-  for (bool first = true;; first = false) {
-    const int64_t rows = reader.Read(chunk_rows, &table.values, &table.lines);
-    if (rows == 0 && !first) break;
-    // Column errors come first, then the dimension, then "no samples".
-    const Dataset points = DatasetFromCsv(table);
-    if (first) {
-      if (points.dim != dim) {
-        ThrowInputError(FLAGS_input, "has states of dimension " +
-                                         std::to_string(points.dim) +
-                                         " but the model " + FLAGS_model +
-                                         " has dimension " +
-                                         std::to_string(dim));
-      }
-      if (rows == 0) {
-        ThrowInputError(FLAGS_input,
-                        "no samples: the file has a header but no data rows");
-      }
-      for (const char* prefix : {"x", "a"}) {
-        for (int d = 1; d <= dim; ++d) {
-          text += (text.empty() ? "" : ",") + std::string(prefix) +
-                  std::to_string(d);
-        }
-      }
-      text += potential ? ",phi\n" : "\n";
+  // The header line, after the checks of the first chunk (column errors
+  // come first, then the dimension, then "no samples").
+  const auto start = [&](const Dataset& points, int64_t rows) {
+    if (points.dim != dim) {
+      ThrowInputError(FLAGS_input, "has states of dimension " +
+                                       std::to_string(points.dim) +
+                                       " but the model " + FLAGS_model +
+                                       " has dimension " + std::to_string(dim));
     }
+    if (rows == 0) {
+      ThrowInputError(FLAGS_input,
+                      "no samples: the file has a header but no data rows");
+    }
+    for (const char* prefix : {"x", "a"}) {
+      for (int d = 1; d <= dim; ++d) {
+        text +=
+            (text.empty() ? "" : ",") + std::string(prefix) + std::to_string(d);
+      }
+    }
+    text += potential ? ",phi\n" : "\n";
+  };
+  const auto write = [&](const Dataset& points) {
     for (int64_t n = 0; n < points.size(); ++n) {
       const double* x = points.x.row(n).data();
       model.model->Evaluate(x, a.data());
@@ -119,6 +125,28 @@ int RunPredict(const std::vector<std::string>& positional) {
         out.stream() << text;
         text.clear();
       }
+    }
+  };
+  if (FLAGS_input != "-" && IsHdf5File(FLAGS_input)) {
+    const Dataset points = ReadRecording(FLAGS_input, {}, mapping);
+    start(points, points.size());
+    write(points);
+  } else {
+    CsvReader reader(FLAGS_input);
+    CsvTable table;
+    table.path = reader.path();
+    std::vector<std::string> columns;
+    MapCsvReader(&reader, mapping, &columns);
+    table.columns = columns;
+    table.header_line = reader.header_line();
+    const int64_t chunk_rows = std::max<int64_t>(
+        1, kChunkValues / std::max<int64_t>(1, table.columns.size()));
+    for (bool first = true;; first = false) {
+      const int64_t rows = reader.Read(chunk_rows, &table.values, &table.lines);
+      if (rows == 0 && !first) break;
+      const Dataset points = DatasetFromCsv(table);
+      if (first) start(points, rows);
+      write(points);
     }
   }
   out.stream() << text;

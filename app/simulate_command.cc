@@ -248,7 +248,7 @@ int RunSimulate(const std::vector<std::string>& positional) {
   }
   // A URDF robot (--robot, or the one the model was trained with).
   const RobotSource robot = RobotOfSimulation();
-  if (!robot.empty()) return RunSimulateRobot(robot);
+  if (!robot.empty()) return RunSimulateRobot(robot, tasks);
 
   // The seed experiment's arm, true policy and training box, exactly as
   // `nullspace generate seed --potential NAME` simulates them.
@@ -285,19 +285,7 @@ int RunSimulate(const std::vector<std::string>& positional) {
                                      " but the seed experiment's arm has " +
                                      std::to_string(arm.links()) + " joints");
   }
-  const std::shared_ptr<const PolicyModel> learnt_model = model.model;
-  FunctionPolicy::PotentialFunction learnt_potential;
-  if (learnt_model->has_potential()) {
-    learnt_potential = [learnt_model](const double* x) {
-      return learnt_model->Potential(x);
-    };
-  }
-  const FunctionPolicy learnt(
-      arm.links(),
-      [learnt_model](const double* x, double* a) {
-        learnt_model->Evaluate(x, a);
-      },
-      learnt_potential, "learnt " + learnt_model->type());
+  const FunctionPolicy learnt = PolicyFromModel(model.model);
 
   // The reference: the same task with no null-space motion (a = 0), which
   // shows how much the policy changes the motion at all.
@@ -350,7 +338,7 @@ int RunSimulate(const std::vector<std::string>& positional) {
   Table grid;
   if (FLAGS_grid_points > 0) {
     // The grid spans the training start box of the chosen potential.
-    grid = ComputeGrid(arm, *truth, *learnt_model, box_low, box_high,
+    grid = ComputeGrid(arm, *truth, *model.model, box_low, box_high,
                        FLAGS_grid_points);
   }
 

@@ -2,9 +2,11 @@
 //
 // The robot branch of `simulate` (simulate_command.cc): replays the true and
 // the learnt null-space policy on a URDF robot while its tip tracks a
-// straight line (datasets/robot/robot_replay.h), prints how far the joint
-// trajectories part, and writes the replays (every link's origin, for 3-D
-// plots) and a grid of φ and a over two joints (scripts/plot_robot.py).
+// straight line (datasets/robot/robot_replay.h) in velocity control (rmrc)
+// and, when the URDF has inertias, force control (force, --force_weighting),
+// prints how far the joint trajectories part, and writes the replays
+// (rmrc.csv, force.csv: every link's origin, for 3-D plots) and a grid of φ
+// and a over two joints (scripts/plot_robot.py).
 #include <gflags/gflags.h>
 
 #include <cmath>
@@ -16,7 +18,9 @@
 #include "app/commands.h"
 #include "base/error.h"
 #include "datasets/csv.h"
+#include "datasets/force_control.h"
 #include "datasets/generate_spec.h"
+#include "datasets/policy_replay.h"
 #include "datasets/robot/robot_model.h"
 #include "datasets/robot/robot_replay.h"
 #include "models/model_file.h"
@@ -29,6 +33,8 @@ DECLARE_double(duration);
 DECLARE_double(time_step);
 DECLARE_int32(grid_points);
 DECLARE_double(task_tolerance);
+DECLARE_string(tasks);
+DECLARE_string(force_weighting);
 
 DEFINE_string(robot, "",
               "simulate: a URDF robot to replay on instead of the planar arm "
@@ -80,7 +86,8 @@ RobotSource RobotOfSimulation() {
   return source;
 }
 
-int RunSimulateRobot(const RobotSource& source) {
+int RunSimulateRobot(const RobotSource& source,
+                     const std::vector<std::string>& tasks) {
   const RobotModel robot = RobotModel::FromSource(source);
   const int dof = robot.dof();
   const ModelFile model = ReadModelFile(FLAGS_model);
@@ -127,17 +134,37 @@ int RunSimulateRobot(const RobotSource& source) {
   const JointPolicy true_policy = [&](const Eigen::VectorXd& q) {
     return truth->Action(q);
   };
+  const FunctionPolicy learnt_as_policy = PolicyFromModel(learnt);
   const JointPolicy learnt_policy = [&](const Eigen::VectorXd& q) {
-    Eigen::VectorXd a(dof);
-    learnt->Evaluate(q.data(), a.data());
-    return a;
+    return learnt_as_policy.Action(q);
   };
   const JointPolicy no_policy = [&](const Eigen::VectorXd&) {
     return Eigen::VectorXd(Eigen::VectorXd::Zero(dof));
   };
-  const RobotReplay with_truth = ReplayOnRobot(robot, true_policy, options);
-  const RobotReplay with_learnt = ReplayOnRobot(robot, learnt_policy, options);
-  const RobotReplay without = ReplayOnRobot(robot, no_policy, options);
+  options.weighting = ParseForceWeighting(FLAGS_force_weighting);
+  // Force control needs inertias: without them the default task list
+  // replays RMRC only (naming force explicitly is an error).
+  std::vector<std::string> replayed;
+  for (const std::string& task : tasks) {
+    if (task == "force" && !robot.has_inertia() && FlagIsDefault("tasks")) {
+      std::fprintf(stderr,
+                   "note: %s has no inertias: force control not replayed\n",
+                   robot.source().c_str());
+      continue;
+    }
+    replayed.push_back(task);
+  }
+  struct Run {
+    std::string task;
+    RobotReplay truth, learnt, none;
+  };
+  std::vector<Run> runs;
+  for (const std::string& task : replayed) {
+    const auto replay = task == "force" ? ReplayForceOnRobot : ReplayOnRobot;
+    runs.push_back({task, replay(robot, true_policy, options),
+                    replay(robot, learnt_policy, options),
+                    replay(robot, no_policy, options)});
+  }
 
   // The grid: joints gi, gj over their range (±π when unlimited; the
   // middle ± 1 clipped), the others at the start.
@@ -181,12 +208,14 @@ int RunSimulateRobot(const RobotSource& source) {
   }
   const std::string dir = FLAGS_output + "/";
   const std::vector<std::string> columns = RobotReplayColumns(robot);
-  const Eigen::Index length = with_truth.t.size();
-  RowMatrix rows(3 * length, static_cast<Eigen::Index>(columns.size()));
-  rows.middleRows(0, length) = RobotReplayRows(with_truth, 0);
-  rows.middleRows(length, length) = RobotReplayRows(with_learnt, 1);
-  rows.middleRows(2 * length, length) = RobotReplayRows(without, 2);
-  WriteCsv(dir + "rmrc.csv", columns, rows);
+  const Eigen::Index length = runs.front().truth.t.size();
+  for (const Run& run : runs) {
+    RowMatrix rows(3 * length, static_cast<Eigen::Index>(columns.size()));
+    rows.middleRows(0, length) = RobotReplayRows(run.truth, 0);
+    rows.middleRows(length, length) = RobotReplayRows(run.learnt, 1);
+    rows.middleRows(2 * length, length) = RobotReplayRows(run.none, 2);
+    WriteCsv(dir + run.task + ".csv", columns, rows);
+  }
   if (points > 0) WriteCsv(dir + "grid.csv", grid_columns, grid);
 
   const auto differences = [&](const RobotReplay& a, const RobotReplay& b,
@@ -201,25 +230,29 @@ int RunSimulateRobot(const RobotSource& source) {
     *rms = std::sqrt(sum / length);
     *final = (a.q.row(length - 1) - b.q.row(length - 1)).norm();
   };
-  double rms, max, final_difference, effect_rms, effect_max, effect_final;
-  differences(with_truth, with_learnt, &rms, &max, &final_difference);
-  differences(with_truth, without, &effect_rms, &effect_max, &effect_final);
-  const double error_true = with_truth.task_error.maxCoeff();
-  const double error_learnt = with_learnt.task_error.maxCoeff();
   std::printf(
       "# robot %s (%s → %s, %d joints): %s vs the learnt model; tip "
       "moves (%g, %g, %g) in %g s\n",
       robot.name().c_str(), robot.base().c_str(), robot.tip().c_str(), dof,
       truth->Describe().c_str(), move[0], move[1], move[2], FLAGS_duration);
-  std::printf("rmrc_rms_joint_difference %.6e\n", rms);
-  std::printf("rmrc_max_joint_difference %.6e\n", max);
-  std::printf("rmrc_final_joint_difference %.6e\n", final_difference);
-  std::printf("rmrc_max_task_error_true %.6e\n", error_true);
-  std::printf("rmrc_max_task_error_learnt %.6e\n", error_learnt);
-  std::printf("rmrc_policy_effect_rms %.6e\n", effect_rms);
-  std::printf("rmrc_policy_effect_max %.6e\n", effect_max);
-  std::printf("rmrc_task_met %d\n", error_true <= FLAGS_task_tolerance &&
-                                        error_learnt <= FLAGS_task_tolerance);
+  for (const Run& run : runs) {
+    double rms, max, final_difference, effect_rms, effect_max, effect_final;
+    differences(run.truth, run.learnt, &rms, &max, &final_difference);
+    differences(run.truth, run.none, &effect_rms, &effect_max, &effect_final);
+    const double error_true = run.truth.task_error.maxCoeff();
+    const double error_learnt = run.learnt.task_error.maxCoeff();
+    const char* task = run.task.c_str();
+    std::printf("%s_rms_joint_difference %.6e\n", task, rms);
+    std::printf("%s_max_joint_difference %.6e\n", task, max);
+    std::printf("%s_final_joint_difference %.6e\n", task, final_difference);
+    std::printf("%s_max_task_error_true %.6e\n", task, error_true);
+    std::printf("%s_max_task_error_learnt %.6e\n", task, error_learnt);
+    std::printf("%s_policy_effect_rms %.6e\n", task, effect_rms);
+    std::printf("%s_policy_effect_max %.6e\n", task, effect_max);
+    std::printf("%s_task_met %d\n", task,
+                error_true <= FLAGS_task_tolerance &&
+                    error_learnt <= FLAGS_task_tolerance);
+  }
   return 0;
 }
 

@@ -5,12 +5,16 @@
 //
 //   ./build/robot_projection_benchmark --benchmark_min_time=0.1
 //
-// Counters: seconds per 10⁶ samples, and ratio = robot time / planar time
-// per sample (one thread each; `threads:0` runs RobotProjector::Fill on all
-// cores).
+// Counters: wall seconds per 10⁶ samples (robot_s_per_1e6, planar_…,
+// svd_…) and the process's CPU seconds (robot_cpu_s, …: what to compare on a
+// shared machine); ratio = robot / planar CPU time (the planar arm on one
+// thread; `threads:0` runs RobotProjector::Fill on all cores); svd_… is the
+// same Fill with the old always-SVD factorization, and speedup_vs_svd =
+// svd / robot CPU time.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 
 #include "datasets/null_space_projection.h"
 #include "datasets/planar_arm.h"
@@ -41,8 +45,23 @@ Dataset RandomPandaStates(const RobotModel& robot, int64_t samples) {
   return data;
 }
 
-// Seconds for the planar arm's N (analytic Jacobian) at `samples` states.
-double PlanarSeconds(int64_t samples) {
+// Wall-clock and CPU seconds (all threads of the process) of `work`: on a
+// shared machine the CPU time is the one to compare.
+struct Seconds {
+  double wall = 0, cpu = 0;
+};
+template <typename Work>
+Seconds Time(const Work& work) {
+  const auto wall = std::chrono::steady_clock::now();
+  const std::clock_t cpu = std::clock();
+  work();
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - wall)
+              .count(),
+          static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC};
+}
+
+// The planar arm's N (analytic Jacobian) at `samples` states.
+Seconds PlanarSeconds(int64_t samples) {
   const PlanarArm arm({1.0, 1.0, 1.0});
   Random rng(2);
   RowMatrix x(samples, 3);
@@ -50,19 +69,19 @@ double PlanarSeconds(int64_t samples) {
     x.row(n) = rng.NormalVector(3).transpose();
   }
   RowMatrix out(samples, 9);
-  const auto start = std::chrono::steady_clock::now();
-  NullSpaceProjection projector;
-  ArmPose pose;
-  Eigen::MatrixXd j(2, 3);
-  for (int64_t n = 0; n < samples; ++n) {
-    arm.Compute(x.row(n).transpose(), &pose);
-    arm.PositionJacobian(pose, arm.Hand(), &j);
-    projector.Compute(j);
-    Eigen::Map<RowMatrix>(out.row(n).data(), 3, 3) = projector.projection();
-  }
+  const Seconds seconds = Time([&] {
+    NullSpaceProjection projector;
+    ArmPose pose;
+    Eigen::MatrixXd j(2, 3);
+    for (int64_t n = 0; n < samples; ++n) {
+      arm.Compute(x.row(n).transpose(), &pose);
+      arm.PositionJacobian(pose, arm.Hand(), &j);
+      projector.Compute(j);
+      Eigen::Map<RowMatrix>(out.row(n).data(), 3, 3) = projector.projection();
+    }
+  });
   benchmark::DoNotOptimize(out.data());
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
+  return seconds;
 }
 
 void BM_RobotProjection(benchmark::State& state) {
@@ -70,22 +89,31 @@ void BM_RobotProjection(benchmark::State& state) {
   const RobotProjector projector({Urdf("panda.urdf"), "", ""}, {"hand"},
                                  "benchmark");
   Dataset data = RandomPandaStates(projector.robot(), kSamples);
-  double seconds = 0;
+  Seconds robot;
   int runs = 0;
   for (auto _ : state) {
-    const auto start = std::chrono::steady_clock::now();
-    projector.Fill(&data, threads);
-    seconds +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-            .count();
+    const Seconds run = Time([&] { projector.Fill(&data, threads); });
+    robot.wall += run.wall;
+    robot.cpu += run.cpu;
     ++runs;
     benchmark::DoNotOptimize(data.projection.data());
   }
-  const double robot = seconds / runs;
-  const double planar = PlanarSeconds(kSamples);
-  state.counters["robot_s_per_1e6"] = robot;
-  state.counters["planar_s_per_1e6"] = planar;
-  state.counters["ratio"] = robot / planar;
+  robot.wall /= runs;
+  robot.cpu /= runs;
+  const Seconds planar = PlanarSeconds(kSamples);
+  // The old path in the same run: N by the SVD at every sample.
+  RobotProjector svd_projector = projector;
+  svd_projector.set_factorization(NullSpaceProjection::Factorization::kSvd);
+  const Seconds svd = Time([&] { svd_projector.Fill(&data, threads); });
+  benchmark::DoNotOptimize(data.projection.data());
+  state.counters["robot_s_per_1e6"] = robot.wall;
+  state.counters["robot_cpu_s"] = robot.cpu;
+  state.counters["planar_s_per_1e6"] = planar.wall;
+  state.counters["planar_cpu_s"] = planar.cpu;
+  state.counters["ratio"] = robot.cpu / planar.cpu;
+  state.counters["svd_s_per_1e6"] = svd.wall;
+  state.counters["svd_cpu_s"] = svd.cpu;
+  state.counters["speedup_vs_svd"] = svd.cpu / robot.cpu;
   state.SetItemsProcessed(state.iterations() * kSamples);
 }
 BENCHMARK(BM_RobotProjection)

@@ -34,6 +34,7 @@ set(NULLSPACE_SOURCES
   datasets/robot/robot_simulation.cc
   datasets/velocity_estimate.cc
   problems/column_mapping_file.cc
+  problems/robot_weighting_file.cc
   solvers/kronecker_normal_equations.cc
   base/output_set.cc
   base/progress.cc
@@ -137,6 +138,7 @@ set(NULLSPACE_PUBLIC_HEADERS
 
 set(NULLSPACE_INTERNAL_HEADERS
   problems/column_mapping_file.h
+  problems/robot_weighting_file.h
   problems/kronecker_rows.h
   solvers/kronecker_normal_equations.h
   base/argument_check.h

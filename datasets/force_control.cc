@@ -206,10 +206,8 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
       const double t = step * shared.dt;
       const ForceLoop::State state = loop.Evaluate(t, q, qdot);
       internal::CheckFinite(state.action, "the policy's action", traj, step);
-      Eigen::VectorXd u = state.command.projection * state.action;
-      if (shared.noise > 0) {
-        for (int i = 0; i < dim; ++i) u[i] += shared.noise * noise_rng.Normal();
-      }
+      const Eigen::VectorXd u = internal::ObservedAction(
+          state.command.projection, state.action, shared.noise, &noise_rng);
       internal::StoreSample(n, traj, t, q, u, state.command.projection,
                             state.action, policy, &data);
       if (trace != nullptr) {
@@ -217,11 +215,8 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
         trace->task_error[n] = state.task_error;
         trace->constraint_residual[n] = state.residual;
       }
-      for (int s = 0; s < options.substeps; ++s) {
-        ArmDynamics::Rk4Step(closed_loop, t + s * h, h, &q, &qdot);
-      }
-      internal::CheckFinite(q, "the joint angles", traj, step);
-      internal::CheckFinite(qdot, "the joint velocities", traj, step);
+      internal::Rk4Substeps(closed_loop, t, h, options.substeps, traj, step, &q,
+                            &qdot);
       if (schedule.Advance(shared.dt, &rng)) start_target(t + shared.dt);
     }
   }

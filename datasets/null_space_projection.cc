@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
+#include <algorithm>
 
 #include "base/argument_check.h"
 
@@ -46,6 +47,12 @@ void NullSpaceProjection::Finish(const Eigen::MatrixXd& scaled,
                                  double tolerance) {
   const int k = static_cast<int>(scaled.rows());
   const int n = static_cast<int>(scaled.cols());
+  used_cholesky_ = false;
+  singular_values_ready_ = true;
+  if (factorization_ == Factorization::kAuto && k > 0 && k <= n &&
+      FinishByCholesky(scaled, factor, factor_inverse, tolerance)) {
+    return;
+  }
   rank_ = 0;
   pseudo_inverse_.setZero(n, k);
   if (k == 0) {
@@ -83,12 +90,66 @@ void NullSpaceProjection::Finish(const Eigen::MatrixXd& scaled,
   }
 }
 
+bool NullSpaceProjection::FinishByCholesky(
+    const Eigen::MatrixXd& scaled, const Eigen::MatrixXd* factor,
+    const Eigen::MatrixXd* factor_inverse, double tolerance) {
+  const int k = static_cast<int>(scaled.rows());
+  const int n = static_cast<int>(scaled.cols());
+  gram_.noalias() = scaled * scaled.transpose();
+  const Eigen::LLT<Eigen::MatrixXd> llt(gram_);
+  // rcond(J̃J̃ᵀ) ≈ (σ_min/σ_max)²: well above the rank tolerance's square, so
+  // the SVD would keep every direction too.
+  const double min_rcond =
+      std::max(kCholeskyMinRcond, 1e4 * tolerance * tolerance);
+  if (llt.info() != Eigen::Success || !(llt.rcond() >= min_rcond)) {
+    return false;
+  }
+  // Y = L⁻¹J̃: J̃⁺ = J̃ᵀ(LLᵀ)⁻¹ = YᵀL⁻¹, row-space projector J̃⁺J̃ = YᵀY.
+  const Eigen::MatrixXd y = llt.matrixL().solve(scaled);
+  const Eigen::MatrixXd scaled_pinv =
+      llt.matrixU().solve(y).transpose();  // (L⁻ᵀY)ᵀ
+  projection_.setIdentity(n, n);
+  if (factor == nullptr) {
+    projection_.noalias() -= y.transpose() * y;
+    pseudo_inverse_ = scaled_pinv;
+    factored_scaled_transpose_ = scaled.transpose();
+  } else {
+    projection_.noalias() -=
+        (*factor) * (y.transpose() * y) * (*factor_inverse);
+    pseudo_inverse_.noalias() = (*factor) * scaled_pinv;
+    factored_scaled_transpose_.noalias() = (*factor) * scaled.transpose();
+  }
+  rank_ = k;
+  scaled_ = scaled;
+  singular_values_ready_ = false;
+  used_cholesky_ = true;
+  return true;
+}
+
+const Eigen::VectorXd& NullSpaceProjection::singular_values() const {
+  if (!singular_values_ready_) {
+    singular_values_ =
+        Eigen::JacobiSVD<Eigen::MatrixXd>(scaled_).singularValues();
+    singular_values_ready_ = true;
+  }
+  return singular_values_;
+}
+
 }  // namespace nullspace
 
 namespace nullspace {
 
 Eigen::MatrixXd NullSpaceProjection::DampedPseudoInverse(double damping) const {
   if (damping == 0) return pseudo_inverse_;
+  if (used_cholesky_) {
+    // Full rank: G J̃ᵀ(J̃J̃ᵀ + λ²I)⁻¹, the SVD formula with every direction
+    // kept.
+    Eigen::MatrixXd damped_gram = gram_;
+    damped_gram.diagonal().array() += damping * damping;
+    return Eigen::LLT<Eigen::MatrixXd>(damped_gram)
+        .solve(factored_scaled_transpose_.transpose())
+        .transpose();
+  }
   const Eigen::VectorXd sigma = singular_values_.head(rank_);
   const Eigen::VectorXd gain =
       sigma.cwiseQuotient(sigma.cwiseAbs2().array().matrix() +

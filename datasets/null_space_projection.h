@@ -13,6 +13,15 @@
 // oblique and not symmetric (results that assume NᵀN = N, such as Euclid
 // reconstruction, need W = I).
 //
+// Speed: when J̃ has full row rank and is well conditioned (the usual case),
+// the Cholesky factor L of the k×k Gram matrix J̃J̃ᵀ = LLᵀ gives the same
+// quantities more cheaply than the SVD: with Y = L⁻¹J̃, J̃⁺ = YᵀL⁻¹ and the
+// row-space projector is YᵀY. Forming J̃J̃ᵀ squares the condition number, so
+// Cholesky is used only when its estimated reciprocal condition number is at
+// least kCholeskyMinRcond (cond(J̃) ≲ 10³, N within ~1e-12 of the SVD's);
+// otherwise — rank deficient, near singular, more rows than columns — the
+// SVD above decides the rank as before.
+//
 //   NullSpaceProjection p;
 //   p.Compute(J);            // W = I
 //   p.ComputeWeighted(J, W); // any symmetric positive definite W
@@ -33,6 +42,13 @@ class NullSpaceProjection {
   // Relative singular-value threshold below which J's directions count as
   // absent.
   static constexpr double kDefaultTolerance = 1e-10;
+  // Smallest rcond(J̃J̃ᵀ) for which the Cholesky path is taken.
+  static constexpr double kCholeskyMinRcond = 1e-6;
+
+  // kAuto: Cholesky when J̃ is well conditioned, the SVD otherwise; kSvd:
+  // always the SVD (the reference, and the benchmark's old path).
+  enum class Factorization { kAuto, kSvd };
+  void set_factorization(Factorization f) { factorization_ = f; }
 
   // W = I.
   void Compute(const Eigen::MatrixXd& jacobian,
@@ -50,8 +66,11 @@ class NullSpaceProjection {
   const Eigen::MatrixXd& projection() const { return projection_; }
   const Eigen::MatrixXd& pseudo_inverse() const { return pseudo_inverse_; }
   int rank() const { return rank_; }
-  // Singular values of J G (all of them, descending).
-  const Eigen::VectorXd& singular_values() const { return singular_values_; }
+  // Singular values of J G (all of them, descending; computed on first use
+  // after the Cholesky path).
+  const Eigen::VectorXd& singular_values() const;
+  // Whether the last Compute* took the Cholesky path.
+  bool used_cholesky() const { return used_cholesky_; }
 
   // The damped (singularity-robust) inverse G V_r diag(σ/(σ² + λ²)) U_rᵀ,
   // i.e. W⁻¹Jᵀ(JW⁻¹Jᵀ + λ²I)⁻¹ restricted to the kept directions. λ = 0
@@ -62,13 +81,26 @@ class NullSpaceProjection {
  private:
   void Finish(const Eigen::MatrixXd& scaled, const Eigen::MatrixXd* factor,
               const Eigen::MatrixXd* factor_inverse, double tolerance);
+  // The Cholesky path; false (nothing changed) when J̃J̃ᵀ is not safely
+  // positive definite.
+  bool FinishByCholesky(const Eigen::MatrixXd& scaled,
+                        const Eigen::MatrixXd* factor,
+                        const Eigen::MatrixXd* factor_inverse,
+                        double tolerance);
 
+  Factorization factorization_ = Factorization::kAuto;
+  bool used_cholesky_ = false;
   Eigen::MatrixXd projection_;
   Eigen::MatrixXd pseudo_inverse_;
   int rank_ = 0;
-  Eigen::VectorXd singular_values_;
-  Eigen::MatrixXd factored_v_;  // G V_r
-  Eigen::MatrixXd u_;           // U_r
+  mutable Eigen::VectorXd singular_values_;
+  mutable bool singular_values_ready_ = true;
+  Eigen::MatrixXd factored_v_;  // G V_r (SVD path)
+  Eigen::MatrixXd u_;           // U_r (SVD path)
+  // Cholesky path: J̃, its Gram matrix J̃J̃ᵀ and G J̃ᵀ.
+  Eigen::MatrixXd scaled_;
+  Eigen::MatrixXd gram_;
+  Eigen::MatrixXd factored_scaled_transpose_;
 };
 
 }  // namespace nullspace

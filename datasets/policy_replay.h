@@ -26,15 +26,17 @@
 //   ReplayTrajectory learnt = ReplayRmrcTracking(arm, learnt_policy, options);
 //   ReplayComparison c = CompareReplays(truth, learnt);
 //
-// The learnt model enters as any `Policy` (datasets/policy.h), e.g. a
-// `FunctionPolicy` around PolicyModel::Evaluate; datasets/ does not depend
-// on models/.
+// The learnt model enters as any `Policy` (datasets/policy.h):
+// `PolicyFromModel(model_file.model)` wraps a PolicyModel's Evaluate and
+// Potential (a template, so that datasets/ does not depend on models/).
 #ifndef NULLSPACE_DATASETS_POLICY_REPLAY_H_
 #define NULLSPACE_DATASETS_POLICY_REPLAY_H_
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "base/matrix.h"
@@ -67,6 +69,21 @@ class FunctionPolicy : public Policy {
   PotentialFunction potential_;
   std::string description_;
 };
+
+// A learnt model as a Policy: anything with dim(), Evaluate(const double*,
+// double*), has_potential(), Potential(const double*) and type(), such as
+// models/policy_model.h's PolicyModel. The policy shares the model.
+template <typename Model>
+FunctionPolicy PolicyFromModel(std::shared_ptr<const Model> model) {
+  FunctionPolicy::PotentialFunction potential;
+  if (model->has_potential()) {
+    potential = [model](const double* x) { return model->Potential(x); };
+  }
+  return FunctionPolicy(
+      model->dim(),
+      [model](const double* x, double* a) { model->Evaluate(x, a); },
+      std::move(potential), "learnt " + model->type());
+}
 
 struct ReplayOptions {
   // Start joint angles q(0) (one per link); the arm starts at rest.

@@ -75,4 +75,24 @@ void CheckFinite(const Eigen::VectorXd& v, const char* what, int64_t traj,
   }
 }
 
+Eigen::VectorXd ObservedAction(const Eigen::MatrixXd& projection,
+                               const Eigen::VectorXd& action, double noise,
+                               Random* rng) {
+  Eigen::VectorXd u = projection * action;
+  if (noise > 0) {
+    for (Eigen::Index i = 0; i < u.size(); ++i) u[i] += noise * rng->Normal();
+  }
+  return u;
+}
+
+void Rk4Substeps(const ArmDynamics::AccelerationFunction& closed_loop, double t,
+                 double h, int substeps, int64_t traj, int step,
+                 Eigen::VectorXd* q, Eigen::VectorXd* qdot) {
+  for (int s = 0; s < substeps; ++s) {
+    ArmDynamics::Rk4Step(closed_loop, t + s * h, h, q, qdot);
+  }
+  CheckFinite(*q, "the joint positions", traj, step);
+  CheckFinite(*qdot, "the joint velocities", traj, step);
+}
+
 }  // namespace nullspace::internal

@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <string>
 
+#include "datasets/arm_dynamics.h"
 #include "datasets/dataset.h"
 #include "datasets/policy.h"
+#include "datasets/random.h"
 
 namespace nullspace::internal {
 
@@ -28,6 +30,18 @@ void StoreSample(int64_t n, int64_t traj, double t, const Eigen::VectorXd& x,
 // Throws InputError when a state or action is not finite.
 void CheckFinite(const Eigen::VectorXd& v, const char* what, int64_t traj,
                  int step);
+
+// The recorded action u = N a, plus noise·𝒩(0, 1) on every joint when
+// noise > 0.
+Eigen::VectorXd ObservedAction(const Eigen::MatrixXd& projection,
+                               const Eigen::VectorXd& action, double noise,
+                               Random* rng);
+
+// A force-controlled sample interval: `substeps` RK4 steps of length h from
+// time t, then (q, q̇) checked to be finite (InputError naming traj, step).
+void Rk4Substeps(const ArmDynamics::AccelerationFunction& closed_loop, double t,
+                 double h, int substeps, int64_t traj, int step,
+                 Eigen::VectorXd* q, Eigen::VectorXd* qdot);
 
 }  // namespace nullspace::internal
 

@@ -14,6 +14,7 @@
 #include "base/error.h"
 #include "base/yaml_reader.h"
 #include "problems/column_mapping_file.h"
+#include "problems/robot_weighting_file.h"
 
 namespace nullspace {
 namespace {
@@ -285,22 +286,26 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
           }},
          {"robot",
           [&](const YAML::Node& robot) {
-            in.ForEachKey(
-                robot, "robot",
-                {{"urdf",
-                  [&](const YAML::Node& n) {
-                    spec.robot.urdf = in.Scalar(n, "robot.urdf");
-                    if (spec.robot.urdf.empty()) {
-                      in.Fail(n, "robot.urdf", "must name a URDF file");
-                    }
-                  }},
-                 {"base",
-                  [&](const YAML::Node& n) {
-                    spec.robot.base = in.Scalar(n, "robot.base");
-                  }},
-                 {"tip", [&](const YAML::Node& n) {
-                    spec.robot.tip = in.Scalar(n, "robot.tip");
-                  }}});
+            in.ForEachKey(robot, "robot",
+                          {{"urdf",
+                            [&](const YAML::Node& n) {
+                              spec.robot.urdf = in.Scalar(n, "robot.urdf");
+                              if (spec.robot.urdf.empty()) {
+                                in.Fail(n, "robot.urdf",
+                                        "must name a URDF file");
+                              }
+                            }},
+                           {"base",
+                            [&](const YAML::Node& n) {
+                              spec.robot.base = in.Scalar(n, "robot.base");
+                            }},
+                           {"tip",
+                            [&](const YAML::Node& n) {
+                              spec.robot.tip = in.Scalar(n, "robot.tip");
+                            }},
+                           {"weight", [&](const YAML::Node& n) {
+                              spec.robot_weight = ParseRobotWeighting(n, in);
+                            }}});
             if (spec.robot.urdf.empty()) {
               in.Fail(robot, "robot", "needs 'urdf: FILE'");
             }
@@ -406,6 +411,12 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
       ThrowInputError(path,
                       "'projection: robot' needs 'constraints: [...]' (what "
                       "the data's constraint column indexes)");
+    }
+    if (spec.method == Method::kEuclid && !spec.robot_weight.orthogonal()) {
+      ThrowInputError(path,
+                      "'method: euclid' needs an orthogonal projection "
+                      "(robot.weight: identity), not robot.weight: " +
+                          std::string(RobotWeightingName(spec.robot_weight)));
     }
   }
   spec.robot.urdf = ResolveRelativeTo(path, spec.robot.urdf);

@@ -86,6 +86,7 @@ struct ProblemSpec {
   std::string output;                    // resolved path of the model file
   unsigned seed = 1;                     // k-means and validation splits
   RobotSource robot;                     // projection: robot (urdf resolved)
+  RobotWeighting robot_weight;           // robot.weight: W of J⁺ (default I)
   std::vector<std::string> constraints;  // what `constraint` indexes
 };
 

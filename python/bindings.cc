@@ -550,19 +550,7 @@ py::dict Simulate(const std::shared_ptr<Model>& model,
   if (start.size() != 3) ArgumentError("start", "needs 3 joint angles");
   if (hand_move.size() != 2) ArgumentError("hand_move", "needs dx, dy");
   if (!(task_tolerance > 0.0)) ArgumentError("task_tolerance", "must be > 0");
-  const std::shared_ptr<const PolicyModel> learnt_model = model->file.model;
-  FunctionPolicy::PotentialFunction learnt_potential;
-  if (learnt_model->has_potential()) {
-    learnt_potential = [learnt_model](const double* x) {
-      return learnt_model->Potential(x);
-    };
-  }
-  const FunctionPolicy learnt(
-      arm.links(),
-      [learnt_model](const double* x, double* a) {
-        learnt_model->Evaluate(x, a);
-      },
-      learnt_potential, "learnt " + learnt_model->type());
+  const FunctionPolicy learnt = PolicyFromModel(model->file.model);
   const int dim = arm.links();
   const FunctionPolicy no_policy(
       dim, [dim](const double*, double* a) { std::fill(a, a + dim, 0.0); }, {},

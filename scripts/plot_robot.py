@@ -8,6 +8,7 @@ SIM_DIR is what `nullspace simulate --robot ...` writes:
     grid.csv   phi and a of the true and learnt policy over two joints
     rmrc.csv   replays (policy 0 true, 1 learnt, 2 none): t, q, every link's
                origin px{k},py{k},pz{k}, target_x|y|z, task_error
+    force.csv  the same in force control (when the URDF has inertias)
 
 The C++ side computes every number; this script only draws, into DIR
 (default SIM_DIR):
@@ -17,6 +18,7 @@ The C++ side computes every number; this script only draws, into DIR
     robot_policy.png     true (black) and learnt (red) policy on the grid
     robot_motion.png     the arm in 3-D as the tip tracks its line, with the
                          true (blue) and the learnt (red) null-space policy
+    robot_motion_force.png  the same in force control (from force.csv)
 
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
 """
@@ -79,7 +81,8 @@ def figure_policy(grid, out, dpi):
     save(fig, os.path.join(out, "robot_policy.png"), dpi)
 
 
-def figure_motion(replay, out, dpi, frames=7):
+def figure_motion(replay, out, dpi, frames=7, control="RMRC",
+                  name="robot_motion.png"):
     links = sorted({int(k[2:]) for k in replay if k.startswith("px")})
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
@@ -104,8 +107,8 @@ def figure_motion(replay, out, dpi, frames=7):
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     ax.legend(loc="upper left")
-    ax.set_title("the arm tracking a line (RMRC)")
-    save(fig, os.path.join(out, "robot_motion.png"), dpi)
+    ax.set_title(f"the arm tracking a line ({control})")
+    save(fig, os.path.join(out, name), dpi)
 
 
 def save(fig, path, dpi):
@@ -136,6 +139,10 @@ def main():
     figure_potential(grid, train, out, args.dpi)
     figure_policy(grid, out, args.dpi)
     figure_motion(read_csv(os.path.join(args.sim, "rmrc.csv")), out, args.dpi)
+    force = os.path.join(args.sim, "force.csv")
+    if os.path.exists(force):
+        figure_motion(read_csv(force), out, args.dpi, control="force control",
+                      name="robot_motion_force.png")
 
 
 if __name__ == "__main__":

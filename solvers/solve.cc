@@ -8,6 +8,7 @@
 #include "datasets/recording.h"
 #include "datasets/robot/robot_projector.h"
 #include "datasets/training_checks.h"
+#include "problems/robot_weighting_file.h"
 #include "solvers/method_solvers.h"
 #include "solvers/streaming_solve.h"
 
@@ -61,13 +62,21 @@ void RecordRobotProjection(const ProblemSpec& spec, SolveResult* result) {
                                      {"base", spec.robot.base},
                                      {"tip", spec.robot.tip},
                                      {"constraints", spec.constraints}};
+  if (!spec.robot_weight.orthogonal()) {
+    auto& weight = result->model.training["robot"]["weight"];
+    if (spec.robot_weight.kind == RobotWeighting::kDiagonal) {
+      weight = spec.robot_weight.diagonal;
+    } else {
+      weight = RobotWeightingName(spec.robot_weight);
+    }
+  }
 }
 
 SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
   if (spec.projection == ProjectionMode::kRobot) {
     // N of every sample from the robot, then the known-projection path.
     Dataset with_projection = data;
-    RobotProjector(spec.robot, spec.constraints, spec.path)
+    RobotProjector(spec.robot, spec.constraints, spec.path, spec.robot_weight)
         .Fill(&with_projection, spec.solver.threads);
     ProblemSpec known = spec;
     known.projection = ProjectionMode::kKnown;

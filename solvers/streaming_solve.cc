@@ -107,7 +107,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   std::unique_ptr<RobotProjector> robot;
   if (required.constraint) {
     robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
-                                             spec.path);
+                                             spec.path, spec.robot_weight);
   }
   const int threads = spec.solver.threads;
 

@@ -205,6 +205,22 @@ Dataset SimulateRobotRmrc(const RobotModel& robot, const Policy& policy,
   return data;
 }
 
+int StableForceSubsteps(const RobotModel& robot, const Eigen::VectorXd& q,
+                        double dt, double friction, double stiffness,
+                        double task_damping, int substeps) {
+  const double lightest =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(robot.MassMatrix(q))
+          .eigenvalues()
+          .minCoeff();
+  if (!(lightest > 0)) {
+    ThrowInputError(robot.source(), "the mass matrix is not positive definite");
+  }
+  const double fastest = friction / lightest + std::sqrt(1.0 / lightest) +
+                         task_damping + std::sqrt(stiffness);
+  substeps = std::max(substeps, static_cast<int>(std::ceil(dt * fastest)));
+  return std::min(substeps, 100000);
+}
+
 Dataset SimulateRobotForceControl(const RobotModel& robot_in,
                                   const Policy& policy,
                                   const RmrcOptions& shared,
@@ -275,28 +291,10 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
       [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
         return evaluate(t, q, qd).acceleration;
       };
-  // RK4 is stable for |λ| h ≲ 2.8: the light distal links of a real arm
-  // (inertia ~10⁻³ kg m²) make friction and the policy's stiffness fast
-  // modes, λ ≈ D/m and √(1/m) for the smallest eigenvalue m of M, so the
-  // sub-steps are at least what keeps |λ| h ≤ 1 there.
-  int substeps = options.substeps;
-  {
-    const Eigen::VectorXd centre = 0.5 * (shared.start_low + shared.start_high);
-    const double lightest =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(robot.MassMatrix(centre))
-            .eigenvalues()
-            .minCoeff();
-    if (!(lightest > 0)) {
-      ThrowInputError(robot.source(),
-                      "the mass matrix is not positive definite");
-    }
-    const double fastest = options.mass_model.damping / lightest +
-                           std::sqrt(1.0 / lightest) + options.task_damping +
-                           std::sqrt(options.stiffness);
-    substeps =
-        std::max(substeps, static_cast<int>(std::ceil(shared.dt * fastest)));
-    substeps = std::min(substeps, 100000);
-  }
+  const int substeps = StableForceSubsteps(
+      robot, 0.5 * (shared.start_low + shared.start_high), shared.dt,
+      options.mass_model.damping, options.stiffness, options.task_damping,
+      options.substeps);
   const double h = shared.dt / substeps;
   int64_t n = 0;
   Progress progress(shared.progress_label,
@@ -321,18 +319,12 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
       const double t = step * shared.dt;
       const State state = evaluate(t, q, qdot);
       internal::CheckFinite(state.action, "the policy's action", traj, step);
-      Eigen::VectorXd u = state.command.projection * state.action;
-      if (shared.noise > 0) {
-        for (int i = 0; i < dim; ++i) u[i] += shared.noise * noise_rng.Normal();
-      }
+      const Eigen::VectorXd u = internal::ObservedAction(
+          state.command.projection, state.action, shared.noise, &noise_rng);
       internal::StoreSample(n, traj, t, q, u, state.command.projection,
                             state.action, policy, &data);
       data.constraint[static_cast<size_t>(n)] = schedule.index();
-      for (int s = 0; s < substeps; ++s) {
-        ArmDynamics::Rk4Step(closed_loop, t + s * h, h, &q, &qdot);
-      }
-      internal::CheckFinite(q, "the joint positions", traj, step);
-      internal::CheckFinite(qdot, "the joint velocities", traj, step);
+      internal::Rk4Substeps(closed_loop, t, h, substeps, traj, step, &q, &qdot);
       if (schedule.Advance(shared.dt, &rng)) start_target(t + shared.dt);
     }
   }

@@ -48,6 +48,16 @@ Dataset SimulateRobotForceControl(const RobotModel& robot, const Policy& policy,
                                   const RmrcOptions& shared,
                                   const ForceControlOptions& options);
 
+// RK4 sub-steps per interval dt of force control on the robot: at least
+// `substeps`, and enough for |λ| h ≤ 1 on the fastest mode at q. RK4 is
+// stable for |λ| h ≲ 2.8; the light distal links of a real arm (inertia
+// ~10⁻³ kg m²) make friction D and the policy's stiffness fast modes,
+// λ ≈ D/m and √(1/m) for the smallest eigenvalue m of M(q). InputError
+// naming the URDF when M(q) is not positive definite.
+int StableForceSubsteps(const RobotModel& robot, const Eigen::VectorXd& q,
+                        double dt, double friction, double stiffness,
+                        double task_damping, int substeps);
+
 }  // namespace nullspace
 
 #endif  // NULLSPACE_DATASETS_ROBOT_ROBOT_SIMULATION_H_
