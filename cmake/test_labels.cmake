@@ -15,12 +15,12 @@ set(nullspace_e2e_patterns
   "^PolicyApp\\." "^AtomicOutput\\." "^HostileInput\\." "^EdgeCase\\."
   "^GenerateCommandTest\\." "^PotentialEndToEnd\\." "^ForceCommandTest\\."
   "^CsvMalformed\\.App" "^ProblemFile\\.App" "^GenerateSpecFileTest\\.Command"
-  "^VersionTest\\.App")
+  "^VersionTest\\.App" "^RobotReplay\\.Simulate" "^PredictColumns\\.")
 set(nullspace_accuracy_patterns
   "^SeedAccuracyTest\\." "CclToy\\." "^PotentialSolverTest\\.AutoSettings"
   "^PolicyFit\\.RbfPolicyFits" "^PolicyFit\\.HuberLoss"
   "^SolverPathTest\\.RobustSparse" "^IntegrateTest\\.Fits"
-  "^LargestNorm\\.Iterative")
+  "^LargestNorm\\.Iterative" "^RobotWeighting\\.PotentialFrom")
 set(nullspace_slow_patterns
   "^SeedAccuracyTest\\.HuberLossResistsOutliers$"
   "^PlotScript\\.DrawsEveryFigureOfAnExperiment$")

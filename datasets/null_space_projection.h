@@ -18,9 +18,10 @@
 // quantities more cheaply than the SVD: with Y = L⁻¹J̃, J̃⁺ = YᵀL⁻¹ and the
 // row-space projector is YᵀY. Forming J̃J̃ᵀ squares the condition number, so
 // Cholesky is used only when its estimated reciprocal condition number is at
-// least kCholeskyMinRcond (cond(J̃) ≲ 10³, N within ~1e-12 of the SVD's);
-// otherwise — rank deficient, near singular, more rows than columns — the
-// SVD above decides the rank as before.
+// least kCholeskyMinRcond: cond(J̃) ≲ 10², so N (whose rounding error grows
+// as ε·cond(J̃)²) stays within ~1e-12 of the SVD's; otherwise — rank
+// deficient, near singular, more rows than columns — the SVD above decides
+// the rank as before.
 //
 //   NullSpaceProjection p;
 //   p.Compute(J);            // W = I
@@ -43,7 +44,7 @@ class NullSpaceProjection {
   // absent.
   static constexpr double kDefaultTolerance = 1e-10;
   // Smallest rcond(J̃J̃ᵀ) for which the Cholesky path is taken.
-  static constexpr double kCholeskyMinRcond = 1e-6;
+  static constexpr double kCholeskyMinRcond = 1e-4;
 
   // kAuto: Cholesky when J̃ is well conditioned, the SVD otherwise; kSvd:
   // always the SVD (the reference, and the benchmark's old path).

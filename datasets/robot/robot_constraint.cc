@@ -78,7 +78,8 @@ void RobotConstraint::Jacobian(const RobotModel& robot,
                                const Eigen::VectorXd& q,
                                Eigen::MatrixXd* jacobian) const {
   jacobian->resize(rows_, robot.dof());
-  Eigen::MatrixXd full;
+  // Reused: this runs once per sample of a data set (RobotProjector).
+  thread_local Eigen::MatrixXd full;
   int row = 0;
   for (const Part& part : parts_) {
     robot.Jacobian(q, part.link, &full);

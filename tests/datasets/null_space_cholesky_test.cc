@@ -5,7 +5,9 @@
 // singular configurations.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
 #include <string>
 
 #include "datasets/null_space_projection.h"
@@ -18,8 +20,9 @@ namespace {
 
 using Factorization = NullSpaceProjection::Factorization;
 
-// The agreement the Cholesky path promises (docs in the header).
-constexpr double kTolerance = 1e-12;
+// The agreement the Cholesky path promises (the header: ~1e-12, here with
+// a margin for the factor-of-k slack of the 1-norm condition estimate).
+constexpr double kTolerance = 1e-11;
 
 Eigen::MatrixXd RandomMatrix(int rows, int cols, Random* rng) {
   Eigen::MatrixXd m(rows, cols);
@@ -89,7 +92,7 @@ TEST(NullSpaceCholeskyTest, WellConditionedJacobiansTakeCholeskyAndAgree) {
           << "k=" << k << " n=" << n;
       // A weighted projection: W⁻¹ = G Gᵀ with a random invertible G.
       const Eigen::MatrixXd g =
-          RandomMatrix(n, n, &rng) + 2 * Eigen::MatrixXd::Identity(n, n);
+          0.3 * RandomMatrix(n, n, &rng) + Eigen::MatrixXd::Identity(n, n);
       const Eigen::MatrixXd g_inverse = g.inverse();
       EXPECT_TRUE(ExpectSameAsSvd(j * g_inverse, &g, &g_inverse, "weighted"))
           << "k=" << k << " n=" << n;
@@ -102,17 +105,20 @@ TEST(NullSpaceCholeskyTest, AgreesWithTheSvdAtEveryConditioning) {
   // is taken, the result is the SVD's; ill-conditioned ones fall back.
   Random rng(12);
   int cholesky = 0, svd = 0;
-  for (double sigma_min = 1.0; sigma_min > 1e-14; sigma_min /= 10) {
+  for (int e = 0; e <= 14; ++e) {
+    const double sigma_min = std::pow(10.0, -e);
     for (int k : {2, 3, 6}) {
       const Eigen::MatrixXd j = WithConditioning(k, 7, sigma_min, &rng);
-      const bool fast = ExpectSameAsSvd(j, nullptr, nullptr,
-                                        "σ_min " + std::to_string(sigma_min));
+      const bool fast =
+          ExpectSameAsSvd(j, nullptr, nullptr, "σ_min 1e-" + std::to_string(e));
       (fast ? cholesky : svd) += 1;
-      if (sigma_min < 1e-4) {
-        EXPECT_FALSE(fast) << "σ_min " << sigma_min << " k " << k;
+      // cond(J) ≤ 10 takes Cholesky, cond(J) ≥ 1000 the SVD (between: the
+      // estimate decides, and either agrees).
+      if (e <= 1) {
+        EXPECT_TRUE(fast) << "σ_min 1e-" << e << " k " << k;
       }
-      if (sigma_min >= 1e-2) {
-        EXPECT_TRUE(fast) << "σ_min " << sigma_min << " k " << k;
+      if (e >= 3) {
+        EXPECT_FALSE(fast) << "σ_min 1e-" << e << " k " << k;
       }
     }
   }

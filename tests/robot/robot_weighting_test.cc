@@ -81,7 +81,9 @@ TEST(RobotWeighting, DiagonalWeightIsTheClosedForm) {
     const Eigen::MatrixXd got = data.Projection(n);
     worst = std::max(worst, MaxDifference(got, expected));
     asymmetry = std::max(asymmetry, MaxDifference(got, got.transpose()));
-    if (j.rows() > 0) EXPECT_LT((j * got).cwiseAbs().maxCoeff(), 1e-10);
+    if (j.rows() > 0) {
+      EXPECT_LT((j * got).cwiseAbs().maxCoeff(), 1e-10);
+    }
     EXPECT_LT(MaxDifference(got * got, got), 1e-10);
   }
   EXPECT_LT(worst, 1e-10);
