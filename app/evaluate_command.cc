@@ -13,9 +13,7 @@
 
 DECLARE_string(model);
 DECLARE_string(data);
-DEFINE_string(columns, "",
-              "evaluate: the data's column mapping, as a problem file's "
-              "columns: key, e.g. '{x: q, u: dq}'.");
+DECLARE_string(columns);
 
 namespace nullspace {
 

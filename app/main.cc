@@ -32,6 +32,9 @@ DEFINE_int32(threads, -1,
 DEFINE_string(model, "", "Model file written by solve.");
 DEFINE_string(input, "", "CSV file with the x columns to predict at.");
 DEFINE_string(data, "", "CSV test data with ground truth a (and N, phi).");
+DEFINE_string(columns, "",
+              "evaluate, predict: the data's column mapping, as a problem "
+              "file's columns: key, e.g. '{x: q, u: dq}'.");
 
 namespace nullspace {
 namespace {
@@ -71,7 +74,7 @@ std::vector<Command> Commands() {
       {"evaluate",
        "print nUPE, nCPE and the potential error on test data",
        kEvaluateUsage,
-       {"model", "data"},
+       {"model", "data", "columns"},
        {"app/evaluate_command.cc"},
        RunEvaluate},
       {"generate",

@@ -89,6 +89,14 @@ void BM_RobotProjection(benchmark::State& state) {
   const RobotProjector projector({Urdf("panda.urdf"), "", ""}, {"hand"},
                                  "benchmark");
   Dataset data = RandomPandaStates(projector.robot(), kSamples);
+  // The output touched before any timing (its first-touch page faults,
+  // ~0.4 GB, would otherwise count against whichever path runs first).
+  data.projection.setZero(kSamples, 49);
+  // The old path in the same run: N by the SVD at every sample.
+  RobotProjector svd_projector = projector;
+  svd_projector.set_factorization(NullSpaceProjection::Factorization::kSvd);
+  const Seconds svd = Time([&] { svd_projector.Fill(&data, threads); });
+  benchmark::DoNotOptimize(data.projection.data());
   Seconds robot;
   int runs = 0;
   for (auto _ : state) {
@@ -101,11 +109,6 @@ void BM_RobotProjection(benchmark::State& state) {
   robot.wall /= runs;
   robot.cpu /= runs;
   const Seconds planar = PlanarSeconds(kSamples);
-  // The old path in the same run: N by the SVD at every sample.
-  RobotProjector svd_projector = projector;
-  svd_projector.set_factorization(NullSpaceProjection::Factorization::kSvd);
-  const Seconds svd = Time([&] { svd_projector.Fill(&data, threads); });
-  benchmark::DoNotOptimize(data.projection.data());
   state.counters["robot_s_per_1e6"] = robot.wall;
   state.counters["robot_cpu_s"] = robot.cpu;
   state.counters["planar_s_per_1e6"] = planar.wall;

@@ -19,11 +19,19 @@ namespace {
 
 using testing::ShippedRobot;
 
-// The quadratic potential's gradient policy a = −(q − c), c the middle of
-// the ranges shifted, so that it acts from the default start.
+// A start away from the middle of the ranges (where the iiwa stands
+// straight up, a singularity of the hand) and from the limits.
+Eigen::VectorXd Start(const RobotModel& robot) {
+  Eigen::VectorXd offset(7);
+  offset << 0.3, 0.5, -0.3, -0.6, 0.3, 0.8, 0.2;
+  return robot.MidConfiguration() + offset;
+}
+
+// The quadratic potential's gradient policy a = −(q − c), c away from the
+// start, so that it acts.
 JointPolicy Quadratic(const RobotModel& robot) {
   const Eigen::VectorXd centre =
-      robot.MidConfiguration() + Eigen::VectorXd::Constant(robot.dof(), 0.3);
+      Start(robot) + Eigen::VectorXd::Constant(robot.dof(), 0.3);
   return [centre](const Eigen::VectorXd& q) {
     return Eigen::VectorXd(-(q - centre));
   };
@@ -43,6 +51,7 @@ TEST(RobotReplay, TipFollowsTheLineInVelocityAndForceControl) {
   for (const std::string file : {"panda.urdf", "iiwa14.urdf"}) {
     const RobotModel robot = RobotModel::FromUrdfFile(ShippedRobot(file));
     RobotReplayOptions options;
+    options.start = Start(robot);
     options.duration = 1.0;
     options.time_step = 0.01;
     for (const ForceWeighting weighting :
