@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "datasets/robot/robot_source.h"
+#include "models/model_file.h"
 
 namespace nullspace {
 
@@ -31,7 +32,10 @@ int RunSimulate(const std::vector<std::string>& positional);
 // simulate on a URDF robot (simulate_robot.cc): the robot of --robot or of
 // the model file, empty when neither names one.
 RobotSource RobotOfSimulation();
-int RunSimulateRobot(const RobotSource& robot);
+// simulate replays a policy: component and constraint models are refused.
+void RequirePolicyModel(const ModelFile& model);
+int RunSimulateRobot(const RobotSource& robot,
+                     const std::vector<std::string>& tasks);
 
 extern const char kSolveUsage[];
 extern const char kPredictUsage[];

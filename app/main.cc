@@ -33,6 +33,9 @@ DEFINE_int32(threads, -1,
 DEFINE_string(model, "", "Model file written by solve.");
 DEFINE_string(input, "", "CSV file with the x columns to predict at.");
 DEFINE_string(data, "", "CSV test data with ground truth a (and N, phi).");
+DEFINE_string(columns, "",
+              "evaluate, predict: the data's column mapping, as a problem "
+              "file's columns: key, e.g. '{x: q, u: dq}'.");
 
 namespace nullspace {
 namespace {
@@ -43,7 +46,7 @@ const char kMainUsage[] =
     "usage:\n"
     "  nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]\n"
     "  nullspace predict --model MODEL.json --input POINTS.csv --output "
-    "OUT.csv\n"
+    "OUT.csv [--columns M]\n"
     "  nullspace evaluate --model MODEL.json --data TEST.csv [--columns M]\n"
     "  nullspace generate [PRESET] --output DATA.csv [flags]\n"
     "  nullspace simulate --model MODEL.json --output DIR [flags]\n"
@@ -66,13 +69,13 @@ std::vector<Command> Commands() {
       {"predict",
        "evaluate a model at the states of a CSV file",
        kPredictUsage,
-       {"model", "input", "output"},
+       {"model", "input", "output", "columns"},
        {},
        RunPredict},
       {"evaluate",
        "print nUPE, nCPE and the potential error on test data",
        kEvaluateUsage,
-       {"model", "data"},
+       {"model", "data", "columns"},
        {"app/evaluate_command.cc"},
        RunEvaluate},
       {"generate",

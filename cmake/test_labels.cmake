@@ -15,14 +15,15 @@ set(nullspace_e2e_patterns
   "^PolicyApp\\." "^AtomicOutput\\." "^HostileInput\\." "^EdgeCase\\."
   "^GenerateCommandTest\\." "^PotentialEndToEnd\\." "^ForceCommandTest\\."
   "^CsvMalformed\\.App" "^ProblemFile\\.App" "^GenerateSpecFileTest\\.Command"
-  "^VersionTest\\.App" "^MpiSolve\\." "^RawAppTest\\.")
+  "^VersionTest\\.App" "^MpiSolve\\." "^RawAppTest\\." "^RobotReplay\\.Simulate"
+  "^PredictColumns\\.")
 set(nullspace_accuracy_patterns
   "^SeedAccuracyTest\\." "CclToy\\." "^PotentialSolverTest\\.AutoSettings"
   "^PolicyFit\\.RbfPolicyFits" "^PolicyFit\\.HuberLoss"
   "^SolverPathTest\\.RobustSparse" "^IntegrateTest\\.Fits"
   "^LargestNorm\\.Iterative" "^ComponentFitTest\\.LearnsTheCclToy"
   "^ConstraintFitTest\\.StateFormLearnsTheParabola"
-  "^ConstraintFitTest\\.TaskFormSelects")
+  "^ConstraintFitTest\\.TaskFormSelects" "^RobotWeighting\\.PotentialFrom")
 set(nullspace_slow_patterns
   "^SeedAccuracyTest\\.HuberLossResistsOutliers$"
   "^PlotScript\\.DrawsEveryFigureOfAnExperiment$")

@@ -182,7 +182,7 @@ StreamedFile ReadReservoir(const ProblemSpec& spec,
   file.required.constraint = spec.projection == ProjectionMode::kRobot;
   if (file.required.constraint) {
     file.robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
-                                                  spec.path);
+                                                  spec.path, spec.robot_weight);
   }
   const int threads = spec.solver.threads;
 

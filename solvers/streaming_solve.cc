@@ -139,7 +139,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   world.Agree([&] {
     if (required.constraint) {
       robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
-                                               spec.path);
+                                               spec.path, spec.robot_weight);
     }
     if (!root) return;
     CsvReader first(all_files.front());
