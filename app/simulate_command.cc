@@ -201,32 +201,6 @@ Table ComputeGrid(const PlanarArm& arm, const Policy& truth,
   return {std::move(columns), std::move(values)};
 }
 
-// The output folder, created when missing and removed again (when still
-// empty) if the command fails.
-class OutputFolder {
- public:
-  explicit OutputFolder(const std::string& path) : path_(path) {
-    CheckPathText(path);
-    std::error_code error;
-    created_ = std::filesystem::create_directories(path, error);
-    if (error || !std::filesystem::is_directory(path)) {
-      ThrowInputError(path, "cannot create the output folder");
-    }
-  }
-  ~OutputFolder() {
-    std::error_code error;
-    if (created_ && !kept_) std::filesystem::remove(path_, error);
-  }
-  OutputFolder(const OutputFolder&) = delete;
-  OutputFolder& operator=(const OutputFolder&) = delete;
-  void Keep() { kept_ = true; }
-
- private:
-  std::string path_;
-  bool created_ = false;
-  bool kept_ = false;
-};
-
 }  // namespace
 
 int RunSimulate(const std::vector<std::string>& positional) {

@@ -11,12 +11,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "base/output_set.h"
 #include "datasets/csv.h"
 #include "datasets/force_control.h"
 #include "datasets/generate_spec.h"
@@ -96,6 +98,17 @@ void RequirePolicyModel(const ModelFile& model) {
 
 int RunSimulateRobot(const RobotSource& source,
                      const std::vector<std::string>& tasks) {
+  // As on the planar arm: the folder and every file in it are checked
+  // (temporary files made) before the work, and replaced together at the end.
+  OutputFolder folder(FLAGS_output);
+  OutputSet outputs({FLAGS_model, source.urdf});
+  std::vector<AtomicFile*> task_files;
+  for (const std::string& task : tasks) {
+    task_files.push_back(&outputs.Add(FLAGS_output + "/" + task + ".csv"));
+  }
+  AtomicFile* grid_file = FLAGS_grid_points > 0
+                              ? &outputs.Add(FLAGS_output + "/grid.csv")
+                              : nullptr;
   const RobotModel robot = RobotModel::FromSource(source);
   const int dof = robot.dof();
   const ModelFile model = ReadModelFile(FLAGS_model);
@@ -210,22 +223,19 @@ int RunSimulateRobot(const RobotSource& source,
     }
   }
 
-  std::error_code error;
-  std::filesystem::create_directories(FLAGS_output, error);
-  if (error || !std::filesystem::is_directory(FLAGS_output)) {
-    ThrowInputError(FLAGS_output, "cannot create the output folder");
-  }
-  const std::string dir = FLAGS_output + "/";
   const std::vector<std::string> columns = RobotReplayColumns(robot);
   const Eigen::Index length = runs.front().truth.t.size();
-  for (const Run& run : runs) {
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const Run& run = runs[k];
     RowMatrix rows(3 * length, static_cast<Eigen::Index>(columns.size()));
     rows.middleRows(0, length) = RobotReplayRows(run.truth, 0);
     rows.middleRows(length, length) = RobotReplayRows(run.learnt, 1);
     rows.middleRows(2 * length, length) = RobotReplayRows(run.none, 2);
-    WriteCsv(dir + run.task + ".csv", columns, rows);
+    WriteCsv(task_files[k], columns, rows);
   }
-  if (points > 0) WriteCsv(dir + "grid.csv", grid_columns, grid);
+  if (grid_file != nullptr) WriteCsv(grid_file, grid_columns, grid);
+  outputs.Commit();
+  folder.Keep();
 
   const auto differences = [&](const RobotReplay& a, const RobotReplay& b,
                                double* rms, double* max, double* final) {

@@ -3,6 +3,8 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <system_error>
 
 #include "base/error.h"
 #include "base/output_checks.h"
@@ -61,6 +63,20 @@ void OutputSet::Remove(const AtomicFile& file) {
 void OutputSet::Commit() {
   for (Entry& entry : entries_) entry.file->Finish();
   for (Entry& entry : entries_) entry.file->Publish();
+}
+
+OutputFolder::OutputFolder(const std::string& path) : path_(path) {
+  CheckPathText(path);
+  std::error_code error;
+  created_ = std::filesystem::create_directories(path, error);
+  if (error || !std::filesystem::is_directory(path)) {
+    ThrowInputError(path, "cannot create the output folder");
+  }
+}
+
+OutputFolder::~OutputFolder() {
+  std::error_code error;
+  if (created_ && !kept_) std::filesystem::remove(path_, error);
 }
 
 }  // namespace nullspace

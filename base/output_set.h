@@ -53,6 +53,23 @@ class OutputSet {
   std::vector<Entry> entries_;
 };
 
+// An output folder (simulate --output DIR), created when missing and removed
+// again, when it was created here and is still empty, unless Keep() is
+// called once its files are committed.
+class OutputFolder {
+ public:
+  explicit OutputFolder(const std::string& path);  // InputError if it cannot
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  void Keep() { kept_ = true; }
+
+ private:
+  std::string path_;
+  bool created_ = false;
+  bool kept_ = false;
+};
+
 }  // namespace nullspace
 
 #endif  // NULLSPACE_BASE_OUTPUT_SET_H_

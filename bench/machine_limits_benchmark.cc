@@ -71,7 +71,13 @@ __attribute__((target("avx512f"), noinline)) double FmaChains(int64_t steps) {
   }
   __m512d sum = chain[0];
   for (int i = 1; i < 16; ++i) sum = _mm512_add_pd(sum, chain[i]);
-  return _mm512_reduce_add_pd(sum);
+  // Not _mm512_reduce_add_pd: GCC 12 warns inside it (an _mm256_undefined_pd
+  // it reads as uninitialised), an error under NULLSPACE_WERROR.
+  alignas(64) double lanes[8];
+  _mm512_store_pd(lanes, sum);
+  double total = 0.0;
+  for (const double lane : lanes) total += lane;
+  return total;
 }
 #endif
 

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "base/error.h"
@@ -190,6 +191,25 @@ TEST(RobotReplay, SimulateWritesRmrcAndForceReplays) {
   EXPECT_NE(refused.err.find("massless.urdf"), std::string::npos)
       << refused.err;
   EXPECT_FALSE(testing::FileExists(dir + "/sim2/force.csv"));
+  // Outputs are checked before the work, as on the planar arm: a symbolic
+  // link in the folder is refused, and the file it points to is untouched.
+  std::filesystem::create_directories(dir + "/sim3");
+  std::filesystem::create_symlink(dir + "/train.csv", dir + "/sim3/rmrc.csv");
+  const std::string train = testing::ReadFile(dir + "/train.csv");
+  const auto linked = testing::RunApp(
+      "simulate --model " + dir + "/model.json --output " + dir +
+      "/sim3 --grid_points 0 --duration 0.5 --start "
+      "0.3,0.2,0.1,-1.5,0.2,1.8,0.5");
+  EXPECT_EQ(linked.status, 1) << linked.err;
+  EXPECT_NE(linked.err.find("sim3/rmrc.csv"), std::string::npos) << linked.err;
+  EXPECT_EQ(testing::ReadFile(dir + "/train.csv"), train);
+  EXPECT_FALSE(testing::FileExists(dir + "/sim3/force.csv"));
+  // A run that fails leaves no folder it made behind.
+  const auto failed =
+      testing::RunApp("simulate --model " + dir + "/model.json --output " +
+                      dir + "/sim4 --robot_grid_joints 1,1");
+  EXPECT_EQ(failed.status, 1) << failed.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/sim4"));
 }
 
 }  // namespace
