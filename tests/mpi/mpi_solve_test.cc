@@ -108,11 +108,29 @@ int ErrorLines(const std::string& text) {
   return count;
 }
 
+// GCC says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+#define NULLSPACE_MPI_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NULLSPACE_MPI_TEST_UNDER_ASAN 1
+#endif
+#endif
+
 class MpiSolve : public ::testing::Test {
  protected:
   void SetUp() override {
 #ifndef NULLSPACE_MPIEXEC
     GTEST_SKIP() << "built without NULLSPACE_MPI";
+#endif
+#ifdef NULLSPACE_MPI_TEST_UNDER_ASAN
+    // Open MPI leaves what it and its plugins allocate to the process's exit
+    // (LeakSanitizer cannot even name the unloaded plugins): the processes
+    // that mpirun starts here are checked for memory errors, not leaks.
+    const char* given = std::getenv("ASAN_OPTIONS");
+    const std::string options =
+        std::string(given != nullptr ? given : "") + ":detect_leaks=0";
+    setenv("ASAN_OPTIONS", options.c_str(), 1);
 #endif
   }
 };
