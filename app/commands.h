@@ -32,6 +32,10 @@ int RunSimulate(const std::vector<std::string>& positional);
 // simulate on a URDF robot (simulate_robot.cc): the robot of --robot or of
 // the model file, empty when neither names one.
 RobotSource RobotOfSimulation();
+// The comma-separated numbers of flag --`flag` (simulate's --start, …);
+// InputError naming the flag for one that is not a number.
+std::vector<double> FlagNumbers(const std::string& flag,
+                                const std::string& text);
 // simulate replays a policy: component and constraint models are refused.
 void RequirePolicyModel(const ModelFile& model);
 int RunSimulateRobot(const RobotSource& robot,

@@ -106,10 +106,8 @@ const char kSimulateUsage[] =
     "  --robot FILE.urdf      the robot (--robot_base, --robot_tip: the "
     "chain)\n";
 
-namespace {
-
-std::vector<double> ParseList(const std::string& flag, const std::string& text,
-                              size_t count) {
+std::vector<double> FlagNumbers(const std::string& flag,
+                                const std::string& text) {
   std::vector<double> values;
   std::stringstream stream(text);
   std::string field;
@@ -121,6 +119,14 @@ std::vector<double> ParseList(const std::string& flag, const std::string& text,
     }
     values.push_back(value);
   }
+  return values;
+}
+
+namespace {
+
+std::vector<double> ParseList(const std::string& flag, const std::string& text,
+                              size_t count) {
+  const std::vector<double> values = FlagNumbers(flag, text);
   if (values.size() != count) {
     throw InputError("--" + flag + " needs " + std::to_string(count) +
                      " comma-separated numbers, got '" + text + "'");

@@ -52,21 +52,6 @@ DEFINE_string(robot_grid_joints, "1,2",
 namespace nullspace {
 namespace {
 
-std::vector<double> Numbers(const std::string& flag, const std::string& text) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string field;
-  while (std::getline(stream, field, ',')) {
-    double value = 0;
-    std::string why;
-    if (!ParseCsvNumber(field, &value, &why)) {
-      throw InputError("--" + flag + ": '" + field + "' " + why);
-    }
-    values.push_back(value);
-  }
-  return values;
-}
-
 bool FlagIsDefault(const char* name) {
   return gflags::GetCommandLineFlagInfoOrDie(name).is_default;
 }
@@ -129,12 +114,12 @@ int RunSimulateRobot(const RobotSource& source,
 
   RobotReplayOptions options;
   if (!FlagIsDefault("start")) {
-    const std::vector<double> start = Numbers("start", FLAGS_start);
+    const std::vector<double> start = FlagNumbers("start", FLAGS_start);
     options.start = Eigen::Map<const Eigen::VectorXd>(
         start.data(), static_cast<Eigen::Index>(start.size()));
   }
   const std::vector<double> move =
-      Numbers("robot_hand_move", FLAGS_robot_hand_move);
+      FlagNumbers("robot_hand_move", FLAGS_robot_hand_move);
   if (move.size() != 3) {
     throw InputError("--robot_hand_move needs 3 comma-separated numbers");
   }
@@ -142,7 +127,7 @@ int RunSimulateRobot(const RobotSource& source,
   options.duration = FLAGS_duration;
   options.time_step = FLAGS_time_step;
   const std::vector<double> joints =
-      Numbers("robot_grid_joints", FLAGS_robot_grid_joints);
+      FlagNumbers("robot_grid_joints", FLAGS_robot_grid_joints);
   if (joints.size() != 2 || joints[0] < 1 || joints[1] < 1 || joints[0] > dof ||
       joints[1] > dof || joints[0] == joints[1] ||
       joints[0] != std::floor(joints[0]) ||
