@@ -80,8 +80,19 @@ TABLE = {
     "problems/weighted_rows": "problems/rows/weighted_rows",
     "problems/whitened_cost": "problems/rows/whitened_cost",
     "problems/whitened_rows": "problems/rows/whitened_rows",
-    # progress next to the app (its only user).
-    "base/progress": "app/progress",
+    # Added after the table was written (raw commands, recordings, scale).
+    "solvers/component_fit": "solvers/methods/component_fit",
+    "solvers/constraint_fit": "solvers/methods/constraint_fit",
+    "solvers/raw_pipeline": "solvers/methods/raw_pipeline",
+    "solvers/policy_streaming": "solvers/methods/policy_streaming",
+    "solvers/integrate_streaming": "solvers/methods/integrate_streaming",
+    "solvers/model_size_check": "solvers/selection/model_size_check",
+    "datasets/raw_presets": "datasets/simulation/raw_presets",
+    "datasets/generate_flags": "datasets/simulation/generate_flags",
+    "datasets/recording": "datasets/io/recording",
+    "datasets/column_mapping": "datasets/io/column_mapping",
+    "datasets/velocity_estimate": "datasets/io/velocity_estimate",
+    "datasets/shards": "datasets/io/shards",
 }
 
 # --- rules for files the table does not name (e.g. added on other branches):
@@ -99,6 +110,7 @@ RULES = [
 ]
 # Files that stay where they are whatever the rules say.
 STAY = {"solvers/solve", "solvers/solve_summary", "solvers/streaming_solve",
+        "solvers/streamed_file",
         "datasets/dataset", "datasets/metrics", "datasets/training_checks",
         "problems/problem_file"}
 LIBRARY_DIRS = ("base", "datasets", "models", "problems", "solvers")
