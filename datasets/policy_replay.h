@@ -21,7 +21,8 @@
 // policy by its behaviour.
 //
 //   PlanarArm arm({1, 1, 1});
-//   ReplayOptions options;           // start, line, duration, gains
+//   ReplayOptions options;           // line, duration, gains
+//   options.start = Eigen::Vector3d(0.2, 0.8, 0.8);  // q(0)
 //   ReplayTrajectory truth = ReplayRmrcTracking(arm, true_policy, options);
 //   ReplayTrajectory learnt = ReplayRmrcTracking(arm, learnt_policy, options);
 //   ReplayComparison c = CompareReplays(truth, learnt);

@@ -21,7 +21,7 @@
 //
 //   TaskConstraint c = MakeConstraint("hand", &arm, 3, &rng);
 //   Eigen::MatrixXd J(c.rows(), 3);
-//   c.Jacobian(&arm, pose, &J);
+//   c.Jacobian(&arm, &pose, &J);
 #ifndef NULLSPACE_DATASETS_TASK_CONSTRAINT_H_
 #define NULLSPACE_DATASETS_TASK_CONSTRAINT_H_
 

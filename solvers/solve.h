@@ -3,7 +3,8 @@
 // ShouldStream), picks the method's solver, runs it and returns the model
 // with a typed summary (solvers/solve_summary.h).
 //
-//   const SolveResult result = Solve(ReadProblemFile("problem.yaml"));
+//   const ProblemSpec spec = ReadProblemFile("problem.yaml");
+//   const SolveResult result = Solve(spec);
 //   WriteModelFile(spec.output, result.model);
 //   std::fputs(result.summary.FullReport().c_str(), stdout);
 //

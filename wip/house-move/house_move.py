@@ -195,7 +195,96 @@ def guard(path):
     return "NULLSPACE_" + re.sub(r"[^A-Za-z0-9]", "_", path).upper() + "_"
 
 
+# GoogleTest's own names: `testing::X` stays for these.
+GTEST_NAMES = ("Test", "TestWithParam", "Values", "ValuesIn", "Combine",
+               "Bool", "Range", "AssertionResult", "AssertionSuccess",
+               "AssertionFailure", "TestParamInfo", "internal", "Environment",
+               "InitGoogleTest", "UnitTest", "TestInfo", "Message",
+               "WithParamInterface", "EmptyTestEventListener")
+OUR_TESTING_RE = re.compile(r"(?<![:\w])testing::(?!(?:" +
+                            "|".join(GTEST_NAMES) + r")\b)")
+
+
+def rename_test_namespace(text):
+    """nullspace::testing (the tests' helpers) becomes nullspace::test, so it
+    no longer shadows GoogleTest's ::testing inside namespace nullspace."""
+    text = text.replace("namespace nullspace::testing", "namespace nullspace::test")
+    return OUR_TESTING_RE.sub("test::", text)
+
+
+def rewrite_paths(moves, public):
+    """Every #include of a project header and every path mention, after
+    `moves` (old → new). Idempotent: moved paths do not match old ones."""
+    pairs = sorted(moves.items(), key=lambda p: -len(p[0]))
+    path_res = [(re.compile(r"(?<![A-Za-z0-9_/.])" + re.escape(o) +
+                            r"(?![A-Za-z0-9_])"), n) for o, n in pairs]
+    include_re = re.compile(r'^(\s*#\s*include\s*)[<"]((?:nullspace/)?[^">]+)[">]', re.M)
+
+    def rewrite_include(m, current):
+        path = m.group(2)
+        if path.startswith("nullspace/") and path != "nullspace/version.h":
+            path = path[len("nullspace/"):]
+        path = moves.get(path, path)
+        if path == "nullspace/version.h":
+            return f"{m.group(1)}<{path}>"
+        if not os.path.exists(path):
+            return m.group(0)  # a system or third-party header
+        # A file's own header stays quoted so that it stays first (Google
+        # style's related header); it resolves from the source root too.
+        if path in public and stem(path) != stem(current):
+            return f"{m.group(1)}<nullspace/{path}>"
+        return f'{m.group(1)}"{path}"'
+
+    text_exts = (".cc", ".h", ".in", ".txt", ".cmake", ".md", ".sh", ".py",
+                 ".yaml", ".yml", "")
+    changed = 0
+    for f in tracked():
+        if not os.path.isfile(f) or not f.endswith(text_exts) or \
+                f.startswith("tests/fuzz/corpus/") or f.startswith("wip/"):
+            continue
+        try:
+            text = open(f, encoding="utf-8").read()
+        except UnicodeDecodeError:
+            continue
+        new = text
+        if f.endswith((".cc", ".h")):
+            new = include_re.sub(lambda m: rewrite_include(m, f), new)
+            if f.startswith(("tests/", "bench/")):
+                new = rename_test_namespace(new)
+        # Header guards of moved headers.
+        for old, moved in moves.items():
+            if old.endswith(".h") and moved == f:
+                new = new.replace(guard(old), guard(moved))
+        for regex, replacement in path_res:
+            new = regex.sub(replacement, new)
+        if new != text:
+            open(f, "w", encoding="utf-8").write(new)
+            changed += 1
+    print(f"rewrote paths in {changed} files")
+
+
+MOVES_FILE = os.path.join(HERE, "moves.tsv")
+
+
+def public_headers(moves):
+    sources_text = open("cmake/sources.cmake").read()
+    public = {moves.get(h, h) for h in
+              read_list(sources_text, "NULLSPACE_PUBLIC_HEADERS")}
+    public.add("nullspace.h")
+    return public
+
+
+def rewrite_only():
+    """After merging a branch written before the move: its includes and
+    paths rewritten with the recorded moves."""
+    moves = dict(line.rstrip("\n").split("\t") for line in open(MOVES_FILE))
+    rewrite_paths(moves, public_headers(moves))
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--rewrite-only":
+        rewrite_only()
+        return
     if run("git", "status", "--porcelain", "--untracked-files=no",
            capture=True).strip():
         sys.exit("house_move: the worktree has uncommitted changes")
@@ -216,47 +305,10 @@ def main():
     public.add("nullspace.h")
     all_headers = {moves.get(f, f) for f in files if f.endswith(".h")}
 
-    # Path rewriting, longest first; boundaries keep policy.h off
-    # rbf_policy.h and policy_replay.h.
-    pairs = sorted(moves.items(), key=lambda p: -len(p[0]))
-    path_res = [(re.compile(r"(?<![A-Za-z0-9_/.])" + re.escape(o) +
-                            r"(?![A-Za-z0-9_])"), n) for o, n in pairs]
-    include_re = re.compile(r'^(\s*#\s*include\s*)"([^"]+)"', re.M)
-
-    def rewrite_include(m, current):
-        path = moves.get(m.group(2), m.group(2))
-        if path == "nullspace/version.h":
-            return f"{m.group(1)}<{path}>"
-        # A file's own header stays quoted so that it stays first (Google
-        # style's related header); it resolves from the source root too.
-        if path in public and stem(path) != stem(current):
-            return f"{m.group(1)}<nullspace/{path}>"
-        return f'{m.group(1)}"{path}"'
-
-    text_exts = (".cc", ".h", ".in", ".txt", ".cmake", ".md", ".sh", ".py",
-                 ".yaml", ".yml", "")
-    changed = 0
-    for f in tracked():
-        if not os.path.isfile(f) or not f.endswith(text_exts) or \
-                f.startswith("tests/fuzz/corpus/"):
-            continue
-        try:
-            text = open(f, encoding="utf-8").read()
-        except UnicodeDecodeError:
-            continue
-        new = text
-        if f.endswith((".cc", ".h")):
-            new = include_re.sub(lambda m: rewrite_include(m, f), new)
-        # Header guards of moved headers.
-        for old, moved in moves.items():
-            if old.endswith(".h") and moved == f:
-                new = new.replace(guard(old), guard(moved))
-        for regex, replacement in path_res:
-            new = regex.sub(replacement, new)
-        if new != text:
-            open(f, "w", encoding="utf-8").write(new)
-            changed += 1
-    print(f"rewrote paths in {changed} files")
+    rewrite_paths(moves, public)
+    with open(MOVES_FILE, "w") as out:
+        for old, new in sorted(moves.items()):
+            out.write(f"{old}\t{new}\n")
 
     # Files that left the library for the app: out of the library lists.
     app_moved = [n for o, n in moves.items()
