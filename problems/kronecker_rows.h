@@ -13,6 +13,7 @@
 #ifndef NULLSPACE_PROBLEMS_KRONECKER_ROWS_H_
 #define NULLSPACE_PROBLEMS_KRONECKER_ROWS_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

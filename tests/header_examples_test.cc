@@ -69,7 +69,7 @@ std::vector<std::vector<std::string>> HeaderExamples(const std::string& text) {
 std::multimap<std::string, std::vector<std::string>> BlocksOfThisFile() {
   std::multimap<std::string, std::vector<std::string>> blocks;
   std::istringstream in(testing::ReadFile(std::string(NULLSPACE_SOURCE_DIR) +
-                                 "/tests/header_examples_test.cc"));
+                                          "/tests/header_examples_test.cc"));
   std::string line, header;
   std::vector<std::string> block;
   bool inside = false;
