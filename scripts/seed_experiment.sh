@@ -74,23 +74,8 @@ EOF
 done
 
 # One table of the figures that matter (also in OUT_DIR/summary.md).
-metric() { awk -v k="$2" '$1 == k { printf "%.2e", $2 }' "$1"; }
-{
-  echo "| potential | nUPE | nCPE | potential error | RMRC max/RMS \|Δq\| (rad) | force max/RMS \|Δq\| (rad) | policy effect RMRC/force (rad) | max hand error RMRC/force (m) |"
-  echo "|---|---|---|---|---|---|---|---|"
-  for potential in quadratic sinusoidal; do
-    e=$out/$potential/evaluate.txt
-    s=$out/$potential/simulate.txt
-    echo "| $potential | $(metric "$e" nUPE) | $(metric "$e" nCPE) |" \
-         "$(metric "$e" potential_error) |" \
-         "$(metric "$s" rmrc_max_joint_difference) / $(metric "$s" rmrc_rms_joint_difference) |" \
-         "$(metric "$s" force_max_joint_difference) / $(metric "$s" force_rms_joint_difference) |" \
-         "$(metric "$s" rmrc_policy_effect_max) / $(metric "$s" force_policy_effect_max) |" \
-         "$(metric "$s" rmrc_max_task_error_learnt) / $(metric "$s" force_max_task_error_learnt) |"
-  done
-} > "$out/summary.md"
-echo "== summary ($out/summary.md)"
-cat "$out/summary.md"
+source scripts/experiment_summary.sh  # cwd: the top of the tree (above)
+write_summary "$out" hand
 
 echo "== plots"
 "$python" scripts/plot.py "$out"
