@@ -66,7 +66,7 @@ int EvaluateRawModels(const ModelFile& model, const Dataset& data,
                     "has nothing to evaluate a component model against "
                     "(needs u1…uD or v1…vD)");
   }
-  const RowMatrix v = PredictComponent(*model.model, data.x);
+  const RowMatrix v = model.model->EvaluateRows(data.x);
   if (!v.allFinite()) {
     ThrowInputError(FLAGS_model, "the model's predictions are not finite");
   }
@@ -115,11 +115,10 @@ int RunEvaluate(const std::vector<std::string>& positional) {
                                 "(needs a1…aD, phi for a potential model, or "
                                 "u1…uD with N1_1…ND_D for nOCE)");
   }
-  RowMatrix predicted(data.size(), data.dim);
+  const RowMatrix predicted = model.model->EvaluateRows(data.x);
   VectorXd phi(data.size());
-  for (int64_t n = 0; n < data.size(); ++n) {
-    model.model->Evaluate(data.x.row(n).data(), predicted.row(n).data());
-    if (potential) phi(n) = model.model->Potential(data.x.row(n).data());
+  for (int64_t n = 0; n < data.size() && potential; ++n) {
+    phi(n) = model.model->Potential(data.x.row(n).data());
   }
   if (!predicted.allFinite() || !phi.allFinite()) {
     ThrowInputError(FLAGS_model, "the model's predictions are not finite");

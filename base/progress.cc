@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "base/stopwatch.h"
+
 namespace nullspace {
 namespace {
 
@@ -46,9 +48,7 @@ void Progress::Set(int64_t done) {
 }
 
 std::string Progress::Line() const {
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
-          .count();
+  const double seconds = SecondsSince(start_);
   const double rate =
       seconds > 0.0 ? static_cast<double>(done_) / seconds : 0.0;
   char text[256];

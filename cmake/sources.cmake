@@ -38,7 +38,9 @@ set(NULLSPACE_SOURCES
   problems/robot_weighting_file.cc
   solvers/kronecker_normal_equations.cc
   base/communicator.cc
+  base/format.cc
   base/output_set.cc
+  base/parallel_for.cc
   base/progress.cc
   base/yaml_reader.cc
   datasets/arm_dynamics.cc
@@ -108,7 +110,9 @@ set(NULLSPACE_SOURCES
   solvers/streaming_solve.cc
   solvers/streamed_file.cc
   solvers/policy_streaming.cc
+  solvers/chunk_dataset.cc
   solvers/model_size_check.cc
+  solvers/rbf_hyperparameters.cc
   solvers/integrate_streaming.cc)
 
 set(NULLSPACE_PUBLIC_HEADERS
@@ -167,12 +171,16 @@ set(NULLSPACE_INTERNAL_HEADERS
   base/argument_check.h
   base/communicator.h
   base/compensated_sum.h
+  base/format.h
   datasets/priority_sample.h
   base/output_checks.h
   base/output_set.h
+  base/parallel_for.h
   base/signal_cleanup.h
   base/stopwatch.h
+  solvers/chunk_dataset.h
   solvers/rbf_fit_options.h
+  solvers/rbf_hyperparameters.h
   base/atomic_file.h
   base/progress.h
   base/yaml_reader.h

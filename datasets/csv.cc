@@ -12,11 +12,11 @@
 #include <cstring>
 #include <limits>
 #include <set>
-#include <thread>
 
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/output_checks.h"
+#include "base/parallel_for.h"
 
 namespace nullspace {
 namespace {
@@ -459,18 +459,14 @@ void CsvReader::ParseLines(const size_t* offsets, const size_t* sizes,
             : ParseRange<',', false>(offsets, sizes, begin, end, rows, i, c, m);
     }
   };
-  // Enough lines per thread to pay for starting it.
-  const int64_t hardware = std::max(1u, std::thread::hardware_concurrency());
-  const int threads = static_cast<int>(
-      std::max<int64_t>(1, std::min<int64_t>(hardware, count / 2048)));
-  std::vector<Failure> failures(threads);
-  std::vector<std::thread> workers;
-  for (int t = 0; t + 1 < threads; ++t) {
-    workers.emplace_back(parse, count * t / threads, count * (t + 1) / threads,
-                         &failures[t]);
-  }
-  parse(count * (threads - 1) / threads, count, &failures[threads - 1]);
-  for (std::thread& w : workers) w.join();
+  // Enough lines per worker to pay for starting its thread.
+  const int64_t min_lines_per_worker = 2048;
+  std::vector<Failure> failures(
+      ParallelWorkers(count, threads_, min_lines_per_worker));
+  ParallelFor(count, threads_, min_lines_per_worker,
+              [&](int64_t begin, int64_t end, int worker) {
+                parse(begin, end, &failures[worker]);
+              });
   for (const Failure& failure : failures) {
     if (failure.index >= 0) {
       ThrowInputError(path_, line_numbers[failure.index], failure.column,
@@ -558,8 +554,9 @@ int64_t CsvReader::ReadRows(int64_t max_rows, RowMatrix* values, int64_t at,
   return rows;
 }
 
-CsvTable ReadCsv(const std::string& path) {
+CsvTable ReadCsv(const std::string& path, int threads) {
   CsvReader reader(path);
+  reader.set_threads(threads);
   return ReadCsv(&reader);
 }
 

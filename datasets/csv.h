@@ -59,11 +59,14 @@ class CsvReader {
   // column. Empty-named columns are always skipped.
   void SkipColumns(const std::vector<bool>& skip);
 
+  // Threads that parse a batch (solver.threads; 0, the default: every core).
+  void set_threads(int threads) { threads_ = threads; }
+
   // Reads up to `max_rows` further rows into `values` (resized to
   // rows × columns) and their line numbers into `lines` (fewer when their
   // text passes kMaxBatchBytes). Returns the number of rows read; 0 at the
-  // end of the file. Throws InputError. Large batches are parsed on several
-  // threads; an error names the first bad line in file order.
+  // end of the file. Throws InputError. Large batches are parsed on up to
+  // set_threads() threads; an error names the first bad line in file order.
   int64_t Read(int64_t max_rows, RowMatrix* values,
                std::vector<int64_t>* lines);
   // As Read, but the rows go to `values` from row `at` on (its columns must
@@ -123,6 +126,7 @@ class CsvReader {
   std::vector<std::string> columns_;
   char delimiter_ = ',';
   std::vector<bool> skip_;  // per column; empty when none is skipped
+  int threads_ = 0;         // base/parallel_for.h: 0 is every core
   // The last comment line before the header (cut), for the hint when the
   // header is really in a comment (numpy's savetxt).
   std::string last_comment_;
@@ -131,8 +135,9 @@ class CsvReader {
   std::array<int64_t, 3> last_comment_separators_ = {0, 0, 0};
 };
 
-// Reads a whole CSV file. Throws InputError.
-CsvTable ReadCsv(const std::string& path);
+// Reads a whole CSV file, parsing on `threads` threads (0: every core).
+// Throws InputError.
+CsvTable ReadCsv(const std::string& path, int threads = 0);
 // Reads the rest of an open file (after SkipColumns, say) into a table.
 CsvTable ReadCsv(CsvReader* reader);
 

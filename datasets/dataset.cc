@@ -4,10 +4,10 @@
 #include <cmath>
 #include <map>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "base/error.h"
+#include "base/parallel_for.h"
 #include "datasets/column_mapping.h"
 
 namespace nullspace {
@@ -133,33 +133,26 @@ std::vector<int> VectorOrder(const VectorColumns& columns, int dim) {
 }
 
 // Fills every destination in one pass over the (row-major) table, its rows
-// split among threads: the copy and the first touch of the new pages run in
-// parallel.
-void GatherColumns(const CsvTable& table, const std::vector<Gather>& gathers) {
+// split among `threads` threads: the copy and the first touch of the new
+// pages run in parallel.
+void GatherColumns(const CsvTable& table, const std::vector<Gather>& gathers,
+                   int threads) {
   const int64_t rows = table.values.rows();
   for (const Gather& g : gathers) {
     g.to->resize(rows, static_cast<int64_t>(g.columns.size()));
   }
-  auto work = [&](int64_t begin, int64_t end) {
-    for (int64_t n = begin; n < end; ++n) {
-      const double* from = table.values.row(n).data();
-      for (const Gather& g : gathers) {
-        double* to = g.to->row(n).data();
-        const int count = static_cast<int>(g.columns.size());
-        for (int i = 0; i < count; ++i) to[i] = from[g.columns[i]];
-      }
-    }
-  };
-  const int64_t min_rows_per_thread = 20000;
-  const int threads = static_cast<int>(
-      std::clamp<int64_t>(rows / min_rows_per_thread, 1,
-                          std::max(1u, std::thread::hardware_concurrency())));
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) {
-    workers.emplace_back(work, rows * t / threads, rows * (t + 1) / threads);
-  }
-  work(0, rows / threads);
-  for (std::thread& w : workers) w.join();
+  const int64_t min_rows_per_worker = 20000;
+  ParallelFor(rows, threads, min_rows_per_worker,
+              [&](int64_t begin, int64_t end) {
+                for (int64_t n = begin; n < end; ++n) {
+                  const double* from = table.values.row(n).data();
+                  for (const Gather& g : gathers) {
+                    double* to = g.to->row(n).data();
+                    const int count = static_cast<int>(g.columns.size());
+                    for (int i = 0; i < count; ++i) to[i] = from[g.columns[i]];
+                  }
+                }
+              });
 }
 
 // Every entry finite: v·0 is 0 for finite v and NaN otherwise, and Eigen
@@ -315,7 +308,7 @@ Dataset DatasetFromCsv(const CsvTable& table,
     ThrowInputError(table.path,
                     "no 'constraint' column (needed for 'projection: robot')");
   }
-  GatherColumns(table, gathers);
+  GatherColumns(table, gathers, required.threads);
   if (table.values.rows() > 0 && map.t >= 0) data.t = table.values.col(map.t);
   if (table.values.rows() > 0 && map.phi >= 0) {
     data.phi = table.values.col(map.phi);
@@ -329,6 +322,7 @@ Dataset ReadDataset(const std::string& path,
   // (docs/interface.md: unknown columns are ignored, whatever they hold).
   const CsvTable table = [&] {
     CsvReader reader(path);
+    reader.set_threads(required.threads);
     reader.SkipColumns(
         MapCsvHeader(reader.columns(), ColumnMapping(), path).skip);
     return ReadCsv(&reader);

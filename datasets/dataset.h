@@ -85,6 +85,9 @@ struct DatasetRequirements {
   bool traj = false;
   bool a = false;
   bool constraint = false;  // projection: robot
+  // Not a column: the threads that parse and gather them (solver.threads,
+  // base/parallel_for.h; 0: every core).
+  int threads = 0;
 };
 
 // Builds a Dataset from a CSV table: finds x1…xD (D the largest index, all

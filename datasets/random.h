@@ -1,11 +1,13 @@
-// Reproducible random numbers for the simulators.
+// Reproducible random numbers: the simulators', and every seeded choice of
+// the solvers (k-means seeding, cross-validation folds, samples).
 //
 // `Random` wraps std::mt19937_64, whose output sequence the C++ standard
 // fixes, and derives uniform and Gaussian numbers with its own transforms
-// (53-bit uniform, Box-Muller), because std::uniform_real_distribution and
-// std::normal_distribution are implementation-defined. A fixed seed therefore
-// gives the same numbers with every standard library, and the generators in
-// datasets/ write byte-identical files for a fixed seed.
+// (53-bit uniform, Box-Muller, rejection for integers, Fisher-Yates for
+// orders), because std::uniform_real_distribution, std::normal_distribution,
+// std::uniform_int_distribution and std::shuffle are implementation-defined. A
+// fixed seed therefore gives the same numbers with every standard library, and
+// the generators in datasets/ write byte-identical files for a fixed seed.
 //
 //   Random rng(42);
 //   double u = rng.Uniform(-1.0, 1.0);
@@ -16,6 +18,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace nullspace {
 
@@ -23,6 +27,8 @@ class Random {
  public:
   explicit Random(uint64_t seed) : engine_(seed) {}
 
+  // The engine's next 64 random bits.
+  uint64_t Bits() { return engine_(); }
   // Uniform on [0, 1), 53 random bits.
   double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   // Uniform on [low, high).
@@ -39,6 +45,15 @@ class Random {
                                 const Eigen::VectorXd& high);
   // A unit vector with uniformly distributed direction in R^size.
   Eigen::VectorXd UnitVector(int size);
+  // Puts `items` in a uniformly random order: Fisher-Yates from the back,
+  // item i swapped with UniformInt(i + 1).
+  template <typename T>
+  void Shuffle(std::vector<T>* items) {
+    for (size_t i = items->size(); i > 1; --i) {
+      const size_t j = static_cast<size_t>(UniformInt(static_cast<int64_t>(i)));
+      std::swap((*items)[i - 1], (*items)[j]);
+    }
+  }
 
  private:
   std::mt19937_64 engine_;

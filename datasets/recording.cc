@@ -26,6 +26,7 @@ Dataset ReadRecording(const std::string& path,
     // The reader (and its buffer) goes before the data set is built.
     const CsvTable table = [&] {
       CsvReader reader(path);
+      reader.set_threads(required.threads);
       std::vector<std::string> columns;
       MapCsvReader(&reader, mapping, &columns);
       CsvTable read = ReadCsv(&reader);

@@ -96,11 +96,17 @@ ShardReader::ShardReader(std::vector<std::string> paths, ColumnMapping mapping,
 
 ShardReader::~ShardReader() = default;
 
+void ShardReader::set_threads(int threads) {
+  threads_ = threads;
+  reader_->set_threads(threads);
+}
+
 int64_t ShardReader::header_line() const { return reader_->header_line(); }
 
 void ShardReader::Open(int shard) {
   shard_ = shard;
   reader_ = std::make_unique<CsvReader>(paths_[shard]);
+  reader_->set_threads(threads_);
   std::vector<std::string> names;  // renamed by the mapping
   MapCsvReader(reader_.get(), mapping_, &names);
   if (columns_.empty()) {

@@ -46,6 +46,9 @@ class ShardReader {
                        std::string first_path = {});
   ~ShardReader();
 
+  // Threads that parse a batch (CsvReader::set_threads), for every shard.
+  void set_threads(int threads);
+
   // The first shard's header; every row is returned in this order.
   // (names after the mapping).
   const std::vector<std::string>& columns() const { return columns_; }
@@ -73,6 +76,7 @@ class ShardReader {
   std::string first_path_;  // whose header columns_ is
   int shard_ = 0;
   std::unique_ptr<CsvReader> reader_;
+  int threads_ = 0;
   std::vector<int> from_;  // column i of the output is the shard's from_[i]
   bool permuted_ = false;
   RowMatrix raw_;

@@ -2,17 +2,16 @@
 
 #include <glog/logging.h>
 
-#include "base/argument_check.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <numeric>
-#include <random>
-#include <thread>
 #include <vector>
 
+#include "base/argument_check.h"
+#include "base/parallel_for.h"
+#include "datasets/random.h"
 #include "models/gaussian_rbf.h"
 
 namespace nullspace {
@@ -224,8 +223,8 @@ void PruneWithBounds(const RowMatrix& centres, const std::vector<double>& moved,
   std::vector<double> half(k, std::numeric_limits<double>::infinity());
   for (int a = 0; a < k; ++a) {
     for (int b = a + 1; b < k; ++b) {
-      const double d = std::sqrt(SquaredDistance(
-                           centres.row(a).data(), centres.row(b).data(), dim)) /
+      const double d = std::sqrt(SquaredDistance(centres.row(a).data(),
+                                                 centres.row(b).data(), dim)) /
                        2.0;
       half[a] = std::min(half[a], d);
       half[b] = std::min(half[b], d);
@@ -259,7 +258,7 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   RequireArgument(count >= 1, "KMeansCentres: count must be >= 1");
   RequireArgument(all_points.allFinite(),
                   "KMeansCentres: points must be finite");
-  std::mt19937_64 rng(options.seed);
+  Random rng(options.seed);
   const int dim = static_cast<int>(all_points.cols());
 
   // A fixed random subset bounds the cost.
@@ -268,7 +267,7 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   if (options.max_points > 0 && all_points.rows() > options.max_points) {
     std::vector<int64_t> order(all_points.rows());
     std::iota(order.begin(), order.end(), 0);
-    std::shuffle(order.begin(), order.end(), rng);
+    rng.Shuffle(&order);
     order.resize(options.max_points);
     std::sort(order.begin(), order.end());
     subset.resize(options.max_points, dim);
@@ -289,9 +288,7 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   std::vector<int64_t> chosen;
   chosen.reserve(count);
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
-  std::uniform_int_distribution<int64_t> first(0, n - 1);
-  chosen.push_back(first(rng));
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  chosen.push_back(rng.UniformInt(n));
   while (static_cast<int>(chosen.size()) < count) {
     SquaredDistances(points_by_dim.data(), n, dim,
                      points.row(chosen.back()).data(), scratch.data());
@@ -301,7 +298,7 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
       total += nearest[i];
     }
     if (!(total > 0.0)) break;  // every point coincides with a centre
-    double target = uniform(rng) * total;
+    double target = rng.Uniform() * total;
     int64_t pick = -1;
     for (int64_t i = 0; i < n; ++i) {
       if (nearest[i] <= 0.0) continue;
@@ -320,11 +317,9 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
   std::vector<int> assignment(n, -1);
   RowMatrix sums(k, dim);
   std::vector<int64_t> sizes(k);
-  const unsigned hardware = std::thread::hardware_concurrency();
-  const int threads = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(
-             options.threads > 0 ? options.threads : std::max(1u, hardware),
-             n / 1000)));
+  const int64_t min_points_per_worker = 1000;
+  const int workers =
+      ParallelWorkers(n, options.threads, min_points_per_worker);
   const int stride = CentreStride(k);
   std::vector<double> by_dim(static_cast<size_t>(stride) * dim,
                              std::numeric_limits<double>::infinity());
@@ -347,22 +342,14 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
       PruneWithBounds(centres, moved, n, margin, assignment.data(),
                       bounds.data(), skip.data());
     }
-    std::vector<char> changed_in(threads, 0);
-    std::vector<std::thread> workers;
-    for (int t = 0; t < threads; ++t) {
-      auto work = [&, t]() {
-        changed_in[t] = AssignRange(
-            points, by_dim, k, n * t / threads, n * (t + 1) / threads,
-            skip.empty() ? nullptr : skip.data(), assignment.data(),
-            bounds.empty() ? nullptr : bounds.data());
-      };
-      if (t + 1 < threads) {
-        workers.emplace_back(work);
-      } else {
-        work();
-      }
-    }
-    for (std::thread& w : workers) w.join();
+    std::vector<char> changed_in(workers, 0);
+    ParallelFor(n, options.threads, min_points_per_worker,
+                [&](int64_t begin, int64_t end, int worker) {
+                  changed_in[worker] = AssignRange(
+                      points, by_dim, k, begin, end,
+                      skip.empty() ? nullptr : skip.data(), assignment.data(),
+                      bounds.empty() ? nullptr : bounds.data());
+                });
     const bool changed =
         std::find(changed_in.begin(), changed_in.end(), 1) != changed_in.end();
     if (!changed) break;
@@ -377,8 +364,8 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
       if (sizes[j] > 0) {
         const Eigen::RowVectorXd updated =
             sums.row(j) / static_cast<double>(sizes[j]);
-        moved[j] = std::sqrt(SquaredDistance(updated.data(),
-                                             centres.row(j).data(), dim));
+        moved[j] = std::sqrt(
+            SquaredDistance(updated.data(), centres.row(j).data(), dim));
         centres.row(j) = updated;
       } else {
         moved[j] = 0.0;

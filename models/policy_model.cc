@@ -31,4 +31,13 @@ Eigen::VectorXd PolicyModel::Evaluate(
   return a;
 }
 
+RowMatrix PolicyModel::EvaluateRows(const RowMatrix& x) const {
+  CheckSize("x", x.cols(), dim());
+  RowMatrix a(x.rows(), x.cols());
+  for (Eigen::Index n = 0; n < x.rows(); ++n) {
+    Evaluate(x.row(n).data(), a.row(n).data());
+  }
+  return a;
+}
+
 }  // namespace nullspace

@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "base/matrix.h"
+
 namespace nullspace {
 
 class PolicyModel {
@@ -29,6 +31,9 @@ class PolicyModel {
                 Eigen::Ref<Eigen::VectorXd> a) const;
   // Checked as above; returns a(x) (allocates the result).
   Eigen::VectorXd Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  // Row n of the result is a(row n of `x`): the prediction over a data
+  // set's states. Throws std::invalid_argument unless x has dim() columns.
+  RowMatrix EvaluateRows(const RowMatrix& x) const;
   // True when the model is a potential, a = ∇φ.
   virtual bool has_potential() const { return false; }
   // φ(x); only for models with has_potential().

@@ -5,8 +5,9 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <vector>
+
+#include "base/parallel_for.h"
 
 namespace nullspace {
 namespace {
@@ -109,21 +110,14 @@ ProjectionFactors FactorProjections(const Dataset& data, int threads) {
   factors.factor.resize(static_cast<size_t>(samples) * dim * dim);
   factors.target.resize(static_cast<size_t>(samples) * dim);
   factors.omitted.resize(samples);
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  const int count = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(threads > 0 ? threads : hardware, samples / 2000)));
-  auto work = [&](int t) {
-    const int64_t begin = samples * t / count, end = samples * (t + 1) / count;
-    if (dim <= kSmall) {
-      FactorRange<SmallMatrix>(data, begin, end, &factors);
-    } else {
-      FactorRange<MatrixXd>(data, begin, end, &factors);
-    }
-  };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < count; ++t) workers.emplace_back(work, t);
-  work(0);
-  for (std::thread& w : workers) w.join();
+  ParallelFor(samples, threads, /*min_per_worker=*/2000,
+              [&](int64_t begin, int64_t end) {
+                if (dim <= kSmall) {
+                  FactorRange<SmallMatrix>(data, begin, end, &factors);
+                } else {
+                  FactorRange<MatrixXd>(data, begin, end, &factors);
+                }
+              });
   for (int rank : factors.ranks) {
     factors.max_rank = std::max(factors.max_rank, rank);
   }

@@ -9,8 +9,8 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
+#include "base/parallel_for.h"
 #include "solvers/lower_gram_kernel.h"
 
 extern "C" {
@@ -115,10 +115,31 @@ SingleThreadedBlas::~SingleThreadedBlas() {
   }
 }
 
+BlasThreads::BlasThreads(int threads) {
+  if (threads <= 0) return;
+  std::lock_guard<std::mutex> lock(blas_threads_mutex);
+  // Under a SingleThreadedBlas the count applies once the last one goes.
+  if (single_threaded_holders > 0) {
+    saved_ = saved_blas_threads;
+    saved_blas_threads = threads;
+  } else {
+    saved_ = openblas_get_num_threads();
+    openblas_set_num_threads(threads);
+  }
+}
+
+BlasThreads::~BlasThreads() {
+  if (saved_ <= 0) return;
+  std::lock_guard<std::mutex> lock(blas_threads_mutex);
+  if (single_threaded_holders > 0) {
+    saved_blas_threads = saved_;
+  } else {
+    openblas_set_num_threads(saved_);
+  }
+}
+
 void SetBlasThreads(int threads) {
-  const unsigned cores = std::thread::hardware_concurrency();
-  openblas_set_num_threads(threads > 0 ? threads
-                                       : static_cast<int>(std::max(1u, cores)));
+  openblas_set_num_threads(ResolveThreads(threads));
 }
 
 void LimitBlasIdleSpinning() {

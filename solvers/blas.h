@@ -63,6 +63,21 @@ class SingleThreadedBlas {
   SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
 };
 
+// While alive, OpenBLAS' own thread count (for the calls outside
+// SingleThreadedBlas) is `threads` — solver.threads of a problem file — and
+// the previous count comes back after; threads <= 0 (auto) leaves the count
+// as it is. Thread-safe; instances nest.
+class BlasThreads {
+ public:
+  explicit BlasThreads(int threads);
+  ~BlasThreads();
+  BlasThreads(const BlasThreads&) = delete;
+  BlasThreads& operator=(const BlasThreads&) = delete;
+
+ private:
+  int saved_ = 0;  // 0: nothing to restore
+};
+
 // For programs (app/main.cc), before any BLAS work: OpenBLAS' pthread build
 // starts its threads when it is loaded, and after start-up and after every
 // multi-threaded call they spin on sched_yield for 2^28 cycles (~0.1 s)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/parallel_for.h"
 #include "base/progress.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/solver_choice.h"
@@ -27,7 +28,7 @@ ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
   options.function_tolerance = 1e-12;
   options.gradient_tolerance = 1e-16;
   options.parameter_tolerance = 1e-10;
-  options.num_threads = ResolveThreadCount(spec.threads);
+  options.num_threads = ResolveThreads(spec.threads);
   // Ceres' Schur eliminator adds the eliminated chunks into the reduced
   // system as its threads finish them (a lock per block): with several
   // threads the sums' order, and so the last bits of the result, change

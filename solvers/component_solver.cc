@@ -10,17 +10,9 @@
 
 namespace nullspace {
 
-RowMatrix PredictComponent(const PolicyModel& model, const RowMatrix& x) {
-  RowMatrix v(x.rows(), x.cols());
-  for (int64_t n = 0; n < x.rows(); ++n) {
-    model.Evaluate(x.row(n).data(), v.row(n).data());
-  }
-  return v;
-}
-
 SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
   const ComponentFit fit = FitComponent(spec, data);
-  const RowMatrix v = PredictComponent(*fit.model, data.x);
+  const RowMatrix v = fit.model->EvaluateRows(data.x);
   SolveResult result;
   result.model.method = "component";
   result.model.projection = "unknown";

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
 
 #include "base/error.h"
+#include "datasets/random.h"
 #include "problems/constraint_residual.h"
 #include "solvers/ceres_options.h"
 #include "solvers/component_fit.h"
@@ -281,11 +281,10 @@ class Fitter {
     }
     const RowMatrix local = LocalStart(f, c, centres, constant, k);
     std::vector<RowMatrix> guesses = {local, prior};
-    std::mt19937_64 rng(spec_.seed);
-    std::normal_distribution<double> normal(0.0, 0.3);
+    Random rng(spec_.seed);
     while (static_cast<int>(guesses.size()) < starts) {
       RowMatrix g = local;
-      for (int64_t i = 0; i < g.size(); ++i) g.data()[i] += normal(rng);
+      for (int64_t i = 0; i < g.size(); ++i) g.data()[i] += 0.3 * rng.Normal();
       guesses.push_back(g);
     }
     guesses.resize(static_cast<size_t>(std::max(1, starts)));

@@ -7,21 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include <thread>
 
+#include "base/format.h"
+#include "base/parallel_for.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/state_index.h"
 
 namespace nullspace {
-namespace {
-
-std::string Format(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
-
-}  // namespace
 
 int64_t CountRepeatedRows(const RowMatrix& m,
                           const std::vector<Eigen::Index>& rows) {
@@ -127,17 +119,7 @@ EuclidReconstruction ReconstructPolicy(const RowMatrix& x, const RowMatrix& u,
       point.extent = group.extent;
     }
   };
-  const int workers_count = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(ResolveThreadCount(options.threads), count / 512)));
-  {
-    std::vector<std::thread> workers;
-    for (int t = 1; t < workers_count; ++t) {
-      workers.emplace_back(solve_range, count * t / workers_count,
-                           count * (t + 1) / workers_count);
-    }
-    solve_range(0, count / workers_count);
-    for (std::thread& w : workers) w.join();
-  }
+  ParallelFor(count, options.threads, /*min_per_worker=*/512, solve_range);
   std::vector<double> residuals;
   for (const EuclidPoint& point : result.points) {
     if (point.rank == result.dim) {

@@ -10,11 +10,11 @@
 #include <map>
 #include <numeric>
 #include <optional>
-#include <random>
-#include <thread>
 
 #include "base/error.h"
+#include "base/parallel_for.h"
 #include "base/progress.h"
+#include "datasets/random.h"
 #include "solvers/blas.h"
 #include "solvers/linear_least_squares.h"
 
@@ -27,8 +27,8 @@ std::vector<char> HeldOutMask(int64_t samples, double fraction, unsigned seed) {
   count = std::clamp<int64_t>(count, 1, samples - 1);
   std::vector<int64_t> order(samples);
   std::iota(order.begin(), order.end(), 0);
-  std::mt19937_64 rng(seed);
-  std::shuffle(order.begin(), order.end(), rng);
+  Random rng(seed);
+  rng.Shuffle(&order);
   for (int64_t i = 0; i < count; ++i) mask[order[i]] = 1;
   return mask;
 }
@@ -62,8 +62,8 @@ std::vector<int> FoldAssignment(int64_t samples, int folds,
   const int64_t units = by_group ? static_cast<int64_t>(ids.size()) : samples;
   std::vector<int64_t> order(units);
   std::iota(order.begin(), order.end(), 0);
-  std::mt19937_64 rng(options.seed);
-  std::shuffle(order.begin(), order.end(), rng);
+  Random rng(options.seed);
+  rng.Shuffle(&order);
   const int64_t f = std::max<int64_t>(1, std::min<int64_t>(folds, units));
   std::vector<int> unit_fold(units);
   for (int64_t i = 0; i < units; ++i) unit_fold[order[i]] = i % f;
@@ -136,15 +136,12 @@ std::vector<std::vector<HeldOutScore>> ScoreFolds(
       }
     }
   };
-  const int count = std::max(1, std::min(ResolveThreadCount(threads), pairs));
+  const int count = ParallelWorkers(pairs, threads, 1);
   // Several solves at once: each on its own thread; one: LAPACK may use
   // every core.
   std::optional<SingleThreadedBlas> single_threaded_blas;
   if (count > 1) single_threaded_blas.emplace();
-  std::vector<std::thread> workers;
-  for (int t = 1; t < count; ++t) workers.emplace_back(work, t, count);
-  work(0, count);
-  for (std::thread& w : workers) w.join();
+  RunWorkers(count, [&](int worker) { work(worker, count); });
   return scores;
 }
 

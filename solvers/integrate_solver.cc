@@ -22,14 +22,15 @@
 #include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
+#include "solvers/rbf_hyperparameters.h"
 #include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
 
 namespace nullspace {
 
 IntegrateChoice ChooseIntegrate(const ProblemSpec& spec, const Dataset& data,
-                                const IntegrateFitOptions& options,
-                                int64_t file_rows, int64_t file_equations) {
+                                const RbfFitOptions& options, int64_t file_rows,
+                                int64_t file_equations) {
   if (!data.has_u()) ThrowInputError(data.path, "no action columns u1…uD");
   if (spec.model.type != ModelType::kRbf) {
     ThrowInputError(spec.path,
@@ -125,22 +126,18 @@ IntegrateChoice ChooseIntegrate(const ProblemSpec& spec, const Dataset& data,
 }
 
 nlohmann::json IntegrateHyperparameters(const ProblemSpec& spec,
-                                        const IntegrateFitOptions& options,
+                                        const RbfFitOptions& options,
                                         const IntegrateChoice& chosen) {
-  nlohmann::json hyper = chosen.choice.ToJson();
-  hyper["centres"] = chosen.centres.centres.rows();
-  hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
-  hyper["centres_source"] = chosen.centres.source;
+  nlohmann::json hyper = RbfHyperparameters(
+      spec, chosen.choice, chosen.centres,
+      /*centres_auto=*/!options.centres.centres && !spec.model.centres,
+      chosen.rkhs);
   hyper["integration"] = ToString(spec.integration);
-  hyper["penalty"] = PenaltyName(chosen.rkhs);
-  hyper["loss"] = ToString(spec.solver.loss);
-  hyper["loss_scale"] = spec.solver.loss_scale;
-  hyper["seed"] = spec.seed;
   return hyper;
 }
 
 SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
-                         const IntegrateFitOptions& options) {
+                         const RbfFitOptions& options) {
   const IntegrateChoice chosen = ChooseIntegrate(spec, data, options);
   std::string report = chosen.report;
   char line[512];
@@ -331,11 +328,9 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
   training["trajectories_left_out"] = single;
 
   {
-    const auto fit_end = std::chrono::steady_clock::now();
     std::snprintf(line, sizeof(line),
                   "time: hyper-parameter search %.3f s, final fit %.3f s\n",
-                  chosen.search_seconds,
-                  std::chrono::duration<double>(fit_end - fit_start).count());
+                  chosen.search_seconds, SecondsSince(fit_start));
     report += line;
   }
   result.report = report;
@@ -349,7 +344,7 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
 }
 
 SolveResult SolveIntegrate(const ProblemSpec& spec, const Dataset& data) {
-  return FitIntegrate(spec, data, IntegrateFitOptions());
+  return FitIntegrate(spec, data, RbfFitOptions());
 }
 
 }  // namespace nullspace

@@ -28,8 +28,6 @@
 
 namespace nullspace {
 
-using IntegrateFitOptions = RbfFitOptions;  // solvers/rbf_fit_options.h
-
 // The first half of FitIntegrate: the trajectories, the integrated values
 // φ̃, the centres and the width/ridge search. `file_rows` and
 // `file_equations` (> 0) are the whole file's when `data` is a sample of it
@@ -47,18 +45,18 @@ struct IntegrateChoice {
   std::string report;  // lines for `solve`
 };
 IntegrateChoice ChooseIntegrate(const ProblemSpec& spec, const Dataset& data,
-                                const IntegrateFitOptions& options,
+                                const RbfFitOptions& options,
                                 int64_t file_rows = 0,
                                 int64_t file_equations = 0);
 // The model file's "hyperparameters" of a fit from `chosen`.
 nlohmann::json IntegrateHyperparameters(const ProblemSpec& spec,
-                                        const IntegrateFitOptions& options,
+                                        const RbfFitOptions& options,
                                         const IntegrateChoice& chosen);
 
 // Throws InputError when the data cannot determine the model (no traj
 // column, no trajectory with two samples, singular system).
 SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
-                         const IntegrateFitOptions& options);
+                         const RbfFitOptions& options);
 
 }  // namespace nullspace
 

@@ -86,7 +86,7 @@ SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
   const int64_t file_equations = std::max<int64_t>(
       1,
       std::llround(scale_up * static_cast<double>(sample_rows - sample_used)));
-  const IntegrateFitOptions fit_options;
+  const RbfFitOptions fit_options;
   const IntegrateChoice chosen =
       ChooseIntegrate(spec, sample, fit_options, file_rows, file_equations);
   const double choice_seconds = SecondsSince(start) - file.seconds;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
-#include <thread>
 
+#include "base/parallel_for.h"
 #include "solvers/blas.h"
 
 // The scaled copies below, once per instruction set (as
@@ -186,15 +186,14 @@ double KroneckerSquaredResidual(const KroneckerRows& rows, const VectorXd& w,
   const int64_t s = rows.num_samples();
   const int k_count = rows.num_features(), dim = rows.block_dim();
   CHECK_EQ(w.size(), rows.num_parameters());
-  const int count = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(ResolveThreadCount(threads), s / 256)));
-  std::vector<double> sums(count, 0.0);
-  auto work = [&](int t) {
+  const int64_t min_per_worker = 256;
+  std::vector<double> sums(ParallelWorkers(s, threads, min_per_worker), 0.0);
+  auto work = [&](int64_t begin, int64_t end, int t) {
     const int rows_max = std::max(rows.max_rows(), 1);
     std::vector<double> f(k_count), r(static_cast<size_t>(rows_max) * dim),
         y(rows_max), a(dim);
     double sum = 0.0;
-    for (int64_t n = s * t / count; n < s * (t + 1) / count; ++n) {
+    for (int64_t n = begin; n < end; ++n) {
       const int m = rows.NumRows(n);
       sum += rows.ResidualOffset(n);
       if (m == 0) continue;
@@ -212,10 +211,7 @@ double KroneckerSquaredResidual(const KroneckerRows& rows, const VectorXd& w,
     }
     sums[t] = sum;
   };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < count; ++t) workers.emplace_back(work, t);
-  work(0);
-  for (std::thread& worker : workers) worker.join();
+  ParallelFor(s, threads, min_per_worker, work);
   return std::accumulate(sums.begin(), sums.end(), 0.0);
 }
 

@@ -10,8 +10,8 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
-#include <thread>
 
+#include "base/parallel_for.h"
 #include "solvers/blas.h"
 #include "solvers/kronecker_normal_equations.h"
 
@@ -86,12 +86,6 @@ void NormalEquations::Subtract(const NormalEquations& other) {
   rows -= other.rows;
 }
 
-int ResolveThreadCount(int threads) {
-  if (threads > 0) return threads;
-  const unsigned hardware = std::thread::hardware_concurrency();
-  return hardware > 0 ? static_cast<int>(hardware) : 1;
-}
-
 std::vector<NormalEquations> SumPartsOnThreads(
     int64_t samples, int parameters, const std::vector<int>& part, int parts,
     int threads, const std::function<SampleAdder()>& make_adder) {
@@ -114,9 +108,7 @@ std::vector<NormalEquations> SumPartsOnThreads(
   for (const auto& m : members) used += static_cast<int64_t>(m.size());
   // Enough work per thread to pay for its P×P sums.
   const int64_t min_per_thread = 256;
-  const int count = static_cast<int>(std::max<int64_t>(
-      1,
-      std::min<int64_t>(ResolveThreadCount(threads), used / min_per_thread)));
+  const int count = ParallelWorkers(used, threads, min_per_thread);
   std::vector<NormalEquations> sums(parts, NormalEquations(p));
   // Thread t sums slice t of every part, part after part: the threads stay
   // balanced whatever the parts' sizes, and each needs one P×P scratch.
@@ -153,10 +145,7 @@ std::vector<NormalEquations> SumPartsOnThreads(
     }
   };
   const SingleThreadedBlas single_threaded_blas;  // our threads, not BLAS'
-  std::vector<std::thread> workers;
-  for (int t = 1; t < count; ++t) workers.emplace_back(work, t);
-  work(0);
-  for (std::thread& w : workers) w.join();
+  RunWorkers(count, work);
   // Only the lower triangles need be updated: mirror them.
   for (NormalEquations& part_sums : sums) {
     part_sums.lhs = part_sums.lhs.selfadjointView<Eigen::Lower>();
@@ -266,12 +255,9 @@ double SquaredResidual(const LinearRows& rows, const VectorXd& w, int threads) {
   const int64_t s = rows.num_samples();
   const int p = rows.num_parameters();
   CHECK_EQ(w.size(), p);
-  const int count = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(ResolveThreadCount(threads), s / 256)));
-  std::vector<double> sums(count, 0.0);
-  auto work = [&](int t) {
-    const int64_t begin = s * t / count;
-    const int64_t end = s * (t + 1) / count;
+  const int64_t min_per_worker = 256;
+  std::vector<double> sums(ParallelWorkers(s, threads, min_per_worker), 0.0);
+  auto work = [&](int64_t begin, int64_t end, int t) {
     RowMatrix b(std::max(rows.max_rows(), 1), p);
     VectorXd y(std::max(rows.max_rows(), 1));
     double sum = 0.0;
@@ -284,10 +270,7 @@ double SquaredResidual(const LinearRows& rows, const VectorXd& w, int threads) {
     }
     sums[t] = sum;
   };
-  std::vector<std::thread> workers;
-  for (int t = 0; t + 1 < count; ++t) workers.emplace_back(work, t);
-  work(count - 1);
-  for (std::thread& w2 : workers) w2.join();
+  ParallelFor(s, threads, min_per_worker, work);
   double total = 0.0;
   for (double v : sums) total += v;
   return total;

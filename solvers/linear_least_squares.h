@@ -49,14 +49,11 @@ struct NormalEquations {
 // A held-out mask value that leaves a sample out of both parts.
 inline constexpr char kSkipSample = 2;
 
-// Resolves a thread count: 0 means all hardware threads; at least 1.
-int ResolveThreadCount(int threads);
-
 // One pass over all samples of `rows`. With an empty `held_out`, everything
 // goes to `*train`; otherwise held_out[n] == kSkipSample leaves sample n
 // out entirely and any other non-zero value sends it to
 // `*validation` (which may then not be null). `threads` as in
-// ResolveThreadCount.
+// base/parallel_for.h (0: every core).
 void AccumulateNormalEquations(const LinearRows& rows,
                                const std::vector<char>& held_out, int threads,
                                NormalEquations* train,

@@ -22,8 +22,6 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data);
 // method: constraint (solvers/constraint_solver.cc)
 SolveResult SolveConstraint(const ProblemSpec& spec, const Dataset& data);
 
-// v̂(x_n) of a component model at the rows of x.
-RowMatrix PredictComponent(const PolicyModel& model, const RowMatrix& x);
 // N̂(x_n) of a constraint model at the samples (N×D², as the N columns).
 // Throws InputError when a task-row model meets data without J columns or
 // the rows are rank deficient at a sample.

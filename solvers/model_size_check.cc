@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "base/error.h"
+#include "base/parallel_for.h"
 #include "base/yaml_reader.h"
 #include "solvers/linear_least_squares.h"
 
@@ -16,7 +17,7 @@ namespace nullspace {
 
 double NormalEquationsBytes(int64_t weights, int threads) {
   const double p = static_cast<double>(weights);
-  return (ResolveThreadCount(threads) + 2) * p * p * sizeof(double);
+  return (ResolveThreads(threads) + 2) * p * p * sizeof(double);
 }
 
 double PhysicalMemoryBytes() {
@@ -67,8 +68,8 @@ void CheckNormalEquationsFit(const ProblemSpec& spec, int64_t centres,
           ? (" (" + std::to_string(samples) + " states at most)").c_str()
           : "",
       static_cast<long long>(weights), need / kGiB,
-      ResolveThreadCount(spec.solver.threads) + 2,
-      static_cast<long long>(weights), have / kGiB);
+      ResolveThreads(spec.solver.threads) + 2, static_cast<long long>(weights),
+      have / kGiB);
   ThrowInputError(spec.path, ProblemKeyLine(spec.path, "model.centres"), 0,
                   message);
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "base/error.h"
+#include "base/format.h"
 #include "base/stopwatch.h"
 #include "models/kmeans.h"
 #include "models/local_linear_policy.h"
@@ -45,12 +46,6 @@ constexpr int64_t kMinSearchSamples = 2000;
 // and 727 s at N = 10⁵, issue 21). Constant in N beyond ~800 samples, so
 // the cost stays linear in N.
 constexpr int kMaxAutoPolicyWeights = 700;
-
-std::string Format(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
 
 // Every line of `text` indented by two spaces.
 std::string Indent(const std::string& text) {

@@ -10,6 +10,8 @@
 #include <optional>
 
 #include "base/error.h"
+#include "base/parallel_for.h"
+#include "base/stopwatch.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/projection_factors.h"
@@ -18,6 +20,7 @@
 #include "solvers/linear_fit_report.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/method_solvers.h"
+#include "solvers/rbf_hyperparameters.h"
 #include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
 
@@ -25,7 +28,7 @@ namespace nullspace {
 
 SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                          ProjectionMode projection,
-                         const PotentialFitOptions& options) {
+                         const RbfFitOptions& options) {
   CHECK(projection != ProjectionMode::kAuto);
   const bool known = projection == ProjectionMode::kKnown;
   if (!data.has_u()) ThrowInputError(data.path, "no action columns u1…uD");
@@ -80,7 +83,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   // serial steps leave a core free.
   std::future<ProjectionFactors> factoring;
   if (known && spec.solver.loss == LossKind::kNone) {
-    factoring = std::async(std::launch::async, [&data, &spec] {
+    factoring = std::async(OverlapLaunch(spec.solver.threads), [&data, &spec] {
       return FactorProjections(data, spec.solver.threads);
     });
   }
@@ -205,15 +208,12 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
 
   const auto fit_end = std::chrono::steady_clock::now();
   {
-    auto seconds = [](auto from, auto to) {
-      return std::chrono::duration<double>(to - from).count();
-    };
     std::snprintf(line, sizeof(line),
                   "time: centres %.3f s, hyper-parameter search %.3f s, final "
                   "fit %.3f s\n",
-                  seconds(centres_start, search_start),
-                  seconds(search_start, fit_start),
-                  seconds(fit_start, fit_end));
+                  SecondsBetween(centres_start, search_start),
+                  SecondsBetween(search_start, fit_start),
+                  SecondsBetween(fit_start, fit_end));
     report += line;
   }
   SolveResult result;
@@ -222,15 +222,9 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   result.model.method = "potential";
   result.model.projection = known ? "known" : "unknown";
   result.model.model = std::make_shared<RbfPotential>(basis, fit.w);
-  nlohmann::json hyper = choice.ToJson();
-  hyper["centres"] = centres.centres.rows();
-  hyper["centres_auto"] = !options.centres.centres && !spec.model.centres;
-  hyper["centres_source"] = centres.source;
-  hyper["penalty"] = PenaltyName(rkhs);
-  hyper["loss"] = ToString(spec.solver.loss);
-  hyper["loss_scale"] = spec.solver.loss_scale;
-  hyper["seed"] = spec.seed;
-  result.model.hyperparameters = hyper;
+  result.model.hyperparameters = RbfHyperparameters(
+      spec, choice, centres,
+      /*centres_auto=*/!options.centres.centres && !spec.model.centres, rkhs);
   result.model.training = fit.training;
   result.model.training["samples"] = data.size();
   result.model.training["samples_left_out"] = left_out;
@@ -239,7 +233,7 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
 
 SolveResult SolvePotential(const ProblemSpec& spec, const Dataset& data,
                            ProjectionMode projection) {
-  return FitPotential(spec, data, projection, PotentialFitOptions());
+  return FitPotential(spec, data, projection, RbfFitOptions());
 }
 
 }  // namespace nullspace

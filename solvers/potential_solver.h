@@ -33,13 +33,11 @@
 
 namespace nullspace {
 
-using PotentialFitOptions = RbfFitOptions;  // solvers/rbf_fit_options.h
-
 // `projection` must be resolved (known or unknown). Throws InputError when
 // the data cannot determine the model.
 SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                          ProjectionMode projection,
-                         const PotentialFitOptions& options);
+                         const RbfFitOptions& options);
 
 }  // namespace nullspace
 

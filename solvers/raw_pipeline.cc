@@ -78,7 +78,7 @@ PreparedData LearnProjectionFromRaw(const ProblemSpec& spec,
   stage.model = ModelSpec{};  // the stages choose their own
   PreparedData prepared;
   const ComponentFit component = FitComponent(stage, data);
-  const RowMatrix v = PredictComponent(*component.model, data.x);
+  const RowMatrix v = component.model->EvaluateRows(data.x);
   const double share = v.squaredNorm() / data.u.squaredNorm();
   if (!(share > 1e-8)) {
     ThrowInputError(data.path,

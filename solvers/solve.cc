@@ -10,6 +10,7 @@
 #include "datasets/shards.h"
 #include "datasets/training_checks.h"
 #include "problems/robot_weighting_file.h"
+#include "solvers/blas.h"
 #include "solvers/integrate_streaming.h"
 #include "solvers/method_solvers.h"
 #include "solvers/policy_streaming.h"
@@ -56,6 +57,7 @@ DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
       spec.projection == ProjectionMode::kKnown && !UsesLearntProjection(spec);
   required.constraint = spec.projection == ProjectionMode::kRobot;
   required.traj = spec.method == Method::kIntegrate;
+  required.threads = spec.solver.threads;
   return required;
 }
 
@@ -82,6 +84,7 @@ void RecordRobotProjection(const ProblemSpec& spec, SolveResult* result) {
 }
 
 SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
+  const BlasThreads blas_threads(spec.solver.threads);
   if (spec.projection == ProjectionMode::kRobot) {
     // N of every sample from the robot, then the known-projection path.
     Dataset with_projection = data;
@@ -116,6 +119,7 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
 }
 
 SolveResult Solve(const ProblemSpec& spec) {
+  const BlasThreads blas_threads(spec.solver.threads);
   const Clock::time_point start = Clock::now();
   // Under mpirun (base/communicator.h) the streamed potential is spread over
   // the processes whatever the data's size; other problems run on rank 0.

@@ -4,9 +4,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <thread>
 #include <vector>
 
+#include "base/parallel_for.h"
 #include "solvers/blas.h"
 
 namespace nullspace {
@@ -153,22 +153,13 @@ void AccumulateSparseNormalEquations(const LocalLinearRows& rows, int threads,
   const int p = rows.num_parameters();
   CHECK_EQ(sums->rhs.size(), p);
   const int64_t s = rows.num_samples();
-  const int count = static_cast<int>(std::max<int64_t>(
-      1, std::min<int64_t>(ResolveThreadCount(threads), s / 256)));
-  std::vector<ThreadSums> partials(count);
+  const int64_t min_per_worker = 256;
+  std::vector<ThreadSums> partials(ParallelWorkers(s, threads, min_per_worker));
   const SingleThreadedBlas single_threaded_blas;  // our threads, not BLAS'
-  std::vector<std::thread> workers;
-  for (int t = 0; t < count; ++t) {
-    const int64_t begin = s * t / count;
-    const int64_t end = s * (t + 1) / count;
-    if (t + 1 == count) {
-      AccumulateRange(rows, begin, end, batch_rows, &partials[t]);
-    } else {
-      workers.emplace_back(AccumulateRange, std::cref(rows), begin, end,
-                           batch_rows, &partials[t]);
-    }
-  }
-  for (std::thread& w : workers) w.join();
+  ParallelFor(
+      s, threads, min_per_worker, [&](int64_t begin, int64_t end, int worker) {
+        AccumulateRange(rows, begin, end, batch_rows, &partials[worker]);
+      });
   // The incoming sums are full symmetric; the new ones lower only.
   NormalEquations added(p);
   SparseAccumulationStats total;

@@ -40,7 +40,7 @@ struct SparseAccumulationStats {
 // Adds all samples of `rows` into `*sums` (which must have P =
 // rows.num_parameters(), e.g. NormalEquations(P), and may already hold
 // sums: streaming adds chunk after chunk). `threads` as in
-// ResolveThreadCount. `stats` may be null.
+// base/parallel_for.h (0: every core). `stats` may be null.
 void AccumulateSparseNormalEquations(const LocalLinearRows& rows, int threads,
                                      NormalEquations* sums,
                                      SparseAccumulationStats* stats = nullptr,

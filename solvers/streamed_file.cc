@@ -5,26 +5,19 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
-#include <random>
 
 #include "base/error.h"
+#include "base/parallel_for.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
+#include "datasets/random.h"
 #include "datasets/recording.h"
 #include "datasets/training_checks.h"
+#include "solvers/chunk_dataset.h"
 #include "solvers/solve.h"
 
 namespace nullspace {
 namespace {
-
-// A table as a validated Dataset, with every sample's N from the robot
-// when the projection is `robot`.
-Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
-                     const RobotProjector* robot, int threads) {
-  Dataset data = DatasetFromCsv(table, required);
-  if (robot != nullptr) robot->Fill(&data, threads);
-  return data;
-}
 
 // One chunk of rows as a validated Dataset; null at the end of the file.
 std::unique_ptr<Dataset> ReadChunk(CsvReader* reader,
@@ -106,8 +99,7 @@ class Reservoir {
       row_values_.row(offered_) = row;
       row_lines_.push_back(line);
     } else {
-      std::uniform_int_distribution<int64_t> pick(0, offered_);
-      const int64_t j = pick(rng_);
+      const int64_t j = rng_.UniformInt(offered_ + 1);
       if (j < rows_) {
         row_values_.row(j) = row;
         row_lines_[j] = line;
@@ -148,8 +140,7 @@ class Reservoir {
     if (offered_ < capacity_) {
       kept_.push_back(std::move(unit));
     } else {
-      std::uniform_int_distribution<int64_t> pick(0, offered_);
-      const int64_t j = pick(rng_);
+      const int64_t j = rng_.UniformInt(offered_ + 1);
       if (j < capacity_) kept_[j] = std::move(unit);
     }
     ++offered_;
@@ -157,7 +148,7 @@ class Reservoir {
 
   int64_t rows_;
   bool trajectories_;
-  std::mt19937_64 rng_;
+  Random rng_;
   int columns_;
   int64_t capacity_ = 0, offered_ = 0;
   std::vector<Unit> kept_;
@@ -185,8 +176,10 @@ StreamedFile ReadReservoir(const ProblemSpec& spec,
                                                   spec.path, spec.robot_weight);
   }
   const int threads = spec.solver.threads;
+  file.required.threads = threads;
 
   CsvReader reader(spec.data);
+  reader.set_threads(threads);
   MapCsvReader(&reader, spec.columns, &file.columns);
   const int columns = static_cast<int>(reader.columns().size());
   // `integrate` keeps whole trajectories (its rows are differences along
@@ -283,18 +276,23 @@ ChunkStream::ChunkStream(const ProblemSpec& spec, const StreamedFile& file)
     : file_(file),
       reader_(std::make_unique<CsvReader>(spec.data)),
       threads_(spec.solver.threads) {
+  reader_->set_threads(threads_);
   MapCsvReader(reader_.get(), spec.columns, &columns_);
   Prefetch();
 }
 
 ChunkStream::~ChunkStream() {
-  if (next_.valid()) next_.wait();
+  // A read still running; a deferred one is not started.
+  if (next_.valid() &&
+      next_.wait_for(std::chrono::seconds(0)) != std::future_status::deferred) {
+    next_.wait();
+  }
 }
 
 void ChunkStream::Prefetch() {
-  next_ = std::async(std::launch::async, ReadChunk, reader_.get(), &columns_,
-                     file_.chunk_rows, &file_.required, file_.robot.get(),
-                     threads_);
+  next_ = std::async(OverlapLaunch(threads_), ReadChunk, reader_.get(),
+                     &columns_, file_.chunk_rows, &file_.required,
+                     file_.robot.get(), threads_);
 }
 
 std::unique_ptr<Dataset> ChunkStream::Next() {

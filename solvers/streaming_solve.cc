@@ -10,11 +10,11 @@
 #include <future>
 #include <memory>
 #include <numeric>
-#include <random>
 
 #include "base/communicator.h"
 #include "base/compensated_sum.h"
 #include "base/error.h"
+#include "base/parallel_for.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
 #include "datasets/csv.h"
@@ -30,24 +30,17 @@
 #include "problems/projection_factors.h"
 #include "problems/truncated_rbf_rows.h"
 #include "problems/whitened_rows.h"
+#include "solvers/chunk_dataset.h"
 #include "solvers/hyperparameter_search.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/rbf_centres.h"
+#include "solvers/rbf_hyperparameters.h"
 #include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
 #include "solvers/sparse_normal_equations.h"
 
 namespace nullspace {
 namespace {
-
-// A table as a validated Dataset, with every sample's N from the robot
-// when the projection is `robot`.
-Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
-                     const RobotProjector* robot, int threads) {
-  Dataset data = DatasetFromCsv(table, required);
-  if (robot != nullptr) robot->Fill(&data, threads);
-  return data;
-}
 
 // One chunk of rows as a validated Dataset; null at the end of the data.
 // Chunks come from one shard at a time (datasets/shards.h), so errors name
@@ -124,9 +117,10 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   required.u = true;
   required.projection = spec.projection == ProjectionMode::kKnown;
   required.constraint = spec.projection == ProjectionMode::kRobot;
+  const int threads = spec.solver.threads;
+  required.threads = threads;
   // projection: robot computes N per chunk from the URDF.
   std::unique_ptr<RobotProjector> robot;
-  const int threads = spec.solver.threads;
   const std::vector<std::string> all_files = DataFiles(spec);
   const std::pair<int, int> mine =
       ShardsOfProcess(all_files, world.rank(), world.size());
@@ -169,6 +163,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   world.Agree([&] {
     if (my_files.empty()) return;
     ShardReader reader(my_files, spec.columns, mapped, all_files.front());
+    reader.set_threads(threads);
     CsvTable table;
     table.columns = mapped;
     Progress progress("solve: pass 1 (read)", 0, "rows");
@@ -407,14 +402,15 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   world.Agree([&] {
     if (my_files.empty()) return;
     ShardReader again(my_files, spec.columns, mapped, all_files.front());
-    auto next = std::async(std::launch::async, ReadChunk, &again,
+    again.set_threads(threads);
+    auto next = std::async(OverlapLaunch(threads), ReadChunk, &again,
                            options.chunk_rows, required, robot.get(), threads);
     Progress progress("solve: pass 2 (normal equations)", total, "rows");
     while (true) {
       std::unique_ptr<Dataset> chunk = next.get();
       if (chunk == nullptr) break;
       progress.Advance(chunk->size());
-      next = std::async(std::launch::async, ReadChunk, &again,
+      next = std::async(OverlapLaunch(threads), ReadChunk, &again,
                         options.chunk_rows, required, robot.get(), threads);
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
@@ -534,15 +530,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     result.model.projection = known ? "known" : "unknown";
     result.model.model = std::make_shared<RbfPotential>(
         GaussianRbf(centres.centres, choice.width), w);
-    nlohmann::json hyper = choice.ToJson();
-    hyper["centres"] = p;
-    hyper["centres_auto"] = !spec.model.centres;
-    hyper["centres_source"] = centres.source;
-    hyper["penalty"] = PenaltyName(rkhs);
-    hyper["loss"] = ToString(spec.solver.loss);
-    hyper["loss_scale"] = spec.solver.loss_scale;
-    hyper["seed"] = spec.seed;
-    result.model.hyperparameters = hyper;
+    result.model.hyperparameters =
+        RbfHyperparameters(spec, choice, centres,
+                           /*centres_auto=*/!spec.model.centres, rkhs);
     nlohmann::json& training = result.model.training;
     training["solver"] = "normal_equations";
     training["path"] = "streaming_normal_equations";

@@ -2,15 +2,15 @@
 // file:line, and read → write → read is exact to the last bit.
 #include "datasets/csv.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <random>
-
-#include <gtest/gtest.h>
 
 #include "base/error.h"
 #include "datasets/dataset.h"
+#include "datasets/random.h"
 #include "tests/test_util.h"
 
 namespace nullspace {
@@ -171,17 +171,20 @@ TEST(Csv, FieldsReadAsParseCsvNumberParsesThem) {
 }
 
 TEST(Csv, RoundTripIsBitExact) {
-  std::mt19937_64 random(42);
+  Random random(42);
   const int rows = 2000, cols = 5;
   RowMatrix values(rows, cols);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       double v;
       do {  // random bit patterns: every exponent, subnormals included
-        const uint64_t bits = random();
+        const uint64_t bits = random.Bits();
         std::memcpy(&v, &bits, sizeof(v));
       } while (!std::isfinite(v));
-      values(r, c) = (r % 3 == 0) ? std::ldexp(static_cast<double>(random() % 1000), -7) : v;
+      values(r, c) =
+          (r % 3 == 0)
+              ? std::ldexp(static_cast<double>(random.UniformInt(1000)), -7)
+              : v;
     }
   }
   values(0, 0) = -0.0;

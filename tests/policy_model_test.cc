@@ -49,6 +49,22 @@ TEST(PolicyModelTest, CheckedEvaluateRejectsWrongSizes) {
   EXPECT_NO_THROW(model.Evaluate(x2, a2));
 }
 
+TEST(PolicyModelTest, EvaluateRowsIsEvaluateAtEveryRow) {
+  const RbfPotential potential = SmallPotential();
+  const PolicyModel& model = potential;
+  RowMatrix states(3, 2);
+  states << 0.3, -0.2, 1.0, 0.5, -2.0, 0.1;
+  const RowMatrix a = model.EvaluateRows(states);
+  ASSERT_EQ(a.rows(), 3);
+  ASSERT_EQ(a.cols(), 2);
+  for (int n = 0; n < 3; ++n) {
+    EXPECT_EQ(a.row(n).transpose(), model.Evaluate(states.row(n).transpose()));
+  }
+  EXPECT_EQ(model.EvaluateRows(RowMatrix(0, 2)).rows(), 0);
+  EXPECT_THROW(model.EvaluateRows(RowMatrix::Zero(2, 3)),
+               std::invalid_argument);
+}
+
 TEST(PolicyModelTest, SerialisedByTheModelFileFunctions) {
   const RbfPotential model = SmallPotential();
   const nlohmann::json json = PolicyModelToJson(model);

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <atomic>
 #include <limits>
-#include <thread>
 
 #include "base/error.h"
+#include "base/parallel_for.h"
 #include "datasets/force_control.h"
 #include "datasets/null_space_projection.h"
 
@@ -119,18 +119,7 @@ void RobotProjector::Fill(Dataset* data, int threads) const {
       }
     }
   };
-  const int64_t size = data->size();
-  int workers =
-      threads > 0
-          ? threads
-          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  workers = static_cast<int>(std::clamp<int64_t>(size / 2000, 1, workers));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) {
-    pool.emplace_back(work, size * t / workers, size * (t + 1) / workers);
-  }
-  work(0, size / workers);
-  for (std::thread& t : pool) t.join();
+  ParallelFor(data->size(), threads, /*min_per_worker=*/2000, work);
   if (first_failure.load() != std::numeric_limits<int64_t>::max()) {
     ThrowInputError(data->path, data->LineOf(first_failure.load()), 0,
                     std::string("the mass matrix of ") + robot_.source() +

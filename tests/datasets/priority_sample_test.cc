@@ -5,18 +5,18 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 #include <set>
+
+#include "datasets/random.h"
 
 namespace nullspace {
 namespace {
 
 RowMatrix Rows(int64_t n, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal;
+  Random rng(seed);
   RowMatrix rows(n, 3);
   for (int64_t r = 0; r < n; ++r)
-    for (int c = 0; c < 3; ++c) rows(r, c) = normal(rng);
+    for (int c = 0; c < 3; ++c) rows(r, c) = rng.Normal();
   return rows;
 }
 

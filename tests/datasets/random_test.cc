@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace nullspace {
 namespace {
@@ -33,6 +35,46 @@ TEST(RandomTest, FirstUniformIsTheTopBitsOfTheFirstOutput) {
   Random rng(42);
   EXPECT_EQ(rng.Uniform(),
             static_cast<double>(engine() >> 11) / 9007199254740992.0);
+}
+
+// Known answers from an independent implementation of mt19937_64 (Python,
+// from the standard's recurrence; it gives the 10000th output above) and the
+// transforms as random.h states them. Any standard library gives these.
+TEST(RandomTest, KnownAnswersForFixedSeeds) {
+  Random uniform(42);
+  EXPECT_EQ(uniform.Uniform(), 0.755155532954539);
+  EXPECT_EQ(uniform.Uniform(), 0.6390313938546974);
+  EXPECT_EQ(uniform.Uniform(), 0.7521452007480266);
+
+  Random integers(7);
+  const int64_t expected[] = {5, 0, 8, 6, 1, 8, 9, 8};
+  for (int64_t value : expected) EXPECT_EQ(integers.UniformInt(10), value);
+
+  Random order(3);
+  std::vector<int> items = {0, 1, 2, 3, 4, 5};
+  order.Shuffle(&items);
+  EXPECT_EQ(items, (std::vector<int>{0, 4, 1, 3, 2, 5}));
+
+  // Box-Muller: log, cos and sin of libm, so equal to a few ulps.
+  Random normal(1);
+  EXPECT_DOUBLE_EQ(normal.Normal(), 0.35099249780849107);
+  EXPECT_DOUBLE_EQ(normal.Normal(), 0.405290193321616);
+}
+
+TEST(RandomTest, ShuffleIsAPermutationFixedBySeed) {
+  std::vector<int> a(100), b;
+  for (int i = 0; i < 100; ++i) a[i] = i;
+  b = a;
+  Random first(11), second(11);
+  first.Shuffle(&a);
+  second.Shuffle(&b);
+  EXPECT_EQ(a, b);
+  std::vector<int> sorted = a;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(sorted[i], i);
+  std::vector<int> empty;
+  first.Shuffle(&empty);
+  EXPECT_TRUE(empty.empty());
 }
 
 TEST(RandomTest, NormalHasUnitMomentsAndIsFixedBySeed) {

@@ -5,18 +5,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
+
+#include "datasets/random.h"
 
 namespace nullspace {
 namespace {
 
 TEST(CompensatedSum, TotalDoesNotDependOnTheGrouping) {
   // 10⁵ values over 12 orders of magnitude, both signs.
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> exponent(-6.0, 6.0);
+  Random rng(3);
   std::vector<double> values(100000);
   for (double& v : values)
-    v = std::pow(10.0, exponent(rng)) * (rng() % 2 ? 1.0 : -1.0);
+    v = std::pow(10.0, rng.Uniform(-6.0, 6.0)) *
+        (rng.UniformInt(2) ? 1.0 : -1.0);
   // In order, and as 3 groups summed separately then combined in a tree.
   CompensatedSum one(1);
   double plain_one = 0.0;

@@ -72,14 +72,6 @@ RowMatrix CclPolicyPrediction(const Dataset& train, const RowMatrix& test,
   return out;
 }
 
-RowMatrix Predict(const PolicyModel& model, const RowMatrix& x) {
-  RowMatrix out(x.rows(), model.dim());
-  for (Eigen::Index n = 0; n < x.rows(); ++n) {
-    model.Evaluate(x.row(n).data(), out.row(n).data());
-  }
-  return out;
-}
-
 struct ToyCase {
   ToyPolicy policy;
   double ccl_sigma_squared;
@@ -101,20 +93,21 @@ TEST_P(CclToy, DefaultPolicyBeatsCclByTwentyPercentInTestNupe) {
   spec.method = Method::kPolicy;
   spec.projection = ProjectionMode::kUnknown;
   const SolveResult ours = SolvePolicy(spec, train, ProjectionMode::kUnknown);
-  const double nupe_ours = Nupe(test.a, Predict(*ours.model.model, test.x));
+  const double nupe_ours = Nupe(test.a, ours.model.model->EvaluateRows(test.x));
   const double nupe_ccl =
       Nupe(test.a, CclPolicyPrediction(train, test.x, c.ccl_sigma_squared));
 
   spec.model.type = ModelType::kLocalLinear;
   const SolveResult local = SolvePolicy(spec, train, ProjectionMode::kUnknown);
-  const double nupe_local = Nupe(test.a, Predict(*local.model.model, test.x));
+  const double nupe_local =
+      Nupe(test.a, local.model.model->EvaluateRows(test.x));
 
   // For the record: the same fit without the norm weighting (CCL's
   // residual weighting, our model selection).
   const PolicyFit uniform =
       FitPolicy(InconsistencyResiduals(train, InconsistencyWeighting::kUniform),
                 PolicyFitOptions{});
-  const double nupe_uniform = Nupe(test.a, Predict(*uniform.model, test.x));
+  const double nupe_uniform = Nupe(test.a, uniform.model->EvaluateRows(test.x));
 
   std::printf(
       "[ toy %-11s ] test nUPE: ours rbf %.3e, ours local_linear "

@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
+#include "datasets/random.h"
 #include "solvers/state_index.h"
 #include "tests/policy/policy_test_data.h"
 
@@ -26,14 +26,12 @@ struct SpanningData {
 
 SpanningData MakeSpanning(int dim, int points, int per_point, double noise,
                           unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::normal_distribution<double> normal;
+  Random rng(seed);
   MatrixXd m(dim, dim);
   VectorXd b(dim);
   for (int i = 0; i < dim; ++i) {
-    b(i) = uniform(rng);
-    for (int j = 0; j < dim; ++j) m(i, j) = uniform(rng);
+    b(i) = rng.Uniform(-1.0, 1.0);
+    for (int j = 0; j < dim; ++j) m(i, j) = rng.Uniform(-1.0, 1.0);
   }
   SpanningData data;
   const int n = points * per_point;
@@ -42,16 +40,16 @@ SpanningData MakeSpanning(int dim, int points, int per_point, double noise,
   data.a.resize(n, dim);
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
-  std::shuffle(order.begin(), order.end(), rng);
+  rng.Shuffle(&order);
   for (int p = 0; p < points; ++p) {
     VectorXd x(dim);
-    for (int d = 0; d < dim; ++d) x(d) = uniform(rng);
+    for (int d = 0; d < dim; ++d) x(d) = rng.Uniform(-1.0, 1.0);
     const VectorXd a = m * x + b;
     for (int i = 0; i < per_point; ++i) {
       const int row = order[p * per_point + i];
-      const int rank = 1 + static_cast<int>(rng() % (dim - 1));
+      const int rank = 1 + static_cast<int>(rng.UniformInt(dim - 1));
       VectorXd u = RandomProjection(dim, rank, rng) * a;
-      for (int d = 0; d < dim; ++d) u(d) += noise * normal(rng);
+      for (int d = 0; d < dim; ++d) u(d) += noise * rng.Normal();
       data.x.row(row) = x.transpose();
       data.u.row(row) = u.transpose();
       data.a.row(row) = a.transpose();
@@ -121,7 +119,7 @@ TEST(EuclidReconstruction, ErrorGrowsSmoothlyWithNoise) {
 }
 
 TEST(EuclidReconstruction, RankDeficientPointGivesComponentInObservedSpan) {
-  std::mt19937 rng(3);
+  Random rng(3);
   const int dim = 6;
   VectorXd a = VectorXd::Random(dim);
   // Two observations under rank-4 constraints: the span has dimension ≤ 4.
@@ -203,7 +201,7 @@ TEST(EuclidReconstruction, ZeroActionsDuplicatesAndNearParallelConstraints) {
 
 TEST(EuclidReconstruction, ManyRepeatsAtOnePoint) {
   // 20000 rows at one state: 4 distinct observations, each repeated.
-  std::mt19937 rng(8);
+  Random rng(8);
   const Eigen::Vector3d a(0.5, -1.0, 2.0);
   RowMatrix distinct(4, 3);
   for (int i = 0; i < 4; ++i) {
@@ -243,16 +241,16 @@ TEST(EuclidReconstruction, NonOrthogonalProjectionShowsInTheResidual) {
 }
 
 TEST(StateIndex, GroupsWithinToleranceIndependentOfRowOrder) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0),
-      jitter(-1e-4, 1e-4);
+  Random rng(11);
   const int points = 50, per = 4;
   RowMatrix x(points * per, 3);
   for (int p = 0; p < points; ++p) {
-    const Eigen::RowVector3d c(uniform(rng), uniform(rng), uniform(rng));
+    const Eigen::RowVector3d c(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0),
+                               rng.Uniform(-1.0, 1.0));
     for (int i = 0; i < per; ++i) {
-      x.row(p * per + i) =
-          c + Eigen::RowVector3d(jitter(rng), jitter(rng), jitter(rng));
+      x.row(p * per + i) = c + Eigen::RowVector3d(rng.Uniform(-1e-4, 1e-4),
+                                                  rng.Uniform(-1e-4, 1e-4),
+                                                  rng.Uniform(-1e-4, 1e-4));
     }
   }
   auto signature = [](const RowMatrix& states, double tolerance) {

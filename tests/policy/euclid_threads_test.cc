@@ -5,9 +5,8 @@
 // radius search (a tiny positive tolerance) in the same order.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "datasets/presets.h"
+#include "datasets/random.h"
 #include "solvers/euclid_reconstruction.h"
 #include "solvers/state_index.h"
 
@@ -22,10 +21,10 @@ Dataset Revisits(int points, unsigned seed) {
   options.seed = seed;
   Dataset data = GenerateRevisits(options);
   // Shuffle the rows: a point's visits are no longer consecutive.
-  std::mt19937 rng(seed);
+  Random rng(seed);
   std::vector<int64_t> order(static_cast<size_t>(data.size()));
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int64_t>(i);
-  std::shuffle(order.begin(), order.end(), rng);
+  rng.Shuffle(&order);
   return data.Subset(order);
 }
 

@@ -6,8 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
+#include "datasets/random.h"
 #include "problems/forwarding_rows.h"
 #include "solvers/ceres_linear_fit.h"
 #include "solvers/linear_least_squares.h"
@@ -25,16 +24,15 @@ class RandomKroneckerRows : public KroneckerRows {
  public:
   RandomKroneckerRows(int64_t samples, int k, int dim, unsigned seed)
       : k_(k), dim_(dim) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> normal;
+    Random rng(seed);
     for (int64_t n = 0; n < samples; ++n) {
-      const int m = static_cast<int>(rng() % 5);
+      const int m = static_cast<int>(rng.UniformInt(5));
       counts_.push_back(m);
-      for (int i = 0; i < k; ++i) features_.push_back(normal(rng));
+      for (int i = 0; i < k; ++i) features_.push_back(rng.Normal());
       for (int i = 0; i < m * dim; ++i) {
-        blocks_.push_back(rng() % 7 == 0 ? 0.0 : normal(rng));
+        blocks_.push_back(rng.UniformInt(7) == 0 ? 0.0 : rng.Normal());
       }
-      for (int i = 0; i < m; ++i) targets_.push_back(normal(rng));
+      for (int i = 0; i < m; ++i) targets_.push_back(rng.Normal());
       begin_.push_back(static_cast<int64_t>(targets_.size()) - m);
     }
   }
@@ -119,9 +117,8 @@ TEST(KroneckerNormalEquations, EqualTheRowsSumsForEveryPartAndThreadCount) {
             AccumulateKroneckerParts(rows, part, 3, 2)[1].lhs);
 
   VectorXd w(13 * 4);
-  std::mt19937 rng(3);
-  std::normal_distribution<double> normal;
-  for (int i = 0; i < w.size(); ++i) w(i) = normal(rng);
+  Random rng(3);
+  for (int i = 0; i < w.size(); ++i) w(i) = rng.Normal();
   const double by_rows = SquaredResidual(RowsOnly(rows), w, 2);
   EXPECT_NEAR(SquaredResidual(rows, w, 2), by_rows, 1e-12 * by_rows);
 }
@@ -129,9 +126,7 @@ TEST(KroneckerNormalEquations, EqualTheRowsSumsForEveryPartAndThreadCount) {
 // D = 4 states in [−1, 1]⁴, a smooth non-conservative policy under random
 // projections of rank 1…3, noise 0.01.
 Dataset NoisyPolicyData(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 0.01);
+  Random rng(seed);
   const int dim = 4;
   Dataset data;
   data.path = "policy.csv";
@@ -141,14 +136,14 @@ Dataset NoisyPolicyData(int n, unsigned seed) {
   data.projection.resize(n, dim * dim);
   for (int i = 0; i < n; ++i) {
     VectorXd x(dim), a(dim);
-    for (int d = 0; d < dim; ++d) x(d) = uniform(rng);
+    for (int d = 0; d < dim; ++d) x(d) = rng.Uniform(-1.0, 1.0);
     for (int d = 0; d < dim; ++d) {
       a(d) = std::sin(2.0 * x((d + 1) % dim)) - 0.5 * x(d);
     }
-    const MatrixXd proj =
-        testing::RandomProjection(dim, 1 + static_cast<int>(rng() % 3), rng);
+    const MatrixXd proj = testing::RandomProjection(
+        dim, 1 + static_cast<int>(rng.UniformInt(3)), rng);
     VectorXd u = proj * a;
-    for (int d = 0; d < dim; ++d) u(d) += noise(rng);
+    for (int d = 0; d < dim; ++d) u(d) += (0.01 * rng.Normal());
     data.x.row(i) = x.transpose();
     data.u.row(i) = u.transpose();
     data.Projection(i) = proj;
@@ -159,9 +154,9 @@ Dataset NoisyPolicyData(int n, unsigned seed) {
 TEST(KroneckerNormalEquations, EveryPolicyPathGivesTheSameWeights) {
   const Dataset data = NoisyPolicyData(2500, 8);
   RowMatrix centres(15, 4);
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  for (int i = 0; i < centres.size(); ++i) centres.data()[i] = uniform(rng);
+  Random rng(4);
+  for (int i = 0; i < centres.size(); ++i)
+    centres.data()[i] = rng.Uniform(-1.0, 1.0);
   const double width = 0.8, ridge = 1e-7;
   SolverSpec ceres_solver;
   ceres_solver.linear_solver = LinearSolverKind::kDenseQr;
@@ -209,9 +204,8 @@ TEST(KroneckerNormalEquations, FitPolicyPathsAgree) {
     options.solver.linear_solver = LinearSolverKind::kDenseQr;
     const PolicyFit ceres = FitPolicy(residuals, options);
     RowMatrix x(200, 4);
-    std::mt19937 rng(2);
-    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-    for (int i = 0; i < x.size(); ++i) x.data()[i] = uniform(rng);
+    Random rng(2);
+    for (int i = 0; i < x.size(); ++i) x.data()[i] = rng.Uniform(-1.0, 1.0);
     double largest = 0.0, difference = 0.0;
     VectorXd a(4), b(4);
     for (int i = 0; i < 200; ++i) {

@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <random>
 
 #include "base/error.h"
 #include "datasets/metrics.h"
+#include "datasets/random.h"
 #include "tests/policy/policy_test_data.h"
 
 namespace nullspace {
@@ -19,14 +19,15 @@ namespace {
 using testing::RandomProjection;
 
 TEST(LargestNorm, LargestNormIsClosestToThePolicy) {
-  std::mt19937 rng(5);
+  Random rng(5);
   const int dim = 6, points = 40, per = 5;
   RowMatrix x(points * per, dim), u(points * per, dim), a(points * per, dim);
   for (int p = 0; p < points; ++p) {
     const VectorXd state = VectorXd::Random(dim);
     const VectorXd policy = VectorXd::Random(dim);
     for (int i = 0; i < per; ++i) {
-      const int rank = static_cast<int>(rng() % dim);  // 0: unconstrained
+      const int rank =
+          static_cast<int>(rng.UniformInt(dim));  // 0: unconstrained
       const VectorXd obs =
           rank == 0 ? policy
                     : VectorXd(RandomProjection(dim, rank, rng) * policy);
@@ -62,9 +63,7 @@ TEST(LargestNorm, RadiusDefinesTheNeighbourhood) {
 // 3-D states, a smooth rotational policy, each sample under a random
 // constraint of rank 0 (none), 1 or 2.
 TEST(LargestNorm, IterativeTrainingMovesTheEstimateTowardsThePolicy) {
-  std::mt19937 rng(17);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::normal_distribution<double> normal;
+  Random rng(17);
   const int n = 600, dim = 3;
   auto policy = [](const VectorXd& x) {
     VectorXd a(3);
@@ -74,28 +73,24 @@ TEST(LargestNorm, IterativeTrainingMovesTheEstimateTowardsThePolicy) {
   RowMatrix x(n, dim), u(n, dim);
   for (int i = 0; i < n; ++i) {
     VectorXd s(dim);
-    for (int d = 0; d < dim; ++d) s(d) = uniform(rng);
-    const int rank = static_cast<int>(rng() % 3);
+    for (int d = 0; d < dim; ++d) s(d) = rng.Uniform(-1.0, 1.0);
+    const int rank = static_cast<int>(rng.UniformInt(3));
     const VectorXd a = policy(s);
     VectorXd obs =
         rank == 0 ? a : VectorXd(RandomProjection(dim, rank, rng) * a);
-    for (int d = 0; d < dim; ++d) obs(d) += 0.005 * normal(rng);
+    for (int d = 0; d < dim; ++d) obs(d) += 0.005 * rng.Normal();
     x.row(i) = s.transpose();
     u.row(i) = obs.transpose();
   }
   RowMatrix test_x(300, dim), test_a(300, dim);
   for (int i = 0; i < 300; ++i) {
     VectorXd s(dim);
-    for (int d = 0; d < dim; ++d) s(d) = 0.9 * uniform(rng);
+    for (int d = 0; d < dim; ++d) s(d) = 0.9 * rng.Uniform(-1.0, 1.0);
     test_x.row(i) = s.transpose();
     test_a.row(i) = policy(s).transpose();
   }
   auto nupe = [&](const PolicyModel& m) {
-    RowMatrix p(test_x.rows(), dim);
-    for (Eigen::Index i = 0; i < test_x.rows(); ++i) {
-      m.Evaluate(test_x.row(i).data(), p.row(i).data());
-    }
-    return Nupe(test_a, p);
+    return Nupe(test_a, m.EvaluateRows(test_x));
   };
   LargestNormOptions options;
   options.fit.centres = 60;

@@ -6,11 +6,11 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
+#include "datasets/random.h"
 #include "models/model_file.h"
 #include "tests/policy/policy_test_data.h"
 #include "tests/test_util.h"
@@ -27,20 +27,19 @@ using testing::WriteTempFile;
 // A rotational 3-D policy seen at `points` states, `per` times each under
 // random rank-1 constraints (so Theorem 3.1 applies), as a data set.
 Dataset RepeatedStates(int points, int per, double noise, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::normal_distribution<double> normal;
+  Random rng(seed);
   Dataset data;
   data.dim = 3;
   data.x.resize(points * per, 3);
   data.u.resize(points * per, 3);
   data.a.resize(points * per, 3);
   for (int p = 0; p < points; ++p) {
-    const Eigen::Vector3d x(uniform(rng), uniform(rng), uniform(rng));
+    const Eigen::Vector3d x(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0),
+                            rng.Uniform(-1.0, 1.0));
     const Eigen::Vector3d a(-x(1), x(0), 0.5 - 0.5 * x(2));
     for (int i = 0; i < per; ++i) {
       Eigen::Vector3d u = RandomProjection(3, 1, rng) * a;
-      for (int d = 0; d < 3; ++d) u(d) += noise * normal(rng);
+      for (int d = 0; d < 3; ++d) u(d) += noise * rng.Normal();
       data.x.row(p * per + i) = x.transpose();
       data.u.row(p * per + i) = u.transpose();
       data.a.row(p * per + i) = a.transpose();

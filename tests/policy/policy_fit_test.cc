@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "base/error.h"
 #include "datasets/metrics.h"
 #include "datasets/presets.h"
+#include "datasets/random.h"
 #include "models/local_linear_policy.h"
 #include "models/model_file.h"
 #include "solvers/policy_residuals.h"
@@ -22,27 +22,17 @@ namespace {
 
 using testing::RandomProjection;
 
-RowMatrix Predict(const PolicyModel& model, const RowMatrix& x) {
-  RowMatrix out(x.rows(), model.dim());
-  for (Eigen::Index n = 0; n < x.rows(); ++n) {
-    model.Evaluate(x.row(n).data(), out.row(n).data());
-  }
-  return out;
-}
-
 // An affine policy a = M x + b in D = 4 under random constraints of rank
 // 1…3, noise-free.
 Dataset AffineData(int n, unsigned seed, MatrixXd* m_out = nullptr) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Random rng(seed);
   const int dim = 4;
   MatrixXd m(dim, dim);
   VectorXd b(dim);
-  std::mt19937 fixed(99);
-  std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
+  Random fixed(99);
   for (int i = 0; i < dim; ++i) {
-    b(i) = coefficient(fixed);
-    for (int j = 0; j < dim; ++j) m(i, j) = coefficient(fixed);
+    b(i) = fixed.Uniform(-1.0, 1.0);
+    for (int j = 0; j < dim; ++j) m(i, j) = fixed.Uniform(-1.0, 1.0);
   }
   if (m_out) *m_out = m;
   Dataset data;
@@ -54,10 +44,10 @@ Dataset AffineData(int n, unsigned seed, MatrixXd* m_out = nullptr) {
   data.projection.resize(n, dim * dim);
   for (int i = 0; i < n; ++i) {
     VectorXd x(dim);
-    for (int d = 0; d < dim; ++d) x(d) = uniform(rng);
+    for (int d = 0; d < dim; ++d) x(d) = rng.Uniform(-1.0, 1.0);
     const VectorXd a = m * x + b;
     const RowMatrix proj =
-        RandomProjection(dim, 1 + static_cast<int>(rng() % 3), rng);
+        RandomProjection(dim, 1 + static_cast<int>(rng.UniformInt(3)), rng);
     data.x.row(i) = x.transpose();
     data.a.row(i) = a.transpose();
     data.u.row(i) = (proj * a).transpose();
@@ -79,7 +69,7 @@ TEST(PolicyFit, OneLocalLinearModelRecoversAnAffinePolicyExactly) {
     const PolicyResiduals r =
         known ? KnownProjectionResiduals(train) : InconsistencyResiduals(train);
     const PolicyFit fit = FitPolicy(r, options);
-    EXPECT_LT(Nupe(test.a, Predict(*fit.model, test.x)), 1e-18);
+    EXPECT_LT(Nupe(test.a, fit.model->EvaluateRows(test.x)), 1e-18);
     EXPECT_LT(fit.training_rms, 1e-10);
   }
 }
@@ -92,7 +82,7 @@ TEST(PolicyFit, RbfPolicyFitsAnAffinePolicyClosely) {
     const PolicyResiduals r =
         known ? KnownProjectionResiduals(train) : InconsistencyResiduals(train);
     const PolicyFit fit = FitPolicy(r, PolicyFitOptions{});
-    const double nupe = Nupe(test.a, Predict(*fit.model, test.x));
+    const double nupe = Nupe(test.a, fit.model->EvaluateRows(test.x));
     std::printf("[ policy fit ] D = 4 affine, %s: test nUPE %.2e\n",
                 known ? "known N" : "unknown N", nupe);
     EXPECT_LT(nupe, 1e-3);
@@ -131,10 +121,9 @@ TEST(PolicyFit, HuberLossResistsOutliers) {
   toy.seed = 22;
   const Dataset test = GenerateToy(toy);
   // 5% of the observations replaced by large random actions.
-  std::mt19937 rng(5);
-  std::normal_distribution<double> normal;
+  Random rng(5);
   for (int64_t n = 0; n < train.size(); n += 20) {
-    train.u.row(n) << 3.0 * normal(rng), 3.0 * normal(rng);
+    train.u.row(n) << 3.0 * rng.Normal(), 3.0 * rng.Normal();
   }
   PolicyFitOptions options;
   options.centres = 50;
@@ -145,8 +134,8 @@ TEST(PolicyFit, HuberLossResistsOutliers) {
   options.solver.loss = LossKind::kHuber;
   options.solver.loss_scale = 0.02;
   const PolicyFit huber = FitPolicy(r, options);
-  const double e_plain = Nupe(test.a, Predict(*plain.model, test.x));
-  const double e_huber = Nupe(test.a, Predict(*huber.model, test.x));
+  const double e_plain = Nupe(test.a, plain.model->EvaluateRows(test.x));
+  const double e_huber = Nupe(test.a, huber.model->EvaluateRows(test.x));
   std::printf(
       "[ policy fit ] limit cycle, 5%% outliers: nUPE none %.3e, "
       "huber %.3e\n",
@@ -160,8 +149,8 @@ TEST(PolicyFit, HuberLossResistsOutliers) {
   const PolicyFit local = FitPolicy(r, options);
   options.solver.loss = LossKind::kNone;
   const PolicyFit local_plain = FitPolicy(r, options);
-  EXPECT_LT(Nupe(test.a, Predict(*local.model, test.x)),
-            Nupe(test.a, Predict(*local_plain.model, test.x)));
+  EXPECT_LT(Nupe(test.a, local.model->EvaluateRows(test.x)),
+            Nupe(test.a, local_plain.model->EvaluateRows(test.x)));
 }
 
 TEST(LocalLinearPolicy, EvaluatesTheBlendAndSerialisesExactly) {

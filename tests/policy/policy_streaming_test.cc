@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "base/error.h"
 #include "datasets/dataset.h"
+#include "datasets/random.h"
 #include "models/rbf_policy.h"
 #include "solvers/solve.h"
 #include "solvers/streaming_solve.h"
@@ -24,8 +24,7 @@ namespace {
 // random rank-2 and rank-1 orthogonal null-space projections; samples 7 and
 // 8 of every 50 have u = 0.
 Dataset RotationData(int64_t samples, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Random rng(seed);
   Dataset data;
   data.dim = 3;
   data.x.resize(samples, 3);
@@ -33,7 +32,7 @@ Dataset RotationData(int64_t samples, unsigned seed) {
   data.a.resize(samples, 3);
   data.projection.resize(samples, 9);
   for (int64_t n = 0; n < samples; ++n) {
-    for (int d = 0; d < 3; ++d) data.x(n, d) = uniform(rng);
+    for (int d = 0; d < 3; ++d) data.x(n, d) = rng.Uniform(-1.0, 1.0);
     const Eigen::Vector3d x = data.x.row(n).transpose();
     const Eigen::Vector3d a(-x(1) - 0.3 * x(0), x(0) - 0.3 * x(1),
                             std::sin(2.0 * x(2)) + 0.2 * x(0) * x(1));

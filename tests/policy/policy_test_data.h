@@ -5,18 +5,17 @@
 
 #include <Eigen/Core>
 #include <Eigen/QR>
-#include <random>
 
 #include "base/matrix.h"
+#include "datasets/random.h"
 
 namespace nullspace::testing {
 
 // N = I − A⁺A for a random k×D constraint A (orthogonal projection).
-inline MatrixXd RandomProjection(int dim, int rank, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
+inline MatrixXd RandomProjection(int dim, int rank, Random& rng) {
   MatrixXd a(rank, dim);
   for (int i = 0; i < rank; ++i)
-    for (int j = 0; j < dim; ++j) a(i, j) = normal(rng);
+    for (int j = 0; j < dim; ++j) a(i, j) = rng.Normal();
   const MatrixXd pinv = a.completeOrthogonalDecomposition().pseudoInverse();
   return MatrixXd::Identity(dim, dim) - pinv * a;
 }

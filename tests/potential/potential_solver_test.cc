@@ -5,10 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "base/error.h"
 #include "datasets/metrics.h"
+#include "datasets/random.h"
 #include "models/rbf_potential.h"
 #include "problems/trajectory_potential.h"
 #include "solvers/integrate_solver.h"
@@ -30,26 +29,18 @@ ProblemSpec Spec(Method method, ProjectionMode projection) {
   return spec;
 }
 
-RowMatrix Predict(const PolicyModel& model, const RowMatrix& x) {
-  RowMatrix a(x.rows(), x.cols());
-  for (int64_t n = 0; n < x.rows(); ++n)
-    model.Evaluate(x.row(n).data(), a.row(n).data());
-  return a;
-}
-
 double TestNupe(const SolveResult& result, const Dataset& test) {
-  return Nupe(test.a, Predict(*result.model.model, test.x));
+  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
 }
 
 RbfPotential GeneratingPotential(int centres, int dim, double width,
                                  unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Random rng(seed);
   RowMatrix c(centres, dim);
   VectorXd w(centres);
   for (int k = 0; k < centres; ++k) {
-    for (int d = 0; d < dim; ++d) c(k, d) = uniform(rng);
-    w(k) = uniform(rng);
+    for (int d = 0; d < dim; ++d) c(k, d) = rng.Uniform(-1.0, 1.0);
+    w(k) = rng.Uniform(-1.0, 1.0);
   }
   return RbfPotential(GaussianRbf(c, width), w);
 }
@@ -67,7 +58,7 @@ TEST(PotentialSolverTest, RecoversGeneratingWeightsExactly) {
     ProblemSpec spec = Spec(Method::kPotential, projection);
     spec.model.width = 0.7;
     spec.model.regularization = 0.0;
-    PotentialFitOptions fit;
+    RbfFitOptions fit;
     fit.centres.centres = truth.basis().centres();
     const SolveResult result = FitPotential(spec, data, projection, fit);
     EXPECT_TRUE(result.converged) << result.report;
@@ -87,13 +78,13 @@ TEST(PotentialSolverTest, UnknownProjectionLeavesOutZeroActions) {
   for (int n = 0; n < 7; ++n) data.u.row(n * 10).setZero();
   ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kUnknown);
   const SolveResult result =
-      FitPotential(spec, data, ProjectionMode::kUnknown, PotentialFitOptions());
+      FitPotential(spec, data, ProjectionMode::kUnknown, RbfFitOptions());
   EXPECT_EQ(result.model.training["samples_left_out"], 7);
   EXPECT_NE(result.report.find("left out: 7"), std::string::npos)
       << result.report;
   data.u.setZero();
   EXPECT_THROW(
-      FitPotential(spec, data, ProjectionMode::kUnknown, PotentialFitOptions()),
+      FitPotential(spec, data, ProjectionMode::kUnknown, RbfFitOptions()),
       InputError);
 }
 
@@ -105,13 +96,13 @@ TEST(PotentialSolverTest, DegenerateInputIsAnInputError) {
   ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
   spec.model.width = 1e-200;  // 1/σ² overflows
   EXPECT_THROW(
-      FitPotential(spec, data, ProjectionMode::kKnown, PotentialFitOptions()),
+      FitPotential(spec, data, ProjectionMode::kKnown, RbfFitOptions()),
       InputError);
   Dataset huge = data;
   huge.x *= 1e300;
   spec.model.width.reset();
   EXPECT_THROW(
-      FitPotential(spec, huge, ProjectionMode::kKnown, PotentialFitOptions()),
+      FitPotential(spec, huge, ProjectionMode::kKnown, RbfFitOptions()),
       InputError);
   // Tiny data sets give a model or an InputError, nothing else.
   for (const std::vector<int64_t>& rows :
@@ -120,7 +111,7 @@ TEST(PotentialSolverTest, DegenerateInputIsAnInputError) {
          {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
       try {
         const SolveResult r =
-            FitPotential(spec, data.Subset(rows), mode, PotentialFitOptions());
+            FitPotential(spec, data.Subset(rows), mode, RbfFitOptions());
         EXPECT_TRUE(r.model.model != nullptr);
       } catch (const InputError&) {
       }
@@ -130,7 +121,7 @@ TEST(PotentialSolverTest, DegenerateInputIsAnInputError) {
   ProblemSpec unregularised = spec;
   unregularised.model.width = 0.5;
   unregularised.model.regularization = 0.0;
-  PotentialFitOptions forty;
+  RbfFitOptions forty;
   forty.centres.centres = RowMatrix::Random(40, 3);
   EXPECT_THROW(FitPotential(unregularised, data.Subset({0, 1, 2}),
                             ProjectionMode::kKnown, forty),
@@ -145,7 +136,7 @@ TEST(PotentialSolverTest, NonConvergenceIsReported) {
   ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
   spec.model.centres = 10;
   spec.solver.max_iterations = 0;
-  PotentialFitOptions from_zero;
+  RbfFitOptions from_zero;
   from_zero.ceres_from_zero = true;
   const SolveResult result =
       FitPotential(spec, data, ProjectionMode::kKnown, from_zero);
@@ -171,8 +162,8 @@ TEST(PotentialSolverTest, TinyLossScaleIsNotASilentZeroModel) {
       ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
       spec.solver.loss = loss;
       spec.solver.loss_scale = scale;
-      const SolveResult result = FitPotential(
-          spec, train, ProjectionMode::kKnown, PotentialFitOptions());
+      const SolveResult result =
+          FitPotential(spec, train, ProjectionMode::kKnown, RbfFitOptions());
       const double nupe = TestNupe(result, test);
       EXPECT_LT(nupe, 0.1) << ToString(loss) << " " << scale << "\n"
                            << result.report;
@@ -216,7 +207,7 @@ TEST(PotentialSolverTest, AutoSettingsAreAccurateOnSmoothPotentials) {
       const Dataset test = MakeSyntheticData(c.potential, test_options);
       const SolveResult result =
           FitPotential(Spec(Method::kPotential, c.projection), train,
-                       c.projection, PotentialFitOptions());
+                       c.projection, RbfFitOptions());
       const double nupe = TestNupe(result, test);
       EXPECT_LT(nupe, c.threshold) << c.name << " D=" << dim << "\n"
                                    << result.report;
@@ -243,12 +234,12 @@ TEST(PotentialSolverTest, AutoSettingsAreScaleInvariant) {
   };
   const ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
   const SolveResult base =
-      FitPotential(spec, train, ProjectionMode::kKnown, PotentialFitOptions());
+      FitPotential(spec, train, ProjectionMode::kKnown, RbfFitOptions());
   const double reference = TestNupe(base, test);
   const double width = base.model.hyperparameters["width"].get<double>();
   for (double s : {1e-2, 1e2}) {
     const SolveResult result = FitPotential(
-        spec, scaled(train, s), ProjectionMode::kKnown, PotentialFitOptions());
+        spec, scaled(train, s), ProjectionMode::kKnown, RbfFitOptions());
     const double nupe = TestNupe(result, scaled(test, s));
     EXPECT_LT(nupe, 1.5 * reference + 1e-12) << "scale " << s << "\n"
                                              << result.report;
@@ -306,7 +297,7 @@ TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
        {IntegrationRule::kTrapezoid, IntegrationRule::kEuler}) {
     ProblemSpec spec = Spec(Method::kIntegrate, ProjectionMode::kAuto);
     spec.integration = rule;
-    const SolveResult result = FitIntegrate(spec, train, IntegrateFitOptions());
+    const SolveResult result = FitIntegrate(spec, train, RbfFitOptions());
     EXPECT_TRUE(result.converged) << result.report;
     const double nupe = TestNupe(result, test);
     std::printf("[ accuracy ] integrate %s nUPE %.3e\n", ToString(rule), nupe);
@@ -319,7 +310,7 @@ TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
   spec.model.centres = 40;
   spec.model.width = 0.5;
   spec.model.regularization = 1e-6;
-  IntegrateFitOptions from_zero;
+  RbfFitOptions from_zero;
   from_zero.ceres_from_zero = true;
   const SolveResult result = FitIntegrate(spec, train, from_zero);
   EXPECT_TRUE(result.converged) << result.report;

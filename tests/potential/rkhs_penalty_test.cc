@@ -180,7 +180,7 @@ TEST(RkhsPenaltyTest, FitEqualsTheClosedForm) {
     spec.projection = projection;
     spec.model.width = 0.5;
     spec.model.regularization = ridge;
-    PotentialFitOptions options;
+    RbfFitOptions options;
     options.centres.centres = centres;
     const SolveResult result = FitPotential(spec, data, projection, options);
     EXPECT_EQ(result.model.hyperparameters["penalty"], "rkhs");

@@ -6,10 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "datasets/metrics.h"
 #include "datasets/presets.h"
+#include "datasets/random.h"
 #include "solvers/integrate_solver.h"
 #include "solvers/potential_solver.h"
 
@@ -25,11 +25,7 @@ ProblemSpec Spec(Method method, ProjectionMode projection) {
 }
 
 double TestNupe(const SolveResult& result, const Dataset& test) {
-  RowMatrix a(test.size(), test.dim);
-  for (int64_t n = 0; n < test.size(); ++n) {
-    result.model.model->Evaluate(test.x.row(n).data(), a.row(n).data());
-  }
-  return Nupe(test.a, a);
+  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
 }
 
 Dataset Seed(SeedPotential potential, uint64_t seed) {
@@ -75,8 +71,8 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
     const ProblemSpec spec = Spec(c.method, c.projection);
     const SolveResult result =
         c.method == Method::kIntegrate
-            ? FitIntegrate(spec, train, IntegrateFitOptions())
-            : FitPotential(spec, train, c.projection, PotentialFitOptions());
+            ? FitIntegrate(spec, train, RbfFitOptions())
+            : FitPotential(spec, train, c.projection, RbfFitOptions());
     const double nupe = TestNupe(result, test);
     std::printf("[ accuracy ] seed %s %s %s: test nUPE %.3e\n",
                 SeedPotentialName(c.potential), ToString(c.method),
@@ -98,7 +94,7 @@ void ExpectSinusoidBounds(SeedExperimentOptions options, const char* label,
         std::pair{ProjectionMode::kUnknown, unknown_bound}}) {
     const SolveResult result =
         FitPotential(Spec(Method::kPotential, projection), train, projection,
-                     PotentialFitOptions());
+                     RbfFitOptions());
     const double nupe = TestNupe(result, test);
     std::printf("[ accuracy ] seed sinusoidal %s, %s: %.3e\n",
                 ToString(projection), label, nupe);
@@ -149,19 +145,17 @@ TEST(SeedAccuracyTest, HuberLossResistsOutliers) {
     const double huber_bound = c.huber_bound;
     const Dataset clean = Seed(potential, 1);
     const Dataset test = Seed(potential, 2);
-    std::mt19937_64 rng(17);
-    std::normal_distribution<double> normal;
+    Random rng(17);
     const double rms = std::sqrt(clean.u.squaredNorm() / clean.u.size());
     const double sigma = 0.1 * rms;
     Dataset noisy = clean;
     for (int64_t n = 0; n < noisy.size(); ++n)
-      for (int d = 0; d < noisy.dim; ++d) noisy.u(n, d) += sigma * normal(rng);
+      for (int d = 0; d < noisy.dim; ++d) noisy.u(n, d) += sigma * rng.Normal();
     Dataset outliers = noisy;
-    std::uniform_int_distribution<int64_t> pick(0, noisy.size() - 1);
     for (int i = 0; i < noisy.size() / 20; ++i) {
-      const int64_t n = pick(rng);
+      const int64_t n = rng.UniformInt(static_cast<int64_t>(noisy.size()));
       for (int d = 0; d < noisy.dim; ++d)
-        outliers.u(n, d) = 10.0 * rms * normal(rng);
+        outliers.u(n, d) = 10.0 * rms * rng.Normal();
     }
     ProblemSpec plain = Spec(Method::kPotential, projection);
     ProblemSpec huber = plain;
@@ -169,7 +163,7 @@ TEST(SeedAccuracyTest, HuberLossResistsOutliers) {
     huber.solver.loss_scale = 3.0 * sigma;
     auto fit = [&](const ProblemSpec& spec, const Dataset& data) {
       const SolveResult result =
-          FitPotential(spec, data, projection, PotentialFitOptions());
+          FitPotential(spec, data, projection, RbfFitOptions());
       EXPECT_TRUE(result.converged) << result.report;
       return TestNupe(result, test);
     };

@@ -7,9 +7,9 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <functional>
-#include <random>
 
 #include "datasets/dataset.h"
+#include "datasets/random.h"
 #include "models/kmeans.h"
 #include "models/rbf_potential.h"
 #include "problems/trajectory_potential.h"
@@ -59,13 +59,10 @@ struct SyntheticOptions {
 
 inline Dataset MakeSyntheticData(const PotentialFunction& potential,
                                  const SyntheticOptions& options) {
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> uniform(-options.box, options.box);
-  std::normal_distribution<double> normal;
+  Random rng(options.seed);
   const int dim = options.dim;
   const int max_k =
       options.max_constraints >= 0 ? options.max_constraints : dim - 1;
-  std::uniform_int_distribution<int> constraints(0, max_k);
   Dataset data;
   data.path = "synthetic.csv";
   data.dim = dim;
@@ -77,14 +74,14 @@ inline Dataset MakeSyntheticData(const PotentialFunction& potential,
   data.phi.resize(n);
   Eigen::VectorXd x(dim), g(dim);
   for (int64_t i = 0; i < n; ++i) {
-    for (int d = 0; d < dim; ++d) x(d) = uniform(rng);
+    for (int d = 0; d < dim; ++d) x(d) = rng.Uniform(-options.box, options.box);
     data.phi(i) = potential(x, &g);
-    const int k = constraints(rng);
+    const int k = static_cast<int>(rng.UniformInt(max_k + 1));
     Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(dim, dim);
     if (k > 0) {
       Eigen::MatrixXd a(k, dim);
       for (int r = 0; r < k; ++r)
-        for (int c = 0; c < dim; ++c) a(r, c) = normal(rng);
+        for (int c = 0; c < dim; ++c) a(r, c) = rng.Normal();
       projection -= a.completeOrthogonalDecomposition().pseudoInverse() * a;
     }
     data.x.row(i) = x.transpose();
@@ -112,11 +109,8 @@ struct TrajectoryOptions {
 // (x_{t+1} − x_t)ᵀ u_t = dt‖u_t‖².
 inline Dataset MakeTrajectoryData(const PotentialFunction& potential,
                                   const TrajectoryOptions& options) {
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> uniform(-options.box, options.box);
-  std::normal_distribution<double> normal;
+  Random rng(options.seed);
   const int dim = options.dim;
-  std::uniform_int_distribution<int> constraints(0, dim - 1);
   const int64_t n = static_cast<int64_t>(options.trajectories) * options.steps;
   Dataset data;
   data.path = "trajectories.csv";
@@ -130,13 +124,13 @@ inline Dataset MakeTrajectoryData(const PotentialFunction& potential,
   Eigen::VectorXd x(dim), g(dim);
   int64_t i = 0;
   for (int j = 0; j < options.trajectories; ++j) {
-    for (int d = 0; d < dim; ++d) x(d) = uniform(rng);
-    const int k = constraints(rng);
+    for (int d = 0; d < dim; ++d) x(d) = rng.Uniform(-options.box, options.box);
+    const int k = static_cast<int>(rng.UniformInt(dim));
     Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(dim, dim);
     if (k > 0) {
       Eigen::MatrixXd a(k, dim);
       for (int r = 0; r < k; ++r)
-        for (int c = 0; c < dim; ++c) a(r, c) = normal(rng);
+        for (int c = 0; c < dim; ++c) a(r, c) = rng.Normal();
       projection -= a.completeOrthogonalDecomposition().pseudoInverse() * a;
     }
     for (int t = 0; t < options.steps; ++t, ++i) {

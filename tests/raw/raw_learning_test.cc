@@ -5,10 +5,10 @@
 
 #include <Eigen/QR>
 #include <cmath>
-#include <random>
 
 #include "base/error.h"
 #include "datasets/metrics.h"
+#include "datasets/random.h"
 #include "datasets/raw_presets.h"
 #include "models/rbf_policy.h"
 #include "solvers/component_fit.h"
@@ -31,10 +31,9 @@ ProblemSpec Spec(Method method) {
 // Motions u_n = N a_n under one constant constraint (k rows, D columns).
 Dataset ConstantConstraintData(int dim, int rows, int samples,
                                RowMatrix* truth) {
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> normal;
+  Random rng(7);
   Eigen::MatrixXd a_rows(rows, dim);
-  for (int64_t i = 0; i < a_rows.size(); ++i) a_rows.data()[i] = normal(rng);
+  for (int64_t i = 0; i < a_rows.size(); ++i) a_rows.data()[i] = rng.Normal();
   const Eigen::MatrixXd q = a_rows.transpose().householderQr().householderQ();
   const Eigen::MatrixXd n = Eigen::MatrixXd::Identity(dim, dim) -
                             q.leftCols(rows) * q.leftCols(rows).transpose();
@@ -46,7 +45,7 @@ Dataset ConstantConstraintData(int dim, int rows, int samples,
   data.u.resize(samples, dim);
   for (int s = 0; s < samples; ++s) {
     Eigen::VectorXd x(dim), a(dim);
-    for (int d = 0; d < dim; ++d) x[d] = normal(rng), a[d] = normal(rng);
+    for (int d = 0; d < dim; ++d) x[d] = rng.Normal(), a[d] = rng.Normal();
     data.x.row(s) = x.transpose();
     data.u.row(s) = (n * a).transpose();
   }
@@ -156,9 +155,7 @@ TEST(ConstraintFitTest, DegenerateDataAreInputErrors) {
 // switched between visits (e₁, e₂, e₁, e₂) they span the plane — reported
 // as a warning with the counts, the fit finite.
 TEST(ConstraintFitTest, InconsistentRevisitsAreReported) {
-  std::mt19937_64 rng(13);
-  std::normal_distribution<double> normal;
-  std::uniform_real_distribution<double> size(0.5, 1.5);
+  Random rng(13);
   for (const bool consistent : {true, false}) {
     Dataset data;
     data.path = "data.csv";
@@ -167,9 +164,9 @@ TEST(ConstraintFitTest, InconsistentRevisitsAreReported) {
     data.x.resize(states * visits, 2);
     data.u.resize(states * visits, 2);
     for (int s = 0; s < states; ++s) {
-      const Eigen::Vector2d x(normal(rng), normal(rng));
+      const Eigen::Vector2d x(rng.Normal(), rng.Normal());
       for (int v = 0; v < visits; ++v) {
-        const double speed = (v < 2 ? 1.0 : -1.0) * size(rng);
+        const double speed = (v < 2 ? 1.0 : -1.0) * rng.Uniform(0.5, 1.5);
         const bool along_first = !consistent && v % 2 == 1;
         data.x.row(s * visits + v) = x.transpose();
         data.u.row(s * visits + v) = along_first ? Eigen::RowVector2d(speed, 0)
@@ -195,13 +192,13 @@ TEST(ConstraintFitTest, InconsistentRevisitsAreReported) {
 
 // v = Wᵀb(x) of a known RBF model; u = v + a task part orthogonal to v.
 TEST(ComponentFitTest, RecoversAGeneratingRbfComponentExactly) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Random rng(11);
   RowMatrix centres(9, 2);
   for (int i = 0; i < 9; ++i) centres.row(i) << -1 + (i % 3), -1 + (i / 3);
   const GaussianRbf basis(centres, 0.8);
   RowMatrix w(9, 2);
-  for (int64_t i = 0; i < w.size(); ++i) w.data()[i] = 1.0 + 0.5 * uniform(rng);
+  for (int64_t i = 0; i < w.size(); ++i)
+    w.data()[i] = 1.0 + 0.5 * rng.Uniform(-1.0, 1.0);
   const RbfPolicy truth(basis, w, true);
   Dataset data;
   data.path = "data.csv";
@@ -211,13 +208,13 @@ TEST(ComponentFitTest, RecoversAGeneratingRbfComponentExactly) {
   data.u.resize(samples, 2);
   data.v.resize(samples, 2);
   for (int s = 0; s < samples; ++s) {
-    const Eigen::Vector2d x(uniform(rng), uniform(rng));
+    const Eigen::Vector2d x(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0));
     Eigen::Vector2d v;
     truth.Evaluate(x.data(), v.data());
     const Eigen::Vector2d perpendicular(-v[1], v[0]);
     data.x.row(s) = x.transpose();
     data.v.row(s) = v.transpose();
-    data.u.row(s) = (v + uniform(rng) * perpendicular).transpose();
+    data.u.row(s) = (v + rng.Uniform(-1.0, 1.0) * perpendicular).transpose();
   }
   ProblemSpec spec = Spec(Method::kComponent);
   spec.model.width = 0.8;
@@ -226,7 +223,7 @@ TEST(ComponentFitTest, RecoversAGeneratingRbfComponentExactly) {
   ComponentFitOptions options;
   options.centres = centres;
   const ComponentFit fit = FitComponent(spec, data, options);
-  const RowMatrix v = PredictComponent(*fit.model, data.x);
+  const RowMatrix v = fit.model->EvaluateRows(data.x);
   EXPECT_LT((v - data.v).cwiseAbs().maxCoeff(), 1e-8) << fit.report;
 }
 
@@ -238,8 +235,7 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
     options.seed = 2;  // same seed family, new points and constraint
     const Dataset test = GenerateComponentToy(options);
     const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
-    const double train_nupe =
-        Nupe(train.v, PredictComponent(*fit.model, train.x));
+    const double train_nupe = Nupe(train.v, fit.model->EvaluateRows(train.x));
     RecordProperty(std::string("nUPE_v_") + ToyPolicyName(policy),
                    std::to_string(train_nupe));
     EXPECT_LT(train_nupe, 0.02) << fit.report;

@@ -2,11 +2,10 @@
 // to nCPE when u = N a, and printed by `evaluate` on a recording's own u.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "base/error.h"
 #include "datasets/dataset.h"
 #include "datasets/metrics.h"
+#include "datasets/random.h"
 #include "tests/test_util.h"
 
 namespace nullspace {
@@ -27,19 +26,18 @@ TEST(Noce, KnownAnswer) {
 }
 
 TEST(Noce, EqualsNcpeWhenTheObservationsAreNoiseFree) {
-  std::mt19937 rng(5);
-  std::normal_distribution<double> normal;
+  Random rng(5);
   const int n = 200, dim = 3;
   RowMatrix a(n, dim), estimate(n, dim), projection(n, dim * dim), u(n, dim);
   for (int i = 0; i < n; ++i) {
-    Eigen::Vector3d row(normal(rng), normal(rng), normal(rng));
+    Eigen::Vector3d row(rng.Normal(), rng.Normal(), rng.Normal());
     row.normalize();
     const Eigen::Matrix3d N =
         Eigen::Matrix3d::Identity() - row * row.transpose();
     Eigen::Map<RowMatrix>(projection.row(i).data(), dim, dim) = N;
     for (int d = 0; d < dim; ++d) {
-      a(i, d) = normal(rng);
-      estimate(i, d) = a(i, d) + 0.1 * normal(rng);
+      a(i, d) = rng.Normal();
+      estimate(i, d) = a(i, d) + 0.1 * rng.Normal();
     }
     u.row(i) = (N * a.row(i).transpose()).transpose();
   }

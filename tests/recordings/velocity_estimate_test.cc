@@ -4,9 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "base/error.h"
+#include "datasets/random.h"
 #include "datasets/recording.h"
 #include "problems/problem_file.h"
 #include "tests/test_util.h"
@@ -16,8 +15,7 @@ namespace {
 
 // Two trajectories of uneven times; x_d = c0 + c1 t + c2 t².
 Dataset Quadratic(int samples, bool uneven) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> step(0.05, 0.3);
+  Random rng(3);
   Dataset d;
   d.path = "quadratic.csv";
   d.dim = 2;
@@ -31,7 +29,7 @@ Dataset Quadratic(int samples, bool uneven) {
       d.t(n) = t;
       d.x(n, 0) = 0.5 - 1.5 * t + 2.0 * t * t;
       d.x(n, 1) = -3.0 + 0.25 * t - 0.75 * t * t;
-      t += uneven ? step(rng) : 0.1;
+      t += uneven ? rng.Uniform(0.05, 0.3) : 0.1;
     }
   }
   return d;

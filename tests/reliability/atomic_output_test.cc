@@ -13,13 +13,13 @@
 
 #include <chrono>
 #include <cmath>
-#include <random>
 #include <string>
 #include <thread>
 
 #include "base/error.h"
 #include "base/output_set.h"
 #include "datasets/csv.h"
+#include "datasets/random.h"
 #include "models/model_file.h"
 #include "tests/reliability/reliability_util.h"
 #include "tests/test_util.h"
@@ -51,13 +51,12 @@ using testing::WriteSmallModel;
 // Noise-free 2-D training data u = N ∇φ with random 1-D constraints, large
 // enough that solving it takes a while.
 void WriteTrainingData(const std::string& path, int samples) {
-  std::mt19937 random(3);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Random random(3);
   RowMatrix values(samples, 8);
   for (int n = 0; n < samples; ++n) {
-    const double x1 = uniform(random), x2 = uniform(random);
+    const double x1 = random.Uniform(-1.0, 1.0), x2 = random.Uniform(-1.0, 1.0);
     const double a1 = -x1 + 0.5 * x2, a2 = -x2;  // some smooth field
-    const double angle = 3.14159 * uniform(random);
+    const double angle = 3.14159 * random.Uniform(-1.0, 1.0);
     const double c = std::cos(angle), s = std::sin(angle);
     // N = I − ĉĉᵀ for the constraint direction ĉ = (c, s).
     const double n11 = 1 - c * c, n12 = -c * s, n22 = 1 - s * s;

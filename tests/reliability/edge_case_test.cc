@@ -18,11 +18,11 @@
 // | loss_scale 1e-300 (DISABLED)  | exit 0 with a ≈ 0 model: a silent wrong answer |
 
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "datasets/csv.h"
+#include "datasets/random.h"
 #include "models/model_file.h"
 #include "tests/reliability/reliability_util.h"
 #include "tests/test_util.h"
@@ -50,9 +50,7 @@ struct Demo {
 };
 
 std::string DemoCsv(const Demo& demo) {
-  std::mt19937 random(demo.seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::normal_distribution<double> normal;
+  Random random(demo.seed);
   const int d = demo.dim;
   std::vector<std::string> columns = {"traj"};
   for (const char* p : {"x", "u"}) {
@@ -73,8 +71,8 @@ std::string DemoCsv(const Demo& demo) {
     std::vector<double> x(d), c(d);
     double norm = 0.0;
     for (int i = 0; i < d; ++i) {
-      x[i] = uniform(random);
-      c[i] = normal(random);
+      x[i] = random.Uniform(-1.0, 1.0);
+      c[i] = random.Normal();
       norm += c[i] * c[i];
     }
     norm = std::sqrt(norm);

@@ -152,11 +152,7 @@ TEST(RobotProjection, GenerateWritesTheNOfIndependentKinematics) {
 }
 
 double TestNupe(const SolveResult& result, const Dataset& test) {
-  RowMatrix a(test.size(), test.dim);
-  for (int64_t n = 0; n < test.size(); ++n) {
-    result.model.model->Evaluate(test.x.row(n).data(), a.row(n).data());
-  }
-  return Nupe(test.a, a);
+  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
 }
 
 GenerateSpec PandaGenerateSpec(uint64_t seed) {

@@ -135,11 +135,7 @@ TEST(RobotWeighting, RacAndOsfRecomputeForceControlsN) {
 }
 
 double TestNupe(const SolveResult& result, const Dataset& test) {
-  RowMatrix a(test.size(), test.dim);
-  for (int64_t n = 0; n < test.size(); ++n) {
-    result.model.model->Evaluate(test.x.row(n).data(), a.row(n).data());
-  }
-  return Nupe(test.a, a);
+  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
 }
 
 // Learning a quadratic potential from RAC force-control data without N

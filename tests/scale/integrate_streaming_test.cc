@@ -49,7 +49,7 @@ TEST(IntegrateStreamingTest, EqualsInMemoryFitWhateverTheChunks) {
   ProblemSpec spec = IntegrateSpec(path);
   spec.model.regularization = 1e-8;
   const Dataset read = ReadDataset(path, {});
-  const SolveResult whole = FitIntegrate(spec, read, IntegrateFitOptions());
+  const SolveResult whole = FitIntegrate(spec, read, RbfFitOptions());
   const auto& b = static_cast<const RbfPotential&>(*whole.model.model);
   for (int64_t chunk : {int64_t{50}, int64_t{37}, int64_t{1000}}) {
     StreamingOptions options;

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 #include <string>
 
 #include "base/error.h"
+#include "datasets/random.h"
 #include "problems/problem_file.h"
 #include "solvers/rbf_centres.h"
 #include "tests/test_util.h"
@@ -59,14 +59,13 @@ TEST(ModelSizeCheckTest, TooManyCentresIsOneErrorWithTheMemory) {
 
 TEST(ModelSizeCheckTest, CentrePlacementChecksBeforeKMeans) {
   const ProblemSpec spec = ReadProblemFile(BigProblem());
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Random rng(1);
   if (PhysicalMemoryBytes() > NormalEquationsBytes(60000, 2)) {
     GTEST_SKIP() << "a machine that fits it";
   }
   RowMatrix points(60000, 2);
   for (Eigen::Index i = 0; i < points.size(); ++i)
-    points.data()[i] = uniform(rng);
+    points.data()[i] = rng.Uniform(-1.0, 1.0);
   EXPECT_THROW(PlaceRbfCentres(spec, points, 60000, RbfCentresOptions()),
                InputError);
 }

@@ -5,8 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
+#include "datasets/random.h"
 #include "problems/potential_rows.h"
 #include "problems/truncated_rbf_rows.h"
 #include "solvers/linear_least_squares.h"
@@ -29,10 +28,9 @@ Dataset Data(int dim, int64_t samples, unsigned seed) {
   options.dim = dim;
   options.seed = seed;
   Dataset data = MakeSyntheticData(SinusoidalPotential, options);
-  std::mt19937_64 rng(seed + 100);
-  std::normal_distribution<double> noise(0.0, 0.05);
+  Random rng(seed + 100);
   for (int64_t n = 0; n < data.size(); ++n)
-    for (int d = 0; d < dim; ++d) data.u(n, d) += noise(rng);
+    for (int d = 0; d < dim; ++d) data.u(n, d) += (0.05 * rng.Normal());
   return data;
 }
 
@@ -50,8 +48,7 @@ TEST(ProjectionFactorsTest, ReproduceTheProjectionAndEveryResidualNorm) {
   const Dataset data = Data(5, 400, 3);
   const ProjectionFactors factors = FactorProjections(data, 2);
   ASSERT_EQ(factors.num_samples(), data.size());
-  std::mt19937_64 rng(4);
-  std::normal_distribution<double> normal;
+  Random rng(4);
   int64_t rows = 0;
   for (int64_t n = 0; n < data.size(); ++n) {
     const MatrixXd projection = data.Projection(n);
@@ -63,7 +60,7 @@ TEST(ProjectionFactorsTest, ReproduceTheProjectionAndEveryResidualNorm) {
     // ‖N g − u‖² = ‖M g − M u‖² + omitted, for any g.
     const VectorXd u = data.u.row(n).transpose();
     const VectorXd g =
-        VectorXd::NullaryExpr(data.dim, [&] { return normal(rng); });
+        VectorXd::NullaryExpr(data.dim, [&] { return rng.Normal(); });
     const Eigen::Map<const VectorXd> t(factors.targets(n), rank);
     const double full = (projection * g - u).squaredNorm();
     const double reduced = (m * g - t).squaredNorm() + factors.omitted[n];

@@ -40,11 +40,11 @@ TEST(ReproducibilityTest, IntegrateOnTwoThreadsRepeatsBitForBit) {
   spec.method = Method::kIntegrate;
   spec.model.centres = 40;
   spec.solver.threads = 2;  // auto: Ceres DENSE_SCHUR at this size
-  const SolveResult first = FitIntegrate(spec, data, IntegrateFitOptions());
+  const SolveResult first = FitIntegrate(spec, data, RbfFitOptions());
   ASSERT_EQ(first.model.training["solver"], "ceres");
   const auto& w = static_cast<const RbfPotential&>(*first.model.model);
   for (int run = 0; run < 3; ++run) {
-    const SolveResult again = FitIntegrate(spec, data, IntegrateFitOptions());
+    const SolveResult again = FitIntegrate(spec, data, RbfFitOptions());
     const auto& v = static_cast<const RbfPotential&>(*again.model.model);
     EXPECT_EQ(v.weights(), w.weights()) << "run " << run;
   }

@@ -5,10 +5,10 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <random>
 
 #include "base/error.h"
 #include "datasets/dataset.h"
+#include "datasets/random.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/truncated_rbf_rows.h"
@@ -52,13 +52,12 @@ double RelativeDifference(const VectorXd& a, const VectorXd& b) {
 }
 
 TEST(BlasTest, CholeskySolvesMatchEigenAndRejectIndefiniteMatrices) {
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> normal;
+  Random rng(5);
   for (int n : {1, 7, 200, 700}) {
     const MatrixXd b =
-        MatrixXd::NullaryExpr(n + 5, n, [&] { return normal(rng); });
+        MatrixXd::NullaryExpr(n + 5, n, [&] { return rng.Normal(); });
     const MatrixXd a = b.transpose() * b + 1e-3 * MatrixXd::Identity(n, n);
-    const VectorXd y = VectorXd::NullaryExpr(n, [&] { return normal(rng); });
+    const VectorXd y = VectorXd::NullaryExpr(n, [&] { return rng.Normal(); });
     MatrixXd factor = a;
     ASSERT_TRUE(FactorCholeskyLower(factor.data(), n, n)) << n;
     VectorXd x = y;
@@ -80,10 +79,9 @@ TEST(BlasTest, ThreadPoolRestartsAfterSpinningIsLimited) {
   // Large enough for OpenBLAS to split the factorisation over its threads,
   // which must come back after the pool was stopped.
   const int n = 1500;
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal;
+  Random rng(11);
   const MatrixXd b =
-      MatrixXd::NullaryExpr(n + 5, n, [&] { return normal(rng); });
+      MatrixXd::NullaryExpr(n + 5, n, [&] { return rng.Normal(); });
   const MatrixXd a = b.transpose() * b + 1e-3 * MatrixXd::Identity(n, n);
   MatrixXd factor = a;
   ASSERT_TRUE(FactorCholeskyLower(factor.data(), n, n));
@@ -116,16 +114,15 @@ void ExpectNormalEquationsMatchNaiveSums(NormalEquationsBlockFunction add,
                                          const std::vector<int>& cols_list,
                                          const std::vector<int>& rows_list,
                                          bool lower_only = false) {
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> normal;
+  Random rng(3);
   for (int cols : cols_list) {
     for (int rows : rows_list) {
       const int lda = cols + 3;
       const int ldc = cols + 2;
       std::vector<double> a(static_cast<size_t>(rows) * lda);
-      for (double& v : a) v = normal(rng);
+      for (double& v : a) v = rng.Normal();
       std::vector<double> y(rows);
-      for (double& v : y) v = normal(rng);
+      for (double& v : y) v = rng.Normal();
       MatrixXd c = MatrixXd::Constant(ldc, cols, 0.5);
       VectorXd b = VectorXd::Constant(cols, 0.25);
       add(a.data(), rows, cols, lda, y.data(), c.data(), ldc, b.data());
@@ -184,11 +181,10 @@ TEST(LowerGramKernelTest, MatchesNaiveSums) {
 // same bits whatever the block they come in.
 TEST(LowerGramKernelTest, SumsRowsInOrder) {
   if (!LowerGramKernelAvailable()) GTEST_SKIP() << "no AVX-512 on this CPU";
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> normal;
+  Random rng(5);
   const int rows = 900, cols = 37;
   std::vector<double> a(static_cast<size_t>(rows) * cols);
-  for (double& v : a) v = normal(rng);
+  for (double& v : a) v = rng.Normal();
   MatrixXd whole = MatrixXd::Zero(cols, cols);
   AddLowerGramAvx512(a.data(), rows, cols, cols, whole.data(), cols);
   MatrixXd rowwise = MatrixXd::Zero(cols, cols);
@@ -349,7 +345,7 @@ TEST(StreamingSolveTest, EqualsInMemoryFit) {
     const SolveResult streamed = SolvePotentialStreaming(spec, options);
     const Dataset read = ReadDataset(path, {});
     const SolveResult whole =
-        FitPotential(spec, read, projection, PotentialFitOptions());
+        FitPotential(spec, read, projection, RbfFitOptions());
     const auto& a = static_cast<const RbfPotential&>(*streamed.model.model);
     const auto& b = static_cast<const RbfPotential&>(*whole.model.model);
     ASSERT_EQ(a.basis().width(), b.basis().width());

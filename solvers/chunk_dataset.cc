@@ -1,0 +1,12 @@
+#include "solvers/chunk_dataset.h"
+
+namespace nullspace {
+
+Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
+                     const RobotProjector* robot, int threads) {
+  Dataset data = DatasetFromCsv(table, required);
+  if (robot != nullptr) robot->Fill(&data, threads);
+  return data;
+}
+
+}  // namespace nullspace

@@ -1,0 +1,22 @@
+#include "solvers/rbf_hyperparameters.h"
+
+#include "solvers/rkhs_penalty.h"
+
+namespace nullspace {
+
+nlohmann::json RbfHyperparameters(const ProblemSpec& spec,
+                                  const HyperparameterChoice& choice,
+                                  const RbfCentres& centres, bool centres_auto,
+                                  bool rkhs) {
+  nlohmann::json hyper = choice.ToJson();
+  hyper["centres"] = centres.centres.rows();
+  hyper["centres_auto"] = centres_auto;
+  hyper["centres_source"] = centres.source;
+  hyper["penalty"] = PenaltyName(rkhs);
+  hyper["loss"] = ToString(spec.solver.loss);
+  hyper["loss_scale"] = spec.solver.loss_scale;
+  hyper["seed"] = spec.seed;
+  return hyper;
+}
+
+}  // namespace nullspace

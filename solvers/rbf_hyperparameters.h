@@ -1,0 +1,25 @@
+// The model file's `hyperparameters` of an RBF potential fit (potential
+// in memory and streamed, integrate): the search's choice, where the
+// centres came from, the penalty, the loss and the seed — written in one
+// place so that the paths' model files agree.
+#ifndef NULLSPACE_SOLVERS_RBF_HYPERPARAMETERS_H_
+#define NULLSPACE_SOLVERS_RBF_HYPERPARAMETERS_H_
+
+#include <nlohmann/json.hpp>
+
+#include "problems/problem_file.h"
+#include "solvers/hyperparameter_search.h"
+#include "solvers/rbf_centres.h"
+
+namespace nullspace {
+
+// `centres_auto`: the count was chosen, not given; `rkhs`: the RKHS
+// penalty (solvers/rkhs_penalty.h) rather than the plain ridge.
+nlohmann::json RbfHyperparameters(const ProblemSpec& spec,
+                                  const HyperparameterChoice& choice,
+                                  const RbfCentres& centres, bool centres_auto,
+                                  bool rkhs);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_RBF_HYPERPARAMETERS_H_

@@ -1,0 +1,102 @@
+// `solver.threads` changes how the work is spread (base/parallel_for.h),
+// not what is computed where the code says so: CSV parsing and the data
+// set's gathering, k-means' centres and the hyper-parameter search's choice
+// are the same bit for bit on 1, 2 and 3 threads; the normal equations'
+// partial sums are merged in a fixed order per thread count, so the weights
+// agree to rounding.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "datasets/csv.h"
+#include "datasets/dataset.h"
+#include "datasets/random.h"
+#include "models/kmeans.h"
+#include "models/rbf_potential.h"
+#include "solvers/solve.h"
+#include "tests/potential/synthetic_data.h"
+#include "tests/test_util.h"
+
+namespace nullspace {
+namespace {
+
+TEST(ThreadCountTest, CsvReadingAndGatheringDoNotDependOnThreads) {
+  // Enough rows for several parsing (2048 lines) and gathering (20000
+  // rows) workers.
+  Random rng(4);
+  std::string text = "u1,x2,x1,u2\n";
+  const int rows = 45000;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      if (c > 0) text += ',';
+      AppendCsvNumber(rng.Uniform(-1.0, 1.0), &text);
+    }
+    text += '\n';
+  }
+  const std::string path =
+      testing::WriteTempFile("thread_count_read.csv", text);
+  DatasetRequirements required;
+  required.u = true;
+  required.threads = 1;
+  const Dataset one = ReadDataset(path, required);
+  ASSERT_EQ(one.size(), rows);
+  for (int threads : {2, 3}) {
+    required.threads = threads;
+    const Dataset many = ReadDataset(path, required);
+    EXPECT_EQ(many.x, one.x) << threads;
+    EXPECT_EQ(many.u, one.u) << threads;
+    EXPECT_EQ(many.lines, one.lines) << threads;
+    EXPECT_EQ(ReadCsv(path, threads).values.col(0), one.u.col(0));
+  }
+  // The gathered columns are the file's, in x/u order.
+  const CsvTable table = ReadCsv(path, 1);
+  EXPECT_EQ(one.x.col(0), table.values.col(2));
+  EXPECT_EQ(one.x.col(1), table.values.col(1));
+  EXPECT_EQ(one.u.col(1), table.values.col(3));
+}
+
+TEST(ThreadCountTest, KMeansCentresDoNotDependOnThreads) {
+  Random rng(9);
+  RowMatrix points(6000, 3);
+  for (Eigen::Index i = 0; i < points.size(); ++i) {
+    points.data()[i] = rng.Normal();
+  }
+  KMeansOptions options;
+  options.threads = 1;
+  const RowMatrix one = KMeansCentres(points, 40, options);
+  for (int threads : {2, 3}) {
+    options.threads = threads;
+    EXPECT_EQ(KMeansCentres(points, 40, options), one) << threads;
+  }
+}
+
+TEST(ThreadCountTest, PotentialSolveOnOneAndTwoThreads) {
+  testing::SyntheticOptions data_options;
+  data_options.samples = 3000;
+  data_options.dim = 2;
+  const Dataset data =
+      testing::MakeSyntheticData(testing::SinusoidalPotential, data_options);
+  ProblemSpec spec;
+  spec.path = "problem.yaml";
+  spec.method = Method::kPotential;
+  spec.projection = ProjectionMode::kKnown;
+  spec.solver.threads = 1;
+  const SolveResult one = Solve(spec, data);
+  spec.solver.threads = 2;
+  const SolveResult two = Solve(spec, data);
+  const auto& a = static_cast<const RbfPotential&>(*one.model.model);
+  const auto& b = static_cast<const RbfPotential&>(*two.model.model);
+  // Centres (k-means) and the search's width and ridge: identical.
+  EXPECT_EQ(a.basis().centres(), b.basis().centres());
+  EXPECT_EQ(one.model.hyperparameters["width"],
+            two.model.hyperparameters["width"]);
+  EXPECT_EQ(one.model.hyperparameters["regularization"],
+            two.model.hyperparameters["regularization"]);
+  // Weights: the same to the rounding of the sums' merge order.
+  ASSERT_EQ(a.weights().size(), b.weights().size());
+  EXPECT_LE((a.weights() - b.weights()).norm(),
+            1e-8 * a.weights().norm() + 1e-12);
+}
+
+}  // namespace
+}  // namespace nullspace
