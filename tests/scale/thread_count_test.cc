@@ -1,9 +1,9 @@
 // `solver.threads` changes how the work is spread (base/parallel_for.h),
 // not what is computed where the code says so: CSV parsing and the data
-// set's gathering, k-means' centres and the hyper-parameter search's choice
-// are the same bit for bit on 1, 2 and 3 threads; the normal equations'
-// partial sums are merged in a fixed order per thread count, so the weights
-// agree to rounding.
+// set's gathering and k-means' centres are the same bit for bit on 1, 2
+// and 3 threads, and so is the search's width; the normal equations'
+// partial sums are merged in a fixed order per thread count, so the ridge
+// (scaled by the sums) and the weights agree to rounding.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -86,12 +86,15 @@ TEST(ThreadCountTest, PotentialSolveOnOneAndTwoThreads) {
   const SolveResult two = Solve(spec, data);
   const auto& a = static_cast<const RbfPotential&>(*one.model.model);
   const auto& b = static_cast<const RbfPotential&>(*two.model.model);
-  // Centres (k-means) and the search's width and ridge: identical.
+  // Centres (k-means) and the search's width: identical.
   EXPECT_EQ(a.basis().centres(), b.basis().centres());
   EXPECT_EQ(one.model.hyperparameters["width"],
             two.model.hyperparameters["width"]);
-  EXPECT_EQ(one.model.hyperparameters["regularization"],
-            two.model.hyperparameters["regularization"]);
+  // The ridge is a chosen factor times a scale of the sums: the same
+  // factor, the scale to rounding.
+  const double ridge_one = one.model.hyperparameters["regularization"];
+  const double ridge_two = two.model.hyperparameters["regularization"];
+  EXPECT_NEAR(ridge_two, ridge_one, 1e-12 * ridge_one);
   // Weights: the same to the rounding of the sums' merge order.
   ASSERT_EQ(a.weights().size(), b.weights().size());
   EXPECT_LE((a.weights() - b.weights()).norm(),
