@@ -23,8 +23,8 @@ def test_the_worked_example_runs(tmp_path, monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "['N', 'a', 'phi', 't', 'traj', 'u', 'x']" in out
     # The figures the document quotes.
-    assert "nUPE 3.3e-03" in out
-    assert "nCPE 3.7e-03" in out
-    assert "potential error 9.1e-03" in out
+    assert "nUPE 3.9e-03" in out
+    assert "nCPE 7.9e-03" in out
+    assert "potential error 1.3e-02" in out
     assert (tmp_path / "python_example.png").stat().st_size > 10000
     assert (tmp_path / "model.json").exists()

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <future>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -93,6 +94,18 @@ TEST(ParallelForTest, RethrowsTheLowestWorkersException) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "worker 1");
   }
+}
+
+TEST(ParallelForTest, OverlapRunsDeferredOnOneThread) {
+  EXPECT_EQ(OverlapLaunch(1), std::launch::deferred);
+  EXPECT_EQ(OverlapLaunch(2), std::launch::async);
+  // Deferred: the work runs on the caller, when its result is asked for.
+  std::thread::id ran_on;
+  auto next = std::async(OverlapLaunch(1),
+                         [&ran_on] { ran_on = std::this_thread::get_id(); });
+  EXPECT_EQ(ran_on, std::thread::id());
+  next.get();
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
 }
 
 }  // namespace

@@ -6,10 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "datasets/metrics.h"
 #include "datasets/presets.h"
-#include "datasets/random.h"
 #include "solvers/integrate_solver.h"
 #include "solvers/potential_solver.h"
 
@@ -145,17 +145,19 @@ TEST(SeedAccuracyTest, HuberLossResistsOutliers) {
     const double huber_bound = c.huber_bound;
     const Dataset clean = Seed(potential, 1);
     const Dataset test = Seed(potential, 2);
-    Random rng(17);
+    std::mt19937_64 rng(17);
+    std::normal_distribution<double> normal;
     const double rms = std::sqrt(clean.u.squaredNorm() / clean.u.size());
     const double sigma = 0.1 * rms;
     Dataset noisy = clean;
     for (int64_t n = 0; n < noisy.size(); ++n)
-      for (int d = 0; d < noisy.dim; ++d) noisy.u(n, d) += sigma * rng.Normal();
+      for (int d = 0; d < noisy.dim; ++d) noisy.u(n, d) += sigma * normal(rng);
     Dataset outliers = noisy;
+    std::uniform_int_distribution<int64_t> pick(0, noisy.size() - 1);
     for (int i = 0; i < noisy.size() / 20; ++i) {
-      const int64_t n = rng.UniformInt(static_cast<int64_t>(noisy.size()));
+      const int64_t n = pick(rng);
       for (int d = 0; d < noisy.dim; ++d)
-        outliers.u(n, d) = 10.0 * rms * rng.Normal();
+        outliers.u(n, d) = 10.0 * rms * normal(rng);
     }
     ProblemSpec plain = Spec(Method::kPotential, projection);
     ProblemSpec huber = plain;
