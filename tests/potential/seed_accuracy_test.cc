@@ -25,11 +25,7 @@ ProblemSpec Spec(Method method, ProjectionMode projection) {
 }
 
 double TestNupe(const SolveResult& result, const Dataset& test) {
-  RowMatrix a(test.size(), test.dim);
-  for (int64_t n = 0; n < test.size(); ++n) {
-    result.model.model->Evaluate(test.x.row(n).data(), a.row(n).data());
-  }
-  return Nupe(test.a, a);
+  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
 }
 
 Dataset Seed(SeedPotential potential, uint64_t seed) {
@@ -75,8 +71,8 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
     const ProblemSpec spec = Spec(c.method, c.projection);
     const SolveResult result =
         c.method == Method::kIntegrate
-            ? FitIntegrate(spec, train, IntegrateFitOptions())
-            : FitPotential(spec, train, c.projection, PotentialFitOptions());
+            ? FitIntegrate(spec, train, RbfFitOptions())
+            : FitPotential(spec, train, c.projection, RbfFitOptions());
     const double nupe = TestNupe(result, test);
     std::printf("[ accuracy ] seed %s %s %s: test nUPE %.3e\n",
                 SeedPotentialName(c.potential), ToString(c.method),
@@ -98,7 +94,7 @@ void ExpectSinusoidBounds(SeedExperimentOptions options, const char* label,
         std::pair{ProjectionMode::kUnknown, unknown_bound}}) {
     const SolveResult result =
         FitPotential(Spec(Method::kPotential, projection), train, projection,
-                     PotentialFitOptions());
+                     RbfFitOptions());
     const double nupe = TestNupe(result, test);
     std::printf("[ accuracy ] seed sinusoidal %s, %s: %.3e\n",
                 ToString(projection), label, nupe);
@@ -169,7 +165,7 @@ TEST(SeedAccuracyTest, HuberLossResistsOutliers) {
     huber.solver.loss_scale = 3.0 * sigma;
     auto fit = [&](const ProblemSpec& spec, const Dataset& data) {
       const SolveResult result =
-          FitPotential(spec, data, projection, PotentialFitOptions());
+          FitPotential(spec, data, projection, RbfFitOptions());
       EXPECT_TRUE(result.converged) << result.report;
       return TestNupe(result, test);
     };
