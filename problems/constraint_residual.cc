@@ -3,58 +3,85 @@
 #include <glog/logging.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace nullspace {
 
 namespace {
 
-// The common case k = 1, C = I without allocation: M is one row m,
-// P = m mᵀ/‖m‖², y = mᵀu/‖m‖², MᵀG = m/‖m‖². Same formulas as below.
+// One row (k = 1): the scalar residual r = mᵀu/‖m‖ = ±‖P_m u‖ for the row
+// m = λᵀC of M, with ∂r/∂m = (u − r m/‖m‖)/‖m‖ and ∂r/∂λ = C ∂r/∂m,
+// ∂r/∂W_j,l = b_j (∂r/∂λ)_l. No allocation up to kFastMaxDim dimensions.
 constexpr int kFastMaxDim = 16;
 
 bool SingleRowResidual(const ConstraintSamples& s, int64_t n, const double* w,
                        double* residual, double* jacobian) {
   const int dim = static_cast<int>(s.motions->cols());
+  const int m_rows = s.task_rows;
   const int features = static_cast<int>(s.features->cols());
   const double* b = s.features->row(n).data();
   const double* u = s.motions->row(n).data();
-  double m[kFastMaxDim] = {0.0};
+  const double* c =
+      s.task_jacobian != nullptr ? s.task_jacobian->row(n).data() : nullptr;
+  // λ, m, ∂r/∂m, ∂r/∂λ: on the stack up to kFastMaxDim, else on the heap.
+  const int size = std::max(dim, m_rows);
+  double stack[4 * kFastMaxDim];
+  std::vector<double> heap;
+  double* buffer = stack;
+  if (size > kFastMaxDim) {
+    heap.resize(4 * static_cast<size_t>(size));
+    buffer = heap.data();
+  }
+  double* lambda = buffer;
+  double* m = buffer + size;
+  double* dm = buffer + 2 * size;
+  double* dl = buffer + 3 * size;
+  std::fill(buffer, buffer + 2 * size, 0.0);
   for (int j = 0; j < features; ++j) {
-    const double* wj = w + static_cast<int64_t>(j) * dim;
-    for (int d = 0; d < dim; ++d) m[d] += b[j] * wj[d];
+    const double* wj = w + static_cast<int64_t>(j) * m_rows;
+    for (int l = 0; l < m_rows; ++l) lambda[l] += b[j] * wj[l];
+  }
+  if (c == nullptr) {
+    for (int d = 0; d < dim; ++d) m[d] = lambda[d];
+  } else {
+    for (int l = 0; l < m_rows; ++l) {
+      for (int d = 0; d < dim; ++d) m[d] += lambda[l] * c[l * dim + d];
+    }
   }
   double mm = 0.0, mu = 0.0;
   for (int d = 0; d < dim; ++d) mm += m[d] * m[d], mu += m[d] * u[d];
   if (!(mm > 0.0) || !std::isfinite(mm)) return false;
-  const double y = mu / mm;
-  double z[kFastMaxDim], h[kFastMaxDim];
-  for (int d = 0; d < dim; ++d) {
-    residual[d] = m[d] * y;
-    z[d] = u[d] - residual[d];
-    h[d] = m[d] / mm;
-  }
-  if (jacobian == nullptr) return std::isfinite(y);
-  const int64_t cols = static_cast<int64_t>(features) * dim;
-  for (int r = 0; r < dim; ++r) {
-    double* row = jacobian + r * cols;
-    for (int l = 0; l < dim; ++l) {
-      // y Q[r,l] + z_l h_r with Q = I − m mᵀ/‖m‖².
-      const double q = (r == l ? 1.0 : 0.0) - m[r] * m[l] / mm;
-      const double g = y * q + z[l] * h[r];
-      for (int j = 0; j < features; ++j) row[j * dim + l] = b[j] * g;
+  const double norm = std::sqrt(mm);
+  const double r = mu / norm;
+  residual[0] = r;
+  if (jacobian == nullptr) return std::isfinite(r);
+  for (int d = 0; d < dim; ++d) dm[d] = (u[d] - r * m[d] / norm) / norm;
+  if (c == nullptr) {
+    for (int d = 0; d < dim; ++d) dl[d] = dm[d];
+  } else {
+    for (int l = 0; l < m_rows; ++l) {
+      dl[l] = 0.0;
+      for (int d = 0; d < dim; ++d) dl[l] += c[l * dim + d] * dm[d];
     }
   }
-  return std::isfinite(y);
+  for (int j = 0; j < features; ++j) {
+    for (int l = 0; l < m_rows; ++l) jacobian[j * m_rows + l] = b[j] * dl[l];
+  }
+  return std::isfinite(r);
 }
 
 }  // namespace
 
+int ConstraintResidualSize(const ConstraintSamples& samples) {
+  return samples.rows == 1 ? 1 : static_cast<int>(samples.motions->cols());
+}
+
 bool ConstraintResidual(const ConstraintSamples& s, int64_t n,
                         const double* w_data, double* residual,
                         double* jacobian) {
-  if (s.rows == 1 && s.task_jacobian == nullptr &&
-      s.motions->cols() <= kFastMaxDim) {
+  if (s.rows == 1) {
     return SingleRowResidual(s, n, w_data, residual, jacobian);
   }
   const int k = s.rows;
@@ -109,15 +136,15 @@ ConstraintCost::ConstraintCost(const ConstraintSamples& samples, int64_t begin,
                                int64_t end)
     : samples_(samples), begin_(begin), end_(end) {
   CHECK(0 <= begin && begin < end && end <= samples.motions->rows());
-  const int dim = static_cast<int>(samples.motions->cols());
-  set_num_residuals(static_cast<int>((end - begin) * dim));
+  set_num_residuals(
+      static_cast<int>((end - begin) * ConstraintResidualSize(samples)));
   mutable_parameter_block_sizes()->push_back(static_cast<int>(
       samples.features->cols() * samples.rows * samples.task_rows));
 }
 
 bool ConstraintCost::Evaluate(double const* const* parameters,
                               double* residuals, double** jacobians) const {
-  const int dim = static_cast<int>(samples_.motions->cols());
+  const int dim = ConstraintResidualSize(samples_);
   const int64_t cols = static_cast<int64_t>(parameter_block_sizes()[0]);
   double* jacobian = jacobians != nullptr ? jacobians[0] : nullptr;
   for (int64_t n = begin_; n < end_; ++n) {

@@ -10,9 +10,11 @@
 // sample n is the D-vector
 //   r_n = P_M u_n = Mᵀ y,   y = G M u,  G = (MMᵀ)⁻¹,
 // free of the rows' scale and rotation (no unit-norm or orthogonality
-// constraint for the solver to keep). Analytic Jacobian, from
-// dP = (I − P) dMᵀ G M + Mᵀ G dM (I − P) and dM/dW_j,il = b_j e_i C_l
-// (C_l the l-th row of C):
+// constraint for the solver to keep). For one row (k = 1) the residual is
+// the scalar r_n = m_nᵀu_n/‖m_n‖ (m_n = M's row, |r_n| = ‖P_M u_n‖: the
+// same objective, a D× smaller Jacobian; ∂r/∂m = (u − r m/‖m‖)/‖m‖). Analytic
+// Jacobian, from dP = (I − P) dMᵀ G M + Mᵀ G dM (I − P) and dM/dW_j,il = b_j
+// e_i C_l (C_l the l-th row of C):
 //   ∂r/∂W_j,il = b_j ( y_i (I − P) C_lᵀ + (C_l·z) Mᵀ G e_i ),  z = (I − P)u.
 // A rank-deficient M (rows not determined) makes Evaluate return false,
 // which Ceres treats as a rejected step.
@@ -64,8 +66,13 @@ class ConstraintPriorCost : public ceres::CostFunction {
   double scale_;
 };
 
-// r = P_M u for sample n with weights w (K×(k·m), row-major); false when M
-// is rank deficient. `jacobian` (D × K·k·m, row-major) may be null.
+// Residuals per sample: 1 for k = 1, D otherwise.
+int ConstraintResidualSize(const ConstraintSamples& samples);
+
+// r = P_M u (k > 1) or mᵀu/‖m‖ (k = 1) for sample n with weights w
+// (K×(k·m), row-major); false when M is rank deficient. `residual` has
+// ConstraintResidualSize entries; `jacobian` (that many × K·k·m, row-major)
+// may be null.
 bool ConstraintResidual(const ConstraintSamples& samples, int64_t n,
                         const double* w, double* residual, double* jacobian);
 

@@ -44,6 +44,16 @@ ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
   return options;
 }
 
+ceres::Solver::Options MakeNonlinearSolverOptions(const SolverSpec& spec,
+                                                  const ProblemShape& shape) {
+  ceres::Solver::Options options = MakeSolverOptions(spec, shape);
+  options.initial_trust_region_radius = 1e4;
+  if (spec.linear_solver == LinearSolverKind::kAuto && !shape.block_sparse) {
+    options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  }
+  return options;
+}
+
 ceres::LossFunction* MakeLoss(const SolverSpec& spec) {
   switch (spec.loss) {
     case LossKind::kNone:
@@ -98,16 +108,18 @@ void SolveQuietly(const ceres::Solver::Options& options,
   ProgressCallback callback(&progress);
   ceres::Solver::Options with_progress = options;
   with_progress.callbacks.push_back(&callback);
-  if (FLAGS_v > 0) {
-    ceres::Solve(with_progress, problem, summary);
-    return;
-  }
   // Ceres logs a failed solve at ERROR; raise the floor around the call.
-  const int before = FLAGS_minloglevel;
-  FLAGS_minloglevel = std::max(before, google::GLOG_FATAL);
+  QuietCeresLogging quiet;
   ceres::Solve(with_progress, problem, summary);
-  FLAGS_minloglevel = before;
 }
+
+QuietCeresLogging::QuietCeresLogging() : before_(FLAGS_minloglevel) {
+  if (FLAGS_v <= 0) {
+    FLAGS_minloglevel = std::max(before_, google::GLOG_FATAL);
+  }
+}
+
+QuietCeresLogging::~QuietCeresLogging() { FLAGS_minloglevel = before_; }
 
 std::string DescribeSummary(const ceres::Solver::Summary& summary,
                             CeresOutcome outcome) {

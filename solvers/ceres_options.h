@@ -44,6 +44,16 @@ namespace nullspace {
 ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
                                          const ProblemShape& shape);
 
+// For the nonlinear fits of one dense weight block with many more rows
+// than weights (component and constraint learning): MakeSolverOptions with
+// an ordinary first trust region (1e4, not the Gauss–Newton step of the
+// linear fits) and, for `linear_solver: auto`, DENSE_NORMAL_CHOLESKY
+// whatever the size — JᵀJ costs half of DENSE_QR's factorisation and the
+// prior/ridge term and LM's damping keep it well conditioned (measured 2×
+// faster on the CCL toys, same results to the reported digits).
+ceres::Solver::Options MakeNonlinearSolverOptions(const SolverSpec& spec,
+                                                  const ProblemShape& shape);
+
 // The loss: null for `none`, HuberLoss / CauchyLoss with `loss_scale`
 // otherwise. Ownership goes to the caller (or to a ceres::Problem).
 ceres::LossFunction* MakeLoss(const SolverSpec& spec);
@@ -73,6 +83,20 @@ enum class CeresOutcome {
 // kSolved). kKeptStart says in words that the start was kept, no warning.
 std::string DescribeSummary(const ceres::Solver::Summary& summary,
                             CeresOutcome outcome = CeresOutcome::kSolved);
+
+// While alive, Ceres' glog lines are off (unless -v / GLOG_v > 0): for
+// ceres::Solve calls on several threads at once (SolveQuietly's own switch
+// would race), make one in the thread that starts them.
+class QuietCeresLogging {
+ public:
+  QuietCeresLogging();
+  ~QuietCeresLogging();
+  QuietCeresLogging(const QuietCeresLogging&) = delete;
+  QuietCeresLogging& operator=(const QuietCeresLogging&) = delete;
+
+ private:
+  int before_;
+};
 
 // ceres::Solve without Ceres' own glog lines (e.g. "E… Terminating: …"):
 // the summary says it all and goes into the report. With -v / GLOG_v > 0

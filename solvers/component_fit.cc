@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "base/error.h"
@@ -20,6 +21,15 @@ namespace {
 
 // Samples per Ceres residual block without a robust loss.
 constexpr int64_t kBatch = 64;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// One width/λ pair of the held-out search.
+struct Candidate {
+  double width = 0.0, ridge = 0.0, error = kInfinity;
+  int iterations = 0;
+  RowMatrix w;  // fitted on the training part
+};
 
 struct Trial {
   RowMatrix w;
@@ -50,13 +60,17 @@ double ComponentObjective(const RowMatrix& features, const RowMatrix& u,
   return sum;
 }
 
-// `search`: a candidate of the held-out search, fitted to a looser tolerance
-// and at most kSearchIterations (ranking candidates needs no more).
-constexpr int kSearchIterations = 25;
+// Iterations of a candidate of the held-out search (ranking candidates
+// needs no more: the final fit, started from the choice, finishes the job);
+// a width's first fit starts from the ridge regression and gets more.
+constexpr int kSearchIterations = 15;
+constexpr int kFirstSearchIterations = 30;
 
+// `search_iterations` > 0: a candidate of the search, at most that many
+// iterations and a looser tolerance; 0: the final fit.
 Trial FitFrom(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
               double ridge, double epsilon, const SolverSpec& solver,
-              bool search) {
+              int search_iterations) {
   const int64_t s = features.rows();
   const int p = static_cast<int>(w.size());
   ceres::Problem::Options problem_options;
@@ -77,17 +91,14 @@ Trial FitFrom(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
         w.data());
   }
   ProblemShape shape{s, p, false};
-  ceres::Solver::Options options = MakeSolverOptions(solver, shape);
-  // A nonlinear problem: an ordinary first trust region, not the
-  // Gauss–Newton step the linear fits use.
-  options.initial_trust_region_radius = 1e4;
-  options.function_tolerance = search ? 1e-8 : 1e-10;
-  if (search) {
+  ceres::Solver::Options options = MakeNonlinearSolverOptions(solver, shape);
+  options.function_tolerance = search_iterations > 0 ? 1e-8 : 1e-10;
+  if (search_iterations > 0) {
     options.max_num_iterations =
-        std::min(options.max_num_iterations, kSearchIterations);
+        std::min(options.max_num_iterations, search_iterations);
   }
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(options, &problem, &summary);  // glog: QuietCeresLogging
   Trial trial;
   trial.w = std::move(w);
   trial.iterations = static_cast<int>(summary.iterations.size());
@@ -115,16 +126,20 @@ RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis,
 }
 
 nlohmann::json ComponentFit::Hyperparameters() const {
-  return {{"type", "rbf_policy"},
-          {"normalised", true},
-          {"centres", centres},
-          {"width", width},
-          {"regularization", regularization},
-          {"centres_auto", centres_auto},
-          {"width_auto", width_auto},
-          {"regularization_auto", regularization_auto},
-          {"length_scale", length_scale},
-          {"validation_error", validation_error}};
+  nlohmann::json out = {{"type", "rbf_policy"},
+                        {"normalised", true},
+                        {"centres", centres},
+                        {"width", width},
+                        {"regularization", regularization},
+                        {"centres_auto", centres_auto},
+                        {"width_auto", width_auto},
+                        {"regularization_auto", regularization_auto},
+                        {"length_scale", length_scale}};
+  // No held-out error when the width and λ were both given (nothing searched).
+  if (std::isfinite(validation_error)) {
+    out["validation_error"] = validation_error;
+  }
+  return out;
 }
 
 ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
@@ -150,7 +165,7 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   fit.centres = static_cast<int>(placed.centres.rows());
   fit.centres_auto = !spec.model.centres && !options.centres;
   fit.length_scale = placed.length_scale;
-  std::vector<double> widths, ridge_factors;
+  std::vector<double> widths;
   if (spec.model.width) {
     widths = {*spec.model.width};
   } else {
@@ -169,61 +184,98 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   const RowMatrix u_validation = Rows(data.u, validation);
   const double validation_energy = std::max(u_validation.squaredNorm(), 1e-300);
 
+  std::vector<double> ridges;  // as factors of the feature scale, descending
+  if (spec.model.regularization) {
+    ridges = {*spec.model.regularization};
+  } else {
+    ridges = options.ridge_factors;
+    std::sort(ridges.begin(), ridges.end(), std::greater<double>());
+  }
+  // The search: widths from the widest down; at each width λ from the
+  // largest down, the first fit started from the ridge regression of u and
+  // each later one from the last (a continuation: the smoother fit is close
+  // to the next, which then needs few iterations). Chaining the widths too
+  // (the last width's v̂ regressed onto the new features) was tried and
+  // kept the limit-cycle toy in the wide widths' poor local minimum
+  // (held-out 7e-3 where a fresh start reaches 2e-5).
+  const QuietCeresLogging quiet;
   std::string search;
-  double best_error = std::numeric_limits<double>::infinity();
-  double best_width = widths.front(), best_ridge = 0.0;
+  Candidate best;
+  int search_iterations = 0, widths_tried = 0, since_best = 0;
   const bool search_needed = widths.size() > 1 || fit.regularization_auto;
-  for (const double width : widths) {
-    const GaussianRbf basis(placed.centres, width);
-    const RowMatrix features = NormalisedFeatureMatrix(basis, data.x);
-    if (!search_needed) break;
-    const RowMatrix f_train = Rows(features, train);
-    const RowMatrix f_validation = Rows(features, validation);
-    const double scale =
-        f_train.squaredNorm() / (f_train.rows() * f_train.cols());
-    std::vector<double> ridges;
-    if (spec.model.regularization) {
-      ridges = {*spec.model.regularization};
-    } else {
-      for (double f : options.ridge_factors) ridges.push_back(f * scale);
-    }
-    for (const double ridge : ridges) {
-      const Trial trial =
-          FitFrom(f_train, u_train, RidgeRegression(f_train, u_train, ridge),
-                  ridge, epsilon, spec.solver, true);
-      const double error =
-          ComponentObjective(f_validation, u_validation, trial.w, epsilon) /
-          validation_energy;
-      char line[160];
-      std::snprintf(line, sizeof line,
-                    "    width %.4g, λ %.3g: held-out Σr²/Σ‖u‖² %.4e\n", width,
-                    ridge, error);
-      search += line;
-      if (std::isfinite(error) && error < best_error) {
-        best_error = error;
-        best_width = width;
-        best_ridge = ridge;
+  if (search_needed) {
+    const RowMatrix x_train = Rows(data.x, train);
+    const RowMatrix x_validation = Rows(data.x, validation);
+    for (int index = static_cast<int>(widths.size()) - 1; index >= 0; --index) {
+      const double width = widths[index];
+      const GaussianRbf basis(placed.centres, width);
+      const RowMatrix f_train = NormalisedFeatureMatrix(basis, x_train);
+      const RowMatrix f_validation =
+          NormalisedFeatureMatrix(basis, x_validation);
+      const double scale =
+          f_train.squaredNorm() / (f_train.rows() * f_train.cols());
+      ++widths_tried;
+      bool improved = false;
+      RowMatrix w;
+      for (size_t r = 0; r < ridges.size(); ++r) {
+        const double ridge =
+            spec.model.regularization ? ridges[r] : ridges[r] * scale;
+        const bool first = r == 0;
+        if (first) w = RidgeRegression(f_train, u_train, ridge);
+        Trial trial =
+            FitFrom(f_train, u_train, w, ridge, epsilon, spec.solver,
+                    first ? kFirstSearchIterations : kSearchIterations);
+        Candidate c;
+        c.width = width;
+        c.ridge = ridge;
+        c.iterations = trial.iterations;
+        c.error =
+            ComponentObjective(f_validation, u_validation, trial.w, epsilon) /
+            validation_energy;
+        if (!std::isfinite(c.error)) c.error = kInfinity;
+        if (trial.w.allFinite()) w = trial.w;
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "    width %.4g, λ %.3g: held-out Σr²/Σ‖u‖² %.4e (%d "
+                      "iterations)\n",
+                      c.width, c.ridge, c.error, c.iterations);
+        search += line;
+        search_iterations += c.iterations;
+        // Ties keep the earlier: the wider width, the larger λ.
+        if (c.error < best.error) {
+          c.w = std::move(trial.w);
+          best = std::move(c);
+          improved = true;
+        }
       }
+      since_best = improved ? 0 : since_best + 1;
+      if (since_best >= options.width_patience) break;
     }
+    if (!std::isfinite(best.error)) {
+      ThrowInputError(data.path,
+                      "component learning: no width and regularization gave "
+                      "a finite held-out error (degenerate data)");
+    }
+  } else {
+    best.width = widths.front();
+    best.ridge = *spec.model.regularization;
+    best.error = std::numeric_limits<double>::quiet_NaN();
   }
-  if (!search_needed) {
-    best_ridge = *spec.model.regularization;
-    best_error = std::numeric_limits<double>::quiet_NaN();
-  } else if (!std::isfinite(best_error)) {
-    ThrowInputError(data.path,
-                    "component learning: no width and regularization gave a "
-                    "finite held-out error (degenerate data)");
-  }
+  const double best_width = best.width, best_ridge = best.ridge,
+               best_error = best.error;
   const GaussianRbf basis(placed.centres, best_width);
   const RowMatrix features = NormalisedFeatureMatrix(basis, data.x);
-  const RowMatrix start = RidgeRegression(features, data.u, best_ridge);
+  const RowMatrix ridge_start = RidgeRegression(features, data.u, best_ridge);
+  // The final fit on every sample starts from the chosen candidate's weights
+  // (fitted on 80 % of them: a few iterations finish it).
+  const RowMatrix& start = best.w.size() > 0 ? best.w : ridge_start;
   const Trial final_fit =
-      FitFrom(features, data.u, start, best_ridge, epsilon, spec.solver, false);
+      FitFrom(features, data.u, start, best_ridge, epsilon, spec.solver, 0);
   fit.width = best_width;
   fit.regularization = best_ridge;
   fit.validation_error = best_error;
   fit.initial_error =
-      ComponentObjective(features, data.u, start, epsilon) / u_energy;
+      ComponentObjective(features, data.u, ridge_start, epsilon) / u_energy;
   fit.training_error =
       ComponentObjective(features, data.u, final_fit.w, epsilon) / u_energy;
   fit.iterations = final_fit.iterations;
@@ -238,7 +290,7 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
                 "  component fit: %d centres (%s), width %.4g%s, λ %.3g%s, "
                 "loss %s\n"
                 "  Σr²/Σ‖u‖²: ridge-regression start %.4e → %.4e after %d "
-                "LM iterations%s\n",
+                "LM iterations on every sample%s\n",
                 fit.centres, placed.source.c_str(), fit.width,
                 fit.width_auto ? " (auto)" : "", fit.regularization,
                 fit.regularization_auto ? " (auto)" : "",
@@ -249,8 +301,10 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   if (search_needed) {
     std::snprintf(line, sizeof line,
                   "  held-out (%zu of %lld samples) Σr²/Σ‖u‖² of the choice: "
-                  "%.4e\n",
-                  validation.size(), static_cast<long long>(s), best_error);
+                  "%.4e (%d of %zu widths tried, %d LM iterations; the "
+                  "final fit starts from the choice's weights)\n",
+                  validation.size(), static_cast<long long>(s), best_error,
+                  widths_tried, widths.size(), search_iterations);
     fit.report += line + search;
   }
   return fit;

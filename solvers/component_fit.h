@@ -34,6 +34,9 @@ struct ComponentFitOptions {
   std::vector<double> width_factors = {1.0, 2.0, 4.0, 8.0, 16.0};
   std::vector<double> ridge_factors = {1e-3, 1e-5, 1e-7};
   double validation_fraction = 0.2;
+  // The search stops after this many widths in a row (from the widest
+  // down) that did not improve the best held-out error.
+  int width_patience = 2;
   // Fixed centres (C++ API, e.g. to recover a known generating model).
   std::optional<RowMatrix> centres;
 };

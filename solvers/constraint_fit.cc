@@ -102,8 +102,7 @@ struct Trial {
 
 // Σ‖P_M u‖² over the samples; +inf where M is rank deficient.
 double Objective(const ConstraintSamples& samples, const RowMatrix& w) {
-  const int dim = static_cast<int>(samples.motions->cols());
-  Eigen::VectorXd r(dim);
+  Eigen::VectorXd r(ConstraintResidualSize(samples));
   double sum = 0.0;
   for (int64_t n = 0; n < samples.motions->rows(); ++n) {
     if (!ConstraintResidual(samples, n, w.data(), r.data(), nullptr)) {
@@ -141,9 +140,8 @@ Trial Refine(const ConstraintSamples& samples, RowMatrix w,
   }
   Trial trial;
   if (!std::isfinite(Objective(samples, w))) return trial;  // bad start
-  ProblemShape shape{s * samples.motions->cols(), p, false};
-  ceres::Solver::Options options = MakeSolverOptions(solver, shape);
-  options.initial_trust_region_radius = 1e4;
+  ProblemShape shape{s * ConstraintResidualSize(samples), p, false};
+  ceres::Solver::Options options = MakeNonlinearSolverOptions(solver, shape);
   options.function_tolerance = search ? 1e-6 : 1e-10;
   if (search) {
     options.max_num_iterations =

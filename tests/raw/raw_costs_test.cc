@@ -17,7 +17,13 @@ namespace {
 
 bool Check(const ceres::CostFunction& cost, double* w) {
   const std::vector<const ceres::Manifold*>* manifolds = nullptr;
-  ceres::GradientChecker checker(&cost, manifolds, ceres::NumericDiffOptions());
+  // Ridders' extrapolation from 0.1 % steps of each weight (Ceres' default
+  // 1 % was measured 5 % off at one entry of the k = 1 task case, where
+  // ‖M_n‖ = 0.22, while central differences with steps 1e-3…1e-9 and the
+  // analytic value agree to 1e-9).
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-3;
+  ceres::GradientChecker checker(&cost, manifolds, numeric);
   ceres::GradientChecker::ProbeResults results;
   double* parameters[] = {w};
   const bool ok = checker.Probe(parameters, 1e-7, &results);
@@ -93,7 +99,8 @@ TEST_P(ConstraintCostTest, JacobianMatchesNumericDifferences) {
   EXPECT_TRUE(Check(cost, w.data()));
 }
 
-// r = P_M u equals AᵀA u for the orthonormalised rows A, so ‖r‖ = ‖A u‖.
+// r = P_M u equals AᵀA u for the orthonormalised rows A, so ‖r‖ = ‖A u‖
+// (k = 1: the scalar r = ±‖A u‖).
 TEST_P(ConstraintCostTest, ResidualIsTheAnnihilatedPart) {
   const ConstraintCase c = GetParam();
   const RowMatrix features = RowMatrix::Constant(1, 1, 1.0);
@@ -106,7 +113,7 @@ TEST_P(ConstraintCostTest, ResidualIsTheAnnihilatedPart) {
   s.rows = c.rows;
   s.task_rows = c.task_rows;
   const RowMatrix w = RowMatrix::Random(1, c.rows * c.task_rows);
-  Eigen::VectorXd r(c.dim);
+  Eigen::VectorXd r(ConstraintResidualSize(s));
   ASSERT_TRUE(ConstraintResidual(s, 0, w.data(), r.data(), nullptr));
   RowMatrix m = Eigen::Map<const RowMatrix>(w.data(), c.rows, c.task_rows);
   if (c.task) {
@@ -114,7 +121,13 @@ TEST_P(ConstraintCostTest, ResidualIsTheAnnihilatedPart) {
   }
   const Eigen::MatrixXd q = m.transpose().householderQr().householderQ();
   const Eigen::MatrixXd a = q.leftCols(c.rows).transpose();
-  EXPECT_LT((r - a.transpose() * a * u.row(0).transpose()).norm(), 1e-12);
+  const Eigen::VectorXd au = a * u.row(0).transpose();
+  if (c.rows == 1) {  // the scalar residual, ± the annihilated part
+    ASSERT_EQ(r.size(), 1);
+    EXPECT_NEAR(std::abs(r[0]), au.norm(), 1e-12);
+  } else {
+    EXPECT_LT((r - a.transpose() * au).norm(), 1e-12);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Forms, ConstraintCostTest,
@@ -122,6 +135,8 @@ INSTANTIATE_TEST_SUITE_P(Forms, ConstraintCostTest,
                                            ConstraintCase{3, 2, 3, false},
                                            ConstraintCase{4, 2, 4, false},
                                            ConstraintCase{3, 1, 2, true},
+                                           ConstraintCase{5, 1, 5, false},
+                                           ConstraintCase{4, 1, 3, true},
                                            ConstraintCase{4, 2, 3, true}));
 
 TEST(ConstraintPriorCostTest, JacobianMatchesNumericDifferences) {
