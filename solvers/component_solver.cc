@@ -1,7 +1,9 @@
 // method: component — null-space component learning from raw commands
 // (solvers/component_fit.h); the model file stores v̂(x) as an rbf_policy
 // under method "component" (`predict` writes v1…vD).
+#include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <string>
 
 #include "datasets/metrics.h"
@@ -19,7 +21,14 @@ RowMatrix PredictComponent(const PolicyModel& model, const RowMatrix& x) {
 }
 
 SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();  // all threads' CPU time
   const ComponentFit fit = FitComponent(spec, data);
+  const double fit_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  const double fit_cpu_seconds =
+      static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const RowMatrix v = PredictComponent(*fit.model, data.x);
   SolveResult result;
   result.model.method = "component";
@@ -38,6 +47,11 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
       std::to_string(data.size()) + " samples in " + data.path + "\n" +
       fit.report;
   char line[160];
+  // The learner's own time (the process also starts, reads and writes):
+  // what bench/raw_learning_benchmark.py compares.
+  std::snprintf(line, sizeof line, "  fit: %.4f s (CPU %.4f s)\n", fit_seconds,
+                fit_cpu_seconds);
+  report += line;
   const double nnpe = Nnpe(data.u, v);
   result.model.training["nNPE"] = nnpe;
   std::snprintf(line, sizeof line, "  training nNPE %.4e\n", nnpe);

@@ -7,14 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <random>
+#include <thread>
 
 #include "base/error.h"
 #include "problems/constraint_residual.h"
 #include "solvers/ceres_options.h"
 #include "solvers/component_fit.h"
 #include "solvers/hyperparameter_search.h"
+#include "solvers/linear_least_squares.h"
 #include "solvers/rbf_centres.h"
 #include "solvers/state_index.h"
 
@@ -23,6 +26,7 @@ namespace {
 
 // Samples per Ceres residual block without a robust loss.
 constexpr int64_t kBatch = 32;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // The motions in the space the rows act on: u (C = I) or J u (form task).
 RowMatrix TaskMotions(const RowMatrix& u, const RowMatrix* jacobian, int m) {
@@ -98,6 +102,7 @@ struct Trial {
   RowMatrix w;
   double objective = std::numeric_limits<double>::infinity();
   bool converged = true;
+  int iterations = 0;
 };
 
 // Σ‖P_M u‖² over the samples; +inf where M is rank deficient.
@@ -117,9 +122,11 @@ double Objective(const ConstraintSamples& samples, const RowMatrix& w) {
 // at most this many iterations (enough to rank them).
 constexpr int kSearchIterations = 15;
 
+// `threads`: Ceres' threads (1 when the caller runs refinements on threads
+// of its own).
 Trial Refine(const ConstraintSamples& samples, RowMatrix w,
              const RowMatrix& prior, double ridge, const SolverSpec& solver,
-             bool search) {
+             bool search, int threads) {
   const int64_t s = samples.motions->rows();
   const int p = static_cast<int>(w.size());
   ceres::Problem::Options problem_options;
@@ -142,17 +149,41 @@ Trial Refine(const ConstraintSamples& samples, RowMatrix w,
   if (!std::isfinite(Objective(samples, w))) return trial;  // bad start
   ProblemShape shape{s * ConstraintResidualSize(samples), p, false};
   ceres::Solver::Options options = MakeNonlinearSolverOptions(solver, shape);
-  options.function_tolerance = search ? 1e-6 : 1e-10;
+  // The final fit stops at a relative decrease of 1e-7: the prior term
+  // dominates the cost and, past that, LM grinds along the scale direction
+  // the data term ignores (parabola: 101 → 29 iterations, test nPPE
+  // 2.11e-5 → 2.10e-5).
+  options.function_tolerance = search ? 1e-6 : 1e-7;
+  options.num_threads = threads;
   if (search) {
     options.max_num_iterations =
         std::min(options.max_num_iterations, kSearchIterations);
   }
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(options, &problem, &summary);  // glog: QuietCeresLogging
   trial.converged = summary.termination_type == ceres::CONVERGENCE;
+  trial.iterations = static_cast<int>(summary.iterations.size());
   trial.objective = Objective(samples, w);
   trial.w = std::move(w);
   return trial;
+}
+
+// Runs task(i) for i in [0, count) on up to `threads` threads (each task on
+// one thread; results go wherever the task writes them).
+void RunOnThreads(int count, int threads,
+                  const std::function<void(int)>& task) {
+  const int workers = std::max(1, std::min(threads, count));
+  if (workers == 1) {
+    for (int i = 0; i < count; ++i) task(i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int t = 0; t < workers; ++t) {
+    pool.emplace_back([&, t] {
+      for (int i = t; i < count; i += workers) task(i);
+    });
+  }
+  for (std::thread& thread : pool) thread.join();
 }
 
 RowMatrix Rows(const RowMatrix& m, const std::vector<int64_t>& rows) {
@@ -263,7 +294,8 @@ class Fitter {
   // Best of the starts for one width and prior weight on the samples `rows`.
   Trial BestStart(const RowMatrix& features, const RowMatrix& centres,
                   const std::vector<int64_t>& rows, const RowMatrix& constant,
-                  int k, double ridge, int starts, bool final) const {
+                  int k, double ridge, int starts, bool final,
+                  int threads) const {
     const RowMatrix f = Rows(features, rows);
     const RowMatrix u = Rows(u_, rows);
     const RowMatrix c = Rows(c_, rows);
@@ -289,13 +321,21 @@ class Fitter {
     guesses.resize(static_cast<size_t>(std::max(1, starts)));
     // Every start gets the short refinement; the best is then refined to
     // convergence (unless this is a candidate of the search).
+    // The starts run on threads of their own when `threads` > 1 (each
+    // Ceres solve then on one); the lowest objective wins, ties the
+    // earlier start, so the result does not depend on the thread count.
+    std::vector<Trial> trials(guesses.size());
+    const int count = static_cast<int>(guesses.size());
+    RunOnThreads(count, threads, [&](int i) {
+      trials[i] = Refine(samples, guesses[i], prior, ridge, spec_.solver, true,
+                         count > 1 && threads > 1 ? 1 : threads);
+    });
     Trial best;
-    for (const RowMatrix& guess : guesses) {
-      Trial t = Refine(samples, guess, prior, ridge, spec_.solver, true);
+    for (Trial& t : trials) {
       if (t.objective < best.objective) best = std::move(t);
     }
     if (!final || !std::isfinite(best.objective)) return best;
-    return Refine(samples, best.w, prior, ridge, spec_.solver, false);
+    return Refine(samples, best.w, prior, ridge, spec_.solver, false, threads);
   }
 
   void FitRbf(int k, const RowMatrix& constant, RowsResult* result) {
@@ -320,27 +360,37 @@ class Fitter {
     double best_error = std::numeric_limits<double>::infinity();
     double best_width = widths.front(), best_ridge = ridges.front();
     const bool search = widths.size() > 1 || ridges.size() > 1;
-    for (const double width : widths) {
-      if (!search) break;
-      const RowMatrix features =
-          NormalisedFeatureMatrix(GaussianRbf(placed.centres, width), data_.x);
-      for (const double ridge : ridges) {
+    const int threads = ResolveThreadCount(spec_.solver.threads);
+    const QuietCeresLogging quiet;  // for the threads' ceres::Solve calls
+    if (search) {
+      // Every width/λ pair on threads of its own; the results are read in
+      // the grid's order (ties: the earlier), whatever the thread count.
+      const int count = static_cast<int>(widths.size() * ridges.size());
+      std::vector<double> errors(count, kInfinity);
+      RunOnThreads(count, threads, [&](int i) {
+        const double width = widths[i / ridges.size()];
+        const double ridge = ridges[i % ridges.size()];
+        const RowMatrix features = NormalisedFeatureMatrix(
+            GaussianRbf(placed.centres, width), data_.x);
         const Trial t = BestStart(features, placed.centres, train_, constant, k,
-                                  ridge, 1, false);
-        double error = std::numeric_limits<double>::infinity();
+                                  ridge, 1, false, 1);
         if (std::isfinite(t.objective)) {
           const ConstraintModel model(task_ ? "task" : "state", dim_, k, m_,
                                       GaussianRbf(placed.centres, width), t.w);
-          error = Score(model, validation_);
+          errors[i] = Score(model, validation_);
         }
+      });
+      for (int i = 0; i < count; ++i) {
+        const double width = widths[i / ridges.size()];
+        const double ridge = ridges[i % ridges.size()];
         char line[160];
         std::snprintf(line, sizeof line,
                       "    k %d, width %.4g, λ %.3g: held-out Σ‖Au‖²/Σ‖u‖² "
                       "%.4e\n",
-                      k, width, ridge, error);
+                      k, width, ridge, errors[i]);
         result->search += line;
-        if (error < best_error) {
-          best_error = error;
+        if (errors[i] < best_error) {
+          best_error = errors[i];
           best_width = width;
           best_ridge = ridge;
         }
@@ -353,8 +403,9 @@ class Fitter {
     }
     const GaussianRbf basis(placed.centres, best_width);
     const RowMatrix features = NormalisedFeatureMatrix(basis, data_.x);
-    const Trial t = BestStart(features, placed.centres, All(), constant, k,
-                              best_ridge, spec_.constraint.starts, true);
+    const Trial t =
+        BestStart(features, placed.centres, All(), constant, k, best_ridge,
+                  spec_.constraint.starts, true, threads);
     if (!std::isfinite(t.objective)) {
       ThrowInputError(data_.path,
                       "constraint learning: the rows are rank deficient at "
@@ -369,7 +420,7 @@ class Fitter {
       result->validation_error = best_error;
     } else {  // fixed width and λ: still a held-out score (for rows: auto)
       const Trial held = BestStart(features, placed.centres, train_, constant,
-                                   k, best_ridge, 1, false);
+                                   k, best_ridge, 1, false, threads);
       result->validation_error =
           std::isfinite(held.objective)
               ? Score(ConstraintModel(task_ ? "task" : "state", dim_, k, m_,
