@@ -6,10 +6,12 @@ CCL (no CCL code was copied; CCL is not installed here), as the baseline
 nullspace's component and constraint learners are compared with:
 
 - component learning (Towell, Howard and Vijayakumar 2010; CCL's
-  `ccl_learnv_ncl`): v(x) = Wᵀb(x) with normalised Gaussian RBFs on a
-  10×10 grid over [−1.1, 1.1]² (σ² = 1, CCL's demo settings), initialised by
-  the plain regression of u on b, then Levenberg–Marquardt on the
-  per-sample residual (uᵀv − vᵀv)/‖v‖ with its analytic Jacobian;
+  `ccl_learnv_ncl`): v(x) = Wᵀb(x) with CCL's demo basis (16 normalised
+  Gaussian RBFs on a 4×4 grid over the data, s² = the squared mean distance
+  between centres), initialised by the regression of u on b, then
+  Levenberg–Marquardt (at most 1000 iterations, tolerance 1e-9, as
+  ccl_learnv_ncl's lsqnonlin) on the per-sample residual (uᵀv − vᵀv)/‖v‖
+  with its analytic Jacobian;
 - constraint learning (Lin, Howard and Vijayakumar 2015; CCL's
   `ccl_learna_alpha`): one unit row α(x) from hyperspherical angles
   θ(x) = Wᵀb(x) (D − 1 angles; for D = 2 α = [cos θ, sin θ]), residual
@@ -85,13 +87,36 @@ def levenberg_marquardt(residual_and_jacobian, w, iterations=100,
     return w
 
 
+def demo_features(x_fit):
+    """CCL's component demo basis: 16 normalised Gaussian RBFs on a 4×4 grid
+    over the training data's box, s² = (mean distance between centres)²
+    (the demo's `generate_grid_centres` and `model.s2`)."""
+    per_axis = int(round(16 ** (1.0 / x_fit.shape[1])))
+    axes = [np.linspace(x_fit[:, d].min(), x_fit[:, d].max(), per_axis)
+            for d in range(x_fit.shape[1])]
+    centres = np.stack(np.meshgrid(*axes), -1).reshape(-1, x_fit.shape[1])
+    distance = np.sqrt(((centres[:, None] - centres[None]) ** 2).sum(-1))
+    s2 = distance.mean() ** 2
+
+    def phi(x):
+        d2 = ((x[:, None, :] - centres[None, :, :]) ** 2).sum(-1)
+        b = np.exp(-0.5 * d2 / s2)
+        return b / b.sum(1, keepdims=True)
+    return phi
+
+
 def component(train, test):
     dim = dimension(train)
     x, u = columns(train, "x", dim), columns(train, "u", dim)
     start = time.perf_counter()
-    b = grid_features(x)
+    phi = demo_features(x)
+    b = phi(x)
     k = b.shape[1]
-    w0 = np.linalg.lstsq(b, u, rcond=None)[0]  # plain regression of u
+    # CCL's learn_model_dir: regression of u on b through the eigenvalues
+    # of BᵀB + 1e-8 I above 1e-8.
+    values, vectors = np.linalg.eigh(b.T @ b + 1e-8 * np.eye(k))
+    keep = values > 1e-8
+    w0 = (vectors[:, keep] / values[keep]) @ vectors[:, keep].T @ (b.T @ u)
 
     def rj(flat):
         w = flat.reshape(k, dim)
@@ -101,11 +126,12 @@ def component(train, test):
         g = (u - 2 * v) / norm[:, None] - (r / norm ** 2)[:, None] * v
         jac = (b[:, :, None] * g[:, None, :]).reshape(len(u), k * dim)
         return r, jac
-
-    w = levenberg_marquardt(rj, w0.ravel()).reshape(k, dim)
+    # lsqnonlin's settings in ccl_learnv_ncl: MaxIter 1000, TolFun 1e-9.
+    w = levenberg_marquardt(rj, w0.ravel(), iterations=1000,
+                            tolerance=1e-9).reshape(k, dim)
     seconds = time.perf_counter() - start
     xt, vt = columns(test, "x", dim), columns(test, "v", dim)
-    vhat = grid_features(xt) @ w
+    vhat = phi(xt) @ w
     var = ((vt - vt.mean(0)) ** 2).mean(0).sum()
     nupe = ((vt - vhat) ** 2).sum() / (len(vt) * var)
     return {"seconds": seconds, "nupe_v": nupe}

@@ -25,6 +25,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <regex>
@@ -290,18 +291,62 @@ struct ModelOutput {
   void (*evaluate)(const ModelFile& model, const double* x, double* out);
 };
 
+// A constraint model's N(x) (D×D) or rows A(x) (k×D) at one point, row
+// major; NaN where the rows are rank deficient (reported as not finite).
+// Form task needs J(x) per point and is not offered.
+void ConstraintOutput(const ModelFile& m, const double* x, double* out,
+                      bool rows) {
+  RowMatrix value;
+  const bool ok = rows ? m.constraint->Rows(x, nullptr, &value)
+                       : m.constraint->Projection(x, nullptr, &value);
+  const int64_t size = rows ? int64_t{m.constraint->rows()} * m.dim()
+                            : int64_t{m.dim()} * m.dim();
+  for (int64_t i = 0; i < size; ++i) {
+    out[i] = ok ? value.data()[i] : std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+bool OffersConstraint(const ModelFile& m) {
+  return m.constraint != nullptr && !m.constraint->needs_task_jacobian();
+}
+
 const ModelOutput kModelOutputs[] = {
-    {"predict", [](const ModelFile&) { return true; },
+    // a(x) of a policy or potential model, v(x) of a component model.
+    {"predict", [](const ModelFile& m) { return m.model != nullptr; },
      [](const ModelFile& m) { return std::vector<py::ssize_t>{m.dim()}; },
      [](const ModelFile& m, const double* x, double* out) {
        m.model->Evaluate(x, out);
      }},
-    {"potential", [](const ModelFile& m) { return m.model->has_potential(); },
+    {"potential",
+     [](const ModelFile& m) { return m.model && m.model->has_potential(); },
      [](const ModelFile&) { return std::vector<py::ssize_t>{}; },
      [](const ModelFile& m, const double* x, double* out) {
        *out = m.model->Potential(x);
      }},
+    // N̂(x) = I − AᵀA of a constraint model, (D, D) per point.
+    {"projection", OffersConstraint,
+     [](const ModelFile& m) {
+       return std::vector<py::ssize_t>{m.dim(), m.dim()};
+     },
+     [](const ModelFile& m, const double* x, double* out) {
+       ConstraintOutput(m, x, out, false);
+     }},
+    // The k orthonormal constraint rows A(x), (k, D) per point.
+    {"constraint", OffersConstraint,
+     [](const ModelFile& m) {
+       return std::vector<py::ssize_t>{m.constraint->rows(), m.dim()};
+     },
+     [](const ModelFile& m, const double* x, double* out) {
+       ConstraintOutput(m, x, out, true);
+     }},
 };
+
+// The model's type in its file: the policy's, or the constraint's.
+std::string TypeOf(const ModelFile& file) {
+  if (file.model) return file.model->type();
+  if (file.constraint) return "rbf_constraint";
+  return "none";
+}
 
 std::vector<std::string> OutputsOf(const ModelFile& file) {
   std::vector<std::string> names;
@@ -369,7 +414,7 @@ py::array EvaluateByName(const Model& model, const std::string& name,
       offered += (offered.empty() ? "" : ", ") + o;
     }
     throw py::value_error("this " + model.file.method + " model (" +
-                          model.file.model->type() + ") has no " + name +
+                          TypeOf(model.file) + ") has no " + name +
                           "; it offers " + offered);
   }
   return EvaluateOutput(model, *output, x);
@@ -386,7 +431,8 @@ py::array View(const std::shared_ptr<Owner>& owner, const Scalar* data,
 }
 
 // A data set as a dict of numpy arrays over its own memory: x, u, N
-// (n, D, D), a, phi, traj, t — those present.
+// (n, D, D), a, v (raw presets: the true null-space part N a), phi, traj,
+// t — those present.
 py::dict DatasetToDict(Dataset data) {
   auto owner = std::make_shared<Dataset>(std::move(data));
   const Dataset& d = *owner;
@@ -401,6 +447,7 @@ py::dict DatasetToDict(Dataset data) {
     out["N"] = View(owner, d.projection.data(), {n, dim, dim});
   }
   if (d.has_a()) out["a"] = View(owner, d.a.data(), {n, dim});
+  if (d.has_v()) out["v"] = View(owner, d.v.data(), {n, dim});
   if (d.has_phi()) out["phi"] = View(owner, d.phi.data(), {n});
   return out;
 }
@@ -534,6 +581,10 @@ py::dict Simulate(const std::shared_ptr<Model>& model,
   const GenerateSpec spec = SeedExperimentSpec(seed);
   const PlanarArm arm(spec.link_lengths);
   const std::unique_ptr<Policy> truth = MakePolicy(spec.policy, arm.links());
+  if (!model->file.model) {
+    ArgumentError("model", "is a " + model->file.method +
+                               " model: simulate needs a policy a(x)");
+  }
   if (model->file.dim() != arm.links()) {
     ArgumentError("model", "has dimension " +
                                std::to_string(model->file.dim()) +
@@ -640,7 +691,7 @@ PYBIND11_MODULE(_nullspace, m) {
           "dim", [](const Model& model) { return model.file.dim(); },
           "The state dimension D")
       .def_property_readonly(
-          "type", [](const Model& model) { return model.file.model->type(); },
+          "type", [](const Model& model) { return TypeOf(model.file); },
           "The model's type in the model file, e.g. rbf_potential")
       .def_property_readonly(
           "hyperparameters",
@@ -721,7 +772,7 @@ PYBIND11_MODULE(_nullspace, m) {
       .def("__repr__",
            [](const Model& model) {
              return "<nullspace.Model " + model.file.method + " " +
-                    model.file.model->type() +
+                    TypeOf(model.file) +
                     " D=" + std::to_string(model.file.dim()) + ">";
            })
       .def(py::pickle(
