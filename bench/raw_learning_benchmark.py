@@ -7,12 +7,19 @@ test set (other seed) and wall time of the fit.
 
 Set-ups (CCL's demos): the component toy (500 raw commands, fixed random
 constraint with a task part, noise 0.01; linear attractor and limit cycle)
-and the parabola constraint on trajectories (40 × 25 samples). Prints one
-JSON line per set-up and a markdown table.
+and the parabola constraint on trajectories (40 × 25 = 1000 samples, and
+84 × 25 = 2100, the size of CCL's fingertip recording). nullspace's times:
+the learner's own (the `fit:` line of the solve report, wall and CPU) and
+the whole `nullspace solve` process; the baseline's the fit alone. The
+ratios are against the baseline of the same run and against CCL's own
+times under Octave as issue 18 gives them (`ccl_learnv_ncl` 15–38 s per 500
+raw commands; `ccl_learna_alpha` 1.3–1.9 s per 1000 trajectory samples).
+Prints one JSON line per set-up and a markdown table.
 """
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -30,6 +37,16 @@ def run(app, *args):
                           text=True).stdout
 
 
+# CCL under Octave (issue 18), seconds: (fastest, slowest) per set-up size.
+OCTAVE = {"component": (15.0, 38.0),  # per 500 raw commands
+          "constraint": (1.3, 1.9)}   # per 1000 samples, ccl_learna_alpha
+
+
+def fit_seconds(report):
+    match = re.search(r"fit: ([0-9.]+) s \(CPU ([0-9.]+) s\)", report)
+    return float(match.group(1)), float(match.group(2))
+
+
 def metrics(app, model, data):
     out = run(app, "evaluate", "--model", model, "--data", data)
     return {line.split()[0]: float(line.split()[1]) for line in out.splitlines()}
@@ -45,7 +62,10 @@ def main():
     setups = [
         ("component linear", "component", ["component_toy", "--policy", "linear"], "component"),
         ("component limit cycle", "component", ["component_toy", "--policy", "limit_cycle"], "component"),
-        ("parabola constraint", "constraint", ["parabola"], "constraint"),
+        ("parabola constraint (1000)", "constraint", ["parabola"],
+         "constraint"),
+        ("parabola constraint (2100)", "constraint",
+         ["parabola", "--trajectories", "84"], "constraint"),
     ]
     rows = []
     for name, method, generate, kind in setups:
@@ -59,11 +79,14 @@ def main():
             f.write(f"data: {train}\nmethod: {method}\noutput: {model}\n")
             if method == "constraint":
                 f.write("constraint: {form: state, rows: 1}\n")
-        ours, theirs = [], []
+        ours, fits, cpus, theirs = [], [], [], []
         for _ in range(args.repeats):
             start = time.perf_counter()
-            run(args.app, "solve", problem)
+            report = run(args.app, "solve", problem)
             ours.append(time.perf_counter() - start)
+            wall, cpu = fit_seconds(report)
+            fits.append(wall)
+            cpus.append(cpu)
         mine = metrics(args.app, model, test)
         table_train, table_test = ccl_baseline.load(train), ccl_baseline.load(test)
         for _ in range(args.repeats):
@@ -71,9 +94,16 @@ def main():
                     if kind == "component" else
                     ccl_baseline.constraint(table_train, table_test))
             theirs.append(base["seconds"])
-        row = {"setup": name, "nullspace_seconds": min(ours),
+        samples = len(table_train["x1"])
+        per = 500 if kind == "component" else 1000
+        octave = [t * samples / per for t in OCTAVE[kind]]
+        row = {"setup": name, "samples": samples,
+               "nullspace_process_seconds": min(ours),
+               "nullspace_fit_seconds": min(fits),
+               "nullspace_fit_cpu_seconds": min(cpus),
                "baseline_seconds": min(theirs),
-               "speed_ratio": min(theirs) / min(ours)}
+               "ratio_baseline": min(theirs) / min(fits),
+               "ratio_octave": [t / min(fits) for t in octave]}
         if kind == "component":
             row["nullspace_nUPE_v"] = mine.get("nUPE_v")
             row["baseline_nUPE_v"] = base["nupe_v"]
@@ -84,16 +114,21 @@ def main():
             row["baseline_nPOE"] = base.get("npoe")
         print(json.dumps(row))
         rows.append(row)
-    print("\n| set-up | accuracy (nullspace / baseline) | time s (nullspace / baseline) | speed ratio |")
-    print("|---|---|---|---|")
+    print("\n| set-up | accuracy (nullspace / baseline) | fit s, wall (CPU) | "
+          "process s | baseline s | × baseline | × CCL (Octave) |")
+    print("|---|---|---|---|---|---|---|")
     for r in rows:
         if "nullspace_nUPE_v" in r:
-            acc = f"nUPE(v) {r['nullspace_nUPE_v']:.3e} / {r['baseline_nUPE_v']:.3e}"
+            acc = f"nUPE(v) {r['nullspace_nUPE_v']:.2e} / {r['baseline_nUPE_v']:.2e}"
         else:
-            acc = (f"nPPE {r['nullspace_nPPE']:.3e} / {r['baseline_nPPE']:.3e}; "
-                   f"nPOE {r['nullspace_nPOE']:.3e} / {r['baseline_nPOE']:.3e}")
-        print(f"| {r['setup']} | {acc} | {r['nullspace_seconds']:.3f} / "
-              f"{r['baseline_seconds']:.3f} | {r['speed_ratio']:.1f}× |")
+            acc = (f"nPPE {r['nullspace_nPPE']:.2e} / {r['baseline_nPPE']:.2e}; "
+                   f"nPOE {r['nullspace_nPOE']:.2e} / {r['baseline_nPOE']:.2e}")
+        low, high = r["ratio_octave"]
+        print(f"| {r['setup']} | {acc} | {r['nullspace_fit_seconds']:.3f} "
+              f"({r['nullspace_fit_cpu_seconds']:.3f}) | "
+              f"{r['nullspace_process_seconds']:.3f} | "
+              f"{r['baseline_seconds']:.3f} | {r['ratio_baseline']:.1f}× | "
+              f"{low:.0f}–{high:.0f}× |")
 
 
 if __name__ == "__main__":

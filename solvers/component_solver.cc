@@ -1,11 +1,13 @@
 // method: component — null-space component learning from raw commands
 // (solvers/component_fit.h); the model file stores v̂(x) as an rbf_policy
 // under method "component" (`predict` writes v1…vD).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <string>
 
+#include "base/error.h"
 #include "datasets/metrics.h"
 #include "solvers/component_fit.h"
 #include "solvers/method_solvers.h"
@@ -18,6 +20,40 @@ RowMatrix PredictComponent(const PolicyModel& model, const RowMatrix& x) {
     model.Evaluate(x.row(n).data(), v.row(n).data());
   }
   return v;
+}
+
+std::string DescribeComponentMetrics(const Dataset& data, const RowMatrix& v,
+                                     nlohmann::json* figures) {
+  std::string report;
+  char line[300];
+  const double share = v.squaredNorm() / std::max(data.u.squaredNorm(), 1e-300);
+  const double nnpe = Nnpe(data.u, v);
+  (*figures)["nNPE"] = nnpe;
+  (*figures)["component_share"] = share;
+  std::snprintf(line, sizeof line, "  training nNPE %.4e, Σ‖v̂‖²/Σ‖u‖² %.4g\n",
+                nnpe, share);
+  report += line;
+  if (share < kZeroComponentShare) {
+    std::snprintf(line, sizeof line,
+                  "  warning: the learnt null-space component is almost zero "
+                  "(Σ‖v̂‖²/Σ‖u‖² = %.3g): the raw commands seem to have no "
+                  "null-space part\n",
+                  share);
+    report += line;
+  }
+  if (data.has_v()) {
+    try {
+      const double nupe = Nupe(data.v, v);
+      (*figures)["nUPE_v"] = nupe;
+      std::snprintf(line, sizeof line,
+                    "  training nUPE of v (true v columns) %.4e\n", nupe);
+    } catch (const InputError& e) {
+      std::snprintf(line, sizeof line, "  (nUPE of v not defined: %s)\n",
+                    e.what());
+    }
+    report += line;
+  }
+  return report;
 }
 
 SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
@@ -52,17 +88,7 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
   std::snprintf(line, sizeof line, "  fit: %.4f s (CPU %.4f s)\n", fit_seconds,
                 fit_cpu_seconds);
   report += line;
-  const double nnpe = Nnpe(data.u, v);
-  result.model.training["nNPE"] = nnpe;
-  std::snprintf(line, sizeof line, "  training nNPE %.4e\n", nnpe);
-  report += line;
-  if (data.has_v()) {
-    const double nupe = Nupe(data.v, v);
-    result.model.training["nUPE_v"] = nupe;
-    std::snprintf(line, sizeof line,
-                  "  training nUPE of v (true v columns) %.4e\n", nupe);
-    report += line;
-  }
+  report += DescribeComponentMetrics(data, v, &result.model.training);
   result.report = report;
   result.converged = fit.converged;
   return result;

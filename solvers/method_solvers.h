@@ -29,6 +29,14 @@ RowMatrix PredictComponent(const PolicyModel& model, const RowMatrix& x);
 // the rows are rank deficient at a sample.
 RowMatrix PredictProjections(const ConstraintModel& model,
                              const Dataset& points);
+// Report lines (and `figures` entries) of a learnt component v̂ at the
+// data: nNPE, Σ‖v̂‖²/Σ‖u‖², nUPE of v when the data has v columns with
+// variance (else a line saying why not), and a warning when v̂ is almost
+// zero (the raw commands have no null-space part) — never a NaN.
+std::string DescribeComponentMetrics(const Dataset& data, const RowMatrix& v,
+                                     nlohmann::json* figures);
+// Σ‖v̂‖²/Σ‖u‖² below which the learnt component counts as zero.
+inline constexpr double kZeroComponentShare = 1e-4;
 // Report lines (and training entries) of nPOE on `motions` and, when the
 // data has a and N columns, nPPE.
 std::string DescribeConstraintMetrics(const Dataset& data,

@@ -79,30 +79,22 @@ PreparedData LearnProjectionFromRaw(const ProblemSpec& spec,
   PreparedData prepared;
   const ComponentFit component = FitComponent(stage, data);
   const RowMatrix v = PredictComponent(*component.model, data.x);
-  const double share = v.squaredNorm() / data.u.squaredNorm();
-  if (!(share > 1e-8)) {
+  nlohmann::json component_json = component.Hyperparameters();
+  const std::string figures =
+      DescribeComponentMetrics(data, v, &component_json);
+  const double share = component_json["component_share"].get<double>();
+  if (!(share >= kZeroComponentShare)) {
+    char what[64];
+    std::snprintf(what, sizeof what, "%.3g", share);
     ThrowInputError(data.path,
-                    "the learnt null-space component is zero (Σ‖v̂‖²/Σ‖u‖² = " +
-                        std::to_string(share) +
+                    std::string("the learnt null-space component is almost "
+                                "zero (Σ‖v̂‖²/Σ‖u‖² = ") +
+                        what +
                         "): the raw commands have no null-space part to "
                         "learn a policy from");
   }
-  char line[200];
   prepared.report = "stage 1 of 3, null-space component from raw commands:\n" +
-                    component.report;
-  const double nnpe = Nnpe(data.u, v);
-  std::snprintf(line, sizeof line, "  nNPE %.4e, Σ‖v̂‖²/Σ‖u‖² %.4f\n", nnpe,
-                share);
-  prepared.report += line;
-  nlohmann::json component_json = component.Hyperparameters();
-  component_json["nNPE"] = nnpe;
-  if (data.has_v()) {
-    const double nupe = Nupe(data.v, v);
-    component_json["nUPE_v"] = nupe;
-    std::snprintf(line, sizeof line, "  nUPE of v (true v columns) %.4e\n",
-                  nupe);
-    prepared.report += line;
-  }
+                    component.report + figures;
   prepared.stages["component"] = component_json;
 
   const ConstraintFit constraint = FitConstraint(stage, data, v);

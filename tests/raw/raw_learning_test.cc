@@ -149,6 +149,14 @@ TEST(ConstraintFitTest, DegenerateDataAreInputErrors) {
   EXPECT_THROW(FitConstraint(spec, data, parallel), InputError);
   spec.constraint.form = ConstraintForm::kTask;  // no J columns
   EXPECT_THROW(FitConstraint(spec, data, data.u), InputError);
+  // Too short: one motion spans one dimension, k = 1 of D = 3 needs two.
+  spec.constraint.form = ConstraintForm::kState;
+  const Dataset one = data.Subset({0});
+  EXPECT_THROW(FitConstraint(spec, one, one.u), InputError);
+  spec.constraint.form = ConstraintForm::kConstant;
+  const Dataset two = data.Subset({0, 1});
+  spec.constraint.rows = 2;  // two motions span 2 > D − k = 1: determined
+  EXPECT_NO_THROW(FitConstraint(spec, two, two.u));
 }
 
 // Every state visited four times, D = 2, k = 1: under one constraint
@@ -254,6 +262,39 @@ TEST(ComponentFitTest, ZeroCommandsAreAnInputError) {
   data.x = RowMatrix::Random(10, 2);
   data.u = RowMatrix::Zero(10, 2);
   EXPECT_THROW(FitComponent(Spec(Method::kComponent), data), InputError);
+}
+
+// Raw commands with no null-space part (u = the task part alone): the
+// component solve finishes with a warning and finite figures (nUPE of the
+// zero v is not defined and says so); the pipeline stops with an error.
+TEST(ComponentFitTest, CommandsWithoutNullSpacePartAreReported) {
+  ComponentToyOptions options;
+  Dataset data = GenerateComponentToy(options);
+  data.u -= data.v;
+  data.v.setZero();
+  const SolveResult result = Solve(Spec(Method::kComponent), data);
+  EXPECT_NE(result.report.find("warning: the learnt null-space component is "
+                               "almost zero"),
+            std::string::npos)
+      << result.report;
+  EXPECT_NE(result.report.find("nUPE of v not defined"), std::string::npos);
+  EXPECT_LT(result.model.training["component_share"].get<double>(),
+            kZeroComponentShare);
+  for (const auto& [key, value] : result.model.training.items()) {
+    if (value.is_number()) {
+      EXPECT_TRUE(std::isfinite(value.get<double>())) << key;
+    }
+  }
+  ProblemSpec spec = Spec(Method::kPolicy);
+  spec.observations = Observations::kRaw;
+  try {
+    Solve(spec, data);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no null-space part"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(RawPipelineTest, PolicyFromRawCommandsRunsEveryStage) {
