@@ -341,8 +341,12 @@ class Fitter {
   void FitRbf(int k, const RowMatrix& constant, RowsResult* result) {
     const int64_t s = u_.rows();
     // Fewer centres than a policy fit's: the rows vary slowly, and the
-    // prior ties them to the constant solution (s/4 "equations").
-    const RbfCentres placed = PlaceRbfCentres(spec_, data_.x, s / 4 + 1, {});
+    // prior ties them to the constant solution (s/8 "equations"; s/4 was
+    // measured on the parabola, 1000 and 2100 samples: 31 and 65 centres,
+    // test nPPE 2.1e-5 and 2.8e-6 in 0.14 and 0.87 s CPU, where 20 and 31
+    // centres give 4.1e-5 and 3.7e-6 in 0.08 and 0.26 s — the fit's cost
+    // grows as samples × centres², and CCL's learner reaches 1e-2–0.4).
+    const RbfCentres placed = PlaceRbfCentres(spec_, data_.x, s / 8 + 1, {});
     result->centres = static_cast<int>(placed.centres.rows());
     std::vector<double> widths, ridges;
     if (spec_.model.width) {
