@@ -8,10 +8,13 @@
 // features (v̂ = E[u | x] when the task parts average out), then Ceres'
 // Levenberg–Marquardt with the analytic Jacobian (robust losses from
 // `solver.loss`). Centres: k-means++ (solvers/rbf_centres.h, auto count);
-// width and λ: every candidate of a grid (widths × the mean nearest-centre
-// distance, ridges × tr(FᵀF)/(S·K)) is fitted on 80% of the samples and
+// width and λ: candidates of a grid (widths × the mean nearest-centre
+// distance, ridges × tr(FᵀF)/(S·K)) are fitted on 80% of the samples and
 // scored on the other 20% with the same objective, Σ r² / Σ‖u‖² (no ground
-// truth needed); the best is refitted on every sample.
+// truth needed), along continuation paths (widths from the widest down
+// until width_patience do not improve; λ from the largest down, each fit
+// started from the last); the best is refitted on every sample from its
+// weights.
 //
 //   ComponentFit fit = FitComponent(spec, data);   // data: x and raw u
 //   fit.model->Evaluate(x, v);
