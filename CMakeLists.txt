@@ -48,12 +48,12 @@ find_package(nanoflann REQUIRED)
 find_package(FastFloat REQUIRED)
 find_package(Threads REQUIRED)
 # HDF5 (libhdf5-dev, its C API): recordings stored as HDF5 datasets
-# (datasets/hdf5_reader.h). Through pkg-config: CMake's FindHDF5 needs the C
+# (datasets/io/hdf5_reader.h). Through pkg-config: CMake's FindHDF5 needs the C
 # language enabled, here and in every project that links the library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 # OpenBLAS (libopenblas-dev) for the normal-equations accumulation
-# (solvers/blas.h); the library calls openblas_set_num_threads, so it must be
+# (solvers/linalg/blas.h); the library calls openblas_set_num_threads, so it must be
 # OpenBLAS, not another BLAS.
 set(BLA_VENDOR OpenBLAS)
 find_package(BLAS REQUIRED)
@@ -81,15 +81,22 @@ function(nullspace_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   if(NULLSPACE_WERROR)
     # GCC 12 reports a 16-byte SSE store in Eigen's inlined assignment as an
-    # over-read (tests/policy/euclid_reconstruction_test.cc): a known false
+    # over-read (tests/solvers/methods/euclid_reconstruction_test.cc): a known false
     # positive, left a warning.
     # Clang's note that a requested `omp simd` loop was not vectorised
-    # (problems/projected_gradient_rows.cc) is advice, not a defect.
+    # (problems/rows/projected_gradient_rows.cc) is advice, not a defect.
     target_compile_options(${target} PRIVATE -Werror
       $<$<CXX_COMPILER_ID:GNU>:-Wno-error=stringop-overread>
       $<$<CXX_COMPILER_ID:Clang>:-Wno-error=pass-failed>)
   endif()
 endfunction()
+
+# <nullspace/…> includes: in the build tree a link
+# <build>/include/nullspace → the source root; installed headers
+# live in <prefix>/include/nullspace/.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/include)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_BINARY_DIR}/include/nullspace SYMBOLIC)
 
 # The library's files: explicit lists (cmake/sources.cmake).
 include(cmake/sources.cmake)
@@ -103,7 +110,7 @@ add_library(nullspace_runtime ${NULLSPACE_RUNTIME_SOURCES})
 add_library(nullspace::runtime ALIAS nullspace_runtime)
 target_include_directories(nullspace_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/nullspace>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_include_directories(nullspace_runtime PUBLIC
   $<BUILD_INTERFACE:${NULLSPACE_GENERATED_DIR}>
   $<INSTALL_INTERFACE:include>)
@@ -117,7 +124,7 @@ add_library(nullspace ${NULLSPACE_SOURCES})
 add_library(nullspace::nullspace ALIAS nullspace)
 target_include_directories(nullspace PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/nullspace>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_link_libraries(nullspace
   PUBLIC nullspace_runtime Eigen3::Eigen Ceres::ceres
          nlohmann_json::nlohmann_json
@@ -126,7 +133,7 @@ target_link_libraries(nullspace
           BLAS::BLAS PkgConfig::HDF5 RobotKinematics::RobotKinematics)
 nullspace_warnings(nullspace)
 # The row builder's exp loop calls libmvec's vector exp (see the file).
-set_source_files_properties(problems/projected_gradient_rows.cc PROPERTIES
+set_source_files_properties(problems/rows/projected_gradient_rows.cc PROPERTIES
   COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 set_target_properties(nullspace PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "datasets/robot/robot_source.h"
-#include "models/model_file.h"
+#include <nullspace/datasets/robot/robot_source.h>
+#include <nullspace/models/model_file.h>
 
 namespace nullspace {
 

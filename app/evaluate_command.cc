@@ -1,16 +1,16 @@
 // nullspace evaluate --model MODEL.json --data TEST.csv
-#include <cstdio>
-
 #include <gflags/gflags.h>
 
+#include <cstdio>
+
 #include "app/commands.h"
-#include "base/error.h"
-#include "datasets/dataset.h"
-#include "datasets/metrics.h"
-#include "datasets/recording.h"
-#include "models/model_file.h"
 #include "problems/column_mapping_file.h"
-#include "solvers/method_solvers.h"
+#include "solvers/methods/method_solvers.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/recording.h>
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/models/model_file.h>
 
 DECLARE_string(model);
 DECLARE_string(data);
@@ -37,7 +37,8 @@ const char kEvaluateUsage[] =
     "\n"
     "  --columns MAPPING  which columns (or HDF5 datasets) hold x, u, N, …,\n"
     "                     as a problem file's columns: key, e.g.\n"
-    "                     '{x: q, u: derivative, t: time}' (docs/recordings.md)\n";
+    "                     '{x: q, u: derivative, t: time}' "
+    "(docs/recordings.md)\n";
 
 namespace {
 
@@ -93,10 +94,10 @@ int RunEvaluate(const std::vector<std::string>& positional) {
                         ? ColumnMapping()
                         : ParseColumnMappingText(FLAGS_columns, "--columns"));
   if (data.dim != model.dim()) {
-    ThrowInputError(FLAGS_data, "has states of dimension " +
-                                    std::to_string(data.dim) + " but the model " +
-                                    FLAGS_model + " has dimension " +
-                                    std::to_string(model.dim()));
+    ThrowInputError(FLAGS_data,
+                    "has states of dimension " + std::to_string(data.dim) +
+                        " but the model " + FLAGS_model + " has dimension " +
+                        std::to_string(model.dim()));
   }
   auto metric = [&](const char* name, auto compute) {
     try {
@@ -111,9 +112,10 @@ int RunEvaluate(const std::vector<std::string>& positional) {
   const bool potential = model.model->has_potential();
   const bool observed = data.has_u() && data.has_projection();
   if (!data.has_a() && !(data.has_phi() && potential) && !observed) {
-    ThrowInputError(FLAGS_data, "has no ground truth to evaluate against "
-                                "(needs a1…aD, phi for a potential model, or "
-                                "u1…uD with N1_1…ND_D for nOCE)");
+    ThrowInputError(FLAGS_data,
+                    "has no ground truth to evaluate against "
+                    "(needs a1…aD, phi for a potential model, or "
+                    "u1…uD with N1_1…ND_D for nOCE)");
   }
   RowMatrix predicted(data.size(), data.dim);
   VectorXd phi(data.size());

@@ -9,13 +9,13 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "base/error.h"
 #include "base/output_set.h"
-#include "datasets/dataset.h"
-#include "datasets/generate_flags.h"
-#include "datasets/generate_spec.h"
-#include "datasets/generate_spec_file.h"
-#include "datasets/raw_presets.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/generate_spec_file.h>
+#include <nullspace/datasets/simulation/generate_flags.h>
+#include <nullspace/datasets/simulation/generate_spec.h>
+#include <nullspace/datasets/simulation/raw_presets.h>
 
 DECLARE_string(output);
 
@@ -129,8 +129,8 @@ bool IsSet(const char* flag) {
   return !gflags::GetCommandLineFlagInfoOrDie(flag).is_default;
 }
 
-// The flags given on the command line (datasets/generate_flags.h decides
-// what they do).
+// The flags given on the command line (datasets/simulation/generate_flags.h
+// decides what they do).
 GenerateFlags GivenFlags() {
   GenerateFlags flags;
   flags.show_progress = true;

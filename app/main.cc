@@ -21,9 +21,9 @@
 
 #include "app/commands.h"
 #include "app/processes.h"
-#include "base/error.h"
-#include "nullspace/version.h"
-#include "solvers/blas.h"
+#include "solvers/linalg/blas.h"
+#include <nullspace/base/error.h>
+#include <nullspace/version.h>
 
 // Flags shared by several commands.
 DEFINE_string(output, "", "Output file (solve: the model; predict: the CSV).");

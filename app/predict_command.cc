@@ -3,7 +3,7 @@
 //
 // Streams: a CSV input is read, evaluated and written in chunks of rows, so
 // memory does not depend on the input's size (an endless pipe is fine). An
-// HDF5 input (datasets/hdf5_reader.h) is read whole. --columns maps the
+// HDF5 input (datasets/io/hdf5_reader.h) is read whole. --columns maps the
 // recording's names to x (as a problem file's columns: key).
 #include <gflags/gflags.h>
 
@@ -14,15 +14,15 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "base/error.h"
 #include "base/output_set.h"
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "datasets/hdf5_reader.h"
-#include "datasets/recording.h"
-#include "models/constraint_model.h"
-#include "models/model_file.h"
 #include "problems/column_mapping_file.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/io/hdf5_reader.h>
+#include <nullspace/datasets/io/recording.h>
+#include <nullspace/models/constraint_model.h>
+#include <nullspace/models/model_file.h>
 
 DECLARE_string(model);
 DECLARE_string(input);

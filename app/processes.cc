@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "base/compensated_sum.h"
-#include "solvers/blas.h"
+#include "solvers/linalg/blas.h"
 
 #ifdef NULLSPACE_WITH_MPI
 #include <mpi.h>

@@ -1,10 +1,10 @@
 // nullspace simulate --model MODEL.json --output DIR [flags]
 //
 // Drives the seed experiment's three-link arm under new tasks with the true
-// null-space policy and with the learnt one (datasets/policy_replay.h),
-// prints how far the joint trajectories differ and whether the task was
-// met, and writes the trajectories and a grid of φ and a for the plots
-// (scripts/plot.py).
+// null-space policy and with the learnt one
+// (datasets/simulation/policy_replay.h), prints how far the joint trajectories
+// differ and whether the task was met, and writes the trajectories and a grid
+// of φ and a for the plots (scripts/plot.py).
 #include <gflags/gflags.h>
 
 #include <algorithm>
@@ -17,17 +17,17 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "base/error.h"
 #include "base/output_checks.h"
 #include "base/output_set.h"
 #include "base/progress.h"
-#include "datasets/csv.h"
-#include "datasets/generate_spec.h"
-#include "datasets/null_space_projection.h"
-#include "datasets/planar_arm.h"
-#include "datasets/policy_replay.h"
-#include "datasets/presets.h"
-#include "models/model_file.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/simulation/generate_spec.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
+#include <nullspace/datasets/simulation/planar_arm.h>
+#include <nullspace/datasets/simulation/policy_replay.h>
+#include <nullspace/datasets/simulation/presets.h>
+#include <nullspace/models/model_file.h>
 
 DECLARE_string(model);
 DECLARE_string(output);

@@ -17,15 +17,15 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "base/error.h"
 #include "base/output_set.h"
-#include "datasets/csv.h"
-#include "datasets/force_control.h"
-#include "datasets/generate_spec.h"
-#include "datasets/policy_replay.h"
-#include "datasets/robot/robot_model.h"
-#include "datasets/robot/robot_replay.h"
-#include "models/model_file.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/robot/robot_model.h>
+#include <nullspace/datasets/robot/robot_replay.h>
+#include <nullspace/datasets/simulation/force_control.h>
+#include <nullspace/datasets/simulation/generate_spec.h>
+#include <nullspace/datasets/simulation/policy_replay.h>
+#include <nullspace/models/model_file.h>
 
 DECLARE_string(model);
 DECLARE_string(output);

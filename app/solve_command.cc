@@ -6,14 +6,14 @@
 
 #include "app/commands.h"
 #include "base/communicator.h"
-#include "base/error.h"
 #include "base/output_set.h"
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "datasets/recording.h"
-#include "models/model_file.h"
-#include "problems/problem_file.h"
-#include "solvers/solve.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/io/recording.h>
+#include <nullspace/models/model_file.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve.h>
 
 DECLARE_string(output);
 DECLARE_int32(threads);

@@ -13,9 +13,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "base/error.h"
 #include "base/output_checks.h"
 #include "base/signal_cleanup.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {

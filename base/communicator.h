@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 

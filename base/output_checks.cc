@@ -5,7 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {

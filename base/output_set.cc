@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <system_error>
 
-#include "base/error.h"
 #include "base/output_checks.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {

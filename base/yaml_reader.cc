@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vector>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 

@@ -22,12 +22,12 @@
 #include <ctime>
 #include <string>
 
-#include "datasets/dataset.h"
-#include "datasets/planar_arm.h"
-#include "datasets/policy.h"
-#include "datasets/presets.h"
-#include "datasets/random.h"
-#include "datasets/rmrc_simulation.h"
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/simulation/planar_arm.h>
+#include <nullspace/datasets/simulation/policy.h>
+#include <nullspace/datasets/simulation/presets.h>
+#include <nullspace/datasets/simulation/rmrc_simulation.h>
 
 namespace nullspace {
 namespace {

@@ -6,11 +6,13 @@
 //                   (skipped without AVX-512)
 //   BM_Dgemm        OpenBLAS dgemm, n × n × n, one thread: what a tuned
 //                   BLAS reaches of it
-//   BM_SyrkBlas     OpenBLAS dsyrk (AddLowerGramBlas, solvers/blas.h, one
+//   BM_SyrkBlas     OpenBLAS dsyrk (AddLowerGramBlas, solvers/linalg/blas.h,
+//   one
 //                   thread) on a block of `rows` rows × `cols` columns, as
 //                   the accumulators call it
 //   BM_SyrkKernel   the same by the AVX-512 kernel
-//                   (solvers/lower_gram_kernel.h), skipped without AVX-512
+//                   (solvers/linalg/lower_gram_kernel.h), skipped without
+//                   AVX-512
 //   BM_BlockBlas    a block's share of the normal equations, AᵀA and Aᵀy,
 //                   by dsyrk and dgemv
 //   BM_BlockKernel  the same by the kernel (Aᵀy summed while packing)
@@ -30,8 +32,8 @@
 #include <random>
 #include <vector>
 
-#include "solvers/blas.h"
-#include "solvers/lower_gram_kernel.h"
+#include "solvers/linalg/blas.h"
+#include "solvers/linalg/lower_gram_kernel.h"
 
 extern "C" void cblas_dgemm(int order, int trans_a, int trans_b, int m, int n,
                             int k, double alpha, const double* a, int lda,
@@ -62,11 +64,11 @@ __attribute__((target("avx512f"), noinline)) double FmaChains(int64_t steps) {
     // every index is a constant.
 #define NULLSPACE_FMA(i) chain[i] = _mm512_fmadd_pd(chain[i], scale, shift);
     NULLSPACE_FMA(0)
-    NULLSPACE_FMA(1) NULLSPACE_FMA(2) NULLSPACE_FMA(3) NULLSPACE_FMA(4)
-        NULLSPACE_FMA(5) NULLSPACE_FMA(6) NULLSPACE_FMA(7) NULLSPACE_FMA(8)
-            NULLSPACE_FMA(9) NULLSPACE_FMA(10) NULLSPACE_FMA(11)
-                NULLSPACE_FMA(12) NULLSPACE_FMA(13) NULLSPACE_FMA(14)
-                    NULLSPACE_FMA(15)
+    NULLSPACE_FMA(1)
+    NULLSPACE_FMA(2) NULLSPACE_FMA(3) NULLSPACE_FMA(4) NULLSPACE_FMA(5)
+        NULLSPACE_FMA(6) NULLSPACE_FMA(7) NULLSPACE_FMA(8) NULLSPACE_FMA(9)
+            NULLSPACE_FMA(10) NULLSPACE_FMA(11) NULLSPACE_FMA(12)
+                NULLSPACE_FMA(13) NULLSPACE_FMA(14) NULLSPACE_FMA(15)
 #undef NULLSPACE_FMA
   }
   __m512d sum = chain[0];

@@ -9,9 +9,9 @@ weighs it), by building the dense design matrix and
 solving the ridge normal equations with numpy.linalg.solve. The data is
 loaded first and not timed: the timed part works on in-memory arrays.
 
-Ridge convention, checked against solvers/linear_least_squares.h: both
+Ridge convention, checked against solvers/linalg/linear_least_squares.h: both
 solve (BᵀB + λ·R·P) w = Bᵀy, P = I or, when the model file's "penalty" is
-"rkhs", the kernel matrix Ψ_jk = ψ_j(c_k) (solvers/rkhs_penalty.h), with
+"rkhs", the kernel matrix Ψ_jk = ψ_j(c_k) (solvers/selection/rkhs_penalty.h), with
 R the number of residual rows (N·D with the projection known, the samples
 with u ≠ 0 without), λ the model file's "regularization". nullspace truncates its Gaussians at ψ < 1e-8 (see
 docs/performance.md); the difference is far below the nUPE reported.
@@ -130,7 +130,7 @@ def fit_potential(p):
         design = design.reshape(p.n * p.dim, -1)
         target = p.u.reshape(-1)
     else:
-        # As problems/potential_rows.h: samples with u ≠ 0, each row weighted
+        # As problems/rows/potential_rows.h: samples with u ≠ 0, each row weighted
         # by c = min(1, ‖u‖/s), s the RMS of ‖u‖ over all samples.
         norms = np.linalg.norm(p.u, axis=1)
         keep = norms > 1e-12 * norms.max()

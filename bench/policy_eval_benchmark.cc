@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "models/rbf_policy.h"
-#include "models/rbf_potential.h"
+#include <nullspace/models/rbf_policy.h>
+#include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
 namespace {

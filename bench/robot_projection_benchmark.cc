@@ -16,11 +16,11 @@
 #include <chrono>
 #include <ctime>
 
-#include "datasets/null_space_projection.h"
-#include "datasets/planar_arm.h"
-#include "datasets/random.h"
-#include "datasets/robot/robot_projector.h"
-#include "datasets/task_constraint.h"
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/robot/robot_projector.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
+#include <nullspace/datasets/simulation/planar_arm.h>
+#include <nullspace/datasets/simulation/task_constraint.h>
 
 namespace nullspace {
 namespace {

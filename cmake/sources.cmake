@@ -25,124 +25,125 @@ set(NULLSPACE_RUNTIME_SOURCES
   models/rbf_potential.cc)
 
 set(NULLSPACE_SOURCES
-  datasets/column_mapping.cc
-  datasets/hdf5_reader.cc
-  datasets/recording.cc
+  datasets/io/column_mapping.cc
+  datasets/io/hdf5_reader.cc
+  datasets/io/recording.cc
   datasets/robot/robot_constraint.cc
   datasets/robot/robot_model.cc
   datasets/robot/robot_projector.cc
   datasets/robot/robot_replay.cc
   datasets/robot/robot_simulation.cc
-  datasets/velocity_estimate.cc
+  datasets/io/velocity_estimate.cc
   problems/column_mapping_file.cc
   problems/robot_weighting_file.cc
-  solvers/kronecker_normal_equations.cc
+  solvers/linalg/kronecker_normal_equations.cc
   base/communicator.cc
   base/output_set.cc
   base/progress.cc
   base/yaml_reader.cc
-  datasets/arm_dynamics.cc
-  datasets/constraint_schedule.cc
-  datasets/csv.cc
+  datasets/simulation/arm_dynamics.cc
+  datasets/simulation/constraint_schedule.cc
+  datasets/io/csv.cc
   datasets/dataset.cc
-  datasets/force_control.cc
-  datasets/generate_flags.cc
-  datasets/generate_spec.cc
-  datasets/generate_spec_file.cc
+  datasets/simulation/force_control.cc
+  datasets/simulation/generate_flags.cc
+  datasets/simulation/generate_spec.cc
+  datasets/io/generate_spec_file.cc
   datasets/metrics.cc
-  datasets/null_space_projection.cc
-  datasets/planar_arm.cc
-  datasets/policy.cc
-  datasets/policy_replay.cc
-  datasets/presets.cc
+  datasets/simulation/null_space_projection.cc
+  datasets/simulation/planar_arm.cc
+  datasets/simulation/policy.cc
+  datasets/simulation/policy_replay.cc
+  datasets/simulation/presets.cc
   datasets/priority_sample.cc
-  datasets/random.cc
-  datasets/raw_presets.cc
-  datasets/rmrc_simulation.cc
-  datasets/shards.cc
-  datasets/simulation_util.cc
-  datasets/task_constraint.cc
+  base/random.cc
+  datasets/simulation/raw_presets.cc
+  datasets/simulation/rmrc_simulation.cc
+  datasets/io/shards.cc
+  datasets/simulation/simulation_util.cc
+  datasets/simulation/task_constraint.cc
   datasets/training_checks.cc
-  models/kmeans.cc
-  problems/block_sparse_cost.cc
-  problems/component_residual.cc
-  problems/constraint_residual.cc
-  problems/linear_rows_cost.cc
-  problems/potential_rows.cc
+  solvers/selection/kmeans.cc
+  problems/rows/block_sparse_cost.cc
+  problems/rows/component_residual.cc
+  problems/rows/constraint_residual.cc
+  problems/rows/linear_rows_cost.cc
+  problems/rows/potential_rows.cc
   problems/problem_file.cc
-  problems/projected_gradient_rows.cc
-  problems/projection_factors.cc
-  problems/ridge_cost.cc
-  problems/trajectory_potential.cc
-  problems/truncated_rbf_rows.cc
-  problems/whitened_cost.cc
-  problems/whitened_rows.cc
-  solvers/blas.cc
-  solvers/ceres_linear_fit.cc
-  solvers/ceres_options.cc
-  solvers/component_fit.cc
-  solvers/component_solver.cc
-  solvers/constraint_fit.cc
-  solvers/constraint_solver.cc
-  solvers/euclid_reconstruction.cc
-  solvers/euclid_solver.cc
-  solvers/hyperparameter_search.cc
-  solvers/integrate_solver.cc
-  solvers/largest_norm.cc
-  solvers/linear_fit_report.cc
-  solvers/linear_least_squares.cc
-  solvers/lower_gram_kernel.cc
-  solvers/policy_fit.cc
-  solvers/policy_residuals.cc
-  solvers/policy_solver.cc
-  solvers/potential_solver.cc
-  solvers/rbf_centres.cc
-  solvers/raw_pipeline.cc
-  solvers/rkhs_penalty.cc
+  problems/rows/projected_gradient_rows.cc
+  problems/rows/projection_factors.cc
+  problems/rows/ridge_cost.cc
+  problems/rows/trajectory_potential.cc
+  problems/rows/truncated_rbf_rows.cc
+  problems/rows/whitened_cost.cc
+  problems/rows/whitened_rows.cc
+  solvers/linalg/blas.cc
+  solvers/linalg/ceres_linear_fit.cc
+  solvers/linalg/ceres_options.cc
+  solvers/methods/component_fit.cc
+  solvers/methods/component_solver.cc
+  solvers/methods/constraint_fit.cc
+  solvers/methods/constraint_solver.cc
+  solvers/methods/euclid_reconstruction.cc
+  solvers/methods/euclid_solver.cc
+  solvers/selection/hyperparameter_search.cc
+  solvers/methods/integrate_solver.cc
+  solvers/methods/largest_norm.cc
+  solvers/linalg/linear_fit_report.cc
+  solvers/linalg/linear_least_squares.cc
+  solvers/linalg/lower_gram_kernel.cc
+  solvers/methods/policy_fit.cc
+  solvers/methods/policy_residuals.cc
+  solvers/methods/policy_solver.cc
+  solvers/methods/potential_solver.cc
+  solvers/selection/rbf_centres.cc
+  solvers/methods/raw_pipeline.cc
+  solvers/selection/rkhs_penalty.cc
   solvers/solve.cc
   solvers/solve_summary.cc
-  solvers/solver_choice.cc
-  solvers/solver_path.cc
-  solvers/sparse_normal_equations.cc
-  solvers/state_index.cc
+  solvers/selection/solver_choice.cc
+  solvers/selection/solver_path.cc
+  solvers/linalg/sparse_normal_equations.cc
+  solvers/methods/state_index.cc
   solvers/streaming_solve.cc
   solvers/streamed_file.cc
-  solvers/policy_streaming.cc
-  solvers/model_size_check.cc
-  solvers/integrate_streaming.cc)
+  solvers/methods/policy_streaming.cc
+  solvers/selection/model_size_check.cc
+  solvers/methods/integrate_streaming.cc)
 
 set(NULLSPACE_PUBLIC_HEADERS
-  datasets/column_mapping.h
-  datasets/hdf5_reader.h
-  datasets/recording.h
+  nullspace.h
+  datasets/io/column_mapping.h
+  datasets/io/hdf5_reader.h
+  datasets/io/recording.h
   datasets/robot/robot_constraint.h
   datasets/robot/robot_model.h
   datasets/robot/robot_projector.h
   datasets/robot/robot_replay.h
   datasets/robot/robot_simulation.h
   datasets/robot/robot_source.h
-  datasets/velocity_estimate.h
+  datasets/io/velocity_estimate.h
   base/error.h
   base/matrix.h
-  datasets/arm_dynamics.h
-  datasets/constraint_schedule.h
-  datasets/csv.h
+  datasets/simulation/arm_dynamics.h
+  datasets/simulation/constraint_schedule.h
+  datasets/io/csv.h
   datasets/dataset.h
-  datasets/force_control.h
-  datasets/generate_flags.h
-  datasets/generate_spec.h
-  datasets/generate_spec_file.h
+  datasets/simulation/force_control.h
+  datasets/simulation/generate_flags.h
+  datasets/simulation/generate_spec.h
+  datasets/io/generate_spec_file.h
   datasets/metrics.h
-  datasets/null_space_projection.h
-  datasets/planar_arm.h
-  datasets/policy.h
-  datasets/policy_replay.h
-  datasets/presets.h
-  datasets/random.h
-  datasets/raw_presets.h
-  datasets/rmrc_simulation.h
-  datasets/shards.h
-  datasets/task_constraint.h
+  datasets/simulation/null_space_projection.h
+  datasets/simulation/planar_arm.h
+  datasets/simulation/policy.h
+  datasets/simulation/policy_replay.h
+  datasets/simulation/presets.h
+  base/random.h
+  datasets/simulation/raw_presets.h
+  datasets/simulation/rmrc_simulation.h
+  datasets/io/shards.h
+  datasets/simulation/task_constraint.h
   models/gaussian_rbf.h
   models/constraint_model.h
   models/local_linear_policy.h
@@ -155,15 +156,15 @@ set(NULLSPACE_PUBLIC_HEADERS
   solvers/solve_summary.h
   solvers/streaming_solve.h
   solvers/streamed_file.h
-  solvers/policy_streaming.h
-  solvers/model_size_check.h
-  solvers/integrate_streaming.h)
+  solvers/methods/policy_streaming.h
+  solvers/selection/model_size_check.h
+  solvers/methods/integrate_streaming.h)
 
 set(NULLSPACE_INTERNAL_HEADERS
   problems/column_mapping_file.h
   problems/robot_weighting_file.h
-  problems/kronecker_rows.h
-  solvers/kronecker_normal_equations.h
+  problems/rows/kronecker_rows.h
+  solvers/linalg/kronecker_normal_equations.h
   base/argument_check.h
   base/communicator.h
   base/compensated_sum.h
@@ -172,49 +173,49 @@ set(NULLSPACE_INTERNAL_HEADERS
   base/output_set.h
   base/signal_cleanup.h
   base/stopwatch.h
-  solvers/rbf_fit_options.h
+  solvers/methods/rbf_fit_options.h
   base/atomic_file.h
   base/progress.h
   base/yaml_reader.h
-  datasets/simulation_util.h
+  datasets/simulation/simulation_util.h
   datasets/training_checks.h
   models/json_fields.h
-  models/kmeans.h
-  problems/block_sparse_cost.h
-  problems/component_residual.h
-  problems/constraint_residual.h
-  problems/forwarding_rows.h
-  problems/linear_rows.h
-  problems/linear_rows_cost.h
-  problems/potential_rows.h
-  problems/projected_gradient_rows.h
-  problems/projection_factors.h
-  problems/ridge_cost.h
-  problems/trajectory_potential.h
-  problems/truncated_rbf_rows.h
-  problems/weighted_rows.h
-  problems/whitened_cost.h
-  problems/whitened_rows.h
-  solvers/blas.h
-  solvers/ceres_linear_fit.h
-  solvers/ceres_options.h
-  solvers/component_fit.h
-  solvers/constraint_fit.h
-  solvers/euclid_reconstruction.h
-  solvers/hyperparameter_search.h
-  solvers/integrate_solver.h
-  solvers/largest_norm.h
-  solvers/linear_fit_report.h
-  solvers/linear_least_squares.h
-  solvers/lower_gram_kernel.h
-  solvers/method_solvers.h
-  solvers/policy_fit.h
-  solvers/policy_residuals.h
-  solvers/potential_solver.h
-  solvers/rbf_centres.h
-  solvers/raw_pipeline.h
-  solvers/rkhs_penalty.h
-  solvers/solver_choice.h
-  solvers/solver_path.h
-  solvers/sparse_normal_equations.h
-  solvers/state_index.h)
+  solvers/selection/kmeans.h
+  problems/rows/block_sparse_cost.h
+  problems/rows/component_residual.h
+  problems/rows/constraint_residual.h
+  problems/rows/forwarding_rows.h
+  problems/rows/linear_rows.h
+  problems/rows/linear_rows_cost.h
+  problems/rows/potential_rows.h
+  problems/rows/projected_gradient_rows.h
+  problems/rows/projection_factors.h
+  problems/rows/ridge_cost.h
+  problems/rows/trajectory_potential.h
+  problems/rows/truncated_rbf_rows.h
+  problems/rows/weighted_rows.h
+  problems/rows/whitened_cost.h
+  problems/rows/whitened_rows.h
+  solvers/linalg/blas.h
+  solvers/linalg/ceres_linear_fit.h
+  solvers/linalg/ceres_options.h
+  solvers/methods/component_fit.h
+  solvers/methods/constraint_fit.h
+  solvers/methods/euclid_reconstruction.h
+  solvers/selection/hyperparameter_search.h
+  solvers/methods/integrate_solver.h
+  solvers/methods/largest_norm.h
+  solvers/linalg/linear_fit_report.h
+  solvers/linalg/linear_least_squares.h
+  solvers/linalg/lower_gram_kernel.h
+  solvers/methods/method_solvers.h
+  solvers/methods/policy_fit.h
+  solvers/methods/policy_residuals.h
+  solvers/methods/potential_solver.h
+  solvers/selection/rbf_centres.h
+  solvers/methods/raw_pipeline.h
+  solvers/selection/rkhs_penalty.h
+  solvers/selection/solver_choice.h
+  solvers/selection/solver_path.h
+  solvers/linalg/sparse_normal_equations.h
+  solvers/methods/state_index.h)

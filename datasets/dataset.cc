@@ -7,8 +7,8 @@
 #include <thread>
 #include <vector>
 
-#include "base/error.h"
-#include "datasets/column_mapping.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/column_mapping.h>
 
 namespace nullspace {
 namespace {
@@ -70,11 +70,10 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
                             "': indices start at 1 and have no leading zeros");
       }
       if (*index > kMaxDim) ThrowTooLarge(table, header_line, column, name);
-      VectorColumns& target =
-          name[0] == 'x'   ? map.x
-          : name[0] == 'u' ? map.u
-          : name[0] == 'v' ? map.v
-                           : map.a;
+      VectorColumns& target = name[0] == 'x'   ? map.x
+                              : name[0] == 'u' ? map.u
+                              : name[0] == 'v' ? map.v
+                                               : map.a;
       target[*index] = column;
     } else if (name.size() >= 4 && (name[0] == 'N' || name[0] == 'J') &&
                name[1] >= '0' && name[1] <= '9') {
@@ -87,8 +86,8 @@ ColumnMap MapColumns(const CsvTable& table, int64_t header_line) {
                            : ParseIndex(name.substr(underscore + 1));
       if (!row || !col) {
         ThrowInputError(table.path, header_line, column + 1,
-                        "column '" + name +
-                            "' is not of the form " + name.substr(0, 1) +
+                        "column '" + name + "' is not of the form " +
+                            name.substr(0, 1) +
                             "{row}_{col} with indices from 1");
       }
       if (*row > kMaxDim || *col > kMaxDim) {
@@ -259,11 +258,11 @@ Dataset DatasetFromCsv(const CsvTable& table,
     int rows = 0;
     for (const auto& [index, column] : map.jacobian) {
       if (index.second > dim) {
-        ThrowInputError(table.path, header_line, column + 1,
-                        "task Jacobian column '" +
-                            table.columns[static_cast<size_t>(column)] +
-                            "' exceeds the state dimension D = " +
-                            std::to_string(dim));
+        ThrowInputError(
+            table.path, header_line, column + 1,
+            "task Jacobian column '" +
+                table.columns[static_cast<size_t>(column)] +
+                "' exceeds the state dimension D = " + std::to_string(dim));
       }
       rows = std::max(rows, index.first);
     }
@@ -276,8 +275,7 @@ Dataset DatasetFromCsv(const CsvTable& table,
                                           std::to_string(c) +
                                           "' is missing (all of J1_1…J" +
                                           std::to_string(rows) + "_" +
-                                          std::to_string(dim) +
-                                          " are needed)");
+                                          std::to_string(dim) + " are needed)");
         }
         order.push_back(it->second);
       }
@@ -393,9 +391,9 @@ void Dataset::Validate() const {
   check(!has_constraint() || static_cast<int64_t>(constraint.size()) == n,
         "constraint must have N entries");
   check(!has_v() || (v.rows() == n && v.cols() == dim), "v must be N×D");
-  check(!has_task_jacobian() || (task_jacobian.rows() == n &&
-                                 task_jacobian.cols() ==
-                                     int64_t{task_rows} * dim),
+  check(!has_task_jacobian() ||
+            (task_jacobian.rows() == n &&
+             task_jacobian.cols() == int64_t{task_rows} * dim),
         "J must be N×(m·D)");
   check(AllFinite(x) && AllFinite(u) && AllFinite(projection) && AllFinite(a) &&
             AllFinite(t) && AllFinite(phi) && AllFinite(v) &&

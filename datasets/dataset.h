@@ -10,32 +10,31 @@
 #ifndef NULLSPACE_DATASETS_DATASET_H_
 #define NULLSPACE_DATASETS_DATASET_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "base/matrix.h"
-#include "datasets/csv.h"
+#include <nullspace/base/matrix.h>
+#include <nullspace/datasets/io/csv.h>
 
 namespace nullspace {
 
 struct Dataset {
-  std::string path;            // where it came from, for error messages
-  int dim = 0;                 // D
-  RowMatrix x;                 // N×D states
-  RowMatrix u;                 // N×D observed actions (empty when absent)
-  RowMatrix projection;        // N×(D·D) projections (empty when absent)
-  std::vector<int64_t> traj;   // trajectory id per sample (empty when absent)
-  VectorXd t;                  // time per sample (empty when absent)
-  RowMatrix a;                 // N×D true policy (empty when absent)
-  VectorXd phi;                // true potential (empty when absent)
+  std::string path;           // where it came from, for error messages
+  int dim = 0;                // D
+  RowMatrix x;                // N×D states
+  RowMatrix u;                // N×D observed actions (empty when absent)
+  RowMatrix projection;       // N×(D·D) projections (empty when absent)
+  std::vector<int64_t> traj;  // trajectory id per sample (empty when absent)
+  VectorXd t;                 // time per sample (empty when absent)
+  RowMatrix a;                // N×D true policy (empty when absent)
+  VectorXd phi;               // true potential (empty when absent)
   // Index into the problem's `constraints:` list of the task constraint
   // active at each sample (column `constraint`; empty when absent).
   std::vector<int64_t> constraint;
-  RowMatrix v;                 // N×D true null-space component of a raw
-                               // command (columns v1…vD; empty when absent)
+  RowMatrix v;  // N×D true null-space component of a raw
+                // command (columns v1…vD; empty when absent)
   // N×(m·D) task Jacobians J(x_n), row-major m×D (columns J{row}_{col});
   // the rows a `constraint: {form: task}` selection chooses from.
   RowMatrix task_jacobian;
@@ -88,8 +87,8 @@ struct DatasetRequirements {
 };
 
 // Builds a Dataset from a CSV table: finds x1…xD (D the largest index, all
-// present), u, N, a (dimension D), traj and constraint (integers), t, phi. Throws InputError
-// naming the file, and the line for bad values.
+// present), u, N, a (dimension D), traj and constraint (integers), t, phi.
+// Throws InputError naming the file, and the line for bad values.
 Dataset DatasetFromCsv(const CsvTable& table,
                        const DatasetRequirements& required = {});
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {
@@ -112,10 +112,10 @@ RowMatrix ApplyProjections(const RowMatrix& projection, const RowMatrix& m) {
   CHECK_EQ(projection.cols(), int64_t{dim} * dim);
   RowMatrix out(m.rows(), dim);
   for (int64_t i = 0; i < m.rows(); ++i) {
-    out.row(i) = (Eigen::Map<const RowMatrix>(projection.row(i).data(), dim,
-                                              dim) *
-                  m.row(i).transpose())
-                     .transpose();
+    out.row(i) =
+        (Eigen::Map<const RowMatrix>(projection.row(i).data(), dim, dim) *
+         m.row(i).transpose())
+            .transpose();
   }
   return out;
 }
@@ -124,9 +124,9 @@ RowMatrix ApplyProjections(const RowMatrix& projection, const RowMatrix& m) {
 
 double Npoe(const RowMatrix& u, const RowMatrix& estimated_projection) {
   CHECK_GT(u.rows(), 0);
-  return Normalised((u - ApplyProjections(estimated_projection, u)).squaredNorm(),
-                    u.rows(), TotalVariance(u), "nPOE",
-                    "the observed action u");
+  return Normalised(
+      (u - ApplyProjections(estimated_projection, u)).squaredNorm(), u.rows(),
+      TotalVariance(u), "nPOE", "the observed action u");
 }
 
 double Nppe(const RowMatrix& a, const RowMatrix& projection,

@@ -21,8 +21,8 @@
 
 #include <string>
 
-#include "base/matrix.h"
-#include "datasets/dataset.h"
+#include <nullspace/base/matrix.h>
+#include <nullspace/datasets/dataset.h>
 
 namespace nullspace {
 

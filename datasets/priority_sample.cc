@@ -4,7 +4,7 @@
 #include <cstring>
 #include <numeric>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {

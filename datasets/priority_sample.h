@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "base/matrix.h"
+#include <nullspace/base/matrix.h>
 
 namespace nullspace {
 

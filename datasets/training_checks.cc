@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {

@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/dataset.h"
+#include <nullspace/datasets/dataset.h>
 
 namespace nullspace {
 

@@ -24,8 +24,8 @@
 #include <thread>
 #include <vector>
 
-#include "base/error.h"
-#include "models/model_file.h"
+#include <nullspace/base/error.h>
+#include <nullspace/models/model_file.h>
 
 namespace {
 

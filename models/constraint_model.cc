@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "base/argument_check.h"
-#include "base/error.h"
 #include "models/json_fields.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 

@@ -18,8 +18,8 @@
 #include <optional>
 #include <string>
 
-#include "base/matrix.h"
-#include "models/gaussian_rbf.h"
+#include <nullspace/base/matrix.h>
+#include <nullspace/models/gaussian_rbf.h>
 
 namespace nullspace {
 

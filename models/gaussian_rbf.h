@@ -6,7 +6,7 @@
 #ifndef NULLSPACE_MODELS_GAUSSIAN_RBF_H_
 #define NULLSPACE_MODELS_GAUSSIAN_RBF_H_
 
-#include "base/matrix.h"
+#include <nullspace/base/matrix.h>
 
 namespace nullspace {
 

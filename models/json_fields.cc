@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {

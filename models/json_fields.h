@@ -4,11 +4,10 @@
 #ifndef NULLSPACE_MODELS_JSON_FIELDS_H_
 #define NULLSPACE_MODELS_JSON_FIELDS_H_
 
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "base/matrix.h"
+#include <nullspace/base/matrix.h>
 
 namespace nullspace {
 

@@ -4,9 +4,9 @@
 #include <limits>
 
 #include "base/argument_check.h"
-#include "base/error.h"
-#include "models/gaussian_rbf.h"
 #include "models/json_fields.h"
+#include <nullspace/base/error.h>
+#include <nullspace/models/gaussian_rbf.h>
 
 namespace nullspace {
 

@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "base/matrix.h"
-#include "models/policy_model.h"
+#include <nullspace/base/matrix.h>
+#include <nullspace/models/policy_model.h>
 
 namespace nullspace {
 

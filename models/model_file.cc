@@ -6,11 +6,11 @@
 #include <vector>
 
 #include "base/atomic_file.h"
-#include "base/error.h"
 #include "models/json_fields.h"
-#include "models/local_linear_policy.h"
-#include "models/rbf_policy.h"
-#include "models/rbf_potential.h"
+#include <nullspace/base/error.h>
+#include <nullspace/models/local_linear_policy.h>
+#include <nullspace/models/rbf_policy.h>
+#include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
 namespace {

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "models/constraint_model.h"
-#include "models/policy_model.h"
+#include <nullspace/models/constraint_model.h>
+#include <nullspace/models/policy_model.h>
 
 namespace nullspace {
 

@@ -2,10 +2,9 @@
 
 #include <cmath>
 
-
 #include "base/argument_check.h"
-#include "base/error.h"
 #include "models/json_fields.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 

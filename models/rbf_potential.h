@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "models/gaussian_rbf.h"
-#include "models/policy_model.h"
+#include <nullspace/models/gaussian_rbf.h>
+#include <nullspace/models/policy_model.h>
 
 namespace nullspace {
 

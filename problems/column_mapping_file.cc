@@ -3,7 +3,7 @@
 #include <cmath>
 #include <set>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 namespace {

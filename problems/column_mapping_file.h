@@ -1,5 +1,5 @@
 // The `columns:` key of problem files (and `evaluate --columns`): which
-// columns or HDF5 datasets hold x, u, … (datasets/column_mapping.h,
+// columns or HDF5 datasets hold x, u, … (datasets/io/column_mapping.h,
 // docs/recordings.md).
 //
 //   columns:
@@ -17,7 +17,7 @@
 #include <string>
 
 #include "base/yaml_reader.h"
-#include "datasets/column_mapping.h"
+#include <nullspace/datasets/io/column_mapping.h>
 
 namespace nullspace {
 

@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "base/atomic_file.h"
-#include "base/error.h"
 #include "base/yaml_reader.h"
-#include "datasets/shards.h"
 #include "problems/column_mapping_file.h"
 #include "problems/robot_weighting_file.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/shards.h>
 
 namespace nullspace {
 namespace {
@@ -26,12 +26,10 @@ struct EnumName {
   const char* name;
 };
 
-const EnumName<Method> kMethods[] = {{Method::kPotential, "potential"},
-                                     {Method::kIntegrate, "integrate"},
-                                     {Method::kPolicy, "policy"},
-                                     {Method::kEuclid, "euclid"},
-                                     {Method::kComponent, "component"},
-                                     {Method::kConstraint, "constraint"}};
+const EnumName<Method> kMethods[] = {
+    {Method::kPotential, "potential"}, {Method::kIntegrate, "integrate"},
+    {Method::kPolicy, "policy"},       {Method::kEuclid, "euclid"},
+    {Method::kComponent, "component"}, {Method::kConstraint, "constraint"}};
 const EnumName<ConstraintForm> kConstraintForms[] = {
     {ConstraintForm::kConstant, "constant"},
     {ConstraintForm::kState, "state"},
@@ -258,7 +256,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
         root, "",
         {{"data",
           [&](const YAML::Node& n) {
-            // One file, or a list of shard files (datasets/shards.h).
+            // One file, or a list of shard files (datasets/io/shards.h).
             if (n.IsSequence()) {
               if (n.size() == 0) in.Fail(n, "data", "must name a file");
               for (const YAML::Node& shard : n)
@@ -297,24 +295,24 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
           }},
          {"constraint",
           [&](const YAML::Node& c) {
-            in.ForEachKey(
-                c, "constraint",
-                {{"form",
-                  [&](const YAML::Node& n) {
-                    spec.constraint.form =
-                        in.Choice(n, "constraint.form", kConstraintForms);
-                  }},
-                 {"rows",
-                  [&](const YAML::Node& n) {
-                    if (!in.IsAuto(n)) {
-                      spec.constraint.rows = in.Integer(
-                          n, "constraint.rows", 1, "a count >= 1 or auto");
-                    }
-                  }},
-                 {"starts", [&](const YAML::Node& n) {
-                    spec.constraint.starts = in.Integer(
-                        n, "constraint.starts", 1, "an integer >= 1");
-                  }}});
+            in.ForEachKey(c, "constraint",
+                          {{"form",
+                            [&](const YAML::Node& n) {
+                              spec.constraint.form = in.Choice(
+                                  n, "constraint.form", kConstraintForms);
+                            }},
+                           {"rows",
+                            [&](const YAML::Node& n) {
+                              if (!in.IsAuto(n)) {
+                                spec.constraint.rows =
+                                    in.Integer(n, "constraint.rows", 1,
+                                               "a count >= 1 or auto");
+                              }
+                            }},
+                           {"starts", [&](const YAML::Node& n) {
+                              spec.constraint.starts = in.Integer(
+                                  n, "constraint.starts", 1, "an integer >= 1");
+                            }}});
           }},
          {"integration",
           [&](const YAML::Node& n) {

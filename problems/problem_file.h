@@ -10,9 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "datasets/robot/robot_source.h"
-
-#include "datasets/column_mapping.h"
+#include <nullspace/datasets/io/column_mapping.h>
+#include <nullspace/datasets/robot/robot_source.h>
 
 namespace nullspace {
 
@@ -101,7 +100,7 @@ struct ConstraintSpec {
 struct ProblemSpec {
   std::string path;  // the problem file itself
   std::string data;  // resolved data path (the first shard's when several)
-  // Every data file, resolved and globs expanded (datasets/shards.h); empty
+  // Every data file, resolved and globs expanded (datasets/io/shards.h); empty
   // in a spec built by hand: then `data` alone.
   std::vector<std::string> data_shards;
   // `columns:`: which columns or datasets hold x, u, … (default: the

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "datasets/csv.h"
+#include <nullspace/datasets/io/csv.h>
 
 namespace nullspace {
 

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "base/yaml_reader.h"
-#include "datasets/robot/robot_source.h"
+#include <nullspace/datasets/robot/robot_source.h>
 
 namespace nullspace {
 

@@ -33,22 +33,22 @@
 #include <utility>
 #include <vector>
 
-#include "base/error.h"
-#include "base/matrix.h"
 #include "base/progress.h"
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "datasets/generate_flags.h"
-#include "datasets/generate_spec.h"
-#include "datasets/generate_spec_file.h"
-#include "datasets/metrics.h"
-#include "datasets/planar_arm.h"
-#include "datasets/policy_replay.h"
-#include "datasets/presets.h"
-#include "models/model_file.h"
-#include "problems/problem_file.h"
-#include "solvers/blas.h"
-#include "solvers/solve.h"
+#include "solvers/linalg/blas.h"
+#include <nullspace/base/error.h>
+#include <nullspace/base/matrix.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/io/generate_spec_file.h>
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/datasets/simulation/generate_flags.h>
+#include <nullspace/datasets/simulation/generate_spec.h>
+#include <nullspace/datasets/simulation/planar_arm.h>
+#include <nullspace/datasets/simulation/policy_replay.h>
+#include <nullspace/datasets/simulation/presets.h>
+#include <nullspace/models/model_file.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve.h>
 
 namespace py = pybind11;
 
@@ -479,8 +479,8 @@ double PotentialErrorOf(py::handle truth, py::handle estimate) {
 }
 
 // nullspace.generate(preset, **flags): `nullspace generate`'s presets and
-// flags (datasets/generate_flags.h), the data set as a dict of arrays.
-// `spec`: a generate spec file (--spec) instead of a preset.
+// flags (datasets/simulation/generate_flags.h), the data set as a dict of
+// arrays. `spec`: a generate spec file (--spec) instead of a preset.
 py::dict Generate(const std::string& preset, const std::string& spec_path,
                   const GenerateFlags& flags) {
   Dataset data;
@@ -604,7 +604,7 @@ PYBIND11_MODULE(_nullspace, m) {
       "The compiled core of nullspace (see the package nullspace and "
       "docs/python.md).";
   // As the command line does: OpenBLAS' idle threads stop busy-waiting
-  // after a short timeout (solvers/blas.h) instead of competing with the
+  // after a short timeout (solvers/linalg/blas.h) instead of competing with the
   // solver's threads; unless OPENBLAS_THREAD_TIMEOUT is set.
   LimitBlasIdleSpinning();
   // Progress lines go to the "nullspace" logger (DEBUG while the work runs,

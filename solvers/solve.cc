@@ -3,18 +3,18 @@
 #include <chrono>
 
 #include "base/communicator.h"
-#include "base/error.h"
 #include "base/stopwatch.h"
-#include "datasets/dataset.h"
-#include "datasets/robot/robot_projector.h"
-#include "datasets/shards.h"
 #include "datasets/training_checks.h"
 #include "problems/robot_weighting_file.h"
-#include "solvers/integrate_streaming.h"
-#include "solvers/method_solvers.h"
-#include "solvers/policy_streaming.h"
-#include "solvers/raw_pipeline.h"
-#include "solvers/streaming_solve.h"
+#include "solvers/methods/method_solvers.h"
+#include "solvers/methods/raw_pipeline.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/shards.h>
+#include <nullspace/datasets/robot/robot_projector.h>
+#include <nullspace/solvers/methods/integrate_streaming.h>
+#include <nullspace/solvers/methods/policy_streaming.h>
+#include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
 namespace {

@@ -15,10 +15,10 @@
 
 #include <string>
 
-#include "datasets/dataset.h"
-#include "models/model_file.h"
-#include "problems/problem_file.h"
-#include "solvers/solve_summary.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/models/model_file.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve_summary.h>
 
 namespace nullspace {
 

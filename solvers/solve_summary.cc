@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "models/model_file.h"
+#include <nullspace/models/model_file.h>
 
 namespace nullspace {
 namespace {

@@ -15,7 +15,7 @@
 #include <limits>
 #include <string>
 
-#include "problems/problem_file.h"
+#include <nullspace/problems/problem_file.h>
 
 namespace nullspace {
 

@@ -7,12 +7,12 @@
 #include <numeric>
 #include <random>
 
-#include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
-#include "datasets/recording.h"
 #include "datasets/training_checks.h"
-#include "solvers/solve.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/recording.h>
+#include <nullspace/solvers/solve.h>
 
 namespace nullspace {
 namespace {

@@ -1,8 +1,8 @@
 // The two passes every streamed solve makes over a data file too large to
-// hold (solvers/streaming_solve.h for `potential`, solvers/policy_streaming.h
-// for `policy`):
+// hold (solvers/streaming_solve.h for `potential`,
+// solvers/methods/policy_streaming.h for `policy`):
 //
-//   pass 1 (ReadReservoir): read the file in chunks (datasets/csv.h
+//   pass 1 (ReadReservoir): read the file in chunks (datasets/io/csv.h
 //          CsvReader), validate every row, keep a fixed-seed reservoir
 //          sample (Algorithm R) of at most `reservoir` rows in file order
 //          and the statistics of the whole file;
@@ -24,11 +24,11 @@
 #include <string>
 #include <vector>
 
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "datasets/robot/robot_projector.h"
-#include "problems/problem_file.h"
-#include "solvers/streaming_solve.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/robot/robot_projector.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
 

@@ -14,28 +14,28 @@
 
 #include "base/communicator.h"
 #include "base/compensated_sum.h"
-#include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "datasets/hdf5_reader.h"
 #include "datasets/priority_sample.h"
-#include "datasets/recording.h"
-#include "datasets/robot/robot_projector.h"
-#include "datasets/shards.h"
 #include "datasets/training_checks.h"
-#include "models/rbf_potential.h"
-#include "problems/potential_rows.h"
-#include "problems/projection_factors.h"
-#include "problems/truncated_rbf_rows.h"
-#include "problems/whitened_rows.h"
-#include "solvers/hyperparameter_search.h"
-#include "solvers/linear_least_squares.h"
-#include "solvers/rbf_centres.h"
-#include "solvers/rkhs_penalty.h"
-#include "solvers/solver_path.h"
-#include "solvers/sparse_normal_equations.h"
+#include "problems/rows/potential_rows.h"
+#include "problems/rows/projection_factors.h"
+#include "problems/rows/truncated_rbf_rows.h"
+#include "problems/rows/whitened_rows.h"
+#include "solvers/linalg/linear_least_squares.h"
+#include "solvers/linalg/sparse_normal_equations.h"
+#include "solvers/selection/hyperparameter_search.h"
+#include "solvers/selection/rbf_centres.h"
+#include "solvers/selection/rkhs_penalty.h"
+#include "solvers/selection/solver_path.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/io/hdf5_reader.h>
+#include <nullspace/datasets/io/recording.h>
+#include <nullspace/datasets/io/shards.h>
+#include <nullspace/datasets/robot/robot_projector.h>
+#include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
 namespace {
@@ -50,7 +50,7 @@ Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
 }
 
 // One chunk of rows as a validated Dataset; null at the end of the data.
-// Chunks come from one shard at a time (datasets/shards.h), so errors name
+// Chunks come from one shard at a time (datasets/io/shards.h), so errors name
 // that shard.
 std::unique_ptr<Dataset> ReadChunk(ShardReader* reader, int64_t rows,
                                    const DatasetRequirements& required,
@@ -224,7 +224,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   const double pass1_seconds = SecondsSince(start);
   const double threshold = 1e-12 * largest_u;
   // The unknown residual's weight scale over the whole file, as ActionScale
-  // gives in memory (problems/potential_rows.h).
+  // gives in memory (problems/rows/potential_rows.h).
   const double action_scale =
       total > 0 ? std::sqrt(squared_u / static_cast<double>(total)) : 0.0;
 
@@ -324,9 +324,10 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         for (int64_t n : sample_active) search.groups.push_back(sample.traj[n]);
       }
     }
-    // The same penalty as FitPotential would use (solvers/rkhs_penalty.h).
+    // The same penalty as FitPotential would use
+    // (solvers/selection/rkhs_penalty.h).
     rkhs = UseRkhsPenalty(spec.model, equations, p);
-    // Known projections in rank(N_n) rows (problems/projection_factors.h),
+    // Known projections in rank(N_n) rows (problems/rows/projection_factors.h),
     // as FitPotential does.
     const ProjectionFactors sample_factors =
         known ? FactorProjections(sample, spec.solver.threads)

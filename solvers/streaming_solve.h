@@ -2,15 +2,15 @@
 // over the CSV file, so memory stays a small multiple of the model (P² per
 // thread plus one chunk of rows and a bounded reservoir), not of the data.
 //
-//   pass 1: read the file in chunks (datasets/csv.h CsvReader), validate
+//   pass 1: read the file in chunks (datasets/io/csv.h CsvReader), validate
 //           every row, keep a fixed-seed sample of at most `reservoir` rows
 //           (datasets/priority_sample.h: the same rows however the data are
 //           split into shards or processes) and the global statistics
-//           (samples, Σ trace N, largest ‖u‖). Centres (k-means++) and the width /
-//           ridge search (held-out validation) run on the reservoir.
+//           (samples, Σ trace N, largest ‖u‖). Centres (k-means++) and the
+//           width / ridge search (held-out validation) run on the reservoir.
 //   pass 2: read again; each chunk's truncated-RBF rows
-//           (problems/truncated_rbf_rows.h) are added into the normal
-//           equations (solvers/sparse_normal_equations.h) while the next
+//           (problems/rows/truncated_rbf_rows.h) are added into the normal
+//           equations (solvers/linalg/sparse_normal_equations.h) while the next
 //           chunk is parsed on another thread. One Cholesky solve at the end.
 //
 // Under mpirun (base/communicator.h) each process reads its share of the
@@ -29,8 +29,8 @@
 
 #include <cstdint>
 
-#include "problems/problem_file.h"
-#include "solvers/solve.h"
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve.h>
 
 namespace nullspace {
 
@@ -44,9 +44,9 @@ struct StreamingOptions {
 };
 
 // True when the problem can and should be streamed: method potential,
-// policy (solvers/policy_streaming.h) or integrate
-// (solvers/integrate_streaming.h), model rbf, loss none, linear_solver auto or
-// normal_equations, and data of at least options.min_bytes (policy and
+// policy (solvers/methods/policy_streaming.h) or integrate
+// (solvers/methods/integrate_streaming.h), model rbf, loss none, linear_solver
+// auto or normal_equations, and data of at least options.min_bytes (policy and
 // integrate: one file, not shards).
 bool ShouldStream(const ProblemSpec& spec,
                   const StreamingOptions& options = {});

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "datasets/generate_spec_file.h"
-#include "problems/problem_file.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/io/generate_spec_file.h>
+#include <nullspace/problems/problem_file.h>
 
 namespace nullspace {
 namespace {
@@ -64,7 +64,7 @@ TEST(DocsYaml, EveryBlockIsReadAsWritten) {
       if (HasTopLevelKey(block.text, "preset") ||
           HasTopLevelKey(block.text, "policy")) {
         const std::string path =
-            testing::WriteTempFile("docs_spec.yaml", block.text);
+            test::WriteTempFile("docs_spec.yaml", block.text);
         std::string output;
         EXPECT_NO_THROW(ReadGenerateSpecFile(path, &output)) << block.text;
       } else {

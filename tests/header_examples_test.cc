@@ -16,23 +16,23 @@
 #include <string>
 #include <vector>
 
-#include "datasets/arm_dynamics.h"
-#include "datasets/dataset.h"
-#include "datasets/generate_flags.h"
-#include "datasets/generate_spec.h"
-#include "datasets/null_space_projection.h"
-#include "datasets/planar_arm.h"
-#include "datasets/policy.h"
-#include "datasets/policy_replay.h"
-#include "datasets/presets.h"
-#include "datasets/random.h"
-#include "datasets/robot/robot_constraint.h"
-#include "datasets/robot/robot_model.h"
-#include "datasets/task_constraint.h"
-#include "models/model_file.h"
-#include "problems/problem_file.h"
-#include "solvers/solve.h"
 #include "tests/test_util.h"
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/robot/robot_constraint.h>
+#include <nullspace/datasets/robot/robot_model.h>
+#include <nullspace/datasets/simulation/arm_dynamics.h>
+#include <nullspace/datasets/simulation/generate_flags.h>
+#include <nullspace/datasets/simulation/generate_spec.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
+#include <nullspace/datasets/simulation/planar_arm.h>
+#include <nullspace/datasets/simulation/policy.h>
+#include <nullspace/datasets/simulation/policy_replay.h>
+#include <nullspace/datasets/simulation/presets.h>
+#include <nullspace/datasets/simulation/task_constraint.h>
+#include <nullspace/models/model_file.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve.h>
 
 namespace nullspace {
 namespace {
@@ -68,8 +68,8 @@ std::vector<std::vector<std::string>> HeaderExamples(const std::string& text) {
 // header → the blocks of this file that claim to be its examples.
 std::multimap<std::string, std::vector<std::string>> BlocksOfThisFile() {
   std::multimap<std::string, std::vector<std::string>> blocks;
-  std::istringstream in(testing::ReadFile(std::string(NULLSPACE_SOURCE_DIR) +
-                                          "/tests/header_examples_test.cc"));
+  std::istringstream in(test::ReadFile(std::string(NULLSPACE_SOURCE_DIR) +
+                                       "/tests/header_examples_test.cc"));
   std::string line, header;
   std::vector<std::string> block;
   bool inside = false;
@@ -94,7 +94,7 @@ TEST(HeaderExamples, MatchTheirHeaders) {
   ASSERT_GE(blocks.size(), 10u);
   for (const auto& [header, block] : blocks) {
     const auto examples = HeaderExamples(
-        testing::ReadFile(std::string(NULLSPACE_SOURCE_DIR) + "/" + header));
+        test::ReadFile(std::string(NULLSPACE_SOURCE_DIR) + "/" + header));
     bool found = false;
     for (const auto& example : examples) found = found || example == block;
     EXPECT_TRUE(found) << header << ": no example in its opening comment "
@@ -113,7 +113,7 @@ void InDirectory(const fs::path& dir, Body body) {
 }
 
 TEST(HeaderExamples, Solve) {
-  const fs::path dir = fs::path(testing::TempDir()) / "header_examples_solve";
+  const fs::path dir = fs::path(test::TempDir()) / "header_examples_solve";
   fs::create_directories(dir);
   SeedExperimentOptions data_options;
   data_options.trajectories = 10;
@@ -140,7 +140,7 @@ TEST(HeaderExamples, Solve) {
 TEST(HeaderExamples, PlanarArm) {
   const Eigen::Vector3d q(0.3, -0.2, 0.5);
   // clang-format off
-  // example: datasets/planar_arm.h
+  // example: datasets/simulation/planar_arm.h
   PlanarArm arm({1.0, 1.0, 1.0});
   ArmPose pose;
   arm.Compute(q, &pose);
@@ -162,7 +162,7 @@ TEST(HeaderExamples, NullSpaceProjection) {
   const Eigen::Vector3d a(0.4, -0.1, 0.9);
   const Eigen::Vector2d rdot(0.2, -0.3);
   // clang-format off
-  // example: datasets/null_space_projection.h
+  // example: datasets/simulation/null_space_projection.h
   NullSpaceProjection p;
   p.Compute(J);            // W = I
   p.ComputeWeighted(J, W); // any symmetric positive definite W
@@ -176,7 +176,7 @@ TEST(HeaderExamples, NullSpaceProjection) {
 
 TEST(HeaderExamples, Random) {
   // clang-format off
-  // example: datasets/random.h
+  // example: base/random.h
   Random rng(42);
   double u = rng.Uniform(-1.0, 1.0);
   double z = rng.Normal();
@@ -189,7 +189,7 @@ TEST(HeaderExamples, Random) {
 
 TEST(HeaderExamples, Presets) {
   // clang-format off
-  // example: datasets/presets.h
+  // example: datasets/simulation/presets.h
   Dataset train = GenerateSeedExperiment({});
   SeedExperimentOptions test_options;
   test_options.seed = 2;
@@ -205,7 +205,7 @@ TEST(HeaderExamples, Presets) {
 
 TEST(HeaderExamples, GenerateFlags) {
   // clang-format off
-  // example: datasets/generate_flags.h
+  // example: datasets/simulation/generate_flags.h
   GenerateFlags flags;
   flags.trajectories = 80;
   flags.seed = 2;
@@ -219,7 +219,7 @@ TEST(HeaderExamples, GenerateFlags) {
 
 TEST(HeaderExamples, GenerateSpec) {
   // clang-format off
-  // example: datasets/generate_spec.h
+  // example: datasets/simulation/generate_spec.h
   GenerateSpec spec;
   spec.link_lengths = {1, 1, 1, 1, 1, 1, 1};
   spec.policy.kind = PolicyKind::kSinusoidal;
@@ -237,7 +237,7 @@ TEST(HeaderExamples, TaskConstraint) {
   arm.Compute(Eigen::Vector3d(0.3, -0.2, 0.5), &pose);
   Random rng(1);
   // clang-format off
-  // example: datasets/task_constraint.h
+  // example: datasets/simulation/task_constraint.h
   TaskConstraint c = MakeConstraint("hand", &arm, 3, &rng);
   Eigen::MatrixXd J(c.rows(), 3);
   c.Jacobian(&arm, &pose, &J);
@@ -251,7 +251,7 @@ TEST(HeaderExamples, ArmDynamics) {
   const Eigen::Vector3d q(0.3, -0.2, 0.5), qd(0.1, 0.0, -0.2);
   const Eigen::Vector3d tau(0.5, -0.5, 0.2);
   // clang-format off
-  // example: datasets/arm_dynamics.h
+  // example: datasets/simulation/arm_dynamics.h
   ArmDynamics dynamics(arm, {});
   Eigen::VectorXd qdd = dynamics.Acceleration(q, qd, tau);
   // end example
@@ -266,7 +266,7 @@ TEST(HeaderExamples, PolicyReplay) {
   const QuadraticPotential learnt_policy(Eigen::Vector3d::Constant(0.01),
                                          Eigen::Vector3d::Ones());
   // clang-format off
-  // example: datasets/policy_replay.h
+  // example: datasets/simulation/policy_replay.h
   PlanarArm arm({1, 1, 1});
   ReplayOptions options;           // line, duration, gains
   options.start = Eigen::Vector3d(0.2, 0.8, 0.8);  // q(0)

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace nullspace::testing {
+namespace nullspace::test {
 
 std::string TempDir() {
   static const std::string dir = [] {
@@ -104,4 +104,4 @@ AppResult RunAppOnTerminal(const std::string& arguments) {
   return result;
 }
 
-}  // namespace nullspace::testing
+}  // namespace nullspace::test

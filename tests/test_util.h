@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace nullspace::testing {
+namespace nullspace::test {
 
 // A fresh empty folder under the system temp dir, removed at exit.
 std::string TempDir();
@@ -26,6 +26,6 @@ AppResult RunApp(const std::string& arguments);
 // interactive shell): `out` holds both, `err` is empty.
 AppResult RunAppOnTerminal(const std::string& arguments);
 
-}  // namespace nullspace::testing
+}  // namespace nullspace::test
 
 #endif  // NULLSPACE_TESTS_TEST_UTIL_H_

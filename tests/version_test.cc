@@ -1,11 +1,10 @@
 // One version number: project(VERSION) → nullspace/version.h → the app.
-#include "nullspace/version.h"
-
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "tests/test_util.h"
+#include <nullspace/version.h>
 
 namespace nullspace {
 namespace {
@@ -18,7 +17,7 @@ TEST(VersionTest, HeaderHoldsTheProjectVersion) {
 }
 
 TEST(VersionTest, AppPrintsTheGeneratedVersion) {
-  const testing::AppResult r = testing::RunApp("--version");
+  const test::AppResult r = test::RunApp("--version");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "nullspace " + std::string(kVersion) + "\n");
 }

@@ -1,7 +1,7 @@
 #include "datasets/robot/robot_constraint.h"
 
-#include "base/error.h"
-#include "datasets/null_space_projection.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
 namespace {

@@ -16,7 +16,7 @@
 //   Eigen::MatrixXd N = RobotProjection(robot, c, q);
 //
 // N = I − J⁺J with J⁺ = W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹ (W = I unless given), computed
-// rank-revealingly (datasets/null_space_projection.h).
+// rank-revealingly (datasets/simulation/null_space_projection.h).
 #ifndef NULLSPACE_DATASETS_ROBOT_ROBOT_CONSTRAINT_H_
 #define NULLSPACE_DATASETS_ROBOT_ROBOT_CONSTRAINT_H_
 
@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/robot/robot_model.h"
+#include <nullspace/datasets/robot/robot_model.h>
 
 namespace nullspace {
 

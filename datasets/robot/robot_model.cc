@@ -16,7 +16,7 @@
 #include <map>
 #include <sstream>
 
-#include "base/error.h"
+#include <nullspace/base/error.h>
 
 namespace nullspace {
 

@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/robot/robot_source.h"
+#include <nullspace/datasets/robot/robot_source.h>
 
 namespace nullspace {
 

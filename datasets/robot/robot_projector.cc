@@ -6,9 +6,9 @@
 #include <limits>
 #include <thread>
 
-#include "base/error.h"
-#include "datasets/force_control.h"
-#include "datasets/null_space_projection.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/simulation/force_control.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
 

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "datasets/dataset.h"
-#include "datasets/null_space_projection.h"
-#include "datasets/robot/robot_constraint.h"
-#include "datasets/robot/robot_model.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/robot/robot_constraint.h>
+#include <nullspace/datasets/robot/robot_model.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
 
@@ -47,7 +47,7 @@ class RobotProjector {
   void Fill(Dataset* data, int threads = 0) const;
 
   // Cholesky with an SVD fallback (the default), or always the SVD
-  // (datasets/null_space_projection.h).
+  // (datasets/simulation/null_space_projection.h).
   void set_factorization(NullSpaceProjection::Factorization f) {
     factorization_ = f;
   }

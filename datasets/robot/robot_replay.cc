@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "base/error.h"
-#include "datasets/arm_dynamics.h"
-#include "datasets/null_space_projection.h"
-#include "datasets/robot/robot_simulation.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/robot/robot_simulation.h>
+#include <nullspace/datasets/simulation/arm_dynamics.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
 

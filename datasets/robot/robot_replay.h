@@ -24,9 +24,9 @@
 #include <string>
 #include <vector>
 
-#include "base/matrix.h"
-#include "datasets/force_control.h"
-#include "datasets/robot/robot_model.h"
+#include <nullspace/base/matrix.h>
+#include <nullspace/datasets/robot/robot_model.h>
+#include <nullspace/datasets/simulation/force_control.h>
 
 namespace nullspace {
 

@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "base/error.h"
 #include "base/progress.h"
-#include "datasets/arm_dynamics.h"
-#include "datasets/null_space_projection.h"
-#include "datasets/random.h"
-#include "datasets/robot/robot_constraint.h"
-#include "datasets/simulation_util.h"
+#include "datasets/simulation/simulation_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/robot/robot_constraint.h>
+#include <nullspace/datasets/simulation/arm_dynamics.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
 

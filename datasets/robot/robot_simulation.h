@@ -20,11 +20,11 @@
 #ifndef NULLSPACE_DATASETS_ROBOT_ROBOT_SIMULATION_H_
 #define NULLSPACE_DATASETS_ROBOT_ROBOT_SIMULATION_H_
 
-#include "datasets/dataset.h"
-#include "datasets/force_control.h"
-#include "datasets/policy.h"
-#include "datasets/rmrc_simulation.h"
-#include "datasets/robot/robot_model.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/robot/robot_model.h>
+#include <nullspace/datasets/simulation/force_control.h>
+#include <nullspace/datasets/simulation/policy.h>
+#include <nullspace/datasets/simulation/rmrc_simulation.h>
 
 namespace nullspace {
 

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The planar three-link arm of the seed paper (datasets/planar_arm.h) as a
+<!-- The planar three-link arm of the seed paper (datasets/simulation/planar_arm.h) as a
      URDF: unit links along x, joints about z; point masses of 1 kg at the
      link ends. -->
 <robot name="planar3">

@@ -6,8 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "models/model_file.h"
-#include "models/rbf_potential.h"
+#include <nullspace/nullspace.h>
 
 int main(int argc, char** argv) {
   using nullspace::RowMatrix;

@@ -10,10 +10,10 @@
 #include <cmath>
 #include <string>
 
-#include "datasets/null_space_projection.h"
-#include "datasets/random.h"
-#include "datasets/robot/robot_constraint.h"
 #include "tests/robot/robot_test_util.h"
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/robot/robot_constraint.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
 namespace {
@@ -151,7 +151,7 @@ TEST(NullSpaceCholeskyTest, RankDeficientAndTallJacobiansUseTheSvd) {
 
 TEST(NullSpaceCholeskyTest, ShippedRobotsAtRandomAndSingularConfigurations) {
   Random rng(14);
-  for (const std::string& urdf : testing::ShippedRobots()) {
+  for (const std::string& urdf : test::ShippedRobots()) {
     const RobotModel robot = RobotModel::FromUrdfFile(urdf);
     // The planar arm moves in the x–y plane: its z and x/y-orientation
     // rows are zero, so only x, y and the z rotation make full-rank rows.
@@ -169,9 +169,9 @@ TEST(NullSpaceCholeskyTest, ShippedRobotsAtRandomAndSingularConfigurations) {
       for (int trial = 0; trial < 40; ++trial) {
         // Trial 0: every joint at 0 (the planar arm straight along x, where
         // hand_x's row vanishes).
-        const Eigen::VectorXd q =
-            trial == 0 ? Eigen::VectorXd::Zero(robot.dof())
-                       : testing::RandomConfiguration(robot, &rng);
+        const Eigen::VectorXd q = trial == 0
+                                      ? Eigen::VectorXd::Zero(robot.dof())
+                                      : test::RandomConfiguration(robot, &rng);
         c.Jacobian(robot, q, &j);
         const bool fast =
             ExpectSameAsSvd(j, nullptr, nullptr, urdf + " " + name);

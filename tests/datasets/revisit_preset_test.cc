@@ -1,11 +1,11 @@
-// The revisit preset (datasets/presets.h GenerateRevisits): every point is
-// one exact state seen under different constraints, so Euclid
+// The revisit preset (datasets/simulation/presets.h GenerateRevisits): every
+// point is one exact state seen under different constraints, so Euclid
 // reconstruction recovers the true policy there.
 #include <gtest/gtest.h>
 
-#include "base/error.h"
-#include "datasets/presets.h"
-#include "solvers/euclid_reconstruction.h"
+#include "solvers/methods/euclid_reconstruction.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
 namespace {

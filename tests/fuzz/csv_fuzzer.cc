@@ -1,4 +1,4 @@
-// libFuzzer target: the CSV reader (datasets/csv.h) and DatasetFromCsv.
+// libFuzzer target: the CSV reader (datasets/io/csv.h) and DatasetFromCsv.
 //
 // Any input must end in a table or an InputError; anything else (another
 // exception, a crash, a sanitizer report, a hang) is a bug. On success the
@@ -10,10 +10,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "base/error.h"
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
 #include "tests/fuzz/fuzz_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "base/error.h"
-#include "models/model_file.h"
+#include <nullspace/base/error.h>
+#include <nullspace/models/model_file.h>
 
 namespace {
 

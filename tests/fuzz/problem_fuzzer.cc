@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "base/error.h"
-#include "problems/problem_file.h"
+#include <nullspace/base/error.h>
+#include <nullspace/problems/problem_file.h>
 
 namespace {
 

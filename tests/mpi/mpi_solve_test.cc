@@ -10,17 +10,17 @@
 #include <sstream>
 #include <string>
 
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "models/model_file.h"
 #include "tests/potential/synthetic_data.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/models/model_file.h>
 
 namespace nullspace {
 namespace {
 
 std::string Folder(const std::string& name) {
-  const std::string dir = testing::TempDir() + "/" + name;
+  const std::string dir = test::TempDir() + "/" + name;
   mkdir(dir.c_str(), 0755);
   return dir;
 }
@@ -28,11 +28,11 @@ std::string Folder(const std::string& name) {
 // 6000 samples in 60 trajectories of 100, in the whole file and in four
 // shards of 1500 rows (whole trajectories).
 void WriteData(const std::string& dir) {
-  testing::SyntheticOptions options;
+  test::SyntheticOptions options;
   options.samples = 6000;
   options.dim = 2;
   options.seed = 5;
-  Dataset data = MakeSyntheticData(testing::SinusoidalPotential, options);
+  Dataset data = MakeSyntheticData(test::SinusoidalPotential, options);
   data.traj.resize(data.size());
   for (int64_t n = 0; n < data.size(); ++n) data.traj[n] = n / 100;
   WriteDataset(dir + "/whole.csv", data);
@@ -46,20 +46,20 @@ void WriteData(const std::string& dir) {
 
 void WriteProblem(const std::string& dir, const std::string& name,
                   const std::string& data) {
-  testing::WriteTempFile(
-      dir.substr(testing::TempDir().size() + 1) + "/" + name + ".yaml",
+  test::WriteTempFile(
+      dir.substr(test::TempDir().size() + 1) + "/" + name + ".yaml",
       "data: " + data + "\noutput: " + name +
           ".json\nmethod: potential\nmodel:\n  centres: 40\nsolver:\n"
           "  threads: 1\n  linear_solver: normal_equations\n");
 }
 
 // `mpirun -np P nullspace ARGUMENTS` (as root, more ranks than cores).
-testing::AppResult RunMpi(int processes, const std::string& arguments) {
+test::AppResult RunMpi(int processes, const std::string& arguments) {
 #ifdef NULLSPACE_MPIEXEC
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   static int counter = 0;
-  const std::string stem = testing::TempDir() + "/mpi." +
+  const std::string stem = test::TempDir() + "/mpi." +
                            std::to_string(getpid()) + "." +
                            std::to_string(counter++);
   const std::string command =
@@ -67,10 +67,10 @@ testing::AppResult RunMpi(int processes, const std::string& arguments) {
       std::to_string(processes) + " " + NULLSPACE_APP + " " + arguments +
       " > " + stem + ".out 2> " + stem + ".err";
   const int raw = std::system(command.c_str());
-  testing::AppResult result;
+  test::AppResult result;
   if (raw != -1 && WIFEXITED(raw)) result.status = WEXITSTATUS(raw);
-  result.out = testing::ReadFile(stem + ".out");
-  result.err = testing::ReadFile(stem + ".err");
+  result.out = test::ReadFile(stem + ".out");
+  result.err = test::ReadFile(stem + ".err");
   return result;
 #else
   (void)processes;
@@ -141,12 +141,11 @@ TEST_F(MpiSolve, ModelOnTwoAndThreeProcessesEqualsOneProcessModel) {
   WriteProblem(dir, "whole", "whole.csv");
   for (int p : {1, 2, 3})
     WriteProblem(dir, "shards" + std::to_string(p), "'part-*.csv'");
-  const testing::AppResult one =
-      testing::RunApp("solve " + dir + "/whole.yaml");
+  const test::AppResult one = test::RunApp("solve " + dir + "/whole.yaml");
   ASSERT_EQ(one.status, 0) << one.err;
   for (int p : {1, 2, 3}) {
     const std::string name = "shards" + std::to_string(p);
-    const testing::AppResult run =
+    const test::AppResult run =
         RunMpi(p, "solve " + dir + "/" + name + ".yaml");
     ASSERT_EQ(run.status, 0) << run.err;
     if (p > 1) {
@@ -169,38 +168,37 @@ TEST_F(MpiSolve, BadShardOnRankOneIsOneErrorLineAndNoModel) {
   const std::string dir = Folder("mpi_bad");
   WriteData(dir);
   // Rank 1 of 2 reads part-2 and part-3 (the shards are split by size).
-  testing::WriteTempFile("mpi_bad/part-2.csv",
-                         testing::ReadFile(dir + "/part-2.csv") + "0,oops\n");
+  test::WriteTempFile("mpi_bad/part-2.csv",
+                      test::ReadFile(dir + "/part-2.csv") + "0,oops\n");
   WriteProblem(dir, "bad", "'part-*.csv'");
-  const testing::AppResult bad = RunMpi(2, "solve " + dir + "/bad.yaml");
+  const test::AppResult bad = RunMpi(2, "solve " + dir + "/bad.yaml");
   EXPECT_EQ(bad.status, 1) << bad.err;
   EXPECT_EQ(ErrorLines(bad.err), 1) << bad.err;
   EXPECT_NE(bad.err.find("error: " + dir + "/part-2.csv:1502"),
             std::string::npos)
       << bad.err;
-  EXPECT_FALSE(testing::FileExists(dir + "/bad.json"));
+  EXPECT_FALSE(test::FileExists(dir + "/bad.json"));
 
   // A missing shard: the same.
   WriteProblem(dir, "missing", "[part-0.csv, part-1.csv, nowhere.csv]");
-  const testing::AppResult missing =
-      RunMpi(3, "solve " + dir + "/missing.yaml");
+  const test::AppResult missing = RunMpi(3, "solve " + dir + "/missing.yaml");
   EXPECT_EQ(missing.status, 1) << missing.err;
   EXPECT_EQ(ErrorLines(missing.err), 1) << missing.err;
   EXPECT_NE(missing.err.find("nowhere.csv"), std::string::npos) << missing.err;
-  EXPECT_FALSE(testing::FileExists(dir + "/missing.json"));
+  EXPECT_FALSE(test::FileExists(dir + "/missing.json"));
 }
 
 TEST_F(MpiSolve, OtherMethodsRunOnOneProcessAndSaySo) {
   const std::string dir = Folder("mpi_other");
   WriteData(dir);
-  testing::WriteTempFile(
+  test::WriteTempFile(
       "mpi_other/huber.yaml",
       "data: whole.csv\noutput: huber.json\nmethod: potential\nmodel:\n"
       "  centres: 20\nsolver:\n  threads: 1\n  loss: huber\n");
-  const testing::AppResult run = RunMpi(2, "solve " + dir + "/huber.yaml");
+  const test::AppResult run = RunMpi(2, "solve " + dir + "/huber.yaml");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("runs on one process"), std::string::npos) << run.out;
-  EXPECT_TRUE(testing::FileExists(dir + "/huber.json"));
+  EXPECT_TRUE(test::FileExists(dir + "/huber.json"));
 }
 
 }  // namespace

@@ -11,12 +11,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "datasets/metrics.h"
-#include "datasets/presets.h"
-#include "models/local_linear_policy.h"
-#include "solvers/method_solvers.h"
-#include "solvers/policy_fit.h"
+#include "solvers/methods/method_solvers.h"
+#include "solvers/methods/policy_fit.h"
 #include "tests/policy/policy_test_data.h"
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/datasets/simulation/presets.h>
+#include <nullspace/models/local_linear_policy.h>
 
 namespace nullspace {
 namespace {

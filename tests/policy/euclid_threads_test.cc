@@ -1,15 +1,15 @@
-// Euclid reconstruction at scale (solvers/euclid_reconstruction.h,
-// solvers/state_index.h): the per-point least squares on several threads
-// give the single-threaded result bit for bit, and the sorting grouping of
-// exactly equal states (tolerance 0) finds the same points as the tree's
+// Euclid reconstruction at scale (solvers/methods/euclid_reconstruction.h,
+// solvers/methods/state_index.h): the per-point least squares on several
+// threads give the single-threaded result bit for bit, and the sorting grouping
+// of exactly equal states (tolerance 0) finds the same points as the tree's
 // radius search (a tiny positive tolerance) in the same order.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "datasets/presets.h"
-#include "solvers/euclid_reconstruction.h"
-#include "solvers/state_index.h"
+#include "solvers/methods/euclid_reconstruction.h"
+#include "solvers/methods/state_index.h"
+#include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
 namespace {

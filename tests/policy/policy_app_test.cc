@@ -9,20 +9,20 @@
 #include <random>
 #include <sstream>
 
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "models/model_file.h"
 #include "tests/policy/policy_test_data.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/models/model_file.h>
 
 namespace nullspace {
 namespace {
 
-using testing::FileExists;
-using testing::RandomProjection;
-using testing::RunApp;
-using testing::TempDir;
-using testing::WriteTempFile;
+using test::FileExists;
+using test::RandomProjection;
+using test::RunApp;
+using test::TempDir;
+using test::WriteTempFile;
 
 // A rotational 3-D policy seen at `points` states, `per` times each under
 // random rank-1 constraints (so Theorem 3.1 applies), as a data set.

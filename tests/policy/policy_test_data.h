@@ -1,5 +1,5 @@
 // Data for the policy tests: random orthogonal null-space projections (the
-// CCL toy comes from datasets/presets.h).
+// CCL toy comes from datasets/simulation/presets.h).
 #ifndef NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_
 #define NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_
 
@@ -7,9 +7,9 @@
 #include <Eigen/QR>
 #include <random>
 
-#include "base/matrix.h"
+#include <nullspace/base/matrix.h>
 
-namespace nullspace::testing {
+namespace nullspace::test {
 
 // N = I − A⁺A for a random k×D constraint A (orthogonal projection).
 inline MatrixXd RandomProjection(int dim, int rank, std::mt19937& rng) {
@@ -21,6 +21,6 @@ inline MatrixXd RandomProjection(int dim, int rank, std::mt19937& rng) {
   return MatrixXd::Identity(dim, dim) - pinv * a;
 }
 
-}  // namespace nullspace::testing
+}  // namespace nullspace::test
 
 #endif  // NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_

@@ -15,11 +15,11 @@
 namespace nullspace {
 namespace {
 
-using testing::FreshDir;
-using testing::RunApp;
+using test::FreshDir;
+using test::RunApp;
 
 struct SolveRun {
-  testing::AppResult result;
+  test::AppResult result;
   std::string model;
 };
 
@@ -30,14 +30,14 @@ SolveRun GenerateAndSolve(const std::string& name,
                           const std::string& generate_args,
                           const std::string& problem) {
   const std::string dir = FreshDir(name);
-  const testing::AppResult generated =
+  const test::AppResult generated =
       RunApp("generate " + generate_args + " --output '" + dir + "/train.csv'");
   EXPECT_EQ(generated.status, 0) << generated.err;
   SolveRun run;
   run.model = dir + "/model.json";
   const std::string spec =
-      testing::WriteTempFile(name + "/problem.yaml",
-                             "data: train.csv\noutput: model.json\n" + problem);
+      test::WriteTempFile(name + "/problem.yaml",
+                          "data: train.csv\noutput: model.json\n" + problem);
   run.result = RunApp("solve '" + spec + "'");
   return run;
 }
@@ -95,8 +95,7 @@ TEST(SolveReport, AGoodPolicyFitIsNotReportedAsAFailure) {
   EXPECT_EQ(err.find("WARNING"), std::string::npos) << err;
   EXPECT_EQ(err.find("FAILURE"), std::string::npos) << err;
   EXPECT_EQ(err.find("loss was not applied"), std::string::npos) << err;
-  const nlohmann::json model =
-      nlohmann::json::parse(testing::ReadFile(run.model));
+  const nlohmann::json model = nlohmann::json::parse(test::ReadFile(run.model));
   EXPECT_TRUE(model["training"]["converged"].get<bool>());
 }
 
@@ -161,10 +160,9 @@ TEST(SolveReport, ProgressOnATerminalOnly) {
   EXPECT_EQ(piped.result.err.find('\r'), std::string::npos);
   EXPECT_EQ(piped.result.err.find("hyper-parameter search"), std::string::npos);
   // On a terminal (drawn from the start: NULLSPACE_PROGRESS_DELAY=0).
-  const std::string problem = testing::TempDir() + "/progress/problem.yaml";
+  const std::string problem = test::TempDir() + "/progress/problem.yaml";
   setenv("NULLSPACE_PROGRESS_DELAY", "0", 1);
-  const testing::AppResult tty =
-      testing::RunAppOnTerminal("solve '" + problem + "'");
+  const test::AppResult tty = test::RunAppOnTerminal("solve '" + problem + "'");
   unsetenv("NULLSPACE_PROGRESS_DELAY");
   ASSERT_EQ(tty.status, 0) << tty.out;
   EXPECT_NE(tty.out.find("\rsolve: hyper-parameter search"), std::string::npos)

@@ -12,11 +12,11 @@
 namespace nullspace {
 namespace {
 
-using testing::FileExists;
-using testing::ReadFile;
-using testing::RunApp;
-using testing::TempDir;
-using testing::WriteTempFile;
+using test::FileExists;
+using test::ReadFile;
+using test::RunApp;
+using test::TempDir;
+using test::WriteTempFile;
 
 // The value printed on the `name value` line of `out`.
 double Metric(const std::string& out, const std::string& name) {
@@ -33,7 +33,7 @@ class PotentialEndToEnd : public ::testing::Test {
       for (int seed : {1, 2}) {
         const std::string path =
             dir_ + "/" + potential + std::to_string(seed) + ".csv";
-        const testing::AppResult r = RunApp(
+        const test::AppResult r = RunApp(
             "generate seed --potential " + std::string(potential) + " --seed " +
             std::to_string(seed) + " --output '" + path + "'");
         ASSERT_EQ(r.status, 0) << r.err;
@@ -67,7 +67,7 @@ TEST_F(PotentialEndToEnd, SolveEvaluatePredictForEveryPotentialMethod) {
     const std::string problem =
         WriteTempFile(std::string(c.name) + ".yaml",
                       std::string(c.yaml) + "output: " + c.name + ".json\n");
-    const testing::AppResult solve = RunApp("solve '" + problem + "'");
+    const test::AppResult solve = RunApp("solve '" + problem + "'");
     ASSERT_EQ(solve.status, 0) << solve.err;
     EXPECT_NE(solve.out.find("width"), std::string::npos) << solve.out;
     EXPECT_NE(solve.out.find("ceres: CONVERGENCE"), std::string::npos)
@@ -80,7 +80,7 @@ TEST_F(PotentialEndToEnd, SolveEvaluatePredictForEveryPotentialMethod) {
     EXPECT_TRUE(json["hyperparameters"]["centres"].is_number_integer());
     EXPECT_EQ(json["model"]["type"], "rbf_potential");
 
-    const testing::AppResult evaluate =
+    const test::AppResult evaluate =
         RunApp("evaluate --model '" + model + "' --data '" + dir_ +
                "/quadratic2.csv'");
     ASSERT_EQ(evaluate.status, 0) << evaluate.err;
@@ -92,7 +92,7 @@ TEST_F(PotentialEndToEnd, SolveEvaluatePredictForEveryPotentialMethod) {
     EXPECT_GE(Metric(evaluate.out, "potential_error"), 0.0) << evaluate.out;
 
     const std::string out = dir_ + "/" + c.name + "_predicted.csv";
-    const testing::AppResult predict =
+    const test::AppResult predict =
         RunApp("predict --model '" + model + "' --input '" + dir_ +
                "/quadratic2.csv' --output '" + out + "'");
     ASSERT_EQ(predict.status, 0) << predict.err;
@@ -110,7 +110,7 @@ TEST_F(PotentialEndToEnd, BadInputIsOneErrorLineAndNoModel) {
       WriteTempFile("zero.yaml",
                     "data: zero.csv\nmethod: potential\nprojection: unknown\n"
                     "output: zero.json\n");
-  const testing::AppResult r = RunApp("solve '" + problem + "'");
+  const test::AppResult r = RunApp("solve '" + problem + "'");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("zero.csv"), std::string::npos) << r.err;
@@ -119,7 +119,7 @@ TEST_F(PotentialEndToEnd, BadInputIsOneErrorLineAndNoModel) {
   const std::string no_traj =
       WriteTempFile("notraj.yaml",
                     "data: zero.csv\nmethod: integrate\noutput: notraj.json\n");
-  const testing::AppResult r2 = RunApp("solve '" + no_traj + "'");
+  const test::AppResult r2 = RunApp("solve '" + no_traj + "'");
   EXPECT_EQ(r2.status, 1) << r2.out;
   EXPECT_EQ(r2.err.rfind("error: ", 0), 0u) << r2.err;
   EXPECT_FALSE(FileExists(dir_ + "/notraj.json"));

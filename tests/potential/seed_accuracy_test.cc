@@ -1,17 +1,17 @@
 // Accuracy regression tests on the seed paper's experiment (three-link arm,
 // one constraint per trajectory from {hand, wrist, elbow, none}, quadratic
-// and sinusoidal potentials; datasets/presets.h), with default `auto`
-// settings, a separate test set (another seed) and fixed thresholds.
+// and sinusoidal potentials; datasets/simulation/presets.h), with default
+// `auto` settings, a separate test set (another seed) and fixed thresholds.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <random>
 
-#include "datasets/metrics.h"
-#include "datasets/presets.h"
-#include "solvers/integrate_solver.h"
-#include "solvers/potential_solver.h"
+#include "solvers/methods/integrate_solver.h"
+#include "solvers/methods/potential_solver.h"
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
 namespace {

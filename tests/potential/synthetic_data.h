@@ -9,12 +9,12 @@
 #include <functional>
 #include <random>
 
-#include "datasets/dataset.h"
-#include "models/kmeans.h"
-#include "models/rbf_potential.h"
-#include "problems/trajectory_potential.h"
+#include "problems/rows/trajectory_potential.h"
+#include "solvers/selection/kmeans.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/models/rbf_potential.h>
 
-namespace nullspace::testing {
+namespace nullspace::test {
 
 // φ(x) and ∇φ(x) (into grad).
 using PotentialFunction =
@@ -177,6 +177,6 @@ inline SmallTrajectoryProblem MakeSmallTrajectoryProblem() {
   return problem;
 }
 
-}  // namespace nullspace::testing
+}  // namespace nullspace::test
 
 #endif  // NULLSPACE_TESTS_POTENTIAL_SYNTHETIC_DATA_H_

@@ -5,17 +5,17 @@
 
 #include <string>
 
-#include "base/error.h"
-#include "datasets/csv.h"
-#include "problems/problem_file.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/problems/problem_file.h>
 
 namespace nullspace {
 namespace {
 
-using testing::RunApp;
-using testing::TempDir;
-using testing::WriteTempFile;
+using test::RunApp;
+using test::TempDir;
+using test::WriteTempFile;
 
 TEST(RawProblemFileTest, ReadsTheNewKeys) {
   const ProblemSpec spec = ParseProblem(
@@ -46,15 +46,16 @@ TEST(RawProblemFileTest, ReadsTheNewKeys) {
 
 TEST(RawAppTest, ComponentConstraintAndPipelineEndToEnd) {
   const std::string dir = TempDir();
-  ASSERT_EQ(RunApp("generate component_toy --output " + dir + "/train.csv")
-                .status,
-            0);
+  ASSERT_EQ(
+      RunApp("generate component_toy --output " + dir + "/train.csv").status,
+      0);
   ASSERT_EQ(
       RunApp("generate component_toy --seed 2 --output " + dir + "/test.csv")
           .status,
       0);
-  WriteTempFile("component.yaml", "data: train.csv\nmethod: component\n"
-                                  "output: component.json\n");
+  WriteTempFile("component.yaml",
+                "data: train.csv\nmethod: component\n"
+                "output: component.json\n");
   auto r = RunApp("solve " + dir + "/component.yaml");
   ASSERT_EQ(r.status, 0) << r.err;
   r = RunApp("predict --model " + dir + "/component.json --input " + dir +
@@ -69,12 +70,12 @@ TEST(RawAppTest, ComponentConstraintAndPipelineEndToEnd) {
   EXPECT_NE(r.out.find("nUPE_v"), std::string::npos);
 
   // A constraint from the true null-space motions (u := v columns).
-  ASSERT_EQ(RunApp("generate parabola --output " + dir + "/parabola.csv")
-                .status,
-            0);
-  WriteTempFile("constraint.yaml",
-                "data: parabola.csv\nmethod: constraint\n"
-                "constraint: {form: state, rows: 1}\noutput: constraint.json\n");
+  ASSERT_EQ(
+      RunApp("generate parabola --output " + dir + "/parabola.csv").status, 0);
+  WriteTempFile(
+      "constraint.yaml",
+      "data: parabola.csv\nmethod: constraint\n"
+      "constraint: {form: state, rows: 1}\noutput: constraint.json\n");
   r = RunApp("solve " + dir + "/constraint.yaml");
   ASSERT_EQ(r.status, 0) << r.err;
   r = RunApp("predict --model " + dir + "/constraint.json --input " + dir +
@@ -99,8 +100,9 @@ TEST(RawAppTest, ComponentConstraintAndPipelineEndToEnd) {
   EXPECT_NE(r.out.find("constraint model"), std::string::npos) << r.out;
 
   // The whole pipeline from raw commands.
-  WriteTempFile("raw.yaml", "data: train.csv\nmethod: policy\n"
-                            "observations: raw\noutput: raw.json\n");
+  WriteTempFile("raw.yaml",
+                "data: train.csv\nmethod: policy\n"
+                "observations: raw\noutput: raw.json\n");
   r = RunApp("solve " + dir + "/raw.yaml");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("stage 2 of 3"), std::string::npos) << r.out;
@@ -109,25 +111,28 @@ TEST(RawAppTest, ComponentConstraintAndPipelineEndToEnd) {
 TEST(RawAppTest, DegenerateProblemsAreOneLineErrors) {
   const std::string dir = TempDir();
   ASSERT_EQ(RunApp("generate parabola --output " + dir + "/p.csv").status, 0);
-  WriteTempFile("rows.yaml", "data: p.csv\nmethod: constraint\n"
-                             "constraint: {rows: 2}\noutput: bad.json\n");
+  WriteTempFile("rows.yaml",
+                "data: p.csv\nmethod: constraint\n"
+                "constraint: {rows: 2}\noutput: bad.json\n");
   auto r = RunApp("solve " + dir + "/rows.yaml");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("k must be below D"), std::string::npos) << r.err;
-  EXPECT_FALSE(testing::FileExists(dir + "/bad.json"));
-  WriteTempFile("task.yaml", "data: p.csv\nmethod: constraint\n"
-                             "constraint: {form: task}\noutput: bad.json\n");
+  EXPECT_FALSE(test::FileExists(dir + "/bad.json"));
+  WriteTempFile("task.yaml",
+                "data: p.csv\nmethod: constraint\n"
+                "constraint: {form: task}\noutput: bad.json\n");
   r = RunApp("solve " + dir + "/task.yaml");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("J1_1"), std::string::npos) << r.err;
   WriteTempFile("zero.csv", "x1,x2,u1,u2\n0,0,0,0\n1,0,0,0\n0,1,0,0\n");
-  WriteTempFile("zero.yaml", "data: zero.csv\nmethod: constraint\n"
-                             "output: bad.json\n");
+  WriteTempFile("zero.yaml",
+                "data: zero.csv\nmethod: constraint\n"
+                "output: bad.json\n");
   r = RunApp("solve " + dir + "/zero.yaml");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
-  EXPECT_FALSE(testing::FileExists(dir + "/bad.json"));
+  EXPECT_FALSE(test::FileExists(dir + "/bad.json"));
 }
 
 }  // namespace

@@ -8,9 +8,9 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
-#include "base/matrix.h"
-#include "problems/component_residual.h"
-#include "problems/constraint_residual.h"
+#include "problems/rows/component_residual.h"
+#include "problems/rows/constraint_residual.h"
+#include <nullspace/base/matrix.h>
 
 namespace nullspace {
 namespace {

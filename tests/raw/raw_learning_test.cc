@@ -7,14 +7,14 @@
 #include <cmath>
 #include <random>
 
-#include "base/error.h"
-#include "datasets/metrics.h"
-#include "datasets/raw_presets.h"
-#include "models/rbf_policy.h"
-#include "solvers/component_fit.h"
-#include "solvers/constraint_fit.h"
-#include "solvers/method_solvers.h"
-#include "solvers/solve.h"
+#include "solvers/methods/component_fit.h"
+#include "solvers/methods/constraint_fit.h"
+#include "solvers/methods/method_solvers.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/datasets/simulation/raw_presets.h>
+#include <nullspace/models/rbf_policy.h>
+#include <nullspace/solvers/solve.h>
 
 namespace nullspace {
 namespace {

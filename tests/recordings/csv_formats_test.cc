@@ -2,15 +2,15 @@
 // separators, and the hints for files that do not match their header.
 #include <gtest/gtest.h>
 
-#include "base/error.h"
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
 
 namespace nullspace {
 namespace {
 
-using testing::WriteTempFile;
+using test::WriteTempFile;
 
 std::string ErrorOf(const std::string& name, const std::string& text) {
   try {

@@ -4,10 +4,10 @@
 
 #include <random>
 
-#include "base/error.h"
-#include "datasets/dataset.h"
-#include "datasets/metrics.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/metrics.h>
 
 namespace nullspace {
 namespace {
@@ -48,26 +48,26 @@ TEST(Noce, EqualsNcpeWhenTheObservationsAreNoiseFree) {
 }
 
 TEST(Noce, EvaluatePrintsItOnTheDatasOwnActions) {
-  const std::string dir = testing::TempDir();
-  ASSERT_EQ(testing::RunApp("generate seed --trajectories 6 --steps 20 "
-                            "--output " +
-                            dir + "/noce_train.csv")
+  const std::string dir = test::TempDir();
+  ASSERT_EQ(test::RunApp("generate seed --trajectories 6 --steps 20 "
+                         "--output " +
+                         dir + "/noce_train.csv")
                 .status,
             0);
   const std::string problem =
-      testing::WriteTempFile("noce.yaml",
-                             "data: noce_train.csv\nmethod: potential\n"
-                             "projection: known\noutput: noce.json\n");
-  ASSERT_EQ(testing::RunApp("solve " + problem).status, 0);
+      test::WriteTempFile("noce.yaml",
+                          "data: noce_train.csv\nmethod: potential\n"
+                          "projection: known\noutput: noce.json\n");
+  ASSERT_EQ(test::RunApp("solve " + problem).status, 0);
   // Test data with u and N only, the columns renamed as a logger would.
   const Dataset full = ReadDataset(dir + "/noce_train.csv");
   Dataset observed = full;
   observed.a.resize(0, 0);
   observed.phi.resize(0);
   WriteDataset(dir + "/noce_test.csv", observed);
-  const testing::AppResult r =
-      testing::RunApp("evaluate --model " + dir + "/noce.json --data " + dir +
-                      "/noce_test.csv");
+  const test::AppResult r =
+      test::RunApp("evaluate --model " + dir + "/noce.json --data " + dir +
+                   "/noce_test.csv");
   ASSERT_EQ(r.status, 0) << r.err;
   const size_t at = r.out.find("nOCE ");
   ASSERT_NE(at, std::string::npos) << r.out;
@@ -75,9 +75,9 @@ TEST(Noce, EvaluatePrintsItOnTheDatasOwnActions) {
   EXPECT_LT(std::stod(r.out.substr(at + 5)), 1e-6) << r.out;
   EXPECT_EQ(r.out.find("nUPE"), std::string::npos);
   // The same with the ground truth: nOCE equals nCPE (u = N a exactly).
-  const testing::AppResult both =
-      testing::RunApp("evaluate --model " + dir + "/noce.json --data " + dir +
-                      "/noce_train.csv");
+  const test::AppResult both =
+      test::RunApp("evaluate --model " + dir + "/noce.json --data " + dir +
+                   "/noce_train.csv");
   ASSERT_EQ(both.status, 0) << both.err;
   const double ncpe = std::stod(both.out.substr(both.out.find("nCPE ") + 5));
   const double noce = std::stod(both.out.substr(both.out.find("nOCE ") + 5));

@@ -6,15 +6,15 @@
 
 #include <fstream>
 
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
 
 namespace nullspace {
 namespace {
 
-using testing::RunApp;
-using testing::TempDir;
+using test::RunApp;
+using test::TempDir;
 
 TEST(PredictColumns, OwnNamesAndHdf5GiveTheSamePredictions) {
   const std::string dir = TempDir();
@@ -71,11 +71,11 @@ TEST(PredictColumns, OwnNamesAndHdf5GiveTheSamePredictions) {
       RunApp("predict" + model + " --input " + dir + "/log.h5 --output " + dir +
              "/hdf5.csv --columns '{x: q}'");
   ASSERT_EQ(hdf5.status, 0) << hdf5.err;
-  const std::string expected = testing::ReadFile(dir + "/plain.csv");
+  const std::string expected = test::ReadFile(dir + "/plain.csv");
   ASSERT_GT(expected.size(), 100u);
-  EXPECT_EQ(testing::ReadFile(dir + "/named.csv"), expected);
-  EXPECT_EQ(testing::ReadFile(dir + "/prefix.csv"), expected);
-  EXPECT_EQ(testing::ReadFile(dir + "/hdf5.csv"), expected);
+  EXPECT_EQ(test::ReadFile(dir + "/named.csv"), expected);
+  EXPECT_EQ(test::ReadFile(dir + "/prefix.csv"), expected);
+  EXPECT_EQ(test::ReadFile(dir + "/hdf5.csv"), expected);
 
   // Without the mapping the log has no x columns; a bad mapping names the
   // flag; neither writes anything.
@@ -83,14 +83,14 @@ TEST(PredictColumns, OwnNamesAndHdf5GiveTheSamePredictions) {
                               "/log.csv --output " + dir + "/missing.csv");
   EXPECT_EQ(missing.status, 1);
   EXPECT_EQ(missing.err.rfind("error: ", 0), 0u) << missing.err;
-  EXPECT_FALSE(testing::FileExists(dir + "/missing.csv"));
+  EXPECT_FALSE(test::FileExists(dir + "/missing.csv"));
   const auto bad =
       RunApp("predict" + model + " --input " + dir + "/log.csv --output " +
              dir + "/bad.csv --columns '{x: [q1, nope, q3]}'");
   EXPECT_EQ(bad.status, 1);
   EXPECT_EQ(bad.err.rfind("error: ", 0), 0u) << bad.err;
   EXPECT_NE(bad.err.find("nope"), std::string::npos) << bad.err;
-  EXPECT_FALSE(testing::FileExists(dir + "/bad.csv"));
+  EXPECT_FALSE(test::FileExists(dir + "/bad.csv"));
   const auto unknown =
       RunApp("predict" + model + " --input " + dir + "/log.csv --output " +
              dir + "/unknown.csv --columns '{y: q}'");

@@ -3,9 +3,9 @@
 // held-out data with and without ground truth.
 #include <gtest/gtest.h>
 
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
 
 namespace nullspace {
 namespace {
@@ -35,7 +35,7 @@ void WriteLog(const Dataset& data, const std::string& name) {
     }
     text += '\n';
   }
-  testing::WriteTempFile(name, text);
+  test::WriteTempFile(name, text);
 }
 
 double Metric(const std::string& out, const std::string& name) {
@@ -46,31 +46,31 @@ double Metric(const std::string& out, const std::string& name) {
 }
 
 TEST(RecordingApp, VelocitiesFromPositionsLearnTheSeedPotential) {
-  const std::string dir = testing::TempDir();
-  ASSERT_EQ(testing::RunApp("generate seed --output " + dir + "/rec_train.csv")
-                .status,
-            0);
-  ASSERT_EQ(testing::RunApp("generate seed --seed 2 --output " + dir +
-                            "/rec_test.csv")
-                .status,
-            0);
+  const std::string dir = test::TempDir();
+  ASSERT_EQ(
+      test::RunApp("generate seed --output " + dir + "/rec_train.csv").status,
+      0);
+  ASSERT_EQ(
+      test::RunApp("generate seed --seed 2 --output " + dir + "/rec_test.csv")
+          .status,
+      0);
   WriteLog(ReadDataset(dir + "/rec_train.csv"), "rec_train.tsv");
   WriteLog(ReadDataset(dir + "/rec_test.csv"), "rec_test.tsv");
-  const std::string problem = testing::WriteTempFile(
+  const std::string problem = test::WriteTempFile(
       "rec.yaml",
       "data: rec_train.tsv\nmethod: potential\nprojection: known\n"
       "columns: {x: q, u: derivative, t: time, traj: run, N: P}\n"
       "output: rec.json\n");
-  const testing::AppResult solve = testing::RunApp("solve " + problem);
+  const test::AppResult solve = test::RunApp("solve " + problem);
   ASSERT_EQ(solve.status, 0) << solve.err;
   // Ground truth: the central differences of the simulator's Euler steps
   // are O(dt) off u = N a; measured nUPE 5.5e-4 (2e-10 from the recorded u).
-  const testing::AppResult truth = testing::RunApp(
+  const test::AppResult truth = test::RunApp(
       "evaluate --model " + dir + "/rec.json --data " + dir + "/rec_test.csv");
   ASSERT_EQ(truth.status, 0) << truth.err;
   EXPECT_LT(Metric(truth.out, "nUPE"), 2e-3) << truth.out;
   // No ground truth: the held-out log through the same mapping.
-  const testing::AppResult held_out = testing::RunApp(
+  const test::AppResult held_out = test::RunApp(
       "evaluate --model " + dir + "/rec.json --data " + dir +
       "/rec_test.tsv --columns '{x: q, u: derivative, t: time, traj: run, "
       "N: P}'");
@@ -78,9 +78,9 @@ TEST(RecordingApp, VelocitiesFromPositionsLearnTheSeedPotential) {
   EXPECT_EQ(held_out.out.find("nUPE"), std::string::npos);
   EXPECT_LT(Metric(held_out.out, "nOCE"), 1e-2) << held_out.out;
   // A bad mapping on the command line: one error line naming the flag.
-  const testing::AppResult bad =
-      testing::RunApp("evaluate --model " + dir + "/rec.json --data " + dir +
-                      "/rec_test.tsv --columns '{x: z}'");
+  const test::AppResult bad =
+      test::RunApp("evaluate --model " + dir + "/rec.json --data " + dir +
+                   "/rec_test.tsv --columns '{x: z}'");
   EXPECT_EQ(bad.status, 1);
   EXPECT_EQ(bad.err.rfind("error: --columns", 0), 0u) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;

@@ -3,21 +3,21 @@
 // model as the same data under the default names.
 #include <gtest/gtest.h>
 
-#include "base/error.h"
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "problems/problem_file.h"
-#include "solvers/streaming_solve.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
 namespace {
 
 TEST(StreamingMapping, SameModelAsTheDefaultNames) {
-  const std::string dir = testing::TempDir();
-  ASSERT_EQ(testing::RunApp("generate seed --trajectories 8 --steps 20 "
-                            "--output " +
-                            dir + "/stream_plain.csv")
+  const std::string dir = test::TempDir();
+  ASSERT_EQ(test::RunApp("generate seed --trajectories 8 --steps 20 "
+                         "--output " +
+                         dir + "/stream_plain.csv")
                 .status,
             0);
   const Dataset data = ReadDataset(dir + "/stream_plain.csv");
@@ -31,13 +31,13 @@ TEST(StreamingMapping, SameModelAsTheDefaultNames) {
     }
     text += '\n';
   }
-  testing::WriteTempFile("stream_log.tsv", text);
+  test::WriteTempFile("stream_log.tsv", text);
   const std::string common =
       "method: potential\nprojection: unknown\nmodel: {centres: 20, width: "
       "0.5, regularization: 1e-6}\n";
-  const ProblemSpec plain = ReadProblemFile(testing::WriteTempFile(
+  const ProblemSpec plain = ReadProblemFile(test::WriteTempFile(
       "stream_plain.yaml", "data: stream_plain.csv\n" + common));
-  const ProblemSpec mapped = ReadProblemFile(testing::WriteTempFile(
+  const ProblemSpec mapped = ReadProblemFile(test::WriteTempFile(
       "stream_log.yaml", "data: stream_log.tsv\n" + common +
                              "columns: {x: q, u: dq, t: time, traj: run}\n"));
   StreamingOptions options;
@@ -51,7 +51,7 @@ TEST(StreamingMapping, SameModelAsTheDefaultNames) {
     for (int d = 0; d < 3; ++d) EXPECT_EQ(pa[d], pb[d]) << n;
   }
   // A mapping that does not fit is the problem file's error, streamed too.
-  const ProblemSpec bad = ReadProblemFile(testing::WriteTempFile(
+  const ProblemSpec bad = ReadProblemFile(test::WriteTempFile(
       "stream_bad.yaml",
       "data: stream_log.tsv\n" + common + "columns: {x: q, u: v}\n"));
   try {

@@ -7,13 +7,13 @@
 #include <limits>
 #include <stdexcept>
 
-#include "datasets/force_control.h"
-#include "datasets/null_space_projection.h"
-#include "models/gaussian_rbf.h"
-#include "models/kmeans.h"
-#include "models/local_linear_policy.h"
-#include "models/rbf_policy.h"
-#include "models/rbf_potential.h"
+#include "solvers/selection/kmeans.h"
+#include <nullspace/datasets/simulation/force_control.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
+#include <nullspace/models/gaussian_rbf.h>
+#include <nullspace/models/local_linear_policy.h>
+#include <nullspace/models/rbf_policy.h>
+#include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
 namespace {

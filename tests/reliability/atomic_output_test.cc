@@ -17,23 +17,23 @@
 #include <string>
 #include <thread>
 
-#include "base/error.h"
 #include "base/output_set.h"
-#include "datasets/csv.h"
-#include "models/model_file.h"
 #include "tests/reliability/reliability_util.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/models/model_file.h>
 
 namespace nullspace {
 namespace {
 
-using testing::FailsCleanly;
-using testing::FileExists;
-using testing::FreshDir;
-using testing::ListDir;
-using testing::ReadFile;
-using testing::RunApp;
-using testing::WriteSmallModel;
+using test::FailsCleanly;
+using test::FileExists;
+using test::FreshDir;
+using test::ListDir;
+using test::ReadFile;
+using test::RunApp;
+using test::WriteSmallModel;
 
 // Every file in `dir` is one of `allowed` or a hidden temporary file of
 // AtomicFile (".NAME.tmp.*"), which a kill may leave behind.
@@ -71,7 +71,7 @@ void WriteTrainingData(const std::string& path, int samples) {
 TEST(AtomicOutput, KilledSolveLeavesTheOldModel) {
   const std::string dir = FreshDir("killed_solve");
   WriteTrainingData(dir + "/train.csv", 5000);
-  testing::WriteTempFile(
+  test::WriteTempFile(
       "killed_solve/problem.yaml",
       "data: train.csv\nmethod: potential\nprojection: known\n"
       "model:\n  centres: 50\n  width: 0.3\n  regularization: 1e-6\n"
@@ -144,8 +144,8 @@ TEST(AtomicOutput, FailedPredictKeepsTheOldOutput) {
   const std::string points = dir + "/points.csv";
   WriteCsv(points, {"x1", "x2"}, RowMatrix::Constant(3, 2, 0.2));
   const std::string out = dir + "/out.csv";
-  testing::WriteTempFile("failed_predict/out.csv", "precious\n");
-  const testing::AppResult result =
+  test::WriteTempFile("failed_predict/out.csv", "precious\n");
+  const test::AppResult result =
       RunApp("predict --model '" + model + "' --input '" + points +
              "' --output '" + out + "'");
   EXPECT_TRUE(FailsCleanly(result, points));
@@ -161,7 +161,7 @@ TEST(AtomicOutput, UnwritableOutputIsAnError) {
   WriteCsv(points, {"x1", "x2"}, RowMatrix::Constant(1, 2, 0.2));
   for (const std::string& out :
        {dir + "/no/such/folder/out.csv", dir, std::string("/proc/out.csv")}) {
-    const testing::AppResult result =
+    const test::AppResult result =
         RunApp("predict --model '" + model + "' --input '" + points +
                "' --output '" + out + "'");
     EXPECT_TRUE(FailsCleanly(result, out));
@@ -172,11 +172,11 @@ TEST(AtomicOutput, UnwritableOutputIsAnError) {
 TEST(AtomicOutput, FailedGenerateKeepsTheOldOutput) {
   const std::string dir = FreshDir("failed_generate");
   const std::string out = dir + "/data.csv";
-  testing::WriteTempFile("failed_generate/data.csv", "precious\n");
+  test::WriteTempFile("failed_generate/data.csv", "precious\n");
   for (const std::string& arguments :
        {"generate no-such-preset --output '" + out + "'",
         "generate --output '" + out + "' --no-such-flag=1"}) {
-    const testing::AppResult result = RunApp(arguments);
+    const test::AppResult result = RunApp(arguments);
     EXPECT_EQ(result.status, 1) << result.err;
     EXPECT_EQ(result.signal, 0);
     EXPECT_EQ(result.err.rfind("error: ", 0), 0u) << result.err;
@@ -185,7 +185,7 @@ TEST(AtomicOutput, FailedGenerateKeepsTheOldOutput) {
   EXPECT_EQ(ListDir(dir).size(), 1u);
   // Noise so large that u overflows: nothing is written (the CSV format has
   // no inf, the file would not read back).
-  const testing::AppResult result =
+  const test::AppResult result =
       RunApp("generate toy --noise 1e308 --output '" + out + "'");
   EXPECT_TRUE(FailsCleanly(result, out));
   EXPECT_NE(result.err.find("not finite"), std::string::npos) << result.err;
@@ -195,13 +195,13 @@ TEST(AtomicOutput, FailedGenerateKeepsTheOldOutput) {
 
 TEST(AtomicOutput, FailedSolveKeepsTheOldModel) {
   const std::string dir = FreshDir("failed_solve");
-  testing::WriteTempFile("failed_solve/train.csv", "x1,u1\n0,0\n1,0\n");
-  testing::WriteTempFile("failed_solve/problem.yaml",
-                         "data: train.csv\nmethod: potential\n"
-                         "projection: known\noutput: model.json\n");
+  test::WriteTempFile("failed_solve/train.csv", "x1,u1\n0,0\n1,0\n");
+  test::WriteTempFile("failed_solve/problem.yaml",
+                      "data: train.csv\nmethod: potential\n"
+                      "projection: known\noutput: model.json\n");
   const std::string model = WriteSmallModel(dir + "/model.json", 2);
   const std::string old_model = ReadFile(model);
-  const testing::AppResult result = RunApp("solve '" + dir + "/problem.yaml'");
+  const test::AppResult result = RunApp("solve '" + dir + "/problem.yaml'");
   EXPECT_TRUE(FailsCleanly(result, "train.csv"));  // no N columns
   EXPECT_EQ(ReadFile(model), old_model);
   EXPECT_EQ(ListDir(dir).size(), 3u);
@@ -228,7 +228,7 @@ struct SpecialFiles {
   explicit SpecialFiles(const std::string& name) : dir(FreshDir(name)) {
     EXPECT_EQ(mkfifo((dir + "/fifo").c_str(), 0644), 0);
     paths.push_back(dir + "/fifo");
-    testing::WriteTempFile(name + "/target.csv", "precious\n");
+    test::WriteTempFile(name + "/target.csv", "precious\n");
     EXPECT_EQ(symlink("target.csv", (dir + "/link.csv").c_str()), 0);
     paths.push_back(dir + "/link.csv");
     mkdir((dir + "/folder").c_str(), 0755);
@@ -268,8 +268,8 @@ TEST(OutputSafety, SpecialFilesAreNotReplaced) {
   const std::string model = WriteSmallModel(dir + "/model.json", 2);
   const std::string points = dir + "/points.csv";
   WriteCsv(points, {"x1", "x2"}, RowMatrix::Constant(2, 2, 0.2));
-  testing::WriteTempFile("special_outputs/problem.yaml",
-                         "data: points.csv\nmethod: potential\n");
+  test::WriteTempFile("special_outputs/problem.yaml",
+                      "data: points.csv\nmethod: potential\n");
   for (const std::string& out : special.paths) {
     SCOPED_TRACE(out);
     EXPECT_TRUE(FailsCleanly(RunApp(PredictCommand(model, points, out)), out));
@@ -295,14 +295,14 @@ TEST(OutputSafety, DashIsStandardOutputAndInput) {
   WriteCsv(points, {"x1", "x2"}, RowMatrix::Constant(2, 2, 0.25));
   const std::string file = dir + "/out.csv";
   ASSERT_EQ(RunApp(PredictCommand(model, points, file)).status, 0);
-  const testing::AppResult to_stdout =
+  const test::AppResult to_stdout =
       RunApp("predict --model '" + model + "' --input - --output - < '" +
              points + "'");
   ASSERT_EQ(to_stdout.status, 0) << to_stdout.err;
   EXPECT_EQ(to_stdout.out, ReadFile(file));
   EXPECT_EQ(ListDir(dir),
             (std::vector<std::string>{"model.json", "out.csv", "points.csv"}));
-  const testing::AppResult generated =
+  const test::AppResult generated =
       RunApp("generate toy --samples 5 --output -");
   ASSERT_EQ(generated.status, 0) << generated.err;
   EXPECT_EQ(generated.out.rfind("x1,x2,", 0), 0u) << generated.out;
@@ -338,8 +338,8 @@ TEST(OutputSafety, OutputThatIsAnInputIsRefused) {
 
   // solve: `output:` naming the data or the problem file, euclid's
   // `reconstructed:` naming the data.
-  testing::WriteTempFile("output_is_input/train.csv",
-                         "x1,u1,N1_1\n0,1,1\n1,1,1\n");
+  test::WriteTempFile("output_is_input/train.csv",
+                      "x1,u1,N1_1\n0,1,1\n1,1,1\n");
   const std::string train = dir + "/train.csv";
   const std::string old_train = ReadFile(train);
   struct Case {
@@ -356,7 +356,7 @@ TEST(OutputSafety, OutputThatIsAnInputIsRefused) {
             "output: same/r.csv\n",
             "r.csv"}}) {
     SCOPED_TRACE(c.yaml);
-    testing::WriteTempFile("output_is_input/p.yaml", c.yaml);
+    test::WriteTempFile("output_is_input/p.yaml", c.yaml);
     const std::string old_problem = ReadFile(dir + "/p.yaml");
     EXPECT_TRUE(FailsCleanly(RunApp("solve '" + dir + "/p.yaml'"), c.names));
     EXPECT_EQ(ReadFile(train), old_train);
@@ -364,7 +364,7 @@ TEST(OutputSafety, OutputThatIsAnInputIsRefused) {
     EXPECT_FALSE(FileExists(dir + "/r.csv"));
   }
   // generate: the spec file as the output.
-  testing::WriteTempFile("output_is_input/spec.yaml", "preset: seed\n");
+  test::WriteTempFile("output_is_input/spec.yaml", "preset: seed\n");
   const std::string spec = dir + "/spec.yaml";
   EXPECT_TRUE(FailsCleanly(
       RunApp("generate --spec '" + spec + "' --output '" + spec + "'"),
@@ -390,7 +390,7 @@ TEST(OutputSafety, SeveralOutputsAreAllOrNothing) {
     // An error before Commit: neither file appears.
   }
   EXPECT_TRUE(ListDir(dir).empty());
-  testing::WriteTempFile("all_or_nothing/a.csv", "old a\n");
+  test::WriteTempFile("all_or_nothing/a.csv", "old a\n");
   {
     OutputSet outputs;
     outputs.Add(dir + "/a.csv").stream() << "new a\n";
@@ -408,8 +408,8 @@ TEST(OutputSafety, SeveralOutputsAreAllOrNothing) {
   // keep their old contents.
   const std::string sim = FreshDir("all_or_nothing_simulate");
   const std::string model = WriteSmallModel(sim + "/../sim_model.json", 3);
-  testing::WriteTempFile("all_or_nothing_simulate/rmrc.csv", "old\n");
-  testing::WriteTempFile("all_or_nothing_simulate/grid.csv", "old\n");
+  test::WriteTempFile("all_or_nothing_simulate/rmrc.csv", "old\n");
+  test::WriteTempFile("all_or_nothing_simulate/grid.csv", "old\n");
   mkdir((sim + "/force.csv").c_str(), 0755);
   EXPECT_TRUE(FailsCleanly(RunApp("simulate --model '" + model +
                                   "' --output '" + sim + "' --grid_points 3"),
@@ -434,7 +434,7 @@ TEST(OutputSafety, ModeIsKeptAndHardLinksAreRefused) {
   WriteCsv(points, {"x1", "x2"}, RowMatrix::Constant(2, 2, 0.2));
   const std::string out = dir + "/out.csv";
   for (const mode_t mode : {0600, 0640, 0664, 0755}) {
-    testing::WriteTempFile("modes/out.csv", "old\n");
+    test::WriteTempFile("modes/out.csv", "old\n");
     ASSERT_EQ(chmod(out.c_str(), mode), 0);
     ASSERT_EQ(RunApp(PredictCommand(model, points, out)).status, 0);
     struct stat info;
@@ -452,10 +452,10 @@ TEST(OutputSafety, ModeIsKeptAndHardLinksAreRefused) {
     EXPECT_EQ(info.st_uid, 4321u);
     EXPECT_EQ(info.st_gid, 4322u);
   }
-  testing::WriteTempFile("modes/linked.csv", "old\n");
+  test::WriteTempFile("modes/linked.csv", "old\n");
   ASSERT_EQ(link((dir + "/linked.csv").c_str(), (dir + "/other.csv").c_str()),
             0);
-  const testing::AppResult linked =
+  const test::AppResult linked =
       RunApp(PredictCommand(model, points, dir + "/linked.csv"));
   EXPECT_TRUE(FailsCleanly(linked, "linked.csv"));
   EXPECT_NE(linked.err.find("hard links"), std::string::npos) << linked.err;
@@ -514,9 +514,9 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryFile) {
 // had started.
 TEST(OutputSafety, SolveChecksItsOutputsFirst) {
   const std::string dir = FreshDir("solve_outputs_first");
-  testing::WriteTempFile("solve_outputs_first/train.csv",
-                         "x1,u1,N1_1\n0,1,1\n1,1,1\nbad,1,1\n");
-  testing::WriteTempFile("solve_outputs_first/recon.csv", "old\n");
+  test::WriteTempFile("solve_outputs_first/train.csv",
+                      "x1,u1,N1_1\n0,1,1\n1,1,1\nbad,1,1\n");
+  test::WriteTempFile("solve_outputs_first/recon.csv", "old\n");
   mkdir((dir + "/folder.json").c_str(), 0755);
   for (const std::string& yaml :
        {std::string("data: train.csv\nmethod: potential\n"
@@ -529,8 +529,8 @@ TEST(OutputSafety, SolveChecksItsOutputsFirst) {
         std::string("data: train.csv\nmethod: euclid\n"
                     "reconstructed: recon.csv\noutput: folder.json\n")}) {
     SCOPED_TRACE(yaml);
-    testing::WriteTempFile("solve_outputs_first/p.yaml", yaml);
-    const testing::AppResult result = RunApp("solve '" + dir + "/p.yaml'");
+    test::WriteTempFile("solve_outputs_first/p.yaml", yaml);
+    const test::AppResult result = RunApp("solve '" + dir + "/p.yaml'");
     EXPECT_TRUE(FailsCleanly(result, dir));
     EXPECT_EQ(result.err.find("train.csv"), std::string::npos) << result.err;
     EXPECT_EQ(ReadFile(dir + "/recon.csv"), "old\n");

@@ -6,33 +6,34 @@
 // | case                          | potential | integrate | policy | euclid |
 // |-------------------------------|-----------|-----------|--------|--------|
 // | D = 1                         | a ≈ truth | a ≈ truth | ≈      | ≈      |
-// | a single sample               | error "every sample is at the same state" (all) |
-// | a single trajectory           | solves    | solves    | solves | solves |
-// | all samples at one state      | error "every sample is at the same state" (all) |
-// | all actions zero              | error "every action u is zero" (all)      |
-// | N = 0 everywhere (known)      | error "every projection N is zero"        |
-// | width 1e-300 / 1e300, 0, nan  | error from the problem file (all)         |
-// | width 1e-100 / 1e100          | error (singular) | error | best constant policy | same |
-// | model dimension ≠ data's      | error naming the data file (predict, evaluate) |
-// | fewer samples than parameters | solves (ridge) for every method           |
-// | loss_scale 1e-300 (DISABLED)  | exit 0 with a ≈ 0 model: a silent wrong answer |
+// | a single sample               | error "every sample is at the same state"
+// (all) | | a single trajectory           | solves    | solves    | solves |
+// solves | | all samples at one state      | error "every sample is at the same
+// state" (all) | | all actions zero              | error "every action u is
+// zero" (all)      | | N = 0 everywhere (known)      | error "every projection
+// N is zero"        | | width 1e-300 / 1e300, 0, nan  | error from the problem
+// file (all)         | | width 1e-100 / 1e100          | error (singular) |
+// error | best constant policy | same | | model dimension ≠ data's      | error
+// naming the data file (predict, evaluate) | | fewer samples than parameters |
+// solves (ridge) for every method           | | loss_scale 1e-300 (DISABLED)  |
+// exit 0 with a ≈ 0 model: a silent wrong answer |
 
 #include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "datasets/csv.h"
-#include "models/model_file.h"
 #include "tests/reliability/reliability_util.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/models/model_file.h>
 
 namespace nullspace {
 namespace {
 
-using testing::FailsCleanly;
-using testing::FreshDir;
-using testing::RunApp;
+using test::FailsCleanly;
+using test::FreshDir;
+using test::RunApp;
 
 const char* const kMethods[] = {"potential", "integrate", "policy", "euclid"};
 
@@ -108,7 +109,7 @@ std::string DemoCsv(const Demo& demo) {
 }
 
 struct SolveRun {
-  testing::AppResult result;
+  test::AppResult result;
   std::string dir, data, problem, model;
 };
 
@@ -121,14 +122,14 @@ SolveRun Solve(const std::string& name, const std::string& method,
   run.data = run.dir + "/train.csv";
   run.problem = run.dir + "/problem.yaml";
   run.model = run.dir + "/model.json";
-  testing::WriteTempFile(name + "_" + method + "/train.csv", csv);
-  testing::WriteTempFile(name + "_" + method + "/problem.yaml",
-                         "data: train.csv\nmethod: " + method +
-                             "\noutput: model.json\n" +
-                             (extra.find("solver:") == std::string::npos
-                                  ? "solver:\n  threads: 1\n"
-                                  : "") +
-                             extra);
+  test::WriteTempFile(name + "_" + method + "/train.csv", csv);
+  test::WriteTempFile(name + "_" + method + "/problem.yaml",
+                      "data: train.csv\nmethod: " + method +
+                          "\noutput: model.json\n" +
+                          (extra.find("solver:") == std::string::npos
+                               ? "solver:\n  threads: 1\n"
+                               : "") +
+                          extra);
   run.result = RunApp("solve '" + run.problem + "'");
   return run;
 }
@@ -271,7 +272,7 @@ TEST(EdgeCase, Table) {
     if (row.expect == Expect::kError ||
         (row.expect == Expect::kEither && !solved)) {
       EXPECT_TRUE(FailsCleanly(run.result, run.dir));
-      EXPECT_FALSE(testing::FileExists(run.model));
+      EXPECT_FALSE(test::FileExists(run.model));
       continue;
     }
     const std::vector<double> x(static_cast<size_t>(row.demo.dim), 0.3);
@@ -318,7 +319,7 @@ TEST(EdgeCase, AllActionsZeroIsAnError) {
     EXPECT_TRUE(FailsCleanly(run.result, run.data)) << method;
     EXPECT_NE(run.result.err.find("every action u is zero"), std::string::npos)
         << run.result.err;
-    EXPECT_FALSE(testing::FileExists(run.model));
+    EXPECT_FALSE(test::FileExists(run.model));
   }
 }
 
@@ -363,7 +364,7 @@ TEST(EdgeCase, WidthsBeyondDoubleRangeAreRejected) {
 
 TEST(EdgeCase, ModelDimensionDiffersFromTheData) {
   const std::string dir = FreshDir("dim_mismatch");
-  const std::string model = testing::WriteSmallModel(dir + "/model.json", 2);
+  const std::string model = test::WriteSmallModel(dir + "/model.json", 2);
   const std::string data = dir + "/test.csv";
   WriteCsv(data, {"x1", "x2", "x3", "a1", "a2", "a3"},
            RowMatrix::Constant(2, 6, 0.1));
@@ -372,7 +373,7 @@ TEST(EdgeCase, ModelDimensionDiffersFromTheData) {
                            data));
   EXPECT_TRUE(FailsCleanly(
       RunApp("evaluate --model '" + model + "' --data '" + data + "'"), data));
-  EXPECT_FALSE(testing::FileExists(dir + "/out.csv"));
+  EXPECT_FALSE(test::FileExists(dir + "/out.csv"));
 }
 
 }  // namespace

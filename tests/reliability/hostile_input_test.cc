@@ -11,18 +11,18 @@
 #include <cmath>
 #include <string>
 
-#include "datasets/csv.h"
 #include "tests/reliability/reliability_util.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/io/csv.h>
 
 namespace nullspace {
 namespace {
 
-using testing::FailsCleanly;
-using testing::FreshDir;
-using testing::RunApp;
-using testing::WriteSmallModel;
-using testing::WriteTempFile;
+using test::FailsCleanly;
+using test::FreshDir;
+using test::RunApp;
+using test::WriteSmallModel;
+using test::WriteTempFile;
 
 std::string Repeat(const std::string& piece, size_t times) {
   std::string out;
@@ -33,7 +33,7 @@ std::string Repeat(const std::string& piece, size_t times) {
 
 // A sparse file of `bytes` zero bytes (no disk space used).
 std::string WriteSparseFile(const std::string& name, off_t bytes) {
-  const std::string path = testing::TempDir() + "/" + name;
+  const std::string path = test::TempDir() + "/" + name;
   const int fd = open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
   EXPECT_GE(fd, 0);
   EXPECT_EQ(ftruncate(fd, bytes), 0);
@@ -58,9 +58,9 @@ class HostileInput : public ::testing::Test {
   // writes nothing.
   void ExpectPredictFails(const std::string& input,
                           const std::string& names = "") {
-    const testing::AppResult result = RunApp(Predict(model2_, input, out_));
+    const test::AppResult result = RunApp(Predict(model2_, input, out_));
     EXPECT_TRUE(FailsCleanly(result, names.empty() ? input : names));
-    EXPECT_FALSE(testing::FileExists(out_));
+    EXPECT_FALSE(test::FileExists(out_));
   }
   std::string dir_, model2_, out_;
 };
@@ -73,7 +73,7 @@ TEST_F(HostileInput, HundredThousandStateColumnsIsADimensionMismatch) {
   }
   const std::string input =
       WriteTempFile("wide.csv", header + "\n" + row + "\n" + row + "\n");
-  const testing::AppResult result = RunApp(Predict(model2_, input, out_));
+  const test::AppResult result = RunApp(Predict(model2_, input, out_));
   EXPECT_TRUE(FailsCleanly(result, input));
   EXPECT_NE(result.err.find("dimension 100000"), std::string::npos)
       << result.err;
@@ -86,7 +86,7 @@ TEST_F(HostileInput, IndexBeyondTheLargestDimension) {
     for (const char* c = header; *c != '\0'; ++c) row += *c == ',' ? ",1" : "";
     const std::string input = WriteTempFile(
         "huge_index.csv", std::string(header) + "\n" + row + "\n");
-    const testing::AppResult result = RunApp(Predict(model2_, input, out_));
+    const test::AppResult result = RunApp(Predict(model2_, input, out_));
     EXPECT_TRUE(FailsCleanly(result, input)) << header;
     EXPECT_NE(result.err.find("100000"), std::string::npos) << result.err;
   }
@@ -115,7 +115,7 @@ TEST_F(HostileInput, FileWithoutLineBreaks) {
 
 TEST_F(HostileInput, DeviceFilesEndCleanly) {
   ExpectPredictFails("/dev/zero");
-  const testing::AppResult model =
+  const test::AppResult model =
       RunApp(Predict("/dev/zero", dir_ + "/points.csv", out_));
   EXPECT_TRUE(FailsCleanly(model, "/dev/zero"));
   EXPECT_TRUE(FailsCleanly(RunApp("solve /dev/zero"), "/dev/zero"));
@@ -127,7 +127,7 @@ TEST_F(HostileInput, MegabyteFieldsReadCorrectlyOrFail) {
   const std::string half = "0.5" + std::string(3000000, '0');
   const std::string input =
       WriteTempFile("long_fields.csv", "x1,x2\n" + half + ",-" + half + "\n");
-  const testing::AppResult ok = RunApp(Predict(model2_, input, out_));
+  const test::AppResult ok = RunApp(Predict(model2_, input, out_));
   ASSERT_EQ(ok.status, 0) << ok.err;
   const CsvTable table = ReadCsv(out_);
   ASSERT_EQ(table.values.rows(), 1);
@@ -162,14 +162,14 @@ TEST_F(HostileInput, BinaryAndMalformedFiles) {
             "\"width\": 1e-300, \"normalised\": false, \"centres\": [[0]], "
             "\"weights\": [[1]]}}")}) {
     EXPECT_TRUE(FailsCleanly(RunApp(Predict(model, points, out_)), model));
-    EXPECT_FALSE(testing::FileExists(out_));
+    EXPECT_FALSE(test::FileExists(out_));
   }
 }
 
 TEST_F(HostileInput, ByteOrderMarkAndOldMacLineEnds) {
   const std::string bom =
       WriteTempFile("bom.csv", "\xEF\xBB\xBFx1,x2\n0.5,0.25\n");
-  const testing::AppResult ok = RunApp(Predict(model2_, bom, out_));
+  const test::AppResult ok = RunApp(Predict(model2_, bom, out_));
   ASSERT_EQ(ok.status, 0) << ok.err;
   EXPECT_EQ(ReadCsv(out_).values(0, 1), 0.25);
   std::remove(out_.c_str());
@@ -211,7 +211,7 @@ TEST_F(HostileInput, DeeplyNestedJson) {
         head + Repeat("{\"a\":", 100000) + "1" + Repeat("}", 100000) + tail}) {
     const std::string model = WriteTempFile("nested.json", text);
     EXPECT_TRUE(FailsCleanly(RunApp(Predict(model, points, out_)), model));
-    EXPECT_FALSE(testing::FileExists(out_));
+    EXPECT_FALSE(test::FileExists(out_));
   }
 }
 
@@ -238,7 +238,7 @@ TEST_F(HostileInput, ManyCentresGiveTheRightAnswer) {
       "\"width\": 1, \"centres\": [" +
           centres + "], \"weights\": [" + weights + "]}}");
   const std::string points = WriteTempFile("points1.csv", "x1\n0\n-100\n");
-  const testing::AppResult result = RunApp(Predict(model, points, out_));
+  const test::AppResult result = RunApp(Predict(model, points, out_));
   ASSERT_EQ(result.status, 0) << result.err;
   const CsvTable table = ReadCsv(out_);
   ASSERT_EQ(table.values.rows(), 2);
@@ -263,17 +263,17 @@ TEST_F(HostileInput, PathsWithANulAreRefused) {
                     "reconstructed: \"victim.csv\\0.csv\"\n")}) {
     SCOPED_TRACE(yaml);
     WriteTempFile("nul_paths/p.yaml", yaml);
-    const testing::AppResult result = RunApp("solve '" + sub + "/p.yaml'");
+    const test::AppResult result = RunApp("solve '" + sub + "/p.yaml'");
     EXPECT_TRUE(FailsCleanly(result, "victim.csv\\0"));
     EXPECT_NE(result.err.find("NUL"), std::string::npos) << result.err;
-    EXPECT_EQ(testing::ReadFile(sub + "/victim.csv"), "precious\n");
+    EXPECT_EQ(test::ReadFile(sub + "/victim.csv"), "precious\n");
   }
   WriteTempFile("nul_paths/spec.yaml",
                 "preset: seed\noutput: \"victim.csv\\0.x\"\n");
   EXPECT_TRUE(FailsCleanly(RunApp("generate --spec '" + sub + "/spec.yaml'"),
                            "victim.csv\\0"));
-  EXPECT_EQ(testing::ReadFile(sub + "/victim.csv"), "precious\n");
-  EXPECT_EQ(testing::ListDir(sub).size(), 4u);
+  EXPECT_EQ(test::ReadFile(sub + "/victim.csv"), "precious\n");
+  EXPECT_EQ(test::ListDir(sub).size(), 4u);
 }
 
 // Issue 15 item 14: bad flag values are one "error:" line (not gflags'
@@ -301,17 +301,17 @@ TEST_F(HostileInput, BadFlagValuesAreOneErrorLine) {
     const std::string name =
         arguments.substr(flag, arguments.find_first_of(" =", flag) - flag);
     EXPECT_TRUE(FailsCleanly(RunApp(arguments), name));
-    EXPECT_FALSE(testing::FileExists(out_));
+    EXPECT_FALSE(test::FileExists(out_));
   }
   // Good values still work (the problem's data is missing: that error).
   EXPECT_TRUE(
       FailsCleanly(RunApp("solve '" + problem + "' --threads 1024"), "d.csv"));
   EXPECT_TRUE(
       FailsCleanly(RunApp("solve '" + problem + "' --threads=0"), "d.csv"));
-  const testing::AppResult help = RunApp("help solve");
+  const test::AppResult help = RunApp("help solve");
   EXPECT_EQ(help.status, 0);
   EXPECT_EQ(help.out.rfind("usage: nullspace solve", 0), 0u) << help.out;
-  const testing::AppResult main_help = RunApp("--help");
+  const test::AppResult main_help = RunApp("--help");
   EXPECT_NE(main_help.out.find("--version"), std::string::npos);
   EXPECT_TRUE(FailsCleanly(RunApp("help nosuch"), "nosuch"));
 }
@@ -324,7 +324,7 @@ TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
                     "data: other.csv\nmethod: policy\n"),
         std::string("data: docs.csv\nmethod: potential\n---\nx: 1\n")}) {
     const std::string problem = WriteTempFile("two_docs.yaml", text);
-    const testing::AppResult result = RunApp("solve '" + problem + "'");
+    const test::AppResult result = RunApp("solve '" + problem + "'");
     EXPECT_TRUE(FailsCleanly(result, problem + ":4"));  // the second's start
     EXPECT_NE(result.err.find("second YAML document"), std::string::npos)
         << result.err;
@@ -337,7 +337,7 @@ TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
       WriteTempFile("two_docs_spec.yaml", "preset: seed\n---\npreset: arm\n");
   EXPECT_TRUE(FailsCleanly(
       RunApp("generate --spec '" + spec + "' --output '" + out_ + "'"), spec));
-  EXPECT_FALSE(testing::FileExists(out_));
+  EXPECT_FALSE(test::FileExists(out_));
 
   // A stray flow indicator at the top level: yaml-cpp 0.7's LoadAll reads
   // empty documents from it forever (found by the problem fuzzer).
@@ -345,7 +345,7 @@ TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
        {std::string(",[ {c: d}]}]]]"), std::string(",\n"),
         std::string("data: a.csv\n---\n]\n")}) {
     const std::string stray = WriteTempFile("stray.yaml", text);
-    const testing::AppResult result = RunApp("solve '" + stray + "'");
+    const test::AppResult result = RunApp("solve '" + stray + "'");
     EXPECT_TRUE(FailsCleanly(result, stray)) << text;
     EXPECT_NE(result.err.find("not valid YAML"), std::string::npos)
         << result.err;
@@ -366,11 +366,11 @@ TEST_F(HostileInput, SecondYamlDocumentAndDuplicateJsonKeys) {
     std::string text = model_text;
     text.replace(text.find("WEIGHTS"), 7, duplicate);
     const std::string model = WriteTempFile("duplicate.json", text);
-    const testing::AppResult result = RunApp(Predict(model, points, out_));
+    const test::AppResult result = RunApp(Predict(model, points, out_));
     EXPECT_TRUE(FailsCleanly(result, model));
     EXPECT_NE(result.err.find("appears twice"), std::string::npos)
         << result.err;
-    EXPECT_FALSE(testing::FileExists(out_));
+    EXPECT_FALSE(test::FileExists(out_));
   }
   // A duplicate at the top level ("dim" twice, the first one wrong).
   const std::string top = WriteTempFile("duplicate_top.json",

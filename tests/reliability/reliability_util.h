@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "models/model_file.h"
-#include "models/rbf_potential.h"
 #include "tests/test_util.h"
+#include <nullspace/models/model_file.h>
+#include <nullspace/models/rbf_potential.h>
 
-namespace nullspace::testing {
+namespace nullspace::test {
 
 // The failure rule: status 1, no signal, one line on stderr that starts with
 // "error: " and contains `names` (the file, usually).
@@ -85,6 +85,6 @@ inline std::string WriteSmallModel(const std::string& path, int dim,
   return path;
 }
 
-}  // namespace nullspace::testing
+}  // namespace nullspace::test
 
 #endif  // NULLSPACE_TESTS_RELIABILITY_RELIABILITY_UTIL_H_

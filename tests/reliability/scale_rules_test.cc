@@ -16,19 +16,19 @@
 #include <string>
 #include <vector>
 
-#include "base/error.h"
-#include "datasets/csv.h"
-#include "datasets/metrics.h"
-#include "models/model_file.h"
 #include "tests/reliability/reliability_util.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/models/model_file.h>
 
 namespace nullspace {
 namespace {
 
-using testing::FailsCleanly;
-using testing::FreshDir;
-using testing::RunApp;
+using test::FailsCleanly;
+using test::FreshDir;
+using test::RunApp;
 
 const char* const kMethods[] = {"potential", "integrate", "policy", "euclid"};
 
@@ -71,7 +71,7 @@ std::string Demonstrations(double u_scale, double x_scale = 1.0,
 }
 
 struct SolveRun {
-  testing::AppResult result;
+  test::AppResult result;
   std::string dir, model;
 };
 
@@ -81,10 +81,10 @@ SolveRun Solve(const std::string& name, const std::string& method,
   SolveRun run;
   run.dir = FreshDir(name + "_" + method + "_" + projection);
   run.model = run.dir + "/model.json";
-  testing::WriteTempFile(
-      run.dir.substr(testing::TempDir().size() + 1) + "/train.csv", csv);
-  const std::string problem = testing::WriteTempFile(
-      run.dir.substr(testing::TempDir().size() + 1) + "/problem.yaml",
+  test::WriteTempFile(run.dir.substr(test::TempDir().size() + 1) + "/train.csv",
+                      csv);
+  const std::string problem = test::WriteTempFile(
+      run.dir.substr(test::TempDir().size() + 1) + "/problem.yaml",
       "data: train.csv\nmethod: " + method + "\nprojection: " + projection +
           "\noutput: model.json\nsolver:\n  threads: 1\n");
   run.result = RunApp("solve '" + problem + "'");
@@ -112,7 +112,7 @@ void ExpectSameErrorEverywhere(const std::string& name, const std::string& csv,
       // No empty reason at the end of the line ("…: \n").
       EXPECT_EQ(run.result.err.find(": \n"), std::string::npos)
           << run.result.err;
-      EXPECT_FALSE(testing::FileExists(run.model));
+      EXPECT_FALSE(test::FileExists(run.model));
     }
   }
 }
@@ -207,10 +207,10 @@ TEST(ScaleRules, MetricsOnHugeAndTinyValues) {
 
 TEST(ScaleRules, EvaluateReportsAFinitePotentialErrorForHugePhi) {
   const std::string dir = FreshDir("huge_phi");
-  const std::string model = testing::WriteSmallModel(dir + "/model.json", 1);
-  const std::string data = testing::WriteTempFile(
+  const std::string model = test::WriteSmallModel(dir + "/model.json", 1);
+  const std::string data = test::WriteTempFile(
       "huge_phi/test.csv", "x1,phi\n0,1e200\n1,-1e200\n2,1e200\n");
-  const testing::AppResult result =
+  const test::AppResult result =
       RunApp("evaluate --model '" + model + "' --data '" + data + "'");
   EXPECT_EQ(result.status, 0) << result.err;
   EXPECT_EQ(result.out.find("inf"), std::string::npos) << result.out;

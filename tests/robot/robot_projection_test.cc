@@ -8,23 +8,23 @@
 #include <Eigen/QR>
 #include <fstream>
 
-#include "base/error.h"
-#include "datasets/dataset.h"
-#include "datasets/generate_spec.h"
-#include "datasets/metrics.h"
-#include "datasets/robot/robot_projector.h"
-#include "problems/problem_file.h"
-#include "solvers/solve.h"
-#include "solvers/streaming_solve.h"
 #include "tests/robot/robot_test_util.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/datasets/robot/robot_projector.h>
+#include <nullspace/datasets/simulation/generate_spec.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve.h>
+#include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
 namespace {
 
-using testing::RunApp;
-using testing::ShippedRobot;
-using testing::TempDir;
+using test::RunApp;
+using test::ShippedRobot;
+using test::TempDir;
 
 // The Panda's joint frames from Franka's modified-DH table (independent of
 // the URDF and of KDL): frame i has joint i's axis as z.
@@ -270,7 +270,7 @@ void ExpectSolveError(const std::string& dir, const std::string& problem_text,
   EXPECT_EQ(run.err.rfind("error: ", 0), 0u) << run.err;
   EXPECT_NE(run.err.find(fragment), std::string::npos) << run.err;
   EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-  EXPECT_FALSE(testing::FileExists(model));
+  EXPECT_FALSE(test::FileExists(model));
 }
 
 TEST(RobotProjection, BadInputThroughTheApp) {
@@ -334,7 +334,7 @@ TEST(RobotProjection, GenerateSpecBadRobotInput) {
     const auto run = RunApp("generate --spec " + path + " --output " + out);
     EXPECT_EQ(run.status, 1);
     EXPECT_NE(run.err.find(fragment), std::string::npos) << run.err;
-    EXPECT_FALSE(testing::FileExists(out));
+    EXPECT_FALSE(test::FileExists(out));
   };
   expect("robot: {urdf: " + ShippedRobot("panda.urdf") +
              "}\nconstraints: {pool: [wrist]}\n",

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "datasets/random.h"
-#include "datasets/robot/robot_model.h"
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/robot/robot_model.h>
 
-namespace nullspace::testing {
+namespace nullspace::test {
 
 inline std::string ShippedRobot(const std::string& file) {
   return std::string(NULLSPACE_SOURCE_DIR) + "/datasets/robots/" + file;
@@ -39,6 +39,6 @@ inline Eigen::VectorXd RandomConfiguration(const RobotModel& robot,
   return q;
 }
 
-}  // namespace nullspace::testing
+}  // namespace nullspace::test
 
 #endif  // NULLSPACE_TESTS_ROBOT_ROBOT_TEST_UTIL_H_

@@ -7,20 +7,20 @@
 #include <Eigen/LU>
 #include <fstream>
 
-#include "base/error.h"
-#include "datasets/generate_spec.h"
-#include "datasets/metrics.h"
-#include "datasets/robot/robot_constraint.h"
-#include "datasets/robot/robot_projector.h"
-#include "problems/problem_file.h"
-#include "solvers/solve.h"
 #include "tests/robot/robot_test_util.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/metrics.h>
+#include <nullspace/datasets/robot/robot_constraint.h>
+#include <nullspace/datasets/robot/robot_projector.h>
+#include <nullspace/datasets/simulation/generate_spec.h>
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve.h>
 
 namespace nullspace {
 namespace {
 
-using testing::ShippedRobot;
+using test::ShippedRobot;
 
 const std::vector<std::string> kPool = {"hand", "hand_z+hand_orientation",
                                         "link:panda_link4", "none"};
@@ -62,7 +62,7 @@ TEST(RobotWeighting, DiagonalWeightIsTheClosedForm) {
   data.dim = 7;
   data.x.resize(30, 7);
   for (int n = 0; n < 30; ++n) {
-    data.x.row(n) = testing::RandomConfiguration(robot, &rng).transpose();
+    data.x.row(n) = test::RandomConfiguration(robot, &rng).transpose();
     data.constraint.push_back(n % 3);
   }
   projector.Fill(&data, 2);
@@ -169,7 +169,7 @@ TEST(RobotWeighting, PotentialFromForceControlDataWithRac) {
 }
 
 TEST(RobotWeighting, BadWeightsAreOneErrorNamingTheFile) {
-  const std::string dir = testing::TempDir();
+  const std::string dir = test::TempDir();
   const auto parse = [&](const std::string& weight,
                          const std::string& method = "potential") {
     const std::string path = dir + "/problem.yaml";

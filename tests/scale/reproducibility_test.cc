@@ -5,10 +5,10 @@
 // apart between runs before).
 #include <gtest/gtest.h>
 
-#include "models/rbf_potential.h"
-#include "solvers/ceres_options.h"
-#include "solvers/integrate_solver.h"
+#include "solvers/linalg/ceres_options.h"
+#include "solvers/methods/integrate_solver.h"
 #include "tests/potential/synthetic_data.h"
+#include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
 namespace {
@@ -30,11 +30,11 @@ TEST(ReproducibilityTest, CeresSchurPathsRunOnOneThread) {
 }
 
 TEST(ReproducibilityTest, IntegrateOnTwoThreadsRepeatsBitForBit) {
-  testing::TrajectoryOptions options;
+  test::TrajectoryOptions options;
   options.trajectories = 60;
   options.steps = 30;
   const Dataset data =
-      testing::MakeTrajectoryData(testing::QuadraticPotential, options);
+      test::MakeTrajectoryData(test::QuadraticPotential, options);
   ProblemSpec spec;
   spec.path = "problem.yaml";
   spec.method = Method::kIntegrate;

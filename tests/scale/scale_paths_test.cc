@@ -7,27 +7,27 @@
 #include <cstdlib>
 #include <random>
 
-#include "base/error.h"
-#include "datasets/dataset.h"
-#include "models/rbf_potential.h"
-#include "problems/potential_rows.h"
-#include "problems/truncated_rbf_rows.h"
-#include "solvers/blas.h"
-#include "solvers/linear_least_squares.h"
-#include "solvers/lower_gram_kernel.h"
-#include "solvers/potential_solver.h"
-#include "solvers/solver_path.h"
-#include "solvers/sparse_normal_equations.h"
-#include "solvers/streaming_solve.h"
+#include "problems/rows/potential_rows.h"
+#include "problems/rows/truncated_rbf_rows.h"
+#include "solvers/linalg/blas.h"
+#include "solvers/linalg/linear_least_squares.h"
+#include "solvers/linalg/lower_gram_kernel.h"
+#include "solvers/linalg/sparse_normal_equations.h"
+#include "solvers/methods/potential_solver.h"
+#include "solvers/selection/solver_path.h"
 #include "tests/potential/synthetic_data.h"
 #include "tests/test_util.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/models/rbf_potential.h>
+#include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
 namespace {
 
-using testing::MakeSyntheticData;
-using testing::SinusoidalPotential;
-using testing::SyntheticOptions;
+using test::MakeSyntheticData;
+using test::SinusoidalPotential;
+using test::SyntheticOptions;
 
 RowMatrix GridCentres(int per_side, double box) {
   RowMatrix c(per_side * per_side, 2);
@@ -331,7 +331,7 @@ TEST(SolverPathTest, RobustSparsePathIgnoresOutliers) {
 
 TEST(StreamingSolveTest, EqualsInMemoryFit) {
   const Dataset data = Data2d(1500, 9);
-  const std::string path = testing::TempDir() + "/scale_stream.csv";
+  const std::string path = test::TempDir() + "/scale_stream.csv";
   WriteDataset(path, data);
   for (ProjectionMode projection :
        {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
@@ -362,7 +362,7 @@ TEST(StreamingSolveTest, EqualsInMemoryFit) {
 }
 
 TEST(StreamingSolveTest, BadRowNamesFileAndLine) {
-  const std::string path = testing::WriteTempFile(
+  const std::string path = test::WriteTempFile(
       "scale_bad.csv", "x1,x2,u1,u2\n0,0,1,0\n0.5,0.1,0,1\n1,nan,0,0\n");
   ProblemSpec spec;
   spec.path = "problem.yaml";

@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "models/model_file.h"
-#include "models/rbf_policy.h"
-#include "models/rbf_potential.h"
 #include "tests/test_util.h"
+#include <nullspace/models/model_file.h>
+#include <nullspace/models/rbf_policy.h>
+#include <nullspace/models/rbf_potential.h>
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -92,7 +92,7 @@ std::shared_ptr<const PolicyModel> Reloaded(
   file.method = model->has_potential() ? "potential" : "policy";
   file.projection = "known";
   file.model = std::move(model);
-  const std::string path = testing::TempDir() + "/" + name;
+  const std::string path = test::TempDir() + "/" + name;
   WriteModelFile(path, file);
   return ReadModelFile(path).model;
 }

@@ -6,14 +6,14 @@
 #include <cstdlib>
 #include <string>
 
-#include "models/model_file.h"
-#include "models/rbf_potential.h"
 #include "tests/test_util.h"
+#include <nullspace/models/model_file.h>
+#include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
 namespace {
 
-using testing::RunApp;
+using test::RunApp;
 
 // A python3 that has numpy and matplotlib, or "" (looked up once).
 std::string FindPlottingPython() {
@@ -34,7 +34,7 @@ const std::string& PlottingPython() {
 TEST(PlotScript, DrawsEveryFigureOfAnExperiment) {
   const std::string python = PlottingPython();
   if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
-  const std::string root = testing::TempDir() + "/plot_experiment";
+  const std::string root = test::TempDir() + "/plot_experiment";
   const std::string dir = root + "/quadratic";
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   // A hand-made potential with its maximum near the quadratic's.
@@ -55,39 +55,38 @@ TEST(PlotScript, DrawsEveryFigureOfAnExperiment) {
             "/train.csv --output " + dir + "/train_predicted.csv",
         "simulate --model " + dir + "/model.json --output " + dir +
             "/sim --grid_points 15"}) {
-    const testing::AppResult result = RunApp(command);
+    const test::AppResult result = RunApp(command);
     ASSERT_EQ(result.status, 0) << command << ": " << result.err;
     if (command.rfind("simulate", 0) == 0) {
-      testing::WriteTempFile("plot_experiment/quadratic/simulate.txt",
-                             result.out);
+      test::WriteTempFile("plot_experiment/quadratic/simulate.txt", result.out);
     }
   }
-  testing::WriteTempFile("plot_experiment/quadratic/evaluate.txt",
-                         "samples 320\nnUPE 1e-2\nnCPE 2e-2\n"
-                         "potential_error 3e-2\n");
+  test::WriteTempFile("plot_experiment/quadratic/evaluate.txt",
+                      "samples 320\nnUPE 1e-2\nnCPE 2e-2\n"
+                      "potential_error 3e-2\n");
   const std::string command = python + " " + NULLSPACE_SOURCE_DIR +
                               "/scripts/plot.py " + root + " --dpi 40 > " +
                               root + "/plot.log 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0)
-      << testing::ReadFile(root + "/plot.log");
+      << test::ReadFile(root + "/plot.log");
   for (const char* name : {"figure3", "potential_quadratic", "policy_quadratic",
                            "timelapse_quadratic", "errors"}) {
     const std::string png = root + "/figures/" + name + ".png";
-    ASSERT_TRUE(testing::FileExists(png)) << png;
-    EXPECT_EQ(testing::ReadFile(png).substr(1, 3), "PNG") << png;
+    ASSERT_TRUE(test::FileExists(png)) << png;
+    EXPECT_EQ(test::ReadFile(png).substr(1, 3), "PNG") << png;
   }
 }
 
 TEST(PlotScript, MissingExperimentIsAnError) {
   const std::string python = PlottingPython();
   if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
-  const std::string root = testing::TempDir() + "/plot_empty";
+  const std::string root = test::TempDir() + "/plot_empty";
   ASSERT_EQ(std::system(("mkdir -p " + root).c_str()), 0);
   const std::string command = python + " " + NULLSPACE_SOURCE_DIR +
                               "/scripts/plot.py " + root + " > " + root +
                               "/plot.log 2>&1";
   EXPECT_NE(std::system(command.c_str()), 0);
-  EXPECT_NE(testing::ReadFile(root + "/plot.log").find("error:"),
+  EXPECT_NE(test::ReadFile(root + "/plot.log").find("error:"),
             std::string::npos);
 }
 
@@ -100,14 +99,14 @@ TEST(PlotScript, MissingExperimentIsAnError) {
 int SolveAndPlot(const std::string& python, const std::string& name,
                  const std::string& generate, const std::string& method,
                  bool with_data) {
-  const std::string dir = testing::TempDir() + "/" + name;
+  const std::string dir = test::TempDir() + "/" + name;
   EXPECT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
   EXPECT_EQ(RunApp("generate " + generate + " --output '" + dir + "/train.csv'")
                 .status,
             0);
-  testing::WriteTempFile(name + "/problem.yaml",
-                         "data: train.csv\nmethod: " + method +
-                             "\noutput: model.json\nsolver:\n  threads: 1\n");
+  test::WriteTempFile(name + "/problem.yaml",
+                      "data: train.csv\nmethod: " + method +
+                          "\noutput: model.json\nsolver:\n  threads: 1\n");
   EXPECT_EQ(RunApp("solve '" + dir + "/problem.yaml'").status, 0);
   const std::string command =
       "NULLSPACE=" + std::string(NULLSPACE_APP) + " " + python + " " +
@@ -125,14 +124,13 @@ TEST(PlotModel, DrawsPolicyAndPotentialModels) {
                          "--samples 150",
                          "policy", true),
             0);
-  EXPECT_TRUE(
-      testing::FileExists(testing::TempDir() + "/plot_policy/plot.png"));
+  EXPECT_TRUE(test::FileExists(test::TempDir() + "/plot_policy/plot.png"));
   EXPECT_EQ(
       SolveAndPlot(python, "plot_potential", "seed --trajectories 6 --steps 20",
                    "potential", false),
       0);
   const std::string png =
-      testing::ReadFile(testing::TempDir() + "/plot_potential/plot.png");
+      test::ReadFile(test::TempDir() + "/plot_potential/plot.png");
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 

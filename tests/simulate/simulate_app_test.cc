@@ -15,15 +15,15 @@
 #include <sstream>
 #include <string>
 
-#include "datasets/csv.h"
-#include "models/model_file.h"
-#include "models/rbf_potential.h"
 #include "tests/test_util.h"
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/models/model_file.h>
+#include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
 namespace {
 
-using testing::RunApp;
+using test::RunApp;
 
 std::map<std::string, double> ParseMetrics(const std::string& text) {
   std::map<std::string, double> metrics;
@@ -40,26 +40,26 @@ std::map<std::string, double> ParseMetrics(const std::string& text) {
 }
 
 std::string Folder(const std::string& name) {
-  const std::string dir = testing::TempDir() + "/" + name;
+  const std::string dir = test::TempDir() + "/" + name;
   EXPECT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   return dir;
 }
 
 TEST(SimulateApp, LearntQuadraticPotentialKeepsTheTaskAndTheTruePolicysMotion) {
   const std::string dir = Folder("simulate_learnt");
-  testing::AppResult result =
+  test::AppResult result =
       RunApp("generate seed --potential quadratic --seed 1 --output " + dir +
              "/train.csv");
   ASSERT_EQ(result.status, 0) << result.err;
-  testing::WriteTempFile("simulate_learnt/problem.yaml",
-                         "data: train.csv\n"
-                         "method: potential\n"
-                         "model:\n"
-                         "  type: rbf\n"
-                         "  centres: 100\n"
-                         "  width: 0.6\n"
-                         "  regularization: 1e-8\n"
-                         "output: model.json\n");
+  test::WriteTempFile("simulate_learnt/problem.yaml",
+                      "data: train.csv\n"
+                      "method: potential\n"
+                      "model:\n"
+                      "  type: rbf\n"
+                      "  centres: 100\n"
+                      "  width: 0.6\n"
+                      "  regularization: 1e-8\n"
+                      "output: model.json\n");
   result = RunApp("solve " + dir + "/problem.yaml");
   ASSERT_EQ(result.status, 0) << result.err;
   result = RunApp("simulate --true_policy quadratic --model " + dir +
@@ -113,7 +113,7 @@ TEST(SimulateApp, WrongPotentialShowsAsLargeJointDifference) {
   file.model =
       std::make_shared<RbfPotential>(GaussianRbf(centres, 1.0), weights);
   WriteModelFile(dir + "/model.json", file);
-  const testing::AppResult result =
+  const test::AppResult result =
       RunApp("simulate --model " + dir + "/model.json --output " + dir +
              "/sim --grid_points 0 --tasks rmrc");
   ASSERT_EQ(result.status, 0) << result.err;
@@ -121,13 +121,13 @@ TEST(SimulateApp, WrongPotentialShowsAsLargeJointDifference) {
   EXPECT_LE(m.at("rmrc_max_task_error_learnt"), 1e-6);
   // Twice the tolerance the learnt model meets above.
   EXPECT_GE(m.at("rmrc_max_joint_difference"), 0.1);
-  EXPECT_FALSE(testing::FileExists(dir + "/sim/grid.csv"));
-  EXPECT_FALSE(testing::FileExists(dir + "/sim/force.csv"));
+  EXPECT_FALSE(test::FileExists(dir + "/sim/grid.csv"));
+  EXPECT_FALSE(test::FileExists(dir + "/sim/force.csv"));
 }
 
 TEST(SimulateApp, BadInputIsOneErrorLineAndNoOutput) {
   const std::string dir = Folder("simulate_bad");
-  testing::AppResult result = RunApp("simulate --output " + dir + "/out");
+  test::AppResult result = RunApp("simulate --output " + dir + "/out");
   EXPECT_EQ(result.status, 1);
   EXPECT_EQ(result.err.rfind("error: simulate needs --model", 0), 0u)
       << result.err;
@@ -164,7 +164,7 @@ TEST(SimulateApp, BadInputIsOneErrorLineAndNoOutput) {
         << flags << ": " << result.err;
     EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
   }
-  EXPECT_FALSE(testing::FileExists(dir + "/out"));
+  EXPECT_FALSE(test::FileExists(dir + "/out"));
 }
 
 }  // namespace

@@ -1,0 +1,65 @@
+// Null-space component learning (method: component): from raw commands
+// u_n = u_task + N a learn v(x) = N(x) a(x) as an RBF model
+// v̂(x) = Wᵀb(x) (models/rbf_policy.h, normalised features) by
+//   min (1/S) Σ_n ρ(r_n²) + λ‖W‖²,  r_n = (u_nᵀv̂_n − ‖v̂_n‖²)/‖v̂_n‖
+// (problems/rows/component_residual.h; r_n² = ‖P_v̂ u_n − v̂_n‖²).
+//
+// As in CCL the fit starts from the plain ridge regression of u on the
+// features (v̂ = E[u | x] when the task parts average out), then Ceres'
+// Levenberg–Marquardt with the analytic Jacobian (robust losses from
+// `solver.loss`). Centres: k-means++ (solvers/selection/rbf_centres.h, auto
+// count); width and λ: every candidate of a grid (widths × the mean
+// nearest-centre distance, ridges × tr(FᵀF)/(S·K)) is fitted on 80% of the
+// samples and scored on the other 20% with the same objective, Σ r² / Σ‖u‖² (no
+// ground truth needed); the best is refitted on every sample.
+//
+//   ComponentFit fit = FitComponent(spec, data);   // data: x and raw u
+//   fit.model->Evaluate(x, v);
+#ifndef NULLSPACE_SOLVERS_METHODS_COMPONENT_FIT_H_
+#define NULLSPACE_SOLVERS_METHODS_COMPONENT_FIT_H_
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/models/rbf_policy.h>
+#include <nullspace/problems/problem_file.h>
+
+namespace nullspace {
+
+struct ComponentFitOptions {
+  std::vector<double> width_factors = {1.0, 2.0, 4.0, 8.0, 16.0};
+  std::vector<double> ridge_factors = {1e-3, 1e-5, 1e-7};
+  double validation_fraction = 0.2;
+  // Fixed centres (C++ API, e.g. to recover a known generating model).
+  std::optional<RowMatrix> centres;
+};
+
+struct ComponentFit {
+  std::shared_ptr<const RbfPolicy> model;
+  int centres = 0;
+  double width = 0.0, regularization = 0.0, length_scale = 0.0;
+  bool width_auto = false, regularization_auto = false, centres_auto = false;
+  double validation_error = 0.0;  // held-out Σr²/Σ‖u‖² of the choice
+  double training_error = 0.0;    // Σr²/Σ‖u‖² over every sample
+  double initial_error = 0.0;     // the same for the ridge-regression start
+  int iterations = 0;
+  bool converged = true;
+  std::string report;
+  nlohmann::json Hyperparameters() const;
+};
+
+// Throws InputError naming data.path when every u is zero or there are
+// fewer than 2 samples.
+ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
+                          const ComponentFitOptions& options = {});
+
+// The normalised feature matrix S×K of `basis` at the rows of x.
+RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis, const RowMatrix& x);
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_METHODS_COMPONENT_FIT_H_

@@ -1,0 +1,33 @@
+// `method: integrate` on data files too large to hold: the two passes of
+// solvers/streamed_file.h, the reservoir made of whole trajectories (Algorithm
+// R over trajectories). The centres and the width/ridge search run on the
+// reservoir (ChooseIntegrate, solvers/methods/integrate_solver.h); pass 2
+// integrates every complete trajectory as it is read (a trajectory cut by a
+// chunk boundary is carried into the next chunk) and adds its rows with the
+// trajectory's offset eliminated — the Schur complement of the offsets,
+// problems/rows/trajectory_potential.h CentredTrajectoryRows — to the K×K
+// normal equations. The offsets are never unknowns: memory is K² per thread
+// plus a chunk and the reservoir, whatever the number of trajectories.
+//
+// No robust loss (that needs iterations over the data). A file of at most
+// `reservoir` rows gives the in-memory fit with linear_solver:
+// normal_equations to rounding (tests/scale/).
+//
+//   if (ShouldStream(spec)) result = SolveIntegrateStreaming(spec);
+#ifndef NULLSPACE_SOLVERS_METHODS_INTEGRATE_STREAMING_H_
+#define NULLSPACE_SOLVERS_METHODS_INTEGRATE_STREAMING_H_
+
+#include <nullspace/problems/problem_file.h>
+#include <nullspace/solvers/solve.h>
+#include <nullspace/solvers/streaming_solve.h>
+
+namespace nullspace {
+
+// Throws InputError like the in-memory FitIntegrate (bad rows name the file
+// and line; a trajectory whose rows are not consecutive names its line).
+SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
+                                    const StreamingOptions& options = {});
+
+}  // namespace nullspace
+
+#endif  // NULLSPACE_SOLVERS_METHODS_INTEGRATE_STREAMING_H_

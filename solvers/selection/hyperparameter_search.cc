@@ -1,0 +1,419 @@
+#include "solvers/selection/hyperparameter_search.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <thread>
+
+#include "base/progress.h"
+#include "solvers/linalg/blas.h"
+#include "solvers/linalg/linear_least_squares.h"
+#include <nullspace/base/error.h>
+
+namespace nullspace {
+
+std::vector<char> HeldOutMask(int64_t samples, double fraction, unsigned seed) {
+  std::vector<char> mask(samples, 0);
+  if (samples < 2) return mask;
+  int64_t count = static_cast<int64_t>(std::llround(fraction * samples));
+  count = std::clamp<int64_t>(count, 1, samples - 1);
+  std::vector<int64_t> order(samples);
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (int64_t i = 0; i < count; ++i) mask[order[i]] = 1;
+  return mask;
+}
+
+std::vector<char> HeldOutMask(const std::vector<int64_t>& groups,
+                              double fraction, unsigned seed) {
+  std::vector<int64_t> ids = groups;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const int64_t count = static_cast<int64_t>(ids.size());
+  if (count < 2) {
+    return HeldOutMask(static_cast<int64_t>(groups.size()), fraction, seed);
+  }
+  const std::vector<char> id_mask = HeldOutMask(count, fraction, seed);
+  std::vector<char> mask(groups.size(), 0);
+  for (size_t n = 0; n < groups.size(); ++n) {
+    const int64_t index =
+        std::lower_bound(ids.begin(), ids.end(), groups[n]) - ids.begin();
+    mask[n] = id_mask[index];
+  }
+  return mask;
+}
+
+std::vector<int> FoldAssignment(int64_t samples, int folds,
+                                const HyperparameterSearchOptions& options) {
+  std::vector<int> fold(samples, 0);
+  std::vector<int64_t> ids = options.groups;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const bool by_group = ids.size() >= 2;
+  const int64_t units = by_group ? static_cast<int64_t>(ids.size()) : samples;
+  std::vector<int64_t> order(units);
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(options.seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  const int64_t f = std::max<int64_t>(1, std::min<int64_t>(folds, units));
+  std::vector<int> unit_fold(units);
+  for (int64_t i = 0; i < units; ++i) unit_fold[order[i]] = i % f;
+  for (int64_t n = 0; n < samples; ++n) {
+    fold[n] = by_group ? unit_fold[std::lower_bound(ids.begin(), ids.end(),
+                                                    options.groups[n]) -
+                                   ids.begin()]
+                       : unit_fold[n];
+  }
+  return fold;
+}
+
+namespace {
+
+// The fold of each of the search's samples, in [0, F), or −1 for samples
+// left out of the search's subsample.
+std::vector<int> PlanFolds(int64_t samples, int fold_count,
+                           const HyperparameterSearchOptions& options) {
+  std::vector<int> fold = FoldAssignment(samples, fold_count, options);
+  if (options.max_samples > 0 && samples > options.max_samples) {
+    // Keep a random fraction of the samples (of the groups) for the
+    // search; the folds stay as they were on the kept ones.
+    const double keep = static_cast<double>(options.max_samples) / samples;
+    const std::vector<char> skip =
+        options.groups.empty()
+            ? HeldOutMask(samples, 1.0 - keep, options.seed + 1)
+            : HeldOutMask(options.groups, 1.0 - keep, options.seed + 1);
+    for (int64_t n = 0; n < samples; ++n) {
+      if (skip[n]) fold[n] = -1;
+    }
+  }
+  return fold;
+}
+
+// The held-out squared error of one fold's fit at one ridge.
+struct HeldOutScore {
+  bool ok = false;
+  double squared = 0.0;
+  std::string failure;  // SolveRidge's message when !ok
+};
+
+// scores[f][r]: fold f's training sums solved at ridges[r], scored on its
+// held-out sums. The folds are independent: they are shared among threads.
+std::vector<std::vector<HeldOutScore>> ScoreFolds(
+    const std::vector<NormalEquations>& train,
+    const std::vector<NormalEquations>& held_out,
+    const std::vector<double>& ridges, int threads) {
+  const int folds = static_cast<int>(train.size());
+  std::vector<std::vector<HeldOutScore>> scores(
+      folds, std::vector<HeldOutScore>(ridges.size()));
+  // Every (fold, ridge) pair is independent: the pairs are shared among
+  // threads, each solve single-threaded in BLAS. (Sharing folds only left
+  // one thread for the search of a wide model, where one fold is scored,
+  // and OpenBLAS' own threads then spun on sched_yield between its small
+  // calls: a quarter of the CPU samples of a policy solve, issue 21.)
+  const int pairs = folds * static_cast<int>(ridges.size());
+  auto work = [&](int first, int stride) {
+    for (int i = first; i < pairs; i += stride) {
+      const int f = i / static_cast<int>(ridges.size());
+      const size_t r = static_cast<size_t>(i) % ridges.size();
+      {
+        const RidgeSolution solution = SolveRidge(train[f], ridges[r]);
+        HeldOutScore& score = scores[f][r];
+        score.ok = solution.ok;
+        if (solution.ok) {
+          score.squared = SquaredResidual(held_out[f], solution.w);
+        } else {
+          score.failure = solution.message;
+        }
+      }
+    }
+  };
+  const int count = std::max(1, std::min(ResolveThreadCount(threads), pairs));
+  // Several solves at once: each on its own thread; one: LAPACK may use
+  // every core.
+  std::optional<SingleThreadedBlas> single_threaded_blas;
+  if (count > 1) single_threaded_blas.emplace();
+  std::vector<std::thread> workers;
+  for (int t = 1; t < count; ++t) workers.emplace_back(work, t, count);
+  work(0, count);
+  for (std::thread& w : workers) w.join();
+  return scores;
+}
+
+}  // namespace
+
+HyperparameterChoice SearchHyperparameters(
+    const RowsForWidth& rows_for_width, double length_scale,
+    std::optional<double> fixed_width, std::optional<double> fixed_ridge,
+    const HyperparameterSearchOptions& options, const std::string& path) {
+  if (!(length_scale > 0.0) || !std::isfinite(length_scale)) {
+    ThrowInputError(path, "the states have no finite length scale");
+  }
+  CHECK(!options.width_factors.empty() && !options.ridge_factors.empty());
+  HyperparameterChoice choice;
+  choice.length_scale = length_scale;
+  choice.width_searched = !fixed_width.has_value();
+  choice.ridge_searched = !fixed_ridge.has_value();
+
+  // A Gaussian width must be finite with a finite 1/σ².
+  auto usable = [](double width) {
+    return width > 0.0 && std::isfinite(width) &&
+           std::isfinite(1.0 / (width * width));
+  };
+  std::vector<double> widths;
+  if (fixed_width) {
+    if (!usable(*fixed_width)) {
+      ThrowInputError(path, "model.width " + std::to_string(*fixed_width) +
+                                " is too small or too large for a Gaussian "
+                                "basis");
+    }
+    widths.push_back(*fixed_width);
+  } else {
+    for (double f : options.width_factors) {
+      if (usable(f * length_scale)) widths.push_back(f * length_scale);
+    }
+    std::sort(widths.begin(), widths.end(), std::greater<double>());
+    if (widths.empty()) {
+      ThrowInputError(path, "the states' scale gives no usable Gaussian width");
+    }
+  }
+
+  double best_error = std::numeric_limits<double>::infinity();
+  bool found = false;
+  std::string last_failure;
+  int widths_without_gain = 0;
+  int wider_left = fixed_width ? 0 : options.wider_widths;
+  std::map<int, std::vector<int>> plans;  // folds by fold count
+  // On a terminal only (base/progress.h); the count grows when wider widths
+  // are added.
+  Progress progress("solve: hyper-parameter search", 0, "widths");
+  for (size_t i = 0; i < widths.size(); ++i) {
+    progress.Set(static_cast<int64_t>(i));
+    double width = widths[i];
+    const double best_before = best_error;
+    std::unique_ptr<LinearRows> rows = rows_for_width(width);
+    CHECK(rows != nullptr);
+    const int64_t samples = rows->num_samples();
+    CHECK(options.groups.empty() ||
+          static_cast<int64_t>(options.groups.size()) == samples);
+    // Fold of every sample (of its group), and the search's subsample.
+    const int fold_count =
+        rows->num_parameters() <= options.all_folds_max_parameters
+            ? options.folds
+            : std::max(2, static_cast<int>(
+                              std::lround(1.0 / options.validation_fraction)));
+    // The samples are the same for every width: the folds are too.
+    auto cached = plans.find(fold_count);
+    if (cached == plans.end()) {
+      cached =
+          plans.emplace(fold_count, PlanFolds(samples, fold_count, options))
+              .first;
+    }
+    const std::vector<int>& fold = cached->second;
+    const int folds =
+        fold.empty() ? 0 : *std::max_element(fold.begin(), fold.end()) + 1;
+    // Each fold's sums in one pass over the samples; a fold's training
+    // part is everything else.
+    std::vector<NormalEquations> parts =
+        folds > 0
+            ? AccumulatePartNormalEquations(*rows, fold, folds, options.threads)
+            : std::vector<NormalEquations>(1);
+    NormalEquations total(rows->num_parameters());
+    for (int f = 0; f < folds; ++f) total.Add(parts[f]);
+    int nonempty = 0;
+    for (int f = 0; f < folds; ++f) nonempty += parts[f].samples > 0;
+    const bool can_validate = nonempty >= 2;
+    if (!can_validate && !fixed_width && width != length_scale) {
+      // Too few samples to hold any out: width = the length scale, on the
+      // same samples.
+      width = length_scale;
+      rows = rows_for_width(width);
+      std::vector<int> kept(fold.size(), 0);
+      for (size_t n = 0; n < fold.size(); ++n) {
+        if (fold[n] < 0) kept[n] = -1;
+      }
+      total = std::move(
+          AccumulatePartNormalEquations(*rows, kept, 1, options.threads)[0]);
+    }
+    // Folds whose held-out error is measured: all of them when a solve is
+    // cheap, else the first (one 1/F hold-out, as a plain split).
+    const int evaluated =
+        !can_validate                                                ? 0
+        : rows->num_parameters() <= options.all_folds_max_parameters ? folds
+                                                                     : 1;
+    std::vector<NormalEquations> train(evaluated);
+    for (int f = 0; f < evaluated; ++f) {
+      train[f] = total;
+      train[f].Subtract(parts[f]);
+    }
+    choice.train_samples = can_validate ? train[0].samples : total.samples;
+    choice.validation_samples = can_validate ? parts[0].samples : 0;
+    choice.folds = evaluated;
+    choice.planned_folds = folds;
+    choice.max_parameters_all_folds = options.all_folds_max_parameters;
+    choice.parameters = rows->num_parameters();
+    choice.unit = options.unit;
+    const int p = rows->num_parameters();
+    const double scale =
+        total.rows > 0
+            ? total.lhs.trace() / (static_cast<double>(p) * total.rows)
+            : 0.0;
+    std::vector<double> ridges;
+    if (fixed_ridge) {
+      ridges.push_back(*fixed_ridge);
+    } else if (!can_validate) {
+      // Nothing to validate on: the middle of the grid.
+      ridges.push_back(options.ridge_factors[options.ridge_factors.size() / 2] *
+                       scale);
+    } else {
+      for (double f : options.ridge_factors) ridges.push_back(f * scale);
+    }
+    const std::vector<std::vector<HeldOutScore>> scores =
+        ScoreFolds(train, parts, ridges, options.threads);
+    for (size_t r = 0; r < ridges.size(); ++r) {
+      const double ridge = ridges[r];
+      HyperparameterCandidate candidate;
+      candidate.width = width;
+      candidate.ridge = ridge;
+      candidate.ok = true;
+      if (!can_validate) {
+        const RidgeSolution solution = SolveRidge(total, ridge);
+        candidate.ok = solution.ok;
+        if (!solution.ok) last_failure = solution.message;
+      }
+      double squared = 0.0, denominator = 0.0;
+      for (int f = 0; f < evaluated && candidate.ok; ++f) {
+        const HeldOutScore& score = scores[f][r];
+        if (!score.ok) {
+          candidate.ok = false;
+          last_failure = score.failure;
+          break;
+        }
+        squared += score.squared;
+        denominator += parts[f].yy;
+      }
+      if (candidate.ok && can_validate) {
+        candidate.validation_error =
+            squared / (denominator > 0.0 ? denominator : 1.0);
+        if (!std::isfinite(candidate.validation_error)) {
+          candidate.ok = false;
+          last_failure =
+              "the held-out error is not finite (the values overflow double "
+              "precision)";
+        }
+      }
+      choice.candidates.push_back(candidate);
+      if (!candidate.ok) continue;
+      const double error = can_validate ? candidate.validation_error : 0.0;
+      // Strictly better only: ties keep the earlier (larger) ridge.
+      if (!found || error < best_error * (1.0 - 1e-9)) {
+        found = true;
+        best_error = error;
+        choice.width = width;
+        choice.ridge = ridge;
+        choice.validated = can_validate;
+        choice.validation_error = can_validate ? error : 0.0;
+      }
+      if (!can_validate) break;  // nothing to compare against
+    }
+    if (!can_validate) break;
+    // Validation error is close to unimodal in the width: stop once it has
+    // stopped improving.
+    // (Nothing counts before the first candidate that could be fitted.)
+    if (found) {
+      widths_without_gain =
+          best_error < best_before ? 0 : widths_without_gain + 1;
+    }
+    const bool stop = i + 1 == widths.size() ||
+                      (options.width_patience > 0 &&
+                       widths_without_gain >= options.width_patience);
+    if (!stop) continue;
+    // The widest width tried is the best: the grid (relative to the centre
+    // spacing, which says little when centres crowd along trajectories)
+    // may end too early, so go on doubling while that improves.
+    const double widest =
+        *std::max_element(widths.begin(), widths.begin() + i + 1);
+    if (found && choice.width == widest && wider_left > 0 &&
+        usable(2.0 * widest)) {
+      widths.resize(i + 1);
+      widths.push_back(2.0 * widest);
+      --wider_left;
+      widths_without_gain = 0;
+      continue;
+    }
+    break;
+  }
+  if (!found) {
+    ThrowInputError(
+        path,
+        "no width/regularization candidate could be fitted: " + last_failure);
+  }
+  return choice;
+}
+
+std::string HyperparameterChoice::Describe() const {
+  char line[512];
+  std::string out;
+  std::snprintf(line, sizeof(line),
+                "width %.6g (%s), regularization %.6g (%s)\n", width,
+                width_searched ? "auto" : "given", ridge,
+                ridge_searched ? "auto" : "given");
+  out += line;
+  if (width_searched || ridge_searched) {
+    if (validated) {
+      // Every fold held out in turn, or — when a solve is expensive — the
+      // first only, as a plain split.
+      char folds_text[192];
+      if (folds < planned_folds) {
+        std::snprintf(folds_text, sizeof(folds_text),
+                      "the first of %d folds held out (%lld train / %lld "
+                      "held-out %s; %lld parameters, all folds only up to "
+                      "%d)",
+                      planned_folds, static_cast<long long>(train_samples),
+                      static_cast<long long>(validation_samples), unit.c_str(),
+                      static_cast<long long>(parameters),
+                      max_parameters_all_folds);
+      } else {
+        std::snprintf(folds_text, sizeof(folds_text),
+                      "%d fold%s (%lld train / %lld held-out %s in the first)",
+                      folds, folds == 1 ? "" : "s",
+                      static_cast<long long>(train_samples),
+                      static_cast<long long>(validation_samples), unit.c_str());
+      }
+      std::snprintf(line, sizeof(line),
+                    "held-out validation: %s, %zu candidates, best relative "
+                    "error %.6e (length scale %.6g)\n",
+                    folds_text, candidates.size(), validation_error,
+                    length_scale);
+    } else {
+      std::snprintf(line, sizeof(line),
+                    "held-out validation: too few samples, defaults used\n");
+    }
+    out += line;
+  }
+  return out;
+}
+
+nlohmann::json HyperparameterChoice::ToJson() const {
+  nlohmann::json json = {{"width", width},
+                         {"regularization", ridge},
+                         {"width_auto", width_searched},
+                         {"regularization_auto", ridge_searched},
+                         {"length_scale", length_scale}};
+  if (validated) {
+    json["validation_error"] = validation_error;
+    json["validation_samples"] = validation_samples;
+    json["validation_folds"] = folds;
+  }
+  return json;
+}
+
+}  // namespace nullspace
