@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "base/matrix.h"
+#include <nullspace/base/matrix.h>
 
 namespace nullspace {
 

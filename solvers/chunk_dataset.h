@@ -3,9 +3,9 @@
 #ifndef NULLSPACE_SOLVERS_CHUNK_DATASET_H_
 #define NULLSPACE_SOLVERS_CHUNK_DATASET_H_
 
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "datasets/robot/robot_projector.h"
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/datasets/robot/robot_projector.h>
 
 namespace nullspace {
 

@@ -6,15 +6,15 @@
 #include <chrono>
 #include <numeric>
 
-#include "base/error.h"
 #include "base/parallel_for.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
-#include "datasets/random.h"
-#include "datasets/recording.h"
 #include "datasets/training_checks.h"
 #include "solvers/chunk_dataset.h"
-#include "solvers/solve.h"
+#include <nullspace/base/error.h>
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/io/recording.h>
+#include <nullspace/solvers/solve.h>
 
 namespace nullspace {
 namespace {

@@ -5,10 +5,10 @@
 #include <atomic>
 #include <limits>
 
-#include "base/error.h"
 #include "base/parallel_for.h"
-#include "datasets/force_control.h"
-#include "datasets/null_space_projection.h"
+#include <nullspace/base/error.h>
+#include <nullspace/datasets/simulation/force_control.h>
+#include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
 

@@ -7,7 +7,7 @@
 
 #include <set>
 
-#include "datasets/random.h"
+#include <nullspace/base/random.h>
 
 namespace nullspace {
 namespace {

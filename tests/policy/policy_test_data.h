@@ -1,15 +1,15 @@
 // Data for the policy tests: random orthogonal null-space projections (the
-// CCL toy comes from datasets/presets.h).
+// CCL toy comes from datasets/simulation/presets.h).
 #ifndef NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_
 #define NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_
 
 #include <Eigen/Core>
 #include <Eigen/QR>
 
-#include "base/matrix.h"
-#include "datasets/random.h"
+#include <nullspace/base/matrix.h>
+#include <nullspace/base/random.h>
 
-namespace nullspace::testing {
+namespace nullspace::test {
 
 // N = I − A⁺A for a random k×D constraint A (orthogonal projection).
 inline MatrixXd RandomProjection(int dim, int rank, Random& rng) {
@@ -20,6 +20,6 @@ inline MatrixXd RandomProjection(int dim, int rank, Random& rng) {
   return MatrixXd::Identity(dim, dim) - pinv * a;
 }
 
-}  // namespace nullspace::testing
+}  // namespace nullspace::test
 
 #endif  // NULLSPACE_TESTS_POLICY_POLICY_TEST_DATA_H_

@@ -8,14 +8,14 @@
 
 #include <string>
 
-#include "datasets/csv.h"
-#include "datasets/dataset.h"
-#include "datasets/random.h"
-#include "models/kmeans.h"
-#include "models/rbf_potential.h"
-#include "solvers/solve.h"
+#include "solvers/selection/kmeans.h"
 #include "tests/potential/synthetic_data.h"
 #include "tests/test_util.h"
+#include <nullspace/base/random.h>
+#include <nullspace/datasets/dataset.h>
+#include <nullspace/datasets/io/csv.h>
+#include <nullspace/models/rbf_potential.h>
+#include <nullspace/solvers/solve.h>
 
 namespace nullspace {
 namespace {
@@ -33,8 +33,7 @@ TEST(ThreadCountTest, CsvReadingAndGatheringDoNotDependOnThreads) {
     }
     text += '\n';
   }
-  const std::string path =
-      testing::WriteTempFile("thread_count_read.csv", text);
+  const std::string path = test::WriteTempFile("thread_count_read.csv", text);
   DatasetRequirements required;
   required.u = true;
   required.threads = 1;
@@ -71,11 +70,11 @@ TEST(ThreadCountTest, KMeansCentresDoNotDependOnThreads) {
 }
 
 TEST(ThreadCountTest, PotentialSolveOnOneAndTwoThreads) {
-  testing::SyntheticOptions data_options;
+  test::SyntheticOptions data_options;
   data_options.samples = 3000;
   data_options.dim = 2;
   const Dataset data =
-      testing::MakeSyntheticData(testing::SinusoidalPotential, data_options);
+      test::MakeSyntheticData(test::SinusoidalPotential, data_options);
   ProblemSpec spec;
   spec.path = "problem.yaml";
   spec.method = Method::kPotential;
