@@ -63,6 +63,8 @@ set(NULLSPACE_SOURCES
   datasets/simulation_util.cc
   datasets/task_constraint.cc
   datasets/training_checks.cc
+  datasets/trajectory_owners.cc
+  datasets/trajectory_sample.cc
   models/kmeans.cc
   problems/block_sparse_cost.cc
   problems/component_residual.cc
@@ -107,6 +109,7 @@ set(NULLSPACE_SOURCES
   solvers/state_index.cc
   solvers/streaming_solve.cc
   solvers/streamed_file.cc
+  solvers/reduced_normal_equations.cc
   solvers/policy_streaming.cc
   solvers/model_size_check.cc
   solvers/integrate_streaming.cc)
@@ -168,6 +171,9 @@ set(NULLSPACE_INTERNAL_HEADERS
   base/communicator.h
   base/compensated_sum.h
   datasets/priority_sample.h
+  datasets/trajectory_owners.h
+  datasets/trajectory_sample.h
+  solvers/reduced_normal_equations.h
   base/output_checks.h
   base/output_set.h
   base/signal_cleanup.h

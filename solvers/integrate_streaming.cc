@@ -1,5 +1,6 @@
 #include "solvers/integrate_streaming.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include <string>
 #include <unordered_set>
 
+#include "base/communicator.h"
 #include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
@@ -15,6 +17,7 @@
 #include "problems/whitened_rows.h"
 #include "solvers/integrate_solver.h"
 #include "solvers/linear_least_squares.h"
+#include "solvers/reduced_normal_equations.h"
 #include "solvers/rkhs_penalty.h"
 #include "solvers/streamed_file.h"
 
@@ -65,41 +68,64 @@ SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
     ThrowInputError(spec.path,
                     "method 'integrate' supports model type 'rbf' only");
   }
+  // On P processes (base/communicator.h) each reads its own shards (whole
+  // trajectories); rank 0 places the centres, searches and solves.
+  Communicator& world = World();
+  const bool root = world.rank() == 0;
   StreamedFile file = ReadReservoir(spec, options);  // whole trajectories
   const Dataset& sample = file.sample;
 
-  // The whole file's residual rows and equations (trajectories of one
-  // sample left out), for the auto centre count and the penalty. Pass 1
-  // counted samples only: the trajectories are counted on pass 2, so the
-  // reservoir's share stands in for them here.
-  const std::vector<TrajectoryRange> sample_trajs = SplitTrajectories(sample);
-  int64_t sample_rows = 0, sample_used = 0;
-  for (const TrajectoryRange& t : sample_trajs) {
-    if (t.size() < 2) continue;
-    sample_rows += t.size();
-    ++sample_used;
-  }
-  const double scale_up =
-      static_cast<double>(file.total) / static_cast<double>(sample.size());
-  const int64_t file_rows =
-      std::max<int64_t>(1, std::llround(scale_up * sample_rows));
-  const int64_t file_equations = std::max<int64_t>(
-      1,
-      std::llround(scale_up * static_cast<double>(sample_rows - sample_used)));
   const IntegrateFitOptions fit_options;
-  const IntegrateChoice chosen =
-      ChooseIntegrate(spec, sample, fit_options, file_rows, file_equations);
+  IntegrateChoice chosen;
+  RkhsWhitening white;
+  size_t sample_trajectories = 0;
+  world.Agree([&] {
+    if (!root) return;
+    // All the data's residual rows and equations (trajectories of one
+    // sample left out), for the auto centre count and the penalty. Pass 1
+    // counted samples only: the trajectories are counted on pass 2, so the
+    // sample's share stands in for them here.
+    const std::vector<TrajectoryRange> sample_trajs = SplitTrajectories(sample);
+    sample_trajectories = sample_trajs.size();
+    int64_t sample_rows = 0, sample_used = 0;
+    for (const TrajectoryRange& t : sample_trajs) {
+      if (t.size() < 2) continue;
+      sample_rows += t.size();
+      ++sample_used;
+    }
+    const double scale_up =
+        static_cast<double>(file.total) / static_cast<double>(sample.size());
+    const int64_t file_rows =
+        std::max<int64_t>(1, std::llround(scale_up * sample_rows));
+    const int64_t file_equations = std::max<int64_t>(
+        1, std::llround(scale_up *
+                        static_cast<double>(sample_rows - sample_used)));
+    chosen =
+        ChooseIntegrate(spec, sample, fit_options, file_rows, file_equations);
+    if (chosen.rkhs) {
+      white = WhitenRbfBasis(
+          GaussianRbf(chosen.centres.centres, chosen.choice.width));
+    }
+  });
+  BroadcastMatrix(&chosen.centres.centres);
+  BroadcastMatrix(&white.transform);
+  if (world.size() > 1) {
+    std::vector<double> shared = {chosen.choice.width, chosen.rkhs ? 1.0 : 0.0};
+    world.Broadcast(&shared);
+    chosen.choice.width = shared[0];
+    chosen.rkhs = shared[1] != 0.0;
+    white.kept = static_cast<int>(white.transform.cols());
+  }
   const double choice_seconds = SecondsSince(start) - file.seconds;
 
-  // Pass 2: complete trajectories chunk by chunk.
+  // Pass 2: complete trajectories chunk by chunk, summed exactly. A
+  // trajectory lies in one shard, and a chunk in one shard.
   const auto pass2_start = std::chrono::steady_clock::now();
   const GaussianRbf basis(chosen.centres.centres, chosen.choice.width);
-  const RkhsWhitening white =
-      chosen.rkhs ? WhitenRbfBasis(basis) : RkhsWhitening();
-  NormalEquations sums(chosen.rkhs ? white.kept : basis.size());
+  ReducedNormalEquations exact(chosen.rkhs ? white.kept : basis.size());
   int64_t trajectories = 0, single = 0, rows_total = 0, chunks = 0;
-  std::unordered_set<int64_t> finished;  // ids of the trajectories summed
-  {
+  world.Agree([&] {
+    std::unordered_set<int64_t> finished;  // ids of the trajectories summed
     ChunkStream stream(spec, file);
     Progress progress("solve: pass 2 (normal equations)", file.total, "rows");
     Dataset carry;  // the last trajectory read, perhaps not complete
@@ -114,8 +140,9 @@ SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
           chunk != nullptr ? JoinRows(carry, *chunk) : std::move(carry);
       carry = Dataset();
       std::vector<TrajectoryRange> trajs = SplitTrajectories(batch);
-      if (next != nullptr) {
-        // The batch's last trajectory may continue in the next chunk.
+      if (next != nullptr && next->path == batch.path) {
+        // The batch's last trajectory may continue in the next chunk of
+        // its shard.
         std::vector<int64_t> rows;
         for (int64_t r = trajs.back().begin; r < trajs.back().end; ++r)
           rows.push_back(r);
@@ -146,65 +173,86 @@ SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
         const WhitenedRows rows(std::make_unique<CentredTrajectoryRows>(
                                     &basis, &batch, &values, used),
                                 white.transform);
-        sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
+        exact.Add(AccumulateNormalEquations(rows, spec.solver.threads));
       } else {
         const CentredTrajectoryRows rows(&basis, &batch, &values, used);
-        sums.Add(AccumulateNormalEquations(rows, spec.solver.threads));
+        exact.Add(AccumulateNormalEquations(rows, spec.solver.threads));
       }
       ++chunks;
     }
-  }
+  });
+  std::vector<double> counters = {
+      static_cast<double>(trajectories), static_cast<double>(single),
+      static_cast<double>(rows_total), static_cast<double>(chunks)};
+  double reduction_bytes = 0.0;
+  const NormalEquations sums = exact.ReduceToRoot(&counters, &reduction_bytes);
+  trajectories = std::llround(counters[0]);
+  single = std::llround(counters[1]);
+  rows_total = std::llround(counters[2]);
+  chunks = std::llround(counters[3]);
   const double pass2_seconds = SecondsSince(pass2_start);
-  if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
-  const RidgeSolution solution = SolveRidge(sums, chosen.choice.ridge);
-  if (!solution.ok) ThrowInputError(spec.data, solution.message);
-  const VectorXd w =
-      chosen.rkhs ? VectorXd(white.transform * solution.w) : solution.w;
-  if (!w.allFinite()) {
-    ThrowInputError(spec.data,
-                    "the fit produced non-finite weights: the data do not "
-                    "determine the model");
-  }
-  const double squared = SquaredResidual(sums, solution.w);
-  const double rms = std::sqrt(squared / static_cast<double>(rows_total));
-  const double relative = sums.yy > 0.0 ? squared / sums.yy : 0.0;
-
-  std::string report = chosen.report;
-  if (chosen.rkhs) report += white.Describe();
-  char line[512];
-  std::snprintf(
-      line, sizeof(line),
-      "streamed: %lld samples in %lld trajectories (%lld with a single "
-      "sample left out), reservoir of %lld samples in %zu trajectories\n"
-      "solver path: streaming_normal_equations (offsets eliminated per "
-      "trajectory)\n"
-      "passes: 1 (validate + reservoir) %.2f s, centres and search %.2f s, "
-      "2 (normal equations, %lld chunks) %.2f s\n"
-      "training fit: RMS potential residual %.6e, relative squared residual "
-      "%.6e over %lld samples\n",
-      static_cast<long long>(file.total), static_cast<long long>(trajectories),
-      static_cast<long long>(single), static_cast<long long>(sample.size()),
-      sample_trajs.size(), file.seconds, choice_seconds,
-      static_cast<long long>(chunks), pass2_seconds, rms, relative,
-      static_cast<long long>(rows_total));
-  report += line;
 
   SolveResult result;
-  result.converged = true;
-  result.report = report;
-  result.model.method = "integrate";
-  result.model.projection = "unknown";
-  result.model.model = std::make_shared<RbfPotential>(basis, w);
-  result.model.hyperparameters =
-      IntegrateHyperparameters(spec, fit_options, chosen);
-  nlohmann::json& training = result.model.training;
-  RecordStreamedTraining(file, &training);
-  training["rows"] = rows_total;
-  training["rms_residual"] = rms;
-  training["relative_residual"] = relative;
-  training["trajectories"] = trajectories;
-  training["trajectories_left_out"] = single;
-  training["fit_seconds"] = SecondsSince(start);
+  world.Agree([&] {
+    if (!root) return;
+    if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
+    const RidgeSolution solution = SolveRidge(sums, chosen.choice.ridge);
+    if (!solution.ok) ThrowInputError(spec.data, solution.message);
+    const VectorXd w =
+        chosen.rkhs ? VectorXd(white.transform * solution.w) : solution.w;
+    if (!w.allFinite()) {
+      ThrowInputError(spec.data,
+                      "the fit produced non-finite weights: the data do not "
+                      "determine the model");
+    }
+    const double squared = SquaredResidual(sums, solution.w);
+    const double rms = std::sqrt(squared / static_cast<double>(rows_total));
+    const double relative = sums.yy > 0.0 ? squared / sums.yy : 0.0;
+
+    std::string report = DescribeProcesses(file) + chosen.report;
+    if (chosen.rkhs) report += white.Describe();
+    char line[768];
+    std::snprintf(
+        line, sizeof(line),
+        "streamed: %lld samples in %lld trajectories (%lld with a single "
+        "sample left out), reservoir of %lld samples in %zu trajectories\n"
+        "solver path: streaming_normal_equations (%s; offsets eliminated "
+        "per trajectory)\n"
+        "passes: 1 (validate + reservoir) %.2f s, centres and search %.2f s, "
+        "2 (normal equations, %lld chunks) %.2f s\n"
+        "training fit: RMS potential residual %.6e, relative squared "
+        "residual %.6e over %lld samples\n",
+        static_cast<long long>(file.total),
+        static_cast<long long>(trajectories), static_cast<long long>(single),
+        static_cast<long long>(sample.size()), sample_trajectories,
+        StreamedReason().c_str(), file.seconds, choice_seconds,
+        static_cast<long long>(chunks), pass2_seconds, rms, relative,
+        static_cast<long long>(rows_total));
+    report += line;
+    if (world.size() > 1) {
+      std::snprintf(line, sizeof(line),
+                    "reduction: %.4g bytes per process (2 (K² + K + 1) + 6 "
+                    "doubles)\n",
+                    reduction_bytes);
+      report += line;
+    }
+
+    result.converged = true;
+    result.report = report;
+    result.model.method = "integrate";
+    result.model.projection = "unknown";
+    result.model.model = std::make_shared<RbfPotential>(basis, w);
+    result.model.hyperparameters =
+        IntegrateHyperparameters(spec, fit_options, chosen);
+    nlohmann::json& training = result.model.training;
+    RecordStreamedTraining(file, &training);
+    training["rows"] = rows_total;
+    training["rms_residual"] = rms;
+    training["relative_residual"] = relative;
+    training["trajectories"] = trajectories;
+    training["trajectories_left_out"] = single;
+    training["fit_seconds"] = SecondsSince(start);
+  });
   return result;
 }
 

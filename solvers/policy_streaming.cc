@@ -1,11 +1,13 @@
 #include "solvers/policy_streaming.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "base/communicator.h"
 #include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
@@ -16,67 +18,26 @@
 #include "solvers/policy_fit.h"
 #include "solvers/policy_residuals.h"
 #include "solvers/rbf_centres.h"
+#include "solvers/reduced_normal_equations.h"
 #include "solvers/streamed_file.h"
 
 namespace nullspace {
 
-SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
-                                 const StreamingOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  StreamedFile file = ReadReservoir(spec, options);
+namespace {
+
+// On rank 0: the solve of the reduced sums, the model and the report.
+SolveResult PolicyResult(const ProblemSpec& spec,
+                         const StreamingOptions& options,
+                         const StreamedFile& file, bool known,
+                         const RbfPolicyChoice& chosen,
+                         const NormalEquations& sums, int64_t fitted,
+                         int64_t left_out, int64_t chunks, double pass2_seconds,
+                         double reduction_bytes, double seconds) {
   const Dataset& sample = file.sample;
   const int dim = file.dim;
-  const bool known = ResolveStreamedProjection(
-      spec, "every observation u is zero: the data cannot determine a policy",
-      &file);
-  // The in-memory residuals (solvers/policy_solver.cc), with the
-  // inconsistency weights of the whole file.
-  auto residuals_of = [&](const Dataset& data) {
-    return known ? KnownProjectionResiduals(data)
-                 : InconsistencyResiduals(data, InconsistencyWeighting::kByNorm,
-                                          file.largest_u);
-  };
-  const PolicyResiduals reservoir = residuals_of(sample);
-  if (reservoir.size() == 0) {
-    ThrowInputError(spec.data, "the reservoir sample has no u ≠ 0");
-  }
-  // Residual rows of the whole file, for `centres: auto` (scaled up from the
-  // reservoir when u = 0 rows are left out).
-  const int64_t equations =
-      known ? int64_t{dim} * file.total
-            : std::max<int64_t>(
-                  1, std::llround(static_cast<double>(file.total) /
-                                  static_cast<double>(sample.size()) *
-                                  static_cast<double>(reservoir.rows.rows())));
-  const PolicyFitOptions fit_options = PolicyFitOptionsFromSpec(spec);
-  CheckNormalEquationsFit(spec, PolicyCentreCount(fit_options, equations, dim),
-                          reservoir.size(), dim);
-  const RbfPolicyChoice chosen =
-      ChooseRbfPolicy(reservoir, fit_options, equations);
   const HyperparameterChoice& choice = chosen.choice;
   const int k = static_cast<int>(chosen.centres.rows());
-
-  // Pass 2: every chunk's Kronecker normal equations; the next chunk is
-  // parsed meanwhile.
-  const auto pass2_start = std::chrono::steady_clock::now();
-  NormalEquations sums(k * dim);
-  int64_t left_out = 0, chunks = 0, fitted = 0;
-  {
-    ChunkStream stream(spec, file);
-    Progress progress("solve: pass 2 (normal equations)", file.total, "rows");
-    while (std::unique_ptr<Dataset> chunk = stream.Next()) {
-      progress.Advance(chunk->size());
-      const PolicyResiduals r = residuals_of(*chunk);
-      left_out += r.left_out;
-      if (r.size() == 0) continue;
-      const std::unique_ptr<KroneckerRows> rows = RbfPolicyRows(
-          r, chosen.centres, choice.width, fit_options.normalised);
-      sums.Add(AccumulateNormalEquations(*rows, spec.solver.threads));
-      fitted += r.size();
-      ++chunks;
-    }
-  }
-  const double pass2_seconds = SecondsSince(pass2_start);
+  const PolicyFitOptions fit_options = PolicyFitOptionsFromSpec(spec);
   if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
   const RidgeSolution solution = SolveRidge(sums, choice.ridge);
   if (!solution.ok) ThrowInputError(spec.data, solution.message);
@@ -115,12 +76,13 @@ SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
   training["rms_residual"] = rms;
   training["training_rms"] = rms;
   training["relative_residual"] = relative;
-  training["fit_seconds"] = SecondsSince(start);
+  training["fit_seconds"] = seconds;
 
   std::string report =
       std::string("method: policy, projection ") +
       (known ? "known (residual N a − u)" : "unknown (residual ûᵀa − ‖u‖)") +
       ", " + std::to_string(file.total) + " samples in " + spec.data + "\n";
+  report += DescribeProcesses(file);
   if (!known) report += OrthogonalProjectionNote(sample);
   if (left_out > 0) {
     report += "  warning: " + std::to_string(left_out) +
@@ -148,16 +110,117 @@ SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
   }
   std::snprintf(
       line, sizeof(line),
-      "  solver path: streaming_normal_equations (auto: large file, no "
-      "robust loss), %d weights\n"
+      "  solver path: streaming_normal_equations (%s), %d weights\n"
       "  passes: 1 (validate + reservoir) %.2f s, centres %.2f s, search "
       "%.2f s, 2 (normal equations, %lld chunks) %.2f s\n"
       "  training RMS residual: %.4g (relative squared residual %.4e)\n",
-      k * dim, file.seconds, chosen.centres_seconds, chosen.search_seconds,
-      static_cast<long long>(chunks), pass2_seconds, rms, relative);
+      StreamedReason().c_str(), k * dim, file.seconds, chosen.centres_seconds,
+      chosen.search_seconds, static_cast<long long>(chunks), pass2_seconds, rms,
+      relative);
   report += line;
+  if (World().size() > 1) {
+    std::snprintf(line, sizeof(line),
+                  "  reduction: %.4g bytes per process (2 (K² + K + 1) + 5 "
+                  "doubles, K = %d)\n",
+                  reduction_bytes, k * dim);
+    report += line;
+  }
   result.report = report;
   if (file.robot) RecordRobotProjection(spec, &result);
+  return result;
+}
+
+}  // namespace
+
+SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
+                                 const StreamingOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  // On P processes (base/communicator.h) each reads its own shards; rank 0
+  // places the centres, searches and solves.
+  Communicator& world = World();
+  const bool root = world.rank() == 0;
+  StreamedFile file = ReadReservoir(spec, options);
+  const Dataset& sample = file.sample;
+  const int dim = file.dim;
+  const PolicyFitOptions fit_options = PolicyFitOptionsFromSpec(spec);
+  bool known = false;
+  // The in-memory residuals (solvers/policy_solver.cc), with the
+  // inconsistency weights of all the data.
+  auto residuals_of = [&](const Dataset& data) {
+    return known ? KnownProjectionResiduals(data)
+                 : InconsistencyResiduals(data, InconsistencyWeighting::kByNorm,
+                                          file.largest_u);
+  };
+  RbfPolicyChoice chosen;
+  world.Agree([&] {
+    if (!root) return;
+    known = ResolveStreamedProjection(
+        spec, "every observation u is zero: the data cannot determine a policy",
+        &file);
+    const PolicyResiduals reservoir = residuals_of(sample);
+    if (reservoir.size() == 0) {
+      ThrowInputError(spec.data, "the reservoir sample has no u ≠ 0");
+    }
+    // Residual rows of all the data, for `centres: auto` (scaled up from the
+    // sample when u = 0 rows are left out).
+    const int64_t equations =
+        known
+            ? int64_t{dim} * file.total
+            : std::max<int64_t>(
+                  1, std::llround(static_cast<double>(file.total) /
+                                  static_cast<double>(sample.size()) *
+                                  static_cast<double>(reservoir.rows.rows())));
+    CheckNormalEquationsFit(spec,
+                            PolicyCentreCount(fit_options, equations, dim),
+                            reservoir.size(), dim);
+    chosen = ChooseRbfPolicy(reservoir, fit_options, equations);
+  });
+  UseProjection(&known, &file);
+  BroadcastMatrix(&chosen.centres);
+  if (world.size() > 1) {
+    std::vector<double> shared = {chosen.choice.width};
+    world.Broadcast(&shared);
+    chosen.choice.width = shared[0];
+  }
+  const HyperparameterChoice& choice = chosen.choice;
+  const int k = static_cast<int>(chosen.centres.rows());
+
+  // Pass 2: every chunk's Kronecker normal equations, summed exactly; the
+  // next chunk is parsed meanwhile.
+  const auto pass2_start = std::chrono::steady_clock::now();
+  ReducedNormalEquations exact(int64_t{k} * dim);
+  int64_t left_out = 0, chunks = 0, fitted = 0;
+  world.Agree([&] {
+    ChunkStream stream(spec, file);
+    Progress progress("solve: pass 2 (normal equations)", file.total, "rows");
+    while (std::unique_ptr<Dataset> chunk = stream.Next()) {
+      progress.Advance(chunk->size());
+      const PolicyResiduals r = residuals_of(*chunk);
+      left_out += r.left_out;
+      if (r.size() == 0) continue;
+      const std::unique_ptr<KroneckerRows> rows = RbfPolicyRows(
+          r, chosen.centres, choice.width, fit_options.normalised);
+      exact.Add(AccumulateNormalEquations(*rows, spec.solver.threads));
+      fitted += r.size();
+      ++chunks;
+    }
+  });
+  std::vector<double> counters = {static_cast<double>(left_out),
+                                  static_cast<double>(chunks),
+                                  static_cast<double>(fitted)};
+  double reduction_bytes = 0.0;
+  const NormalEquations sums = exact.ReduceToRoot(&counters, &reduction_bytes);
+  left_out = std::llround(counters[0]);
+  chunks = std::llround(counters[1]);
+  fitted = std::llround(counters[2]);
+  const double pass2_seconds = SecondsSince(pass2_start);
+  SolveResult result;
+  world.Agree([&] {
+    if (!root) return;
+    result = PolicyResult(spec, options, file, known, chosen, sums, fitted,
+                          left_out, chunks, pass2_seconds, reduction_bytes,
+                          SecondsSince(start));
+  });
   return result;
 }
 

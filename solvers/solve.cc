@@ -117,19 +117,15 @@ SolveResult Solve(const ProblemSpec& spec, const Dataset& data) {
 
 SolveResult Solve(const ProblemSpec& spec) {
   const Clock::time_point start = Clock::now();
-  // Under mpirun (base/communicator.h) the streamed potential is spread over
-  // the processes whatever the data's size; other problems run on rank 0.
+  // Under mpirun (base/communicator.h) the streamed fits (potential,
+  // policy, integrate) are spread over the processes whatever the data's
+  // size; other problems run on rank 0.
   Communicator& world = World();
   StreamingOptions any_size;
   any_size.min_bytes = 0;
-  const bool streamed_potential =
-      spec.method == Method::kPotential && !UsesLearntProjection(spec) &&
-      (ShouldStream(spec) ||
-       (world.size() > 1 && ShouldStream(spec, any_size)));
-  // policy and integrate over data too large to hold: streamed, on rank 0.
-  const bool streamed_alone = !streamed_potential &&
-                              spec.method != Method::kPotential &&
-                              !UsesLearntProjection(spec) && ShouldStream(spec);
+  const bool streamed = !UsesLearntProjection(spec) &&
+                        (ShouldStream(spec) ||
+                         (world.size() > 1 && ShouldStream(spec, any_size)));
   // The streamed model's summary, as the in-memory Solve gives it.
   const auto summarise_streamed = [&](SolveResult* result) {
     const ProjectionMode projection = result->model.projection == "known"
@@ -138,20 +134,17 @@ SolveResult Solve(const ProblemSpec& spec) {
     Summarise(spec, projection, SecondsSince(start), result);
     result->summary.streamed = true;
   };
-  if (streamed_potential) {
-    SolveResult result = SolvePotentialStreaming(spec);
+  if (streamed) {
+    SolveResult result =
+        spec.method == Method::kPotential ? SolvePotentialStreaming(spec)
+        : spec.method == Method::kPolicy  ? SolvePolicyStreaming(spec)
+                                          : SolveIntegrateStreaming(spec);
     if (world.rank() == 0) summarise_streamed(&result);
     return result;
   }
   SolveResult result;
   world.Agree([&] {
     if (world.rank() != 0) return;
-    if (streamed_alone) {
-      result = spec.method == Method::kPolicy ? SolvePolicyStreaming(spec)
-                                              : SolveIntegrateStreaming(spec);
-      summarise_streamed(&result);
-      return;
-    }
     const Dataset data =
         ReadShards(DataFiles(spec), RequirementsFor(spec), spec.columns);
     const double read_seconds = SecondsSince(start);
@@ -162,8 +155,9 @@ SolveResult Solve(const ProblemSpec& spec) {
     result.summary.solver_report =
         "processes: " + std::to_string(world.size()) +
         " started, but this problem runs on one process (rank 0): only "
-        "method potential with an rbf model and no robust loss, on CSV data "
-        "without u: derivative, is spread over processes\n" +
+        "methods potential, policy and integrate with an rbf model and no "
+        "robust loss, on CSV data without u: derivative, are spread over "
+        "processes\n" +
         result.summary.solver_report;
   }
   return result;

@@ -4,14 +4,19 @@
 
 #include <algorithm>
 #include <chrono>
-#include <numeric>
-#include <random>
+#include <cmath>
 
+#include "base/communicator.h"
+#include "base/compensated_sum.h"
 #include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
+#include "datasets/csv.h"
+#include "datasets/priority_sample.h"
 #include "datasets/recording.h"
 #include "datasets/training_checks.h"
+#include "datasets/trajectory_owners.h"
+#include "datasets/trajectory_sample.h"
 #include "solvers/solve.h"
 
 namespace nullspace {
@@ -26,196 +31,123 @@ Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
   return data;
 }
 
-// One chunk of rows as a validated Dataset; null at the end of the file.
-std::unique_ptr<Dataset> ReadChunk(CsvReader* reader,
-                                   const std::vector<std::string>* columns,
-                                   int64_t rows,
+// One chunk of rows of one shard as a validated Dataset; null at the end of
+// the data.
+std::unique_ptr<Dataset> ReadChunk(ShardReader* reader, int64_t rows,
                                    const DatasetRequirements* required,
                                    const RobotProjector* robot, int threads) {
   CsvTable table;
-  table.path = reader->path();
-  table.columns = *columns;  // renamed by the column mapping
-  table.header_line = reader->header_line();
   if (reader->Read(rows, &table.values, &table.lines) == 0) return nullptr;
+  table.path = reader->path();
+  table.columns = reader->columns();  // renamed by the column mapping
+  table.header_line = reader->header_line();
   return std::make_unique<Dataset>(
       ChunkDataset(table, *required, robot, threads));
 }
 
-// A fixed-seed uniform sample (Algorithm R) of at most `capacity` units of
-// rows, a unit being one row or, for `integrate`, one whole trajectory (its
-// capacity then set from the first trajectory's length: `rows` / length).
-class Reservoir {
- public:
-  Reservoir(int64_t rows, bool trajectories, unsigned seed, int columns)
-      : rows_(rows),
-        trajectories_(trajectories),
-        rng_(seed),
-        columns_(columns),
-        row_values_(0, columns) {}
+// The header names, one a line, and back.
+std::string JoinLines(const std::vector<std::string>& names) {
+  std::string joined;
+  for (const std::string& name : names) joined += name + '\n';
+  return joined;
+}
+std::vector<std::string> SplitLines(const std::string& joined) {
+  std::vector<std::string> names;
+  for (size_t at = 0, end; (end = joined.find('\n', at)) != std::string::npos;
+       at = end + 1)
+    names.push_back(joined.substr(at, end - at));
+  return names;
+}
 
-  // Row `values` (file line `line`) of trajectory `traj` (ignored for rows).
-  void Add(const double* values, int64_t line, double traj) {
-    if (!trajectories_) {
-      AddRow(values, line);
-      return;
-    }
-    if (!pending_.lines.empty() && traj != pending_traj_) Close();
-    pending_traj_ = traj;
-    pending_.lines.push_back(line);
-    pending_values_.insert(pending_values_.end(), values, values + columns_);
-  }
-
-  // The kept rows in file order.
-  void Finish(RowMatrix* values, std::vector<int64_t>* lines) {
-    if (!trajectories_) {
-      FinishRows(values, lines);
-      return;
-    }
-    if (!pending_.lines.empty()) Close();
-    std::sort(kept_.begin(), kept_.end(), [](const Unit& a, const Unit& b) {
-      return a.lines[0] < b.lines[0];
-    });
-    int64_t count = 0;
-    for (const Unit& u : kept_) count += u.values.rows();
-    values->resize(count, columns_);
-    lines->clear();
-    int64_t at = 0;
-    for (const Unit& u : kept_) {
-      values->middleRows(at, u.values.rows()) = u.values;
-      at += u.values.rows();
-      lines->insert(lines->end(), u.lines.begin(), u.lines.end());
-    }
-  }
-
- private:
-  struct Unit {
-    RowMatrix values;
-    std::vector<int64_t> lines;
-  };
-
-  // Rows: kept in one matrix (no allocation per row).
-  void AddRow(const double* values, int64_t line) {
-    const auto row = Eigen::Map<const Eigen::RowVectorXd>(values, columns_);
-    if (offered_ < rows_) {
-      if (offered_ >= row_values_.rows()) {
-        row_values_.conservativeResize(
-            std::min<int64_t>(rows_,
-                              std::max<int64_t>(2 * row_values_.rows(), 1024)),
-            columns_);
-      }
-      row_values_.row(offered_) = row;
-      row_lines_.push_back(line);
-    } else {
-      std::uniform_int_distribution<int64_t> pick(0, offered_);
-      const int64_t j = pick(rng_);
-      if (j < rows_) {
-        row_values_.row(j) = row;
-        row_lines_[j] = line;
-      }
-    }
-    ++offered_;
-  }
-
-  void FinishRows(RowMatrix* values, std::vector<int64_t>* lines) {
-    const int64_t m = std::min<int64_t>(offered_, rows_);
-    std::vector<int64_t> order(m);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
-      return row_lines_[a] < row_lines_[b];
-    });
-    values->resize(m, columns_);
-    lines->resize(m);
-    for (int64_t i = 0; i < m; ++i) {
-      values->row(i) = row_values_.row(order[i]);
-      (*lines)[i] = row_lines_[order[i]];
-    }
-    row_values_.resize(0, 0);
-  }
-
-  void Close() {
-    pending_.values = Eigen::Map<const RowMatrix>(
-        pending_values_.data(),
-        static_cast<Eigen::Index>(pending_.lines.size()), columns_);
-    pending_values_.clear();
-    Offer(std::move(pending_));
-    pending_ = Unit();
-  }
-
-  void Offer(Unit unit) {
-    if (capacity_ == 0) {
-      capacity_ = std::max<int64_t>(1, rows_ / unit.values.rows());
-    }
-    if (offered_ < capacity_) {
-      kept_.push_back(std::move(unit));
-    } else {
-      std::uniform_int_distribution<int64_t> pick(0, offered_);
-      const int64_t j = pick(rng_);
-      if (j < capacity_) kept_[j] = std::move(unit);
-    }
-    ++offered_;
-  }
-
-  int64_t rows_;
-  bool trajectories_;
-  std::mt19937_64 rng_;
-  int columns_;
-  int64_t capacity_ = 0, offered_ = 0;
-  std::vector<Unit> kept_;
-  RowMatrix row_values_;
-  std::vector<int64_t> row_lines_;
-  Unit pending_;
-  std::vector<double> pending_values_;
-  double pending_traj_ = 0.0;
-};
+template <typename Matrix>
+void BroadcastAny(Matrix* m) {
+  Communicator& world = World();
+  if (world.size() == 1) return;
+  std::vector<double> values = {static_cast<double>(m->rows()),
+                                static_cast<double>(m->cols())};
+  values.insert(values.end(), m->data(), m->data() + m->size());
+  world.Broadcast(&values);
+  *m = Eigen::Map<const Matrix>(values.data() + 2,
+                                static_cast<Eigen::Index>(values[0]),
+                                static_cast<Eigen::Index>(values[1]));
+}
 
 }  // namespace
+
+void BroadcastMatrix(RowMatrix* m) { BroadcastAny(m); }
+void BroadcastMatrix(MatrixXd* m) { BroadcastAny(m); }
 
 StreamedFile ReadReservoir(const ProblemSpec& spec,
                            const StreamingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CHECK_GT(options.chunk_rows, 0);
   CHECK_GT(options.reservoir, 0);
+  Communicator& world = World();
+  const bool root = world.rank() == 0;
+  const int threads = spec.solver.threads;
   StreamedFile file;
   file.chunk_rows = options.chunk_rows;
   file.required.u = true;
   file.required.projection = spec.projection == ProjectionMode::kKnown;
   file.required.constraint = spec.projection == ProjectionMode::kRobot;
-  if (file.required.constraint) {
-    file.robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
-                                                  spec.path, spec.robot_weight);
-  }
-  const int threads = spec.solver.threads;
-
-  CsvReader reader(spec.data);
-  MapCsvReader(&reader, spec.columns, &file.columns);
-  const int columns = static_cast<int>(reader.columns().size());
-  // `integrate` keeps whole trajectories (its rows are differences along
+  file.files = DataFiles(spec);
+  file.mine = ShardsOfProcess(file.files, world.rank(), world.size());
+  const std::vector<std::string> my_files(
+      file.files.begin() + file.mine.first,
+      file.files.begin() + file.mine.second);
+  // `integrate` samples whole trajectories (its rows are differences along
   // them).
   const bool by_trajectory = spec.method == Method::kIntegrate;
   file.required.traj = by_trajectory;
-  int traj_column = -1;
-  for (size_t c = 0; c < file.columns.size(); ++c) {
-    if (file.columns[c] == "traj") traj_column = static_cast<int>(c);
+
+  // Every process reads rows in the first shard's (mapped) column order.
+  int64_t header_line = 1;
+  world.Agree([&] {
+    if (file.required.constraint) {
+      file.robot = std::make_unique<RobotProjector>(
+          spec.robot, spec.constraints, spec.path, spec.robot_weight);
+    }
+    if (!root) return;
+    CsvReader first(file.files.front());
+    MapCsvReader(&first, spec.columns, &file.columns);
+    header_line = first.header_line();
+    if (by_trajectory && std::find(file.columns.begin(), file.columns.end(),
+                                   "traj") == file.columns.end()) {
+      ThrowInputError(spec.data, "method 'integrate' needs a traj column");
+    }
+  });
+  if (world.size() > 1) {
+    std::string names = JoinLines(file.columns);
+    world.Broadcast(&names);
+    file.columns = SplitLines(names);
   }
-  if (by_trajectory && traj_column < 0) {
-    ThrowInputError(spec.data, "method 'integrate' needs a traj column");
-  }
-  Reservoir reservoir(options.reservoir, by_trajectory, spec.seed, columns);
+
+  // Pass 1 on this process' shards: validation, statistics, the sample and
+  // which trajectories are here.
+  const int columns = static_cast<int>(file.columns.size());
+  PrioritySample rows_sample(options.reservoir, columns, spec.seed);
+  TrajectorySample trajectory_sample(options.reservoir, columns, spec.seed);
+  TrajectoryOwners owners;
   double largest_x = 0.0, largest_u_entry = 0.0;  // for CheckDataScale
-  {
+  CompensatedSum sums(2);  // Σ trace N, Σ‖u‖², exactly for any split
+  world.Agree([&] {
+    if (my_files.empty()) return;
+    ShardReader reader(my_files, spec.columns, file.columns,
+                       file.files.front());
     CsvTable table;
-    table.path = reader.path();
     table.columns = file.columns;
-    table.header_line = reader.header_line();
     Progress progress("solve: pass 1 (read)", 0, "rows");
     while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
+      table.path = reader.path();
+      table.header_line = reader.header_line();
       progress.Advance(table.values.rows());
       const Dataset chunk =
           ChunkDataset(table, file.required, file.robot.get(), threads);
       file.dim = chunk.dim;
+      double part[2] = {0.0, 0.0};
       if (chunk.has_projection()) {
         for (int64_t n = 0; n < chunk.size(); ++n)
-          file.traces += chunk.Projection(n).trace();
+          part[0] += chunk.Projection(n).trace();
       }
       largest_x = std::max(largest_x, chunk.x.cwiseAbs().maxCoeff());
       if (chunk.has_u()) {
@@ -224,29 +156,83 @@ StreamedFile ReadReservoir(const ProblemSpec& spec,
         // As the in-memory rules measure it (datasets/training_checks.h).
         file.largest_u =
             std::max(file.largest_u, ActionNorms(chunk.u).maxCoeff());
-        file.squared_u += chunk.u.squaredNorm();
+        part[1] = chunk.u.squaredNorm();
       }
-      for (int64_t r = 0; r < table.values.rows(); ++r, ++file.total) {
-        reservoir.Add(table.values.row(r).data(), table.lines[r],
-                      traj_column >= 0 ? table.values(r, traj_column) : 0.0);
+      sums.Add(0, part, 2);
+      const int shard = file.mine.first + reader.shard();
+      for (int64_t r = 0; r < table.values.rows(); ++r) {
+        const double* row = table.values.row(r).data();
+        if (by_trajectory) {
+          trajectory_sample.Offer(row, chunk.traj[r], shard, table.lines[r]);
+        } else {
+          rows_sample.Offer(row, shard, table.lines[r]);
+        }
+        if (chunk.has_traj())
+          owners.Record(chunk.traj[r], shard, table.lines[r]);
+      }
+      file.total += chunk.size();
+    }
+  });
+
+  // The statistics of all shards on every process, the samples on rank 0.
+  {
+    std::vector<double> packed = sums.Packed();
+    world.CompensatedSumToRoot(packed.data(), 2);
+    std::vector<double> rounded = RoundPacked(packed, 2);
+    world.Broadcast(&rounded);
+    file.traces = rounded[0];
+    file.squared_u = rounded[1];
+  }
+  std::vector<std::string> owner_lists;
+  if (world.size() > 1) {
+    std::vector<double> total = {static_cast<double>(file.total)};
+    world.AllSum(&total);
+    std::vector<double> maxima = {file.largest_u, largest_x, largest_u_entry,
+                                  static_cast<double>(file.dim)};
+    world.AllMax(&maxima);
+    file.total = std::llround(total[0]);
+    file.largest_u = maxima[0];
+    largest_x = maxima[1];
+    largest_u_entry = maxima[2];
+    file.dim = static_cast<int>(maxima[3]);
+    const std::vector<std::string> samples =
+        world.GatherToRoot(by_trajectory ? trajectory_sample.Serialize()
+                                         : rows_sample.Serialize());
+    owner_lists = world.GatherToRoot(owners.Serialize());
+    for (size_t r = 1; r < samples.size(); ++r) {
+      if (by_trajectory) {
+        trajectory_sample.Merge(samples[r]);
+      } else {
+        rows_sample.Merge(samples[r]);
       }
     }
   }
-  if (file.total == 0) ThrowInputError(spec.data, "no samples");
-  // The rules of the in-memory path (datasets/training_checks.h): the
-  // magnitudes over the whole file, the rest on the reservoir.
-  CheckDataScale(spec.data, largest_u_entry, largest_x);
-
-  // The reservoir in file order (keeps trajectories together).
-  CsvTable kept;
-  kept.path = spec.data;
-  kept.columns = file.columns;
-  kept.header_line = reader.header_line();
-  reservoir.Finish(&kept.values, &kept.lines);
-  file.sample = ChunkDataset(kept, file.required, file.robot.get(), threads);
-  if (!file.sample.has_u()) {
-    ThrowInputError(spec.data, "no action columns u1…uD (needed for training)");
-  }
+  world.Agree([&] {
+    if (!root) return;
+    // One process' reader checked its own shards; here across processes.
+    for (size_t r = 1; r < owner_lists.size(); ++r)
+      owners.Merge(owner_lists[r]);
+    if (owner_lists.size() > 1) owners.Check(file.files);
+    if (file.total == 0) ThrowInputError(spec.data, "no samples");
+    // The rules of the in-memory path (datasets/training_checks.h): the
+    // magnitudes over all the data, the rest on the sample.
+    CheckDataScale(spec.data, largest_u_entry, largest_x);
+    // The sample in data order (keeps trajectories together).
+    CsvTable kept;
+    kept.path = spec.data;
+    kept.columns = file.columns;
+    kept.header_line = header_line;
+    if (by_trajectory) {
+      trajectory_sample.InDataOrder(&kept.values, &kept.lines);
+    } else {
+      rows_sample.InDataOrder(&kept.values, &kept.lines);
+    }
+    file.sample = ChunkDataset(kept, file.required, file.robot.get(), threads);
+    if (!file.sample.has_u()) {
+      ThrowInputError(spec.data,
+                      "no action columns u1…uD (needed for training)");
+    }
+  });
   file.seconds = SecondsSince(start);
   return file;
 }
@@ -261,29 +247,55 @@ bool ResolveStreamedProjection(const ProblemSpec& spec,
     ThrowInputError(spec.data, "'projection: known' needs the N columns");
   }
   if (!(file->largest_u > 0.0)) ThrowInputError(spec.data, zero_actions);
-  if (known && !file->robot) file->required.projection = true;
   TrainingChecks checks;
   checks.known_projection = known;
   CheckTrainingData(file->sample, checks);
   return known;
 }
 
+void UseProjection(bool* known, StreamedFile* file) {
+  if (World().size() > 1) {
+    std::vector<double> shared = {*known ? 1.0 : 0.0};
+    World().Broadcast(&shared);
+    *known = shared[0] != 0.0;
+  }
+  if (*known && !file->robot) file->required.projection = true;
+}
+
+std::string DescribeProcesses(const StreamedFile& file) {
+  const Communicator& world = World();
+  if (world.size() == 1) return "";
+  return "processes: " + std::to_string(world.size()) + " (mpirun), " +
+         std::to_string(file.files.size()) + " shards, rank 0 reads " +
+         std::to_string(file.mine.second - file.mine.first) + "\n";
+}
+
+std::string StreamedReason() {
+  const int processes = World().size();
+  return processes > 1
+             ? "mpirun: spread over " + std::to_string(processes) + " processes"
+             : "auto: large file, no robust loss";
+}
+
 void RecordStreamedTraining(const StreamedFile& file,
                             nlohmann::json* training) {
   (*training)["solver"] = "normal_equations";
   (*training)["path"] = "streaming_normal_equations";
-  (*training)["path_reason"] = "auto: large file, no robust loss";
+  (*training)["path_reason"] = StreamedReason();
   (*training)["chunk_rows"] = file.chunk_rows;
   (*training)["reservoir"] = file.sample.size();
   (*training)["samples"] = file.total;
   (*training)["converged"] = true;
+  if (World().size() > 1) (*training)["processes"] = World().size();
 }
 
 ChunkStream::ChunkStream(const ProblemSpec& spec, const StreamedFile& file)
-    : file_(file),
-      reader_(std::make_unique<CsvReader>(spec.data)),
-      threads_(spec.solver.threads) {
-  MapCsvReader(reader_.get(), spec.columns, &columns_);
+    : file_(file), threads_(spec.solver.threads) {
+  if (file.mine.first == file.mine.second) return;  // no shards here
+  reader_ = std::make_unique<ShardReader>(
+      std::vector<std::string>(file.files.begin() + file.mine.first,
+                               file.files.begin() + file.mine.second),
+      spec.columns, file.columns, file.files.front());
   Prefetch();
 }
 
@@ -292,9 +304,9 @@ ChunkStream::~ChunkStream() {
 }
 
 void ChunkStream::Prefetch() {
-  next_ = std::async(std::launch::async, ReadChunk, reader_.get(), &columns_,
-                     file_.chunk_rows, &file_.required, file_.robot.get(),
-                     threads_);
+  next_ =
+      std::async(std::launch::async, ReadChunk, reader_.get(), file_.chunk_rows,
+                 &file_.required, file_.robot.get(), threads_);
 }
 
 std::unique_ptr<Dataset> ChunkStream::Next() {

@@ -1,17 +1,29 @@
-// The two passes every streamed solve makes over a data file too large to
-// hold (solvers/streaming_solve.h for `potential`, solvers/policy_streaming.h
-// for `policy`):
+// The two passes every streamed solve makes over data too large to hold
+// (solvers/streaming_solve.h for `potential`, solvers/policy_streaming.h
+// for `policy`, solvers/integrate_streaming.h for `integrate`), on one
+// process or spread over the processes of World() (base/communicator.h,
+// docs/scaling.md):
 //
-//   pass 1 (ReadReservoir): read the file in chunks (datasets/csv.h
-//          CsvReader), validate every row, keep a fixed-seed reservoir
-//          sample (Algorithm R) of at most `reservoir` rows in file order
-//          and the statistics of the whole file;
-//   pass 2 (ChunkStream): read it again chunk by chunk, the next chunk
-//          parsed on another thread while the caller uses the current one.
+//   pass 1 (ReadReservoir): each process reads its share of the shards
+//          (datasets/shards.h ShardsOfProcess: whole shards) in chunks,
+//          validates every row and keeps a sample that does not depend on
+//          the split — rows with the smallest seeded keys
+//          (datasets/priority_sample.h), or whole trajectories for
+//          `integrate` (datasets/trajectory_sample.h). The statistics are
+//          reduced (Σ in double-double, so they do not depend on P either),
+//          the samples merged on rank 0, and a trajectory in shards of two
+//          processes is an error (datasets/trajectory_owners.h).
+//   pass 2 (ChunkStream): each process reads its shards again chunk by
+//          chunk, the next chunk parsed on another thread while the caller
+//          uses the current one; a chunk never spans two shards. The caller
+//          sums with solvers/reduced_normal_equations.h.
 //
-// With projection: robot every chunk's N is computed from the URDF.
+// Every step that can fail on some processes only runs inside
+// World().Agree, so all fail together with one message. With projection:
+// robot every chunk's N is computed from the URDF.
 //
 //   StreamedFile file = ReadReservoir(spec, options);
+//   World().Agree([&] { if (rank 0) search on file.sample; });
 //   ChunkStream chunks(spec, file);
 //   while (std::unique_ptr<Dataset> chunk = chunks.Next()) { ... }
 #ifndef NULLSPACE_SOLVERS_STREAMED_FILE_H_
@@ -22,48 +34,67 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "datasets/csv.h"
+#include "base/matrix.h"
 #include "datasets/dataset.h"
 #include "datasets/robot/robot_projector.h"
+#include "datasets/shards.h"
 #include "problems/problem_file.h"
 #include "solvers/streaming_solve.h"
 
 namespace nullspace {
 
 struct StreamedFile {
-  Dataset sample;  // the reservoir, validated, in file order
+  Dataset sample;  // on rank 0: the sample, validated, in data order
   DatasetRequirements required;
   std::unique_ptr<RobotProjector> robot;  // projection: robot, else null
-  std::vector<std::string> columns;       // the header renamed by the mapping
+  std::vector<std::string> columns;       // the first shard's header, mapped
+  std::vector<std::string> files;         // every shard
+  std::pair<int, int> mine{0, 0};  // this process' shards [first, second)
   int64_t chunk_rows = 0;
-  int64_t total = 0;       // samples in the file
+  int64_t total = 0;       // samples in every shard
   int dim = 0;             // D
   double traces = 0.0;     // Σ trace N_n (with N columns)
-  double largest_u = 0.0;  // max ‖u_n‖
+  double largest_u = 0.0;  // max ‖u_n‖ (ActionNorms)
   double squared_u = 0.0;  // Σ ‖u_n‖²
   double seconds = 0.0;    // pass 1's wall time
 };
 
-// Pass 1. Throws InputError for a bad row (file and line), an empty file,
-// magnitudes out of range (CheckDataScale) or a file without u columns.
+// Pass 1, on every process. Throws InputError (a SharedError on several
+// processes) for a bad row (file and line), a trajectory in two shards, no
+// samples, magnitudes out of range (CheckDataScale) or no u columns;
+// `integrate` without a traj column.
 StreamedFile ReadReservoir(const ProblemSpec& spec,
                            const StreamingOptions& options);
 
-// After pass 1 of a fit with a projection (potential, policy): resolves
-// `projection: auto` on the reservoir, checks the N columns (known), that
-// some u is non-zero (else `zero_actions` as the error) and the reservoir
-// by the in-memory training rules, and makes pass 2 require N when known.
-// Returns whether the projection is known (or robot).
+// On rank 0, after pass 1 of a fit with a projection (potential, policy):
+// resolves `projection: auto` on the sample, checks the N columns (known),
+// that some u is non-zero (else `zero_actions` as the error) and the
+// sample by the in-memory training rules. Returns whether the projection
+// is known (or robot); UseProjection then tells every process.
 bool ResolveStreamedProjection(const ProblemSpec& spec,
                                const std::string& zero_actions,
                                StreamedFile* file);
+// On every process: rank 0's `*known` (from ResolveStreamedProjection),
+// and pass 2 then requires N when known.
+void UseProjection(bool* known, StreamedFile* file);
+
+// "processes: P (mpirun), S shards, rank 0 reads R\n" on several
+// processes, else empty.
+std::string DescribeProcesses(const StreamedFile& file);
+// Why the solve was streamed, for the report and the model file.
+std::string StreamedReason();
 
 // The model file's "training" entries every streamed fit shares.
 void RecordStreamedTraining(const StreamedFile& file, nlohmann::json* training);
 
-// Pass 2: the file's chunks in order, each a validated Dataset.
+// Rank 0's matrix on every process (World()).
+void BroadcastMatrix(RowMatrix* m);
+void BroadcastMatrix(MatrixXd* m);
+
+// Pass 2: this process' shards' chunks in order, each a validated Dataset.
 class ChunkStream {
  public:
   // `file` must outlive the stream.
@@ -71,15 +102,14 @@ class ChunkStream {
   ~ChunkStream();
   ChunkStream(const ChunkStream&) = delete;
   ChunkStream& operator=(const ChunkStream&) = delete;
-  // The next chunk; null at the end of the file. Rethrows the reader's
+  // The next chunk; null at the end of the data. Rethrows the reader's
   // InputError.
   std::unique_ptr<Dataset> Next();
 
  private:
   void Prefetch();
   const StreamedFile& file_;
-  std::unique_ptr<CsvReader> reader_;
-  std::vector<std::string> columns_;
+  std::unique_ptr<ShardReader> reader_;
   int threads_;
   std::future<std::unique_ptr<Dataset>> next_;
 };

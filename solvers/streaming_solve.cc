@@ -33,36 +33,14 @@
 #include "solvers/hyperparameter_search.h"
 #include "solvers/linear_least_squares.h"
 #include "solvers/rbf_centres.h"
+#include "solvers/reduced_normal_equations.h"
 #include "solvers/rkhs_penalty.h"
 #include "solvers/solver_path.h"
 #include "solvers/sparse_normal_equations.h"
+#include "solvers/streamed_file.h"
 
 namespace nullspace {
 namespace {
-
-// A table as a validated Dataset, with every sample's N from the robot
-// when the projection is `robot`.
-Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
-                     const RobotProjector* robot, int threads) {
-  Dataset data = DatasetFromCsv(table, required);
-  if (robot != nullptr) robot->Fill(&data, threads);
-  return data;
-}
-
-// One chunk of rows as a validated Dataset; null at the end of the data.
-// Chunks come from one shard at a time (datasets/shards.h), so errors name
-// that shard.
-std::unique_ptr<Dataset> ReadChunk(ShardReader* reader, int64_t rows,
-                                   const DatasetRequirements& required,
-                                   const RobotProjector* robot, int threads) {
-  CsvTable table;
-  if (reader->Read(rows, &table.values, &table.lines) == 0) return nullptr;
-  table.path = reader->path();
-  table.columns = reader->columns();  // renamed by the column mapping
-  table.header_line = reader->header_line();
-  return std::make_unique<Dataset>(
-      ChunkDataset(table, required, robot, threads));
-}
 
 // The samples of a chunk that take part: all (known, empty) or those with
 // ‖u‖ above the threshold.
@@ -90,11 +68,6 @@ bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
       spec.solver.loss != LossKind::kNone) {
     return false;
   }
-  // policy and integrate stream one file (solvers/streamed_file.h); only
-  // potential reads shards and processes (base/communicator.h).
-  if (spec.method != Method::kPotential && DataFiles(spec).size() != 1) {
-    return false;
-  }
   if (spec.solver.linear_solver != LinearSolverKind::kAuto &&
       spec.solver.linear_solver != LinearSolverKind::kNormalEquations) {
     return false;
@@ -120,107 +93,13 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   // places the centres, searches and solves.
   Communicator& world = World();
   const bool root = world.rank() == 0;
-  DatasetRequirements required;
-  required.u = true;
-  required.projection = spec.projection == ProjectionMode::kKnown;
-  required.constraint = spec.projection == ProjectionMode::kRobot;
-  // projection: robot computes N per chunk from the URDF.
-  std::unique_ptr<RobotProjector> robot;
-  const int threads = spec.solver.threads;
-  const std::vector<std::string> all_files = DataFiles(spec);
-  const std::pair<int, int> mine =
-      ShardsOfProcess(all_files, world.rank(), world.size());
-  const std::vector<std::string> my_files(all_files.begin() + mine.first,
-                                          all_files.begin() + mine.second);
-
-  // Every process reads rows in the first shard's (mapped) column order.
-  std::vector<std::string> mapped;
-  int64_t header_line = 1;
-  world.Agree([&] {
-    if (required.constraint) {
-      robot = std::make_unique<RobotProjector>(spec.robot, spec.constraints,
-                                               spec.path, spec.robot_weight);
-    }
-    if (!root) return;
-    CsvReader first(all_files.front());
-    MapCsvReader(&first, spec.columns, &mapped);
-    header_line = first.header_line();
-  });
-  if (world.size() > 1) {
-    std::string names;
-    for (const std::string& name : mapped) names += name + '\n';
-    world.Broadcast(&names);
-    mapped.clear();
-    for (size_t at = 0, end; (end = names.find('\n', at)) != std::string::npos;
-         at = end + 1)
-      mapped.push_back(names.substr(at, end - at));
-  }
-
-  // Pass 1: validation, statistics and the sample, on each process' shards.
-  const int columns = static_cast<int>(mapped.size());
-  PrioritySample reservoir(options.reservoir, columns, spec.seed);
-  int64_t total = 0;
-  double traces = 0.0;
-  double largest_u = 0.0;
-  double squared_u = 0.0;  // Σ‖u‖², for ActionScale
-  double largest_x = 0.0, largest_u_entry = 0.0;  // for CheckDataScale
-  int dim = 0;
-  CompensatedSum pass1_sums(2);  // Σ trace N, Σ‖u‖²
-  world.Agree([&] {
-    if (my_files.empty()) return;
-    ShardReader reader(my_files, spec.columns, mapped, all_files.front());
-    CsvTable table;
-    table.columns = mapped;
-    Progress progress("solve: pass 1 (read)", 0, "rows");
-    while (reader.Read(options.chunk_rows, &table.values, &table.lines) > 0) {
-      table.path = reader.path();
-      table.header_line = reader.header_line();
-      progress.Advance(table.values.rows());
-      const Dataset chunk = ChunkDataset(table, required, robot.get(), threads);
-      dim = chunk.dim;
-      // Σ trace N and Σ‖u‖² per chunk, summed exactly (base/compensated_sum.h).
-      double part[2] = {0.0, 0.0};
-      if (chunk.has_projection()) {
-        for (int64_t n = 0; n < chunk.size(); ++n)
-          part[0] += chunk.Projection(n).trace();
-      }
-      largest_x = std::max(largest_x, chunk.x.cwiseAbs().maxCoeff());
-      if (chunk.has_u()) {
-        largest_u_entry =
-            std::max(largest_u_entry, chunk.u.cwiseAbs().maxCoeff());
-        largest_u = std::max(largest_u, chunk.u.rowwise().norm().maxCoeff());
-        part[1] = chunk.u.squaredNorm();
-      }
-      pass1_sums.Add(0, part, 2);
-      const int shard = mine.first + reader.shard();
-      for (int64_t r = 0; r < table.values.rows(); ++r, ++total)
-        reservoir.Offer(table.values.row(r).data(), shard, table.lines[r]);
-    }
-  });
-  {
-    std::vector<double> packed = pass1_sums.Packed();
-    world.CompensatedSumToRoot(packed.data(), 2);
-    std::vector<double> rounded = RoundPacked(packed, 2);
-    world.Broadcast(&rounded);
-    traces = rounded[0];
-    squared_u = rounded[1];
-  }
-  if (world.size() > 1) {
-    std::vector<double> sums = {static_cast<double>(total)};
-    world.AllSum(&sums);
-    std::vector<double> maxima = {largest_u, largest_x, largest_u_entry,
-                                  static_cast<double>(dim)};
-    world.AllMax(&maxima);
-    total = std::llround(sums[0]);
-    largest_u = maxima[0];
-    largest_x = maxima[1];
-    largest_u_entry = maxima[2];
-    dim = static_cast<int>(maxima[3]);
-    // The union of the samples, cut to the reservoir size, on rank 0.
-    const std::vector<std::string> samples =
-        world.GatherToRoot(reservoir.Serialize());
-    for (size_t r = 1; r < samples.size(); ++r) reservoir.Merge(samples[r]);
-  }
+  // Pass 1: validation, statistics and the sample (solvers/streamed_file.h).
+  StreamedFile file = ReadReservoir(spec, options);
+  const int64_t total = file.total;
+  const double traces = file.traces;
+  const double largest_u = file.largest_u;
+  const double squared_u = file.squared_u;
+  const int dim = file.dim;
   const double pass1_seconds = SecondsSince(start);
   const double threshold = 1e-12 * largest_u;
   // The unknown residual's weight scale over the whole file, as ActionScale
@@ -239,38 +118,13 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
   int64_t sample_size = 0;
   world.Agree([&] {
     if (!root) return;
-    if (total == 0) ThrowInputError(spec.data, "no samples");
-    // The rules of the in-memory path (datasets/training_checks.h): the
-    // magnitudes over the whole data, the rest on the sample.
-    CheckDataScale(spec.data, largest_u_entry, largest_x);
-    // The sample in data order (keeps trajectories together).
-    CsvTable kept;
-    kept.path = spec.data;
-    kept.columns = mapped;
-    kept.header_line = header_line;
-    reservoir.InDataOrder(&kept.values, &kept.lines);
-    const Dataset sample = ChunkDataset(kept, required, robot.get(), threads);
+    const Dataset& sample = file.sample;
     sample_size = sample.size();
-    if (!sample.has_u()) {
-      ThrowInputError(spec.data,
-                      "no action columns u1…uD (needed for training)");
-    }
-    const ProjectionMode projection = ResolveProjection(spec, sample);
-    known = projection == ProjectionMode::kKnown ||
-            projection == ProjectionMode::kRobot;
-    if (known && !sample.has_projection()) {
-      ThrowInputError(spec.data, "'projection: known' needs the N columns");
-    }
-    if (!(largest_u > 0.0)) {
-      ThrowInputError(spec.data,
-                      "every action u is zero: the data carry no information "
-                      "about the policy");
-    }
-    {
-      TrainingChecks checks;
-      checks.known_projection = known;
-      CheckTrainingData(sample, checks);
-    }
+    known = ResolveStreamedProjection(
+        spec,
+        "every action u is zero: the data carry no information about the "
+        "policy",
+        &file);
     std::snprintf(line, sizeof(line),
                   "method: potential, projection %s, %lld samples, D = %d "
                   "(streamed: %lld rows per chunk, reservoir of %lld)\n",
@@ -278,13 +132,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                   dim, static_cast<long long>(options.chunk_rows),
                   static_cast<long long>(sample.size()));
     report += line;
-    if (world.size() > 1) {
-      std::snprintf(line, sizeof(line),
-                    "processes: %d (mpirun), %d shards, rank 0 reads %d\n",
-                    world.size(), static_cast<int>(all_files.size()),
-                    mine.second - mine.first);
-      report += line;
-    }
+    report += DescribeProcesses(file);
 
     int64_t sample_left_out = 0;
     const std::vector<int64_t> sample_active =
@@ -376,7 +224,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
         at, static_cast<int64_t>(shared[5]), static_cast<int64_t>(shared[6]));
     white.kept = static_cast<int>(white.transform.cols());
   }
-  if (known && !robot) required.projection = true;
+  UseProjection(&known, &file);
   const int p = static_cast<int>(centres.centres.rows());
   const double search_seconds = SecondsSince(start) - pass1_seconds;
 
@@ -388,34 +236,19 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     ordered_centres.row(i) = centres.centres.row(order[i]);
   const GaussianRbf ordered(ordered_centres, choice.width);
   const GaussianRbf plain(centres.centres, choice.width);
-  NormalEquations sums(rkhs ? white.kept : p);
-  // Each chunk's sums are added exactly (base/compensated_sum.h), so that
-  // any split over processes gives the same totals: Σ BᵀB, Σ Bᵀy, Σ‖y‖².
-  const int64_t k = sums.rhs.size();
-  CompensatedSum exact(k * k + k + 1);
-  auto add_exactly = [&](const NormalEquations& part) {
-    exact.Add(0, part.lhs.data(), k * k);
-    exact.Add(k * k, part.rhs.data(), k);
-    exact.Add(k * k + k, &part.yy, 1);
-    sums.samples += part.samples;
-    sums.rows += part.rows;
-  };
+  // Each chunk's sums are added exactly (solvers/reduced_normal_equations.h),
+  // so that any split over processes gives the same totals.
+  const int64_t k = rkhs ? white.kept : p;
+  ReducedNormalEquations exact(k);
   SparseAccumulationStats stats;
   int64_t left_out = 0;
   double near_total = 0.0;
   int64_t chunks = 0;
   world.Agree([&] {
-    if (my_files.empty()) return;
-    ShardReader again(my_files, spec.columns, mapped, all_files.front());
-    auto next = std::async(std::launch::async, ReadChunk, &again,
-                           options.chunk_rows, required, robot.get(), threads);
+    ChunkStream stream(spec, file);
     Progress progress("solve: pass 2 (normal equations)", total, "rows");
-    while (true) {
-      std::unique_ptr<Dataset> chunk = next.get();
-      if (chunk == nullptr) break;
+    while (std::unique_ptr<Dataset> chunk = stream.Next()) {
       progress.Advance(chunk->size());
-      next = std::async(std::launch::async, ReadChunk, &again,
-                        options.chunk_rows, required, robot.get(), threads);
       const std::vector<int64_t> active =
           ActiveSamples(*chunk, known, threshold, &left_out);
       if (!known && active.empty()) continue;
@@ -428,7 +261,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
             MakePotentialRows(&plain, chunk.get(), known, active, action_scale,
                               &factors),
             white.transform);
-        add_exactly(AccumulateNormalEquations(rows, spec.solver.threads));
+        exact.Add(AccumulateNormalEquations(rows, spec.solver.threads));
         ++chunks;
         continue;
       }
@@ -438,49 +271,31 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
       NormalEquations part(static_cast<int>(k));
       AccumulateSparseNormalEquations(rows, spec.solver.threads, &part,
                                       &chunk_stats);
-      add_exactly(part);
+      exact.Add(part);
       near_total += chunk_stats.mean_near * rows.num_samples();
       stats.jacobian_nonzeros += chunk_stats.jacobian_nonzeros;
       stats.batches += chunk_stats.batches;
       ++chunks;
     }
   });
-  double reduction_seconds = 0.0, reduction_bytes = 0.0;
-  {
-    // The reduction: 2 (K² + K + 1) doubles per process (docs/scaling.md).
-    std::vector<double> packed = exact.Packed();
-    const double before = SecondsSince(start);
-    world.CompensatedSumToRoot(packed.data(), exact.size());
-    std::vector<double> counts = {static_cast<double>(sums.samples),
-                                  static_cast<double>(sums.rows),
-                                  static_cast<double>(left_out),
-                                  near_total,
-                                  static_cast<double>(stats.jacobian_nonzeros),
-                                  static_cast<double>(stats.batches),
-                                  static_cast<double>(chunks)};
-    world.SumToRoot(counts.data(), static_cast<int64_t>(counts.size()));
-    // Rank 0's wait: the slowest process' pass 2 and the messages.
-    reduction_seconds = SecondsSince(start) - before;
-    reduction_bytes =
-        static_cast<double>((packed.size() + counts.size()) * sizeof(double));
-    const std::vector<double> total_sums = RoundPacked(packed, exact.size());
-    sums.lhs = Eigen::Map<const MatrixXd>(total_sums.data(), k, k);
-    sums.rhs = Eigen::Map<const VectorXd>(total_sums.data() + k * k, k);
-    sums.yy = total_sums[static_cast<size_t>(k * k + k)];
-    sums.samples = std::llround(counts[0]);
-    sums.rows = std::llround(counts[1]);
-    left_out = std::llround(counts[2]);
-    near_total = counts[3];
-    stats.jacobian_nonzeros = std::llround(counts[4]);
-    stats.batches = std::llround(counts[5]);
-    chunks = std::llround(counts[6]);
-  }
+  // The reduction: 2 (K² + K + 1) doubles per process (docs/scaling.md).
+  std::vector<double> counts = {static_cast<double>(left_out), near_total,
+                                static_cast<double>(stats.jacobian_nonzeros),
+                                static_cast<double>(stats.batches),
+                                static_cast<double>(chunks)};
+  double reduction_bytes = 0.0;
+  const double before = SecondsSince(start);
+  const NormalEquations sums = exact.ReduceToRoot(&counts, &reduction_bytes);
+  // Rank 0's wait: the slowest process' pass 2 and the messages.
+  const double reduction_seconds = SecondsSince(start) - before;
+  left_out = std::llround(counts[0]);
+  near_total = counts[1];
+  stats.jacobian_nonzeros = std::llround(counts[2]);
+  stats.batches = std::llround(counts[3]);
+  chunks = std::llround(counts[4]);
   // The solve and the model on rank 0.
   auto finish = [&]() -> SolveResult {
-    const std::string reason =
-        world.size() > 1 ? "mpirun: spread over " +
-                               std::to_string(world.size()) + " processes"
-                         : "auto: large file, no robust loss";
+    const std::string reason = StreamedReason();
     const double pass2_seconds =
         SecondsSince(start) - pass1_seconds - search_seconds;
     if (sums.rows == 0) ThrowInputError(spec.data, "no equations to fit");
@@ -559,7 +374,7 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     training["samples"] = total;
     training["samples_left_out"] = left_out;
     training["fit_seconds"] = SecondsSince(start);
-    if (robot) RecordRobotProjection(spec, &result);
+    if (file.robot) RecordRobotProjection(spec, &result);
     return result;
   };
   SolveResult result;

@@ -6,17 +6,18 @@
 //           every row, keep a fixed-seed sample of at most `reservoir` rows
 //           (datasets/priority_sample.h: the same rows however the data are
 //           split into shards or processes) and the global statistics
-//           (samples, Σ trace N, largest ‖u‖). Centres (k-means++) and the width /
-//           ridge search (held-out validation) run on the reservoir.
+//           (samples, Σ trace N, largest ‖u‖). Centres (k-means++) and the
+//           width / ridge search (held-out validation) run on the reservoir.
 //   pass 2: read again; each chunk's truncated-RBF rows
 //           (problems/truncated_rbf_rows.h) are added into the normal
 //           equations (solvers/sparse_normal_equations.h) while the next
 //           chunk is parsed on another thread. One Cholesky solve at the end.
 //
 // Under mpirun (base/communicator.h) each process reads its share of the
-// shards (ShardsOfProcess) in both passes; the statistics, the samples and
-// the normal equations are reduced to rank 0 in a fixed order, and rank 0
-// places the centres, searches, and solves (docs/scaling.md).
+// shards (ShardsOfProcess) in both passes (solvers/streamed_file.h, shared
+// with the streamed policy and integrate fits); the statistics, the samples
+// and the normal equations are reduced to rank 0 in a fixed order, and rank
+// 0 places the centres, searches, and solves (docs/scaling.md).
 //
 // No robust loss (that needs iterations over the data). When the file has
 // at most `reservoir` rows, the reservoir is the whole file and the result
@@ -46,8 +47,8 @@ struct StreamingOptions {
 // True when the problem can and should be streamed: method potential,
 // policy (solvers/policy_streaming.h) or integrate
 // (solvers/integrate_streaming.h), model rbf, loss none, linear_solver auto or
-// normal_equations, and data of at least options.min_bytes (policy and
-// integrate: one file, not shards).
+// normal_equations, and CSV data (one file or shards) of at least
+// options.min_bytes in all.
 bool ShouldStream(const ProblemSpec& spec,
                   const StreamingOptions& options = {});
 

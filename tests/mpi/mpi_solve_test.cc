@@ -1,18 +1,24 @@
 // `mpirun -np P nullspace solve` (docs/scaling.md): the P-process model
-// equals the one-process model; a bad shard on another rank is one error
-// line, status 1 and no model. Skipped when the app was built without MPI.
+// equals the one-process model (methods potential, policy and integrate); a
+// bad shard on another rank, or a trajectory in the shards of two
+// processes, is one error line, status 1 and no model. Skipped when the app
+// was built without MPI.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <string>
 
 #include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "models/model_file.h"
+#include "problems/problem_file.h"
+#include "solvers/integrate_streaming.h"
+#include "solvers/policy_streaming.h"
 #include "tests/potential/synthetic_data.h"
 #include "tests/test_util.h"
 
@@ -53,6 +59,39 @@ void WriteProblem(const std::string& dir, const std::string& name,
           "  threads: 1\n  linear_solver: normal_equations\n");
 }
 
+// 3000 samples in 60 trajectories of 50 (x_{t+1} = x_t + dt u_t under a
+// sinusoidal potential, one projection per trajectory, N columns), in the
+// whole file and in four shards of 15 trajectories.
+void WriteTrajectories(const std::string& dir, Dataset data) {
+  WriteDataset(dir + "/whole.csv", data);
+  for (int k = 0; k < 4; ++k) {
+    std::vector<int64_t> rows;
+    for (int64_t n = 750 * k; n < 750 * (k + 1); ++n) rows.push_back(n);
+    WriteDataset(dir + "/part-" + std::to_string(k) + ".csv",
+                 data.Subset(rows));
+  }
+}
+Dataset TrajectoryData() {
+  testing::TrajectoryOptions options;
+  options.trajectories = 60;
+  options.steps = 50;
+  options.dim = 2;
+  options.seed = 8;
+  return testing::MakeTrajectoryData(testing::SinusoidalPotential, options);
+}
+
+// A problem of `method` (and `extra` lines) on `data`.
+void WriteMethodProblem(const std::string& dir, const std::string& name,
+                        const std::string& data, const std::string& method,
+                        const std::string& extra = "") {
+  testing::WriteTempFile(
+      dir.substr(testing::TempDir().size() + 1) + "/" + name + ".yaml",
+      "data: " + data + "\noutput: " + name + ".json\nmethod: " + method +
+          "\n" + extra +
+          "model:\n  centres: 30\nsolver:\n  threads: 1\n"
+          "  linear_solver: normal_equations\n");
+}
+
 // `mpirun -np P nullspace ARGUMENTS` (as root, more ranks than cores).
 testing::AppResult RunMpi(int processes, const std::string& arguments) {
 #ifdef NULLSPACE_MPIEXEC
@@ -80,9 +119,7 @@ testing::AppResult RunMpi(int processes, const std::string& arguments) {
 }
 
 // Largest |a_1(x) − a_2(x)| over a grid, relative to the largest |a_2|.
-double PredictionDifference(const std::string& one, const std::string& two) {
-  const ModelFile a = ReadModelFile(one);
-  const ModelFile b = ReadModelFile(two);
+double PredictionDifference(const ModelFile& a, const ModelFile& b) {
   double difference = 0.0, scale = 0.0;
   for (int i = 0; i <= 20; ++i) {
     for (int j = 0; j <= 20; ++j) {
@@ -97,6 +134,10 @@ double PredictionDifference(const std::string& one, const std::string& two) {
     }
   }
   return difference / scale;
+}
+
+double PredictionDifference(const std::string& one, const std::string& two) {
+  return PredictionDifference(ReadModelFile(one), ReadModelFile(two));
 }
 
 // Lines of `text` that start with "error:".
@@ -201,6 +242,117 @@ TEST_F(MpiSolve, OtherMethodsRunOnOneProcessAndSaySo) {
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("runs on one process"), std::string::npos) << run.out;
   EXPECT_TRUE(testing::FileExists(dir + "/huber.json"));
+}
+
+// The streamed policy and integrate fits spread over processes: the same
+// sample, the same exactly-summed normal equations.
+struct StreamedMethod {
+  const char* method;
+  const char* extra;  // problem lines
+};
+class MpiStreamedMethod : public MpiSolve,
+                          public ::testing::WithParamInterface<StreamedMethod> {
+};
+
+TEST_P(MpiStreamedMethod, TwoAndThreeProcessModelsEqualOneProcessModel) {
+  const StreamedMethod& m = GetParam();
+  const std::string dir = Folder(std::string("mpi_method_") + m.method +
+                                 std::to_string(std::strlen(m.extra)));
+  WriteTrajectories(dir, TrajectoryData());
+  for (int p : {2, 3}) {
+    WriteMethodProblem(dir, "shards" + std::to_string(p), "'part-*.csv'",
+                       m.method, m.extra);
+  }
+  // The one-process model of the same path: the streamed fit in this
+  // process (World() is one process), on the same shards. Width and ridge
+  // are searched: the ridge (~1e-16 on these noise-free data) leaves the
+  // weights as ill-conditioned as the data allow, so only sums that do not
+  // depend on the split can agree (a plain in-memory solve differs by
+  // ~1e-4 here; tests/policy/ and tests/scale/ compare that path with a
+  // fixed ridge).
+  const ProblemSpec spec = ReadProblemFile(dir + "/shards2.yaml");
+  const SolveResult one = std::string(m.method) == "policy"
+                              ? SolvePolicyStreaming(spec)
+                              : SolveIntegrateStreaming(spec);
+  for (int p : {2, 3}) {
+    const std::string name = "shards" + std::to_string(p);
+    const testing::AppResult run =
+        RunMpi(p, "solve " + dir + "/" + name + ".yaml");
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.out.find("processes: " + std::to_string(p) + " (mpirun)"),
+              std::string::npos)
+        << run.out;
+    EXPECT_NE(run.out.find("streaming_normal_equations (mpirun: spread over " +
+                           std::to_string(p) + " processes"),
+              std::string::npos)
+        << run.out;
+    EXPECT_LT(PredictionDifference(ReadModelFile(dir + "/" + name + ".json"),
+                                   one.model),
+              1e-8)
+        << p << " processes\n"
+        << run.out << one.report;
+  }
+  EXPECT_LT(PredictionDifference(dir + "/shards2.json", dir + "/shards3.json"),
+            1e-14);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Methods, MpiStreamedMethod,
+    ::testing::Values(StreamedMethod{"policy", ""},
+                      StreamedMethod{"policy", "projection: unknown\n"},
+                      StreamedMethod{"integrate", ""}));
+
+TEST_F(MpiSolve, PolicyAndIntegrateBadShardOnRankOneIsOneErrorLine) {
+  const std::string dir = Folder("mpi_method_bad");
+  WriteTrajectories(dir, TrajectoryData());
+  // Rank 1 of 2 reads part-2 and part-3; line 752 is after part-2's rows.
+  testing::WriteTempFile("mpi_method_bad/part-2.csv",
+                         testing::ReadFile(dir + "/part-2.csv") + "0,oops\n");
+  for (const std::string method : {"policy", "integrate"}) {
+    WriteMethodProblem(dir, method, "'part-*.csv'", method);
+    const testing::AppResult bad =
+        RunMpi(2, "solve " + dir + "/" + method + ".yaml");
+    EXPECT_EQ(bad.status, 1) << bad.err;
+    EXPECT_EQ(ErrorLines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("error: " + dir + "/part-2.csv:752"),
+              std::string::npos)
+        << method << ": " << bad.err;
+    EXPECT_FALSE(testing::FileExists(dir + "/" + method + ".json")) << method;
+  }
+}
+
+TEST_F(MpiSolve, TrajectoryInShardsOfTwoProcessesIsOneErrorLine) {
+  const std::string dir = Folder("mpi_traj_twice");
+  Dataset data = TrajectoryData();
+  // part-3's second trajectory (rows 2300…2349) takes the id of part-0's
+  // first: rank 0 of 2 reads part-0 and part-1, rank 1 part-2 and part-3
+  // (of 3: part-0 | part-1, part-2 | part-3).
+  for (int64_t n = 2300; n < 2350; ++n) data.traj[n] = 0;
+  WriteTrajectories(dir, data);
+  const std::string expected = "error: " + dir +
+                               "/part-3.csv:52: trajectory 0 is also in "
+                               "shard " +
+                               dir +
+                               "/part-0.csv: a trajectory must lie in one "
+                               "shard";
+  for (const std::string method : {"potential", "integrate"}) {
+    WriteMethodProblem(dir, method, "'part-*.csv'", method);
+    // One process reading every shard says the same.
+    const testing::AppResult plain =
+        testing::RunApp("solve " + dir + "/" + method + ".yaml");
+    EXPECT_EQ(plain.status, 1);
+    EXPECT_NE(plain.err.find(expected), std::string::npos) << plain.err;
+    for (int p :
+         method == "potential" ? std::vector<int>{2, 3} : std::vector<int>{3}) {
+      const testing::AppResult run =
+          RunMpi(p, "solve " + dir + "/" + method + ".yaml");
+      EXPECT_EQ(run.status, 1) << run.err;
+      EXPECT_EQ(ErrorLines(run.err), 1) << run.err;
+      EXPECT_NE(run.err.find(expected), std::string::npos)
+          << method << ", " << p << " processes: " << run.err;
+      EXPECT_FALSE(testing::FileExists(dir + "/" + method + ".json"));
+    }
+  }
 }
 
 }  // namespace
