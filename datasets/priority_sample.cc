@@ -17,17 +17,17 @@ uint64_t Mix(uint64_t z) {
   return z ^ (z >> 31);
 }
 
-uint64_t RowKey(const double* row, int columns, uint64_t seed) {
+}  // namespace
+
+uint64_t SampleKey(const double* values, int count, uint64_t seed) {
   uint64_t h = Mix(seed);
-  for (int c = 0; c < columns; ++c) {
+  for (int c = 0; c < count; ++c) {
     uint64_t bits;
-    std::memcpy(&bits, &row[c], sizeof(bits));
+    std::memcpy(&bits, &values[c], sizeof(bits));
     h = Mix(h ^ bits);
   }
   return h;
 }
-
-}  // namespace
 
 PrioritySample::PrioritySample(int64_t capacity, int columns, uint64_t seed)
     : capacity_(capacity), columns_(columns), seed_(seed) {}
@@ -61,7 +61,7 @@ void PrioritySample::Insert(uint64_t key, int64_t shard, int64_t line,
 }
 
 void PrioritySample::Offer(const double* row, int shard, int64_t line) {
-  Insert(RowKey(row, columns_, seed_), shard, line, row);
+  Insert(SampleKey(row, columns_, seed_), shard, line, row);
 }
 
 std::string PrioritySample::Serialize() const {

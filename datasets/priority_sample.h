@@ -21,6 +21,10 @@
 
 namespace nullspace {
 
+// The seeded pseudo-random key of `count` values (a row's key here; a
+// trajectory id's in datasets/trajectory_sample.h).
+uint64_t SampleKey(const double* values, int count, uint64_t seed);
+
 class PrioritySample {
  public:
   PrioritySample(int64_t capacity, int columns, uint64_t seed);

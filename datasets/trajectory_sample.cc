@@ -6,19 +6,9 @@
 #include <utility>
 
 #include "base/error.h"
+#include "datasets/priority_sample.h"
 
 namespace nullspace {
-namespace {
-
-// SplitMix64's finaliser (as datasets/priority_sample.cc).
-uint64_t Mix(uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 TrajectorySample::TrajectorySample(int64_t budget, int columns, uint64_t seed)
     : budget_(budget), columns_(columns), seed_(seed) {}
@@ -40,8 +30,9 @@ void TrajectorySample::Close() {
 }
 
 void TrajectorySample::Keep(Trajectory trajectory) {
-  const Order order{Mix(Mix(seed_) ^ static_cast<uint64_t>(trajectory.traj)),
-                    trajectory.shard, trajectory.lines.front()};
+  const double id = static_cast<double>(trajectory.traj);
+  const Order order{SampleKey(&id, 1, seed_), trajectory.shard,
+                    trajectory.lines.front()};
   // Beyond a run that already exceeds the budget: never in the sample.
   if (kept_rows_ > budget_ && kept_.rbegin()->first < order) return;
   kept_rows_ += static_cast<int64_t>(trajectory.lines.size());

@@ -1,9 +1,11 @@
 // `method: integrate` on data files too large to hold: the two passes of
-// solvers/streamed_file.h, the reservoir made of whole trajectories (Algorithm
-// R over trajectories). The centres and the width/ridge search run on the
-// reservoir (ChooseIntegrate, solvers/integrate_solver.h); pass 2 integrates
-// every complete trajectory as it is read (a trajectory cut by a chunk
-// boundary is carried into the next chunk) and adds its rows with the
+// solvers/streamed_file.h, the sample made of whole trajectories
+// (datasets/trajectory_sample.h), on one process or spread over the
+// processes of mpirun (each reads whole shards, so whole trajectories, and
+// eliminates their offsets itself). The centres and the width/ridge search run
+// on the reservoir (ChooseIntegrate, solvers/integrate_solver.h); pass 2
+// integrates every complete trajectory as it is read (a trajectory cut by a
+// chunk boundary is carried into the next chunk) and adds its rows with the
 // trajectory's offset eliminated — the Schur complement of the offsets,
 // problems/trajectory_potential.h CentredTrajectoryRows — to the K×K normal
 // equations. The offsets are never unknowns: memory is K² per thread plus

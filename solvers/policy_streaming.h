@@ -4,8 +4,10 @@
 // ChooseRbfPolicy (solvers/policy_fit.h); pass 2 adds every chunk's
 // residuals (known projection N_n a − u_n, or the norm-weighted
 // inconsistency ûᵀa − ‖u‖ with the weights c_n = ‖u_n‖ / max ‖u‖ over the
-// whole file) to the Kronecker-structured normal equations
+// whole data) to the Kronecker-structured normal equations
 // (solvers/kronecker_normal_equations.h). One Cholesky solve at the end.
+// Under mpirun each process reads its share of the shards and the sums are
+// reduced exactly to rank 0 (docs/scaling.md).
 //
 // Memory: (K·D)² per accumulation thread, one chunk being summed and one
 // being parsed, the reservoir; independent of the number of samples. No
