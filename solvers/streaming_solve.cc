@@ -7,24 +7,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <future>
 #include <memory>
 #include <numeric>
-#include <random>
 
 #include "base/communicator.h"
-#include "base/compensated_sum.h"
 #include "base/error.h"
 #include "base/progress.h"
 #include "base/stopwatch.h"
-#include "datasets/csv.h"
 #include "datasets/dataset.h"
 #include "datasets/hdf5_reader.h"
-#include "datasets/priority_sample.h"
-#include "datasets/recording.h"
-#include "datasets/robot/robot_projector.h"
-#include "datasets/shards.h"
-#include "datasets/training_checks.h"
 #include "models/rbf_potential.h"
 #include "problems/potential_rows.h"
 #include "problems/projection_factors.h"

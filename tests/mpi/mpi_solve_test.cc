@@ -9,7 +9,7 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <cstring>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -247,17 +247,19 @@ TEST_F(MpiSolve, OtherMethodsRunOnOneProcessAndSaySo) {
 // The streamed policy and integrate fits spread over processes: the same
 // sample, the same exactly-summed normal equations.
 struct StreamedMethod {
+  const char* name;
   const char* method;
   const char* extra;  // problem lines
 };
+// The test's name in gtest's and ctest's lists.
+void PrintTo(const StreamedMethod& m, std::ostream* out) { *out << m.name; }
 class MpiStreamedMethod : public MpiSolve,
                           public ::testing::WithParamInterface<StreamedMethod> {
 };
 
 TEST_P(MpiStreamedMethod, TwoAndThreeProcessModelsEqualOneProcessModel) {
   const StreamedMethod& m = GetParam();
-  const std::string dir = Folder(std::string("mpi_method_") + m.method +
-                                 std::to_string(std::strlen(m.extra)));
+  const std::string dir = Folder(std::string("mpi_method_") + m.name);
   WriteTrajectories(dir, TrajectoryData());
   for (int p : {2, 3}) {
     WriteMethodProblem(dir, "shards" + std::to_string(p), "'part-*.csv'",
@@ -298,9 +300,13 @@ TEST_P(MpiStreamedMethod, TwoAndThreeProcessModelsEqualOneProcessModel) {
 
 INSTANTIATE_TEST_SUITE_P(
     Methods, MpiStreamedMethod,
-    ::testing::Values(StreamedMethod{"policy", ""},
-                      StreamedMethod{"policy", "projection: unknown\n"},
-                      StreamedMethod{"integrate", ""}));
+    ::testing::Values(StreamedMethod{"policy", "policy", ""},
+                      StreamedMethod{"policy_unknown", "policy",
+                                     "projection: unknown\n"},
+                      StreamedMethod{"integrate", "integrate", ""}),
+    [](const ::testing::TestParamInfo<StreamedMethod>& info) {
+      return std::string(info.param.name);
+    });
 
 TEST_F(MpiSolve, PolicyAndIntegrateBadShardOnRankOneIsOneErrorLine) {
   const std::string dir = Folder("mpi_method_bad");
