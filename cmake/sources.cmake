@@ -65,6 +65,8 @@ set(NULLSPACE_SOURCES
   datasets/simulation/simulation_util.cc
   datasets/simulation/task_constraint.cc
   datasets/training_checks.cc
+  datasets/trajectory_owners.cc
+  datasets/trajectory_sample.cc
   solvers/selection/kmeans.cc
   problems/rows/block_sparse_cost.cc
   problems/rows/component_residual.cc
@@ -93,6 +95,7 @@ set(NULLSPACE_SOURCES
   solvers/methods/largest_norm.cc
   solvers/linalg/linear_fit_report.cc
   solvers/linalg/linear_least_squares.cc
+  solvers/linalg/reduced_normal_equations.cc
   solvers/linalg/lower_gram_kernel.cc
   solvers/methods/policy_fit.cc
   solvers/methods/policy_residuals.cc
@@ -187,6 +190,8 @@ set(NULLSPACE_INTERNAL_HEADERS
   base/yaml_reader.h
   datasets/simulation/simulation_util.h
   datasets/training_checks.h
+  datasets/trajectory_owners.h
+  datasets/trajectory_sample.h
   models/json_fields.h
   solvers/selection/kmeans.h
   problems/rows/block_sparse_cost.h
@@ -215,6 +220,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/methods/largest_norm.h
   solvers/linalg/linear_fit_report.h
   solvers/linalg/linear_least_squares.h
+  solvers/linalg/reduced_normal_equations.h
   solvers/linalg/lower_gram_kernel.h
   solvers/methods/method_solvers.h
   solvers/methods/policy_fit.h

@@ -14,9 +14,10 @@
 //           chunk is parsed on another thread. One Cholesky solve at the end.
 //
 // Under mpirun (base/communicator.h) each process reads its share of the
-// shards (ShardsOfProcess) in both passes; the statistics, the samples and
-// the normal equations are reduced to rank 0 in a fixed order, and rank 0
-// places the centres, searches, and solves (docs/scaling.md).
+// shards (ShardsOfProcess) in both passes (solvers/streamed_file.h, shared
+// with the streamed policy and integrate fits); the statistics, the samples
+// and the normal equations are reduced to rank 0 in a fixed order, and rank
+// 0 places the centres, searches, and solves (docs/scaling.md).
 //
 // No robust loss (that needs iterations over the data). When the file has
 // at most `reservoir` rows, the reservoir is the whole file and the result
@@ -46,8 +47,8 @@ struct StreamingOptions {
 // True when the problem can and should be streamed: method potential,
 // policy (solvers/methods/policy_streaming.h) or integrate
 // (solvers/methods/integrate_streaming.h), model rbf, loss none, linear_solver
-// auto or normal_equations, and data of at least options.min_bytes (policy and
-// integrate: one file, not shards).
+// auto or normal_equations, and CSV data (one file or shards) of at least
+// options.min_bytes in all.
 bool ShouldStream(const ProblemSpec& spec,
                   const StreamingOptions& options = {});
 
