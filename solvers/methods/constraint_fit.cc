@@ -355,7 +355,7 @@ class Fitter {
     double best_error = std::numeric_limits<double>::infinity();
     double best_width = widths.front(), best_ridge = ridges.front();
     const bool search = widths.size() > 1 || ridges.size() > 1;
-    const int threads = ResolveThreadCount(spec_.solver.threads);
+    const int threads = ResolveThreads(spec_.solver.threads);
     const QuietCeresLogging quiet;  // for the threads' ceres::Solve calls
     if (search) {
       // Every width/λ pair on threads of its own; the results are read in

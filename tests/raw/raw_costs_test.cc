@@ -7,6 +7,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <ostream>
+#include <string>
 
 #include "problems/rows/component_residual.h"
 #include "problems/rows/constraint_residual.h"
@@ -51,6 +53,12 @@ struct ConstraintCase {
   int dim, rows, task_rows;
   bool task;
 };
+// How ctest names a case (GoogleTest would print the bytes, padding too,
+// which change from build to build).
+void PrintTo(const ConstraintCase& c, std::ostream* os) {
+  *os << "D" << c.dim << "_k" << c.rows << "_of" << c.task_rows
+      << (c.task ? "_task" : "_state");
+}
 
 class ConstraintCostTest : public ::testing::TestWithParam<ConstraintCase> {};
 
@@ -137,7 +145,16 @@ INSTANTIATE_TEST_SUITE_P(Forms, ConstraintCostTest,
                                            ConstraintCase{3, 1, 2, true},
                                            ConstraintCase{5, 1, 5, false},
                                            ConstraintCase{4, 1, 3, true},
-                                           ConstraintCase{4, 2, 3, true}));
+                                           ConstraintCase{4, 2, 3, true}),
+                         // D, k, task rows and form in the ctest name (the
+                         // default prints the struct's bytes, padding too).
+                         [](const auto& info) {
+                           const ConstraintCase& c = info.param;
+                           return "D" + std::to_string(c.dim) + "_k" +
+                                  std::to_string(c.rows) + "_of" +
+                                  std::to_string(c.task_rows) +
+                                  (c.task ? "_task" : "_state");
+                         });
 
 TEST(ConstraintPriorCostTest, JacobianMatchesNumericDifferences) {
   Eigen::VectorXd w = Eigen::VectorXd::Random(6);
