@@ -97,7 +97,10 @@ AppResult RunAppOnTerminal(const std::string& arguments) {
   }
   close(terminal);
   int raw = 0;
-  if (waitpid(child, &raw, 0) == child) {
+  pid_t waited;
+  while ((waited = waitpid(child, &raw, 0)) < 0 && errno == EINTR) {
+  }
+  if (waited == child) {
     if (WIFEXITED(raw)) result.status = WEXITSTATUS(raw);
     if (WIFSIGNALED(raw)) result.signal = WTERMSIG(raw);
   }

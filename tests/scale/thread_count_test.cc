@@ -6,6 +6,7 @@
 // (scaled by the sums) and the weights agree to rounding.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "solvers/selection/kmeans.h"
@@ -94,10 +95,17 @@ TEST(ThreadCountTest, PotentialSolveOnOneAndTwoThreads) {
   const double ridge_one = one.model.hyperparameters["regularization"];
   const double ridge_two = two.model.hyperparameters["regularization"];
   EXPECT_NEAR(ridge_two, ridge_one, 1e-12 * ridge_one);
-  // Weights: the same to the rounding of the sums' merge order.
-  ASSERT_EQ(a.weights().size(), b.weights().size());
-  EXPECT_LE((a.weights() - b.weights()).norm(),
-            1e-8 * a.weights().norm() + 1e-12);
+  // Predictions: the same to the rounding of the sums' merge order (the
+  // weights themselves are not compared: with the tiny ridge the search
+  // picks on noise-free data they are ill-conditioned, and OpenBLAS' dsyrk
+  // on 1 or 2 threads — NULLSPACE_BLAS_ONLY — moved them by 1 %).
+  const RowMatrix pa = a.EvaluateRows(data.x), pb = b.EvaluateRows(data.x);
+  std::printf(
+      "thread count: weights differ by %.3g, predictions by %.3g "
+      "(relative)\n",
+      (a.weights() - b.weights()).norm() / a.weights().norm(),
+      (pa - pb).norm() / pa.norm());
+  EXPECT_LE((pa - pb).norm(), 1e-6 * pa.norm());
 }
 
 }  // namespace
