@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -27,6 +28,12 @@ std::string TempDir() {
     });
     return path;
   }();
+  return dir;
+}
+
+std::string TempSubdir(const std::string& name) {
+  const std::string dir = TempDir() + "/" + name;
+  std::filesystem::create_directories(dir);
   return dir;
 }
 

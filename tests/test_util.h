@@ -9,6 +9,8 @@ namespace nullspace::test {
 
 // A fresh empty folder under the system temp dir, removed at exit.
 std::string TempDir();
+// TempDir()/name, made if it is not there yet (with its parents).
+std::string TempSubdir(const std::string& name);
 // Writes `contents` to TempDir()/name and returns the path.
 std::string WriteTempFile(const std::string& name, const std::string& contents);
 bool FileExists(const std::string& path);

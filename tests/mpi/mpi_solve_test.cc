@@ -4,7 +4,6 @@
 // processes, is one error line, status 1 and no model. Skipped when the app
 // was built without MPI.
 #include <gtest/gtest.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -24,12 +23,6 @@
 
 namespace nullspace {
 namespace {
-
-std::string Folder(const std::string& name) {
-  const std::string dir = test::TempDir() + "/" + name;
-  mkdir(dir.c_str(), 0755);
-  return dir;
-}
 
 // 6000 samples in 60 trajectories of 100, in the whole file and in four
 // shards of 1500 rows (whole trajectories).
@@ -177,7 +170,7 @@ class MpiSolve : public ::testing::Test {
 };
 
 TEST_F(MpiSolve, ModelOnTwoAndThreeProcessesEqualsOneProcessModel) {
-  const std::string dir = Folder("mpi_equal");
+  const std::string dir = test::TempSubdir("mpi_equal");
   WriteData(dir);
   WriteProblem(dir, "whole", "whole.csv");
   for (int p : {1, 2, 3})
@@ -206,7 +199,7 @@ TEST_F(MpiSolve, ModelOnTwoAndThreeProcessesEqualsOneProcessModel) {
 }
 
 TEST_F(MpiSolve, BadShardOnRankOneIsOneErrorLineAndNoModel) {
-  const std::string dir = Folder("mpi_bad");
+  const std::string dir = test::TempSubdir("mpi_bad");
   WriteData(dir);
   // Rank 1 of 2 reads part-2 and part-3 (the shards are split by size).
   test::WriteTempFile("mpi_bad/part-2.csv",
@@ -230,7 +223,7 @@ TEST_F(MpiSolve, BadShardOnRankOneIsOneErrorLineAndNoModel) {
 }
 
 TEST_F(MpiSolve, OtherMethodsRunOnOneProcessAndSaySo) {
-  const std::string dir = Folder("mpi_other");
+  const std::string dir = test::TempSubdir("mpi_other");
   WriteData(dir);
   test::WriteTempFile(
       "mpi_other/huber.yaml",
@@ -257,7 +250,7 @@ class MpiStreamedMethod : public MpiSolve,
 
 TEST_P(MpiStreamedMethod, TwoAndThreeProcessModelsEqualOneProcessModel) {
   const StreamedMethod& m = GetParam();
-  const std::string dir = Folder(std::string("mpi_method_") + m.name);
+  const std::string dir = test::TempSubdir(std::string("mpi_method_") + m.name);
   WriteTrajectories(dir, TrajectoryData());
   for (int p : {2, 3}) {
     WriteMethodProblem(dir, "shards" + std::to_string(p), "'part-*.csv'",
@@ -307,7 +300,7 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST_F(MpiSolve, PolicyAndIntegrateBadShardOnRankOneIsOneErrorLine) {
-  const std::string dir = Folder("mpi_method_bad");
+  const std::string dir = test::TempSubdir("mpi_method_bad");
   WriteTrajectories(dir, TrajectoryData());
   // Rank 1 of 2 reads part-2 and part-3; line 752 is after part-2's rows.
   test::WriteTempFile("mpi_method_bad/part-2.csv",
@@ -326,7 +319,7 @@ TEST_F(MpiSolve, PolicyAndIntegrateBadShardOnRankOneIsOneErrorLine) {
 }
 
 TEST_F(MpiSolve, TrajectoryInShardsOfTwoProcessesIsOneErrorLine) {
-  const std::string dir = Folder("mpi_traj_twice");
+  const std::string dir = test::TempSubdir("mpi_traj_twice");
   Dataset data = TrajectoryData();
   // part-3's second trajectory (rows 2300…2349) takes the id of part-0's
   // first: rank 0 of 2 reads part-0 and part-1, rank 1 part-2 and part-3

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,10 +52,8 @@ inline ::testing::AssertionResult FailsCleanly(const AppResult& result,
 // and returns its path; `weight` scales the weights (1e308 makes predictions
 // overflow).
 inline std::string FreshDir(const std::string& name) {
-  const std::string dir = TempDir() + "/" + name;
-  std::system(("rm -rf '" + dir + "'").c_str());
-  mkdir(dir.c_str(), 0755);
-  return dir;
+  std::filesystem::remove_all(TempDir() + "/" + name);
+  return TempSubdir(name);
 }
 
 inline std::vector<std::string> ListDir(const std::string& dir) {

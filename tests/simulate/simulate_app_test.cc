@@ -39,14 +39,8 @@ std::map<std::string, double> ParseMetrics(const std::string& text) {
   return metrics;
 }
 
-std::string Folder(const std::string& name) {
-  const std::string dir = test::TempDir() + "/" + name;
-  EXPECT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  return dir;
-}
-
 TEST(SimulateApp, LearntQuadraticPotentialKeepsTheTaskAndTheTruePolicysMotion) {
-  const std::string dir = Folder("simulate_learnt");
+  const std::string dir = test::TempSubdir("simulate_learnt");
   test::AppResult result =
       RunApp("generate seed --potential quadratic --seed 1 --output " + dir +
              "/train.csv");
@@ -102,7 +96,7 @@ TEST(SimulateApp, WrongPotentialShowsAsLargeJointDifference) {
   // A wrong model (a bump at the quadratic's maximum, so its policy points
   // away from it) must show as a large joint difference, while the task is
   // still met: the task does not depend on the null-space policy.
-  const std::string dir = Folder("simulate_wrong");
+  const std::string dir = test::TempSubdir("simulate_wrong");
   RowMatrix centres(1, 3);
   centres << 0.5, 0.5, 0.5;
   VectorXd weights(1);
@@ -126,7 +120,7 @@ TEST(SimulateApp, WrongPotentialShowsAsLargeJointDifference) {
 }
 
 TEST(SimulateApp, BadInputIsOneErrorLineAndNoOutput) {
-  const std::string dir = Folder("simulate_bad");
+  const std::string dir = test::TempSubdir("simulate_bad");
   test::AppResult result = RunApp("simulate --output " + dir + "/out");
   EXPECT_EQ(result.status, 1);
   EXPECT_EQ(result.err.rfind("error: simulate needs --model", 0), 0u)

@@ -2,7 +2,6 @@
 // shards equals the solve over the concatenated file, in memory and
 // streamed; bad shards are named.
 #include <gtest/gtest.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <string>
@@ -20,12 +19,6 @@
 
 namespace nullspace {
 namespace {
-
-std::string Folder(const std::string& name) {
-  const std::string dir = test::TempDir() + "/" + name;
-  mkdir(dir.c_str(), 0755);
-  return dir;
-}
 
 // 1500 samples in 30 trajectories of 50.
 Dataset Data() {
@@ -102,7 +95,7 @@ std::string ErrorOf(const std::function<void()>& run) {
 }
 
 TEST(ShardsTest, ListAndGlobAreResolvedAndSorted) {
-  const std::string dir = Folder("shards_glob");
+  const std::string dir = test::TempSubdir("shards_glob");
   WriteShards(dir, Data());
   const ProblemSpec glob = Problem(dir, "'part-*.csv'");
   ASSERT_EQ(glob.data_shards.size(), 3u);
@@ -120,7 +113,7 @@ TEST(ShardsTest, ListAndGlobAreResolvedAndSorted) {
 }
 
 TEST(ShardsTest, InMemorySolveEqualsConcatenatedFile) {
-  const std::string dir = Folder("shards_memory");
+  const std::string dir = test::TempSubdir("shards_memory");
   const Dataset data = Data();
   WriteShards(dir, data);
   const ProblemSpec shards = Problem(dir, "'part-*.csv'");
@@ -138,7 +131,7 @@ TEST(ShardsTest, InMemorySolveEqualsConcatenatedFile) {
 }
 
 TEST(ShardsTest, StreamedSolveEqualsConcatenatedFile) {
-  const std::string dir = Folder("shards_stream");
+  const std::string dir = test::TempSubdir("shards_stream");
   WriteShards(dir, Data());
   const ProblemSpec shards =
       Problem(dir, "[part-0.csv, part-1.csv, part-2.csv]");
@@ -163,7 +156,7 @@ TEST(ShardsTest, StreamedSolveEqualsConcatenatedFile) {
 }
 
 TEST(ShardsTest, BadRowNamesItsShardAndLine) {
-  const std::string dir = Folder("shards_bad_row");
+  const std::string dir = test::TempSubdir("shards_bad_row");
   WriteShards(dir, Data());
   test::WriteTempFile("shards_bad_row/part-1.csv",
                       "x1,x2,u1,u2\n0,0,1,0\n0.5,nan,0,1\n");
@@ -178,7 +171,7 @@ TEST(ShardsTest, BadRowNamesItsShardAndLine) {
 }
 
 TEST(ShardsTest, TrajectoryInTwoShardsIsAnError) {
-  const std::string dir = Folder("shards_traj");
+  const std::string dir = test::TempSubdir("shards_traj");
   test::WriteTempFile("shards_traj/a.csv",
                       "traj,x1,u1\n1,0,1\n1,0.5,1\n2,0.7,1\n");
   test::WriteTempFile("shards_traj/b.csv", "traj,x1,u1\n3,0,1\n2,0.5,1\n");
@@ -193,7 +186,7 @@ TEST(ShardsTest, TrajectoryInTwoShardsIsAnError) {
 }
 
 TEST(ShardsTest, ShardsMustHaveTheSameColumns) {
-  const std::string dir = Folder("shards_columns");
+  const std::string dir = test::TempSubdir("shards_columns");
   test::WriteTempFile("shards_columns/a.csv", "x1,x2,u1,u2\n0,0,1,0\n");
   test::WriteTempFile("shards_columns/b.csv", "u2,x2,x1,u1\n0,0,1,0\n");
   test::WriteTempFile("shards_columns/c.csv", "x1,x2,u1\n0,0,1\n");
@@ -211,7 +204,7 @@ TEST(ShardsTest, ShardsMustHaveTheSameColumns) {
 }
 
 TEST(ShardsTest, SolveCommandReadsAGlobOfShards) {
-  const std::string dir = Folder("shards_app");
+  const std::string dir = test::TempSubdir("shards_app");
   WriteShards(dir, Data());
   const std::string body =
       "method: potential\nmodel:\n  centres: 30\nsolver:\n  threads: 1\n";
