@@ -19,7 +19,9 @@ void WhitenedRows::Rows(int64_t n, double* jacobian, double* target) const {
   wrapped().Rows(n, raw.data(), target);
   Eigen::Map<const RowMatrix> b(raw.data(), m, p);
   Eigen::Map<RowMatrix> out(jacobian, m, transform_.cols());
-  out.noalias() = b * transform_;
+  // Row by row (a matrix-vector product each): a product of the m×P block
+  // would repack the whole P×P transform for every sample.
+  for (int i = 0; i < m; ++i) out.row(i).noalias() = b.row(i) * transform_;
 }
 
 }  // namespace nullspace

@@ -403,7 +403,12 @@ RbfPolicyChoice ChooseRbfPolicy(const PolicyResiduals& r,
   // K = 100: the same width as the whole grid (unknown projection), a
   // wider one with a better test nUPE (known: 3.7e-4 against 5.3e-4),
   // at a third of the search's cost.
+  // Widths on a plateau (held-out errors within 5 %) do not count: on the
+  // same arm with the unknown projection the widest three widths were
+  // within 1 % of each other, and stopping there chose σ = 32× the length
+  // scale (test nUPE 9.2e-2) over 2.8× four widths further (1.0e-3).
   search.width_patience = r.size() > search.max_samples ? 2 : 0;
+  search.width_plateau = 0.05;
   search.validation_fraction = options.validation_fraction;
   search.seed = options.seed;
   search.threads = options.solver.threads;

@@ -325,9 +325,28 @@ HyperparameterChoice SearchHyperparameters(
     // Validation error is close to unimodal in the width: stop once it has
     // stopped improving.
     // (Nothing counts before the first candidate that could be fitted.)
+    // A width within `width_plateau` of the best neither gains nor
+    // counts: on a flat stretch of wide, smooth models the order of nearly
+    // equal errors is noise, and the narrower widths past it can be far
+    // better (the 7-link arm's unknown projection: 4.64e-3, 4.66e-3,
+    // 4.68e-3, then 3e-5 four widths later).
     if (found) {
-      widths_without_gain =
-          best_error < best_before ? 0 : widths_without_gain + 1;
+      double width_best = std::numeric_limits<double>::infinity();
+      for (size_t c = choice.candidates.size() - ridges.size();
+           c < choice.candidates.size(); ++c) {
+        if (choice.candidates[c].ok) {
+          width_best =
+              std::min(width_best, choice.candidates[c].validation_error);
+        }
+      }
+      const bool on_plateau =
+          options.width_plateau > 0.0 &&
+          width_best <= best_error * (1.0 + options.width_plateau);
+      if (best_error < best_before) {
+        widths_without_gain = 0;
+      } else if (!on_plateau) {
+        ++widths_without_gain;
+      }
     }
     const bool stop = i + 1 == widths.size() ||
                       (options.width_patience > 0 &&

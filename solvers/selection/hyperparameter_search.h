@@ -6,7 +6,8 @@
 // changes with σ, the samples and residual do not) and a length scale of the
 // data, normally the mean nearest-centre distance (solvers/selection/kmeans.h).
 // Widths are tried at `width_factors` × length scale, from the widest down
-// until `width_patience` widths bring no better held-out error, and past the
+// until `width_patience` widths have been worse (by more than
+// `width_plateau`) than the best so far, and past the
 // widest (doubling, `wider_widths` times at most) while it is the best; for
 // each, the folds' normal equations are accumulated in one pass and every
 // ridge candidate — `ridge_factors` × the mean diagonal of the training
@@ -41,8 +42,9 @@ namespace nullspace {
 struct HyperparameterSearchOptions {
   // Candidate widths, as multiples of the length scale. They are tried from
   // the widest down (wide Gaussians are the smooth end, and the cheap end of
-  // the grid is last) until `width_patience` widths in a row have not
-  // improved on the best held-out error so far; 0 tries them all.
+  // the grid is last) until `width_patience` widths since the last gain
+  // have been clearly worse than the best held-out error so far (see
+  // width_plateau); 0 tries them all.
   std::vector<double> width_factors = {0.5, 1.0, 2.0,  2.8, 4.0,
                                        5.6, 8.0, 11.0, 16.0};
   // Candidate ridge weights, as multiples of tr(BᵀB)/(P·R) of the training
@@ -50,6 +52,10 @@ struct HyperparameterSearchOptions {
   // (A finer grid of either was measured to choose worse on new data.)
   std::vector<double> ridge_factors = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
   int width_patience = 2;
+  // A width whose best held-out error is within this fraction of the best
+  // so far (a plateau) does not count against the patience; 0: every
+  // width without a gain counts.
+  double width_plateau = 0.0;
   // When the widest width tried is the best, up to this many more are tried,
   // each twice the last, while they improve.
   int wider_widths = 4;
