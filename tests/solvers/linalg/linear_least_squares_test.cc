@@ -343,6 +343,37 @@ TEST(HyperparameterSearchTest, GoesPastTheGridWhenTheWidestIsBest) {
   }
 }
 
+// Every width above 4× the length scale gives the same (too wide) basis:
+// a plateau of equal held-out errors at the wide end of the grid. Counting
+// those widths against the patience stops the search there; with a plateau
+// margin it goes on to the narrower, better widths.
+TEST(HyperparameterSearchTest, PlateauOfWideWidthsDoesNotStopTheSearch) {
+  SearchFixture search;
+  const Fixture& f = search.f;
+  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
+  const RowsForWidth plateau_rows = [&](double width) {
+    return search.rows_for_width(width > 4.5 * scale ? 64.0 * scale : width);
+  };
+  HyperparameterSearchOptions strict;
+  strict.wider_widths = 0;
+  HyperparameterSearchOptions plateau = strict;
+  plateau.width_plateau = 0.05;
+  const HyperparameterChoice stopped = SearchHyperparameters(
+      plateau_rows, scale, std::nullopt, std::nullopt, strict, "test");
+  const HyperparameterChoice went_on = SearchHyperparameters(
+      plateau_rows, scale, std::nullopt, std::nullopt, plateau, "test");
+  std::printf(
+      "[ search ] plateau: %zu candidates, error %.3e at width %.3g; "
+      "strict: %zu, %.3e at %.3g\n",
+      went_on.candidates.size(), went_on.validation_error, went_on.width,
+      stopped.candidates.size(), stopped.validation_error, stopped.width);
+  // Strict: the widest and the two widths tied with it.
+  EXPECT_EQ(stopped.candidates.size(), 3 * strict.ridge_factors.size());
+  EXPECT_GT(went_on.candidates.size(), stopped.candidates.size());
+  EXPECT_LT(went_on.width, 4.5 * scale);
+  EXPECT_LT(went_on.validation_error, 0.5 * stopped.validation_error);
+}
+
 TEST(HyperparameterSearchTest, StopsWhenWiderWidthsNoLongerImprove) {
   SearchFixture search;
   const Fixture& f = search.f;
