@@ -3,6 +3,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -51,6 +52,155 @@ void YamlReader::ForEachKey(const YAML::Node& node, const std::string& section,
     if (entry.second.IsNull()) Fail(entry.first, full, "has no value");
     handler->second(entry.second);
   }
+}
+
+namespace {
+
+// The whole of `text` as a finite double; false for anything else.
+bool ParseFinite(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  size_t used = 0;
+  try {
+    *value = std::stod(text, &used);
+  } catch (...) {
+    return false;
+  }
+  return used == text.size() && std::isfinite(*value);
+}
+
+// The whole of `text` as a long long; false for anything else.
+bool ParseInteger(const std::string& text, long long* value) {
+  if (text.empty()) return false;
+  size_t used = 0;
+  try {
+    *value = std::stoll(text, &used);
+  } catch (...) {
+    return false;
+  }
+  return used == text.size();
+}
+
+}  // namespace
+
+double YamlReader::Number(const YAML::Node& node,
+                          const std::string& key) const {
+  const std::string text = Scalar(node, key);
+  double value = 0.0;
+  if (!ParseFinite(text, &value)) {
+    Fail(node, key, "must be a finite number, not '" + text + "'");
+  }
+  return value;
+}
+
+double YamlReader::Number(const YAML::Node& node, const std::string& key,
+                          double minimum, bool exclusive,
+                          const std::string& what) const {
+  const std::string text = Scalar(node, key);
+  double value = 0.0;
+  if (!ParseFinite(text, &value) ||
+      (exclusive ? value <= minimum : value < minimum)) {
+    Fail(node, key, "must be " + what + ", not '" + text + "'");
+  }
+  return value;
+}
+
+double YamlReader::NonNegative(const YAML::Node& node,
+                               const std::string& key) const {
+  const double value = Number(node, key);
+  if (value < 0) Fail(node, key, "must be ≥ 0");
+  return value;
+}
+
+double YamlReader::Positive(const YAML::Node& node,
+                            const std::string& key) const {
+  const double value = Number(node, key);
+  if (value <= 0) Fail(node, key, "must be > 0");
+  return value;
+}
+
+int YamlReader::Integer(const YAML::Node& node, const std::string& key,
+                        int minimum, int maximum,
+                        const std::string& what) const {
+  const std::string text = Scalar(node, key);
+  long long value = 0;
+  if (!ParseInteger(text, &value) || value < minimum || value > maximum) {
+    Fail(node, key, "must be " + what + ", not '" + text + "'");
+  }
+  return static_cast<int>(value);
+}
+
+int YamlReader::Integer(const YAML::Node& node, const std::string& key,
+                        int minimum, int maximum) const {
+  return Integer(node, key, minimum, maximum,
+                 "an integer from " + std::to_string(minimum) + " to " +
+                     std::to_string(maximum));
+}
+
+int YamlReader::Integer(const YAML::Node& node, const std::string& key,
+                        int minimum, const std::string& what) const {
+  return Integer(node, key, minimum, 1000000000, what);
+}
+
+uint64_t YamlReader::Unsigned(const YAML::Node& node,
+                              const std::string& key) const {
+  const std::string text = Scalar(node, key);
+  size_t used = 0;
+  unsigned long long value = 0;
+  bool ok = !text.empty() && text[0] != '-';
+  try {
+    if (ok) value = std::stoull(text, &used);
+  } catch (...) {
+    ok = false;
+  }
+  if (!ok || used != text.size()) {
+    Fail(node, key, "must be an integer ≥ 0, not '" + text + "'");
+  }
+  return value;
+}
+
+bool YamlReader::Bool(const YAML::Node& node, const std::string& key) const {
+  const std::string text = Scalar(node, key);
+  if (text == "true" || text == "yes" || text == "on") return true;
+  if (text == "false" || text == "no" || text == "off") return false;
+  Fail(node, key, "must be true or false, not '" + text + "'");
+}
+
+Eigen::VectorXd YamlReader::Vector(const YAML::Node& node,
+                                   const std::string& key) const {
+  if (!node.IsSequence() || node.size() == 0) {
+    Fail(node, key, "must be a list of numbers, e.g. [0.5, 0.5, 0.5]");
+  }
+  Eigen::VectorXd v(static_cast<int>(node.size()));
+  for (size_t i = 0; i < node.size(); ++i) {
+    v[static_cast<int>(i)] = Number(node[i], key);
+  }
+  return v;
+}
+
+Eigen::MatrixXd YamlReader::Matrix(const YAML::Node& node,
+                                   const std::string& key) const {
+  if (!node.IsSequence() || node.size() == 0 || !node[0].IsSequence()) {
+    Fail(node, key, "must be a list of rows, e.g. [[1, 0], [0, 1]]");
+  }
+  const int rows = static_cast<int>(node.size());
+  const int cols = static_cast<int>(node[0].size());
+  Eigen::MatrixXd m(rows, cols);
+  for (int r = 0; r < rows; ++r) {
+    const Eigen::VectorXd row = Vector(node[r], key);
+    if (row.size() != cols) Fail(node[r], key, "has rows of unequal length");
+    m.row(r) = row.transpose();
+  }
+  return m;
+}
+
+std::vector<std::string> YamlReader::Names(const YAML::Node& node,
+                                           const std::string& key) const {
+  if (!node.IsSequence() || node.size() == 0) {
+    Fail(node, key, "must be a list of names, e.g. [hand, wrist, none]");
+  }
+  std::vector<std::string> names;
+  for (const auto& item : node) names.push_back(Scalar(item, key));
+  return names;
 }
 
 namespace {

@@ -187,6 +187,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/methods/rbf_hyperparameters.h
   base/atomic_file.h
   base/progress.h
+  base/enum_names.h
   base/yaml_reader.h
   datasets/simulation/simulation_util.h
   datasets/training_checks.h

@@ -81,22 +81,14 @@ ColumnMapping ParseColumnMapping(const YAML::Node& node, const YamlReader& in,
        {"smooth",
         [&](const YAML::Node& n) {
           const std::string key = dot + "smooth";
-          const std::string text = in.Scalar(n, key);
-          size_t used = 0;
-          long long value = 0;
-          try {
-            value = std::stoll(text, &used);
-          } catch (...) {
-            used = 0;
+          const std::string what =
+              "an odd number of samples >= 1 (a window centred on each "
+              "sample)";
+          const int value = in.Integer(n, key, 1, 100001, what);
+          if (value % 2 == 0) {
+            in.Fail(n, key, "must be " + what + ", not '" + n.Scalar() + "'");
           }
-          if (used == 0 || used != text.size() || value < 1 || value > 100001 ||
-              value % 2 == 0) {
-            in.Fail(n, key,
-                    "must be an odd number of samples >= 1 (a window centred "
-                    "on each sample), not '" +
-                        text + "'");
-          }
-          m.smooth = static_cast<int>(value);
+          m.smooth = value;
           m.smooth_origin = OriginOf(n, in, key);
           has_smooth = true;
           smooth_node = n;
@@ -104,18 +96,7 @@ ColumnMapping ParseColumnMapping(const YAML::Node& node, const YamlReader& in,
        {"dt",
         [&](const YAML::Node& n) {
           const std::string key = dot + "dt";
-          const std::string text = in.Scalar(n, key);
-          size_t used = 0;
-          double value = 0.0;
-          try {
-            value = std::stod(text, &used);
-          } catch (...) {
-            used = 0;
-          }
-          if (used == 0 || used != text.size() || !std::isfinite(value) ||
-              !(value > 0.0)) {
-            in.Fail(n, key, "must be a time step > 0, not '" + text + "'");
-          }
+          const double value = in.Number(n, key, 0.0, true, "a time step > 0");
           m.dt = value;
           m.dt_origin = OriginOf(n, in, key);
         }},

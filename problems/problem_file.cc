@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/atomic_file.h"
+#include "base/enum_names.h"
 #include "base/yaml_reader.h"
 #include "problems/column_mapping_file.h"
 #include "problems/robot_weighting_file.h"
@@ -19,12 +20,6 @@
 
 namespace nullspace {
 namespace {
-
-template <typename Enum>
-struct EnumName {
-  Enum value;
-  const char* name;
-};
 
 const EnumName<Method> kMethods[] = {
     {Method::kPotential, "potential"}, {Method::kIntegrate, "integrate"},
@@ -58,99 +53,6 @@ const EnumName<LinearSolverKind> kLinearSolvers[] = {
     {LinearSolverKind::kDenseNormalCholesky, "dense_normal_cholesky"},
     {LinearSolverKind::kSparseNormalCholesky, "sparse_normal_cholesky"},
     {LinearSolverKind::kNormalEquations, "normal_equations"}};
-
-template <typename Enum, size_t N>
-const char* NameOf(const EnumName<Enum> (&table)[N], Enum value) {
-  for (const auto& entry : table) {
-    if (entry.value == value) return entry.name;
-  }
-  return "?";
-}
-
-template <typename Enum, size_t N>
-bool ValueOf(const EnumName<Enum> (&table)[N], const std::string& name,
-             Enum* value) {
-  for (const auto& entry : table) {
-    if (name == entry.name) {
-      *value = entry.value;
-      return true;
-    }
-  }
-  return false;
-}
-
-template <typename Enum, size_t N>
-std::string Choices(const EnumName<Enum> (&table)[N]) {
-  std::string out;
-  for (size_t i = 0; i < N; ++i) {
-    if (i > 0) out += i + 1 == N ? " or " : ", ";
-    out += std::string("'") + table[i].name + "'";
-  }
-  return out;
-}
-
-// Reads one YAML node with error messages that name the key and place.
-class Reader : public YamlReader {
- public:
-  explicit Reader(std::string path)
-      : YamlReader(std::move(path),
-                   "a problem file must be a mapping of keys "
-                   "(data:, method:, …)") {}
-
-  bool IsAuto(const YAML::Node& node) const {
-    return node.IsScalar() && node.Scalar() == "auto";
-  }
-
-  double Number(const YAML::Node& node, const std::string& key, double minimum,
-                bool exclusive, const std::string& what) const {
-    const std::string text = Scalar(node, key);
-    double value = 0.0;
-    size_t used = 0;
-    bool ok = !text.empty();
-    if (ok) {
-      try {
-        value = std::stod(text, &used);
-      } catch (...) {
-        ok = false;
-      }
-    }
-    if (!ok || used != text.size() || !std::isfinite(value) ||
-        (exclusive ? value <= minimum : value < minimum)) {
-      Fail(node, key, "must be " + what + ", not '" + text + "'");
-    }
-    return value;
-  }
-
-  int Integer(const YAML::Node& node, const std::string& key, int minimum,
-              const std::string& what) const {
-    const std::string text = Scalar(node, key);
-    long long value = 0;
-    size_t used = 0;
-    bool ok = !text.empty();
-    if (ok) {
-      try {
-        value = std::stoll(text, &used);
-      } catch (...) {
-        ok = false;
-      }
-    }
-    if (!ok || used != text.size() || value < minimum || value > 1000000000) {
-      Fail(node, key, "must be " + what + ", not '" + text + "'");
-    }
-    return static_cast<int>(value);
-  }
-
-  template <typename Enum, size_t N>
-  Enum Choice(const YAML::Node& node, const std::string& key,
-              const EnumName<Enum> (&table)[N]) const {
-    const std::string text = Scalar(node, key);
-    Enum value;
-    if (!ValueOf(table, text, &value)) {
-      Fail(node, key, "must be " + Choices(table) + ", not '" + text + "'");
-    }
-    return value;
-  }
-};
 
 // Deepest nesting accepted; a valid problem file needs 2 (model.width).
 constexpr int kMaxYamlDepth = 100;
@@ -245,7 +147,9 @@ bool FromString(const std::string& s, LinearSolverKind* v) {
 ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
   CheckYamlNesting(text, path);
   const YAML::Node root = LoadYamlDocument(text, path);
-  const Reader in(path);
+  const YamlReader in(path,
+                      "a problem file must be a mapping of keys "
+                      "(data:, method:, …)");
   ProblemSpec spec;
   spec.path = path;
   bool has_data = false, has_method = false;

@@ -22,127 +22,10 @@
 namespace nullspace {
 namespace {
 
-using Handlers = YamlReader::Handlers;
-
-// Reads YAML nodes with errors that name "file:line:column" and the key.
-class Reader : public YamlReader {
- public:
-  explicit Reader(std::string path)
-      : YamlReader(std::move(path),
-                   "a generate spec must be a mapping of keys "
-                   "(policy:, constraints:, …)") {}
-
-  double Number(const YAML::Node& node, const std::string& key) const {
-    const std::string text = Scalar(node, key);
-    size_t used = 0;
-    double value = 0;
-    bool ok = !text.empty();
-    try {
-      if (ok) value = std::stod(text, &used);
-    } catch (...) {
-      ok = false;
-    }
-    if (!ok || used != text.size() || !std::isfinite(value)) {
-      Fail(node, key, "must be a finite number, not '" + text + "'");
-    }
-    return value;
-  }
-
-  double NonNegative(const YAML::Node& node, const std::string& key) const {
-    const double v = Number(node, key);
-    if (v < 0) Fail(node, key, "must be ≥ 0");
-    return v;
-  }
-
-  double Positive(const YAML::Node& node, const std::string& key) const {
-    const double v = Number(node, key);
-    if (v <= 0) Fail(node, key, "must be > 0");
-    return v;
-  }
-
-  int Integer(const YAML::Node& node, const std::string& key, int minimum,
-              int maximum) const {
-    const std::string text = Scalar(node, key);
-    size_t used = 0;
-    long long value = 0;
-    bool ok = !text.empty();
-    try {
-      if (ok) value = std::stoll(text, &used);
-    } catch (...) {
-      ok = false;
-    }
-    if (!ok || used != text.size() || value < minimum || value > maximum) {
-      Fail(node, key,
-           "must be an integer from " + std::to_string(minimum) + " to " +
-               std::to_string(maximum) + ", not '" + text + "'");
-    }
-    return static_cast<int>(value);
-  }
-
-  uint64_t Unsigned(const YAML::Node& node, const std::string& key) const {
-    const std::string text = Scalar(node, key);
-    size_t used = 0;
-    unsigned long long value = 0;
-    bool ok = !text.empty() && text[0] != '-';
-    try {
-      if (ok) value = std::stoull(text, &used);
-    } catch (...) {
-      ok = false;
-    }
-    if (!ok || used != text.size()) {
-      Fail(node, key, "must be an integer ≥ 0, not '" + text + "'");
-    }
-    return value;
-  }
-
-  bool Bool(const YAML::Node& node, const std::string& key) const {
-    const std::string text = Scalar(node, key);
-    if (text == "true" || text == "yes" || text == "on") return true;
-    if (text == "false" || text == "no" || text == "off") return false;
-    Fail(node, key, "must be true or false, not '" + text + "'");
-  }
-
-  Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() == 0) {
-      Fail(node, key, "must be a list of numbers, e.g. [0.5, 0.5, 0.5]");
-    }
-    Eigen::VectorXd v(static_cast<int>(node.size()));
-    for (size_t i = 0; i < node.size(); ++i) {
-      v[static_cast<int>(i)] = Number(node[i], key);
-    }
-    return v;
-  }
-
-  Eigen::MatrixXd Matrix(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() == 0 || !node[0].IsSequence()) {
-      Fail(node, key, "must be a list of rows, e.g. [[1, 0], [0, 1]]");
-    }
-    const int rows = static_cast<int>(node.size());
-    const int cols = static_cast<int>(node[0].size());
-    Eigen::MatrixXd m(rows, cols);
-    for (int r = 0; r < rows; ++r) {
-      const Eigen::VectorXd row = Vector(node[r], key);
-      if (row.size() != cols) Fail(node[r], key, "has rows of unequal length");
-      m.row(r) = row.transpose();
-    }
-    return m;
-  }
-
-  std::vector<std::string> Names(const YAML::Node& node,
-                                 const std::string& key) const {
-    if (!node.IsSequence() || node.size() == 0) {
-      Fail(node, key, "must be a list of names, e.g. [hand, wrist, none]");
-    }
-    std::vector<std::string> names;
-    for (const auto& item : node) names.push_back(Scalar(item, key));
-    return names;
-  }
-};
-
 // Rethrows an InputError from a check as "file:line:column: 'key' message".
 template <typename F>
-void AtNode(const Reader& in, const YAML::Node& node, const std::string& key,
-            F check) {
+void AtNode(const YamlReader& in, const YAML::Node& node,
+            const std::string& key, F check) {
   try {
     check();
   } catch (const InputError& e) {
@@ -157,12 +40,10 @@ GenerateSpec ReadGenerateSpecFile(const std::string& path,
   // Bounded, NUL-checked reading (as for problem files).
   const YAML::Node root =
       LoadYamlDocument(ReadWholeTextFile(path, size_t{16} << 20), path);
-  const Reader in(path);
-  if (!root.IsMap()) {
-    ThrowInputError(path,
-                    "a generate spec must be a mapping of keys "
-                    "(policy:, constraints:, …)");
-  }
+  const std::string not_a_mapping =
+      "a generate spec must be a mapping of keys (policy:, constraints:, …)";
+  const YamlReader in(path, not_a_mapping);
+  if (!root.IsMap()) ThrowInputError(path, not_a_mapping);
   // The preset is the starting point that the other keys modify.
   GenerateSpec spec;
   std::string preset = "arm";
