@@ -42,6 +42,7 @@
 #include <nullspace/models/constraint_model.h>
 #include <nullspace/models/gaussian_rbf.h>
 #include <nullspace/models/local_linear_policy.h>
+#include <nullspace/models/method.h>
 #include <nullspace/models/model_file.h>
 #include <nullspace/models/policy_model.h>
 #include <nullspace/models/rbf_policy.h>

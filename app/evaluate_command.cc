@@ -106,7 +106,7 @@ int RunEvaluate(const std::vector<std::string>& positional) {
       ThrowInputError(FLAGS_data, e.what());
     }
   };
-  if (model.method == "component" || model.constraint) {
+  if (model.method == Method::kComponent || model.constraint) {
     return EvaluateRawModels(model, data, metric);
   }
   const bool potential = model.model->has_potential();

@@ -70,7 +70,7 @@ std::vector<std::string> PredictedColumns(const ModelFile& model) {
     add_matrix("A", model.constraint->rows());
     return columns;
   }
-  const char* prefix = model.method == "component" ? "v" : "a";
+  const char* prefix = model.method == Method::kComponent ? "v" : "a";
   for (int d = 1; d <= dim; ++d) columns.push_back(prefix + std::to_string(d));
   if (model.model->has_potential()) columns.push_back("phi");
   return columns;

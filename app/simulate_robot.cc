@@ -74,8 +74,9 @@ RobotSource RobotOfSimulation() {
 }
 
 void RequirePolicyModel(const ModelFile& model) {
-  if (model.method == "component" || model.method == "constraint") {
-    ThrowInputError(FLAGS_model, "is a " + model.method +
+  if (model.method == Method::kComponent ||
+      model.method == Method::kConstraint) {
+    ThrowInputError(FLAGS_model, std::string("is a ") + ToString(model.method) +
                                      " model, not a policy: simulate needs a "
                                      "policy or potential model");
   }

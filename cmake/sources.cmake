@@ -19,6 +19,7 @@ set(NULLSPACE_RUNTIME_SOURCES
   models/gaussian_rbf.cc
   models/json_fields.cc
   models/local_linear_policy.cc
+  models/method.cc
   models/model_file.cc
   models/policy_model.cc
   models/rbf_policy.cc
@@ -154,6 +155,7 @@ set(NULLSPACE_PUBLIC_HEADERS
   models/gaussian_rbf.h
   models/constraint_model.h
   models/local_linear_policy.h
+  models/method.h
   models/model_file.h
   models/policy_model.h
   models/rbf_policy.h
@@ -194,6 +196,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   datasets/trajectory_owners.h
   datasets/trajectory_sample.h
   models/json_fields.h
+  models/method_names.h
   solvers/selection/kmeans.h
   problems/rows/block_sparse_cost.h
   problems/rows/component_residual.h

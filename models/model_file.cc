@@ -144,12 +144,17 @@ nlohmann::json PolicyModelToJson(const PolicyModel& model) {
                               model.type() + "'");
 }
 
+std::string ProjectionText(const ModelFile& file) {
+  return file.projection_source.empty() ? ToString(file.projection)
+                                        : file.projection_source;
+}
+
 nlohmann::json ModelFileToJson(const ModelFile& file) {
   return {{"format", kModelFormat},
           {"version", kModelVersion},
-          {"method", file.method},
+          {"method", ToString(file.method)},
           {"dim", file.dim()},
-          {"projection", file.projection},
+          {"projection", ProjectionText(file)},
           {"hyperparameters", file.hyperparameters},
           {"training", file.training},
           {"model", file.constraint ? file.constraint->ToJson()
@@ -173,11 +178,9 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
                               std::to_string(kModelVersion) + ")");
   }
   ModelFile file;
-  file.method = JsonString(json, "method", path);
-  if (file.method != "potential" && file.method != "integrate" &&
-      file.method != "policy" && file.method != "euclid" &&
-      file.method != "component" && file.method != "constraint") {
-    ThrowInputError(path, "unknown method '" + file.method + "'");
+  const std::string method = JsonString(json, "method", path);
+  if (!FromString(method, &file.method)) {
+    ThrowInputError(path, "unknown method '" + method + "'");
   }
   const int64_t dim = JsonInteger(json, "dim", path);
   if (dim < 1 || dim > kMaxDim) {
@@ -186,12 +189,16 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
                               std::to_string(dim));
   }
   if (json.contains("projection")) {
-    file.projection = JsonString(json, "projection", path);
+    const std::string projection = JsonString(json, "projection", path);
+    if (!FromString(projection, &file.projection)) {
+      file.projection = ProjectionMode::kKnown;  // a learnt N's source
+      file.projection_source = projection;
+    }
   }
   if (json.contains("hyperparameters"))
     file.hyperparameters = json["hyperparameters"];
   if (json.contains("training")) file.training = json["training"];
-  if (file.method == "constraint") {
+  if (file.method == Method::kConstraint) {
     file.constraint = std::make_shared<const ConstraintModel>(
         ConstraintModel::FromJson(JsonField(json, "model", path), path));
   } else {

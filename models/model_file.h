@@ -16,6 +16,7 @@
 #include <string>
 
 #include <nullspace/models/constraint_model.h>
+#include <nullspace/models/method.h>
 #include <nullspace/models/policy_model.h>
 
 namespace nullspace {
@@ -26,9 +27,14 @@ inline constexpr const char* kModelFormat = "nullspace-model";
 inline constexpr int kModelVersion = 1;
 
 struct ModelFile {
-  std::string method;      // potential | integrate | policy | euclid |
-                           // component | constraint
-  std::string projection;  // known | unknown (as used in training)
+  Method method = Method::kPotential;
+  // As used in training: kKnown, kUnknown or kRobot (a file without the
+  // key reads as kUnknown).
+  ProjectionMode projection = ProjectionMode::kUnknown;
+  // A learnt N used as known (projection kKnown): where it came from,
+  // "learnt from raw commands" or the constraint model file, written in
+  // place of "known"; empty otherwise.
+  std::string projection_source;
   // The learnt policy; for method component, v(x) = N(x)a(x) (an
   // rbf_policy predicting v); null for method constraint.
   std::shared_ptr<const PolicyModel> model;
@@ -41,6 +47,9 @@ struct ModelFile {
     return model ? model->dim() : (constraint ? constraint->dim() : 0);
   }
 };
+
+// The file's "projection" text: projection_source when set, else the mode.
+std::string ProjectionText(const ModelFile& file);
 
 // A model's "model" object (including "type") and back. FromJson throws
 // InputError naming `path` on any missing, mistyped or inconsistent field.

@@ -13,6 +13,7 @@
 #include "base/atomic_file.h"
 #include "base/enum_names.h"
 #include "base/yaml_reader.h"
+#include "models/method_names.h"
 #include "problems/column_mapping_file.h"
 #include "problems/robot_weighting_file.h"
 #include <nullspace/base/error.h>
@@ -21,21 +22,12 @@
 namespace nullspace {
 namespace {
 
-const EnumName<Method> kMethods[] = {
-    {Method::kPotential, "potential"}, {Method::kIntegrate, "integrate"},
-    {Method::kPolicy, "policy"},       {Method::kEuclid, "euclid"},
-    {Method::kComponent, "component"}, {Method::kConstraint, "constraint"}};
 const EnumName<ConstraintForm> kConstraintForms[] = {
     {ConstraintForm::kConstant, "constant"},
     {ConstraintForm::kState, "state"},
     {ConstraintForm::kTask, "task"}};
 const EnumName<Observations> kObservations[] = {
     {Observations::kNullSpace, "null_space"}, {Observations::kRaw, "raw"}};
-const EnumName<ProjectionMode> kProjections[] = {
-    {ProjectionMode::kAuto, "auto"},
-    {ProjectionMode::kKnown, "known"},
-    {ProjectionMode::kUnknown, "unknown"},
-    {ProjectionMode::kRobot, "robot"}};
 const EnumName<IntegrationRule> kRules[] = {
     {IntegrationRule::kEuler, "euler"},
     {IntegrationRule::kTrapezoid, "trapezoid"}};
@@ -107,8 +99,6 @@ void CheckYamlNesting(const std::string& text, const std::string& path) {
 
 }  // namespace
 
-const char* ToString(Method v) { return NameOf(kMethods, v); }
-const char* ToString(ProjectionMode v) { return NameOf(kProjections, v); }
 const char* ToString(IntegrationRule v) { return NameOf(kRules, v); }
 const char* ToString(LossKind v) { return NameOf(kLosses, v); }
 const char* ToString(ModelType v) { return NameOf(kModelTypes, v); }
@@ -121,12 +111,6 @@ bool FromString(const std::string& s, ConstraintForm* v) {
 }
 bool FromString(const std::string& s, Observations* v) {
   return ValueOf(kObservations, s, v);
-}
-bool FromString(const std::string& s, Method* v) {
-  return ValueOf(kMethods, s, v);
-}
-bool FromString(const std::string& s, ProjectionMode* v) {
-  return ValueOf(kProjections, s, v);
 }
 bool FromString(const std::string& s, IntegrationRule* v) {
   return ValueOf(kRules, s, v);
@@ -178,7 +162,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
           }},
          {"method",
           [&](const YAML::Node& n) {
-            spec.method = in.Choice(n, "method", kMethods);
+            spec.method = in.Choice(n, "method", kMethodNames);
             has_method = true;
           }},
          {"projection",
@@ -190,7 +174,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
               spec.projection = ProjectionMode::kKnown;
               spec.projection_model = text;
             } else {
-              spec.projection = in.Choice(n, "projection", kProjections);
+              spec.projection = in.Choice(n, "projection", kProjectionNames);
             }
           }},
          {"observations",

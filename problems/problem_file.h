@@ -12,17 +12,10 @@
 
 #include <nullspace/datasets/io/column_mapping.h>
 #include <nullspace/datasets/robot/robot_source.h>
+#include <nullspace/models/method.h>
 
 namespace nullspace {
 
-enum class Method {
-  kPotential,
-  kIntegrate,
-  kPolicy,
-  kEuclid,
-  kComponent,  // null-space component learning from raw commands
-  kConstraint  // constraint learning from null-space motions
-};
 // method: constraint — how the rows A(x) depend on the state.
 enum class ConstraintForm {
   kConstant,  // A constant (closed form)
@@ -33,9 +26,6 @@ enum class ConstraintForm {
 // command u_task + N a (policy and potential then run component →
 // constraint → the method with the learnt N).
 enum class Observations { kNullSpace, kRaw };
-// kRobot: N at each sample from the robot model (`robot:`) and the
-// sample's `constraint` index into `constraints:`.
-enum class ProjectionMode { kAuto, kKnown, kUnknown, kRobot };
 enum class IntegrationRule { kEuler, kTrapezoid };
 enum class LossKind { kNone, kHuber, kCauchy };
 enum class ModelType { kRbf, kLocalLinear };
@@ -52,8 +42,6 @@ enum class LinearSolverKind {
   kNormalEquations,       // accumulated normal equations, no Jacobian
 };
 
-const char* ToString(Method method);
-const char* ToString(ProjectionMode mode);
 const char* ToString(IntegrationRule rule);
 const char* ToString(LossKind loss);
 const char* ToString(ModelType type);
@@ -62,8 +50,6 @@ const char* ToString(LinearSolverKind kind);
 const char* ToString(ConstraintForm form);
 const char* ToString(Observations observations);
 // Each returns false for an unknown name.
-bool FromString(const std::string& name, Method* method);
-bool FromString(const std::string& name, ProjectionMode* mode);
 bool FromString(const std::string& name, IntegrationRule* rule);
 bool FromString(const std::string& name, LossKind* loss);
 bool FromString(const std::string& name, ModelType* type);

@@ -413,8 +413,8 @@ py::array EvaluateByName(const Model& model, const std::string& name,
     for (const std::string& o : OutputsOf(model.file)) {
       offered += (offered.empty() ? "" : ", ") + o;
     }
-    throw py::value_error("this " + model.file.method + " model (" +
-                          TypeOf(model.file) + ") has no " + name +
+    throw py::value_error(std::string("this ") + ToString(model.file.method) +
+                          " model (" + TypeOf(model.file) + ") has no " + name +
                           "; it offers " + offered);
   }
   return EvaluateOutput(model, *output, x);
@@ -582,7 +582,7 @@ py::dict Simulate(const std::shared_ptr<Model>& model,
   const PlanarArm arm(spec.link_lengths);
   const std::unique_ptr<Policy> truth = MakePolicy(spec.policy, arm.links());
   if (!model->file.model) {
-    ArgumentError("model", "is a " + model->file.method +
+    ArgumentError("model", std::string("is a ") + ToString(model->file.method) +
                                " model: simulate needs a policy a(x)");
   }
   if (model->file.dim() != arm.links()) {
@@ -681,11 +681,14 @@ PYBIND11_MODULE(_nullspace, m) {
   py::class_<Model, std::shared_ptr<Model>>(
       m, "Model", "A learnt model (see nullspace.fit)")
       .def_property_readonly(
-          "method", [](const Model& model) { return model.file.method; },
+          "method",
+          [](const Model& model) {
+            return std::string(ToString(model.file.method));
+          },
           "The method that learnt it (potential, integrate, policy, euclid)")
       .def_property_readonly(
           "projection_mode",
-          [](const Model& model) { return model.file.projection; },
+          [](const Model& model) { return ProjectionText(model.file); },
           "known or unknown: how the projection was treated in training")
       .def_property_readonly(
           "dim", [](const Model& model) { return model.file.dim(); },
@@ -771,8 +774,8 @@ PYBIND11_MODULE(_nullspace, m) {
            })
       .def("__repr__",
            [](const Model& model) {
-             return "<nullspace.Model " + model.file.method + " " +
-                    TypeOf(model.file) +
+             return std::string("<nullspace.Model ") +
+                    ToString(model.file.method) + " " + TypeOf(model.file) +
                     " D=" + std::to_string(model.file.dim()) + ">";
            })
       .def(py::pickle(

@@ -68,7 +68,7 @@ ProjectionMode ResolveProjection(const ProblemSpec& spec, const Dataset& data) {
 }
 
 void RecordRobotProjection(const ProblemSpec& spec, SolveResult* result) {
-  result->model.projection = "robot";
+  result->model.projection = ProjectionMode::kRobot;
   result->model.training["robot"] = {{"urdf", spec.robot.urdf},
                                      {"base", spec.robot.base},
                                      {"tip", spec.robot.tip},
@@ -132,9 +132,10 @@ SolveResult Solve(const ProblemSpec& spec) {
                          (world.size() > 1 && ShouldStream(spec, any_size)));
   // The streamed model's summary, as the in-memory Solve gives it.
   const auto summarise_streamed = [&](SolveResult* result) {
-    const ProjectionMode projection = result->model.projection == "known"
-                                          ? ProjectionMode::kKnown
-                                          : ProjectionMode::kUnknown;
+    const ProjectionMode projection =
+        result->model.projection == ProjectionMode::kKnown
+            ? ProjectionMode::kKnown
+            : ProjectionMode::kUnknown;
     Summarise(spec, projection, SecondsSince(start), result);
     result->summary.streamed = true;
   };

@@ -339,8 +339,9 @@ SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
     SolveResult result;
     result.converged = true;
     result.report = report;
-    result.model.method = "potential";
-    result.model.projection = known ? "known" : "unknown";
+    result.model.method = Method::kPotential;
+    result.model.projection =
+        known ? ProjectionMode::kKnown : ProjectionMode::kUnknown;
     result.model.model = std::make_shared<RbfPotential>(
         GaussianRbf(centres.centres, choice.width), w);
     result.model.hyperparameters =

@@ -53,8 +53,8 @@ class AppWithModel : public ::testing::Test {
     VectorXd weights(2);
     weights << 1.0, -0.5;
     ModelFile file;
-    file.method = "potential";
-    file.projection = "known";
+    file.method = nullspace::Method::kPotential;
+    file.projection = nullspace::ProjectionMode::kKnown;
     file.model =
         std::make_shared<RbfPotential>(GaussianRbf(centres, 0.7), weights);
     model_ = test::TempDir() + "/app_model.json";

@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
   Eigen::VectorXd weights(2);
   weights << 1.0, -0.5;
   nullspace::ModelFile file;
-  file.method = "potential";
-  file.projection = "known";
+  file.method = nullspace::Method::kPotential;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model = std::make_shared<nullspace::RbfPotential>(
       nullspace::GaussianRbf(centres, 0.7), weights);
   nullspace::WriteModelFile(path, file);

@@ -59,8 +59,8 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
       static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const RowMatrix v = fit.model->EvaluateRows(data.x);
   SolveResult result;
-  result.model.method = "component";
-  result.model.projection = "unknown";
+  result.model.method = Method::kComponent;
+  result.model.projection = ProjectionMode::kUnknown;
   result.model.model = fit.model;
   result.model.hyperparameters = fit.Hyperparameters();
   result.model.hyperparameters["loss"] = ToString(spec.solver.loss);

@@ -74,8 +74,8 @@ SolveResult SolveConstraint(const ProblemSpec& spec, const Dataset& data) {
   const double fit_cpu_seconds =
       static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   SolveResult result;
-  result.model.method = "constraint";
-  result.model.projection = "unknown";
+  result.model.method = Method::kConstraint;
+  result.model.projection = ProjectionMode::kUnknown;
   result.model.constraint = fit.model;
   result.model.hyperparameters = fit.Hyperparameters();
   result.model.hyperparameters["form"] = ToString(spec.constraint.form);

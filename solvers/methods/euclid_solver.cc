@@ -28,8 +28,8 @@ SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data) {
   const PolicyFit fit = FitPolicy(residuals, PolicyFitOptionsFromSpec(spec));
 
   SolveResult result;
-  result.model.method = "euclid";
-  result.model.projection = "unknown";
+  result.model.method = Method::kEuclid;
+  result.model.projection = ProjectionMode::kUnknown;
   result.model.model = fit.model;
   result.model.hyperparameters = fit.Hyperparameters();
   result.model.hyperparameters["tolerance"] = spec.tolerance;

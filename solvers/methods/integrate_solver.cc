@@ -335,8 +335,8 @@ SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
     report += line;
   }
   result.report = report;
-  result.model.method = "integrate";
-  result.model.projection = "unknown";
+  result.model.method = Method::kIntegrate;
+  result.model.projection = ProjectionMode::kUnknown;
   result.model.model = std::make_shared<RbfPotential>(basis, w);
   result.model.hyperparameters =
       IntegrateHyperparameters(spec, options, chosen);

@@ -239,8 +239,8 @@ SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
 
     result.converged = true;
     result.report = report;
-    result.model.method = "integrate";
-    result.model.projection = "unknown";
+    result.model.method = Method::kIntegrate;
+    result.model.projection = ProjectionMode::kUnknown;
     result.model.model = std::make_shared<RbfPotential>(basis, w);
     result.model.hyperparameters =
         IntegrateHyperparameters(spec, fit_options, chosen);

@@ -50,8 +50,9 @@ SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
   const int64_t duplicates = CountDuplicateSamples(data);
 
   SolveResult result;
-  result.model.method = "policy";
-  result.model.projection = known ? "known" : "unknown";
+  result.model.method = Method::kPolicy;
+  result.model.projection =
+      known ? ProjectionMode::kKnown : ProjectionMode::kUnknown;
   result.model.model = fit.model;
   result.model.hyperparameters = fit.Hyperparameters();
   result.model.training = {{"samples", data.size()},

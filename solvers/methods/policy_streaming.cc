@@ -61,8 +61,9 @@ SolveResult PolicyResult(const ProblemSpec& spec,
 
   SolveResult result;
   result.converged = true;
-  result.model.method = "policy";
-  result.model.projection = known ? "known" : "unknown";
+  result.model.method = Method::kPolicy;
+  result.model.projection =
+      known ? ProjectionMode::kKnown : ProjectionMode::kUnknown;
   result.model.model = std::make_shared<RbfPolicy>(
       GaussianRbf(chosen.centres, choice.width),
       RowMatrix(Eigen::Map<const RowMatrix>(solution.w.data(), k, dim)),

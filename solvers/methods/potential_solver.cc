@@ -219,8 +219,9 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
   SolveResult result;
   result.converged = fit.converged;
   result.report = report;
-  result.model.method = "potential";
-  result.model.projection = known ? "known" : "unknown";
+  result.model.method = Method::kPotential;
+  result.model.projection =
+      known ? ProjectionMode::kKnown : ProjectionMode::kUnknown;
   result.model.model = std::make_shared<RbfPotential>(basis, fit.w);
   result.model.hyperparameters = RbfHyperparameters(
       spec, choice, centres,

@@ -66,7 +66,8 @@ SolveResult SolveWithLearntProjection(const ProblemSpec& spec,
   result.report = prepared.report + result.report;
   result.summary.solver_report = prepared.report + result.summary.solver_report;
   result.model.training["stages"] = prepared.stages;
-  result.model.projection =
+  result.model.projection = ProjectionMode::kKnown;
+  result.model.projection_source =
       raw ? "learnt from raw commands" : spec.projection_model;
   result.summary.solve_seconds = SecondsSince(start);  // all stages
   return result;
@@ -116,10 +117,11 @@ PreparedData LearnProjectionFromRaw(const ProblemSpec& spec,
 PreparedData ApplyConstraintModel(const ProblemSpec& spec,
                                   const Dataset& data) {
   const ModelFile file = ReadModelFile(spec.projection_model);
-  if (file.method != "constraint" || !file.constraint) {
-    ThrowInputError(spec.projection_model,
-                    "'projection:' names a model file of method '" +
-                        file.method + "'; it must be a constraint model");
+  if (file.method != Method::kConstraint || !file.constraint) {
+    ThrowInputError(
+        spec.projection_model,
+        std::string("'projection:' names a model file of method '") +
+            ToString(file.method) + "'; it must be a constraint model");
   }
   if (file.dim() != data.dim) {
     ThrowInputError(spec.projection_model,

@@ -17,8 +17,8 @@ ModelFile PotentialFile() {
   VectorXd weights(3);
   weights << 1.0, -0.5, 0.1 + 0.2;
   ModelFile file;
-  file.method = "potential";
-  file.projection = "known";
+  file.method = nullspace::Method::kPotential;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model =
       std::make_shared<RbfPotential>(GaussianRbf(centres, 0.7), weights);
   file.hyperparameters = {{"centres", 3}, {"width", 0.7}};
@@ -30,7 +30,7 @@ TEST(ModelFile, RoundTripIsExact) {
   const ModelFile file = PotentialFile();
   WriteModelFile(path, file);
   const ModelFile back = ReadModelFile(path);
-  EXPECT_EQ(back.method, "potential");
+  EXPECT_EQ(back.method, nullspace::Method::kPotential);
   EXPECT_EQ(back.dim(), 2);
   EXPECT_EQ(back.hyperparameters["centres"], 3);
   const auto& original = static_cast<const RbfPotential&>(*file.model);
@@ -43,12 +43,59 @@ TEST(ModelFile, RoundTripIsExact) {
   EXPECT_EQ(test::ReadFile(path), test::ReadFile(again));
 }
 
+// Every projection a solver records, including a learnt N's source text,
+// reads back to the same fields and rewrites to the same bytes.
+TEST(ModelFile, ProjectionRoundTripsByteIdentically) {
+  struct Case {
+    ProjectionMode mode;
+    const char* source;
+    const char* text;
+  };
+  const Case cases[] = {
+      {ProjectionMode::kKnown, "", "known"},
+      {ProjectionMode::kUnknown, "", "unknown"},
+      {ProjectionMode::kRobot, "", "robot"},
+      {ProjectionMode::kKnown, "learnt from raw commands",
+       "learnt from raw commands"},
+      {ProjectionMode::kKnown, "/tmp/constraint.json", "/tmp/constraint.json"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    ModelFile file = PotentialFile();
+    file.projection = c.mode;
+    file.projection_source = c.source;
+    const std::string path = test::TempDir() + "/projection.json";
+    WriteModelFile(path, file);
+    const std::string written = test::ReadFile(path);
+    EXPECT_NE(written.find(std::string("\"projection\": \"") + c.text + "\""),
+              std::string::npos);
+    const ModelFile back = ReadModelFile(path);
+    EXPECT_EQ(back.projection, c.mode);
+    EXPECT_EQ(back.projection_source, c.source);
+    EXPECT_EQ(ProjectionText(back), c.text);
+    const std::string again = test::TempDir() + "/projection2.json";
+    WriteModelFile(again, back);
+    EXPECT_EQ(test::ReadFile(again), written);
+  }
+}
+
+// An unknown method is one error line naming the file and the method.
+TEST(ModelFile, UnknownMethodIsOneErrorLine) {
+  nlohmann::json json = ModelFileToJson(PotentialFile());
+  json["method"] = "magic";
+  try {
+    ParseModelFile(json.dump(), "m.json");
+    FAIL() << "accepted method 'magic'";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "m.json: unknown method 'magic'");
+  }
+}
+
 TEST(ModelFile, PolicyRoundTrip) {
   RowMatrix centres = RowMatrix::Random(4, 3);
   RowMatrix weights = RowMatrix::Random(4, 3);
   ModelFile file;
-  file.method = "policy";
-  file.projection = "unknown";
+  file.method = nullspace::Method::kPolicy;
+  file.projection = nullspace::ProjectionMode::kUnknown;
   file.model =
       std::make_shared<RbfPolicy>(GaussianRbf(centres, 0.3), weights, true);
   const std::string path = test::TempDir() + "/policy.json";

@@ -63,8 +63,8 @@ TEST(RbfPotentialTest, GradientAndHessianMatchFiniteDifferences) {
 
 TEST(RbfPotentialTest, RoundTripsThroughAModelFile) {
   ModelFile file;
-  file.method = "potential";
-  file.projection = "known";
+  file.method = nullspace::Method::kPotential;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model = std::make_shared<RbfPotential>(Example());
   file.hyperparameters = {{"width", 0.7}};
   const ModelFile read = ParseModelFile(ModelFileToJson(file).dump(), "m.json");

@@ -77,7 +77,7 @@ TEST(PolicyApp, EuclidWritesTheReconstructionAndAModel) {
     EXPECT_EQ(r(7), 4.0);
   }
   const ModelFile model = ReadModelFile(dir + "/euclid.json");
-  EXPECT_EQ(model.method, "euclid");
+  EXPECT_EQ(model.method, nullspace::Method::kEuclid);
   EXPECT_EQ(model.model->type(), "rbf_policy");
   EXPECT_TRUE(model.hyperparameters.contains("width"));
   EXPECT_EQ(model.training["full_rank_points"], 150);

@@ -76,8 +76,8 @@ inline std::string WriteSmallModel(const std::string& path, int dim,
   VectorXd weights(2);
   weights << weight, -0.5 * weight;
   ModelFile file;
-  file.method = "potential";
-  file.projection = "known";
+  file.method = nullspace::Method::kPotential;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model =
       std::make_shared<RbfPotential>(GaussianRbf(centres, 0.5), weights);
   WriteModelFile(path, file);

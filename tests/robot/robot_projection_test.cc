@@ -183,7 +183,7 @@ TEST(RobotProjection, QuadraticPotentialFromConstraintColumnOnly) {
   const Dataset test = GenerateFromSpec(PandaGenerateSpec(2));
   train.projection.resize(0, 0);
   const SolveResult result = Solve(RobotProblem(Method::kPotential), train);
-  EXPECT_EQ(result.model.projection, "robot");
+  EXPECT_EQ(result.model.projection, nullspace::ProjectionMode::kRobot);
   const double nupe = TestNupe(result, test);
   RecordProperty("nupe", std::to_string(nupe));
   std::printf("panda quadratic, projection: robot: nUPE %.3g\n", nupe);
@@ -222,7 +222,7 @@ TEST(RobotProjection, StreamingPathComputesNPerChunk) {
   options.min_bytes = 0;
   ASSERT_TRUE(ShouldStream(problem, options));
   const SolveResult streamed = SolvePotentialStreaming(problem, options);
-  EXPECT_EQ(streamed.model.projection, "robot");
+  EXPECT_EQ(streamed.model.projection, nullspace::ProjectionMode::kRobot);
   const double nupe = TestNupe(streamed, test);
   std::printf("panda quadratic, streamed, projection: robot: nUPE %.3g\n",
               nupe);

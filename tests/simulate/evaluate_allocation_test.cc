@@ -89,8 +89,9 @@ namespace {
 std::shared_ptr<const PolicyModel> Reloaded(
     std::shared_ptr<const PolicyModel> model, const std::string& name) {
   ModelFile file;
-  file.method = model->has_potential() ? "potential" : "policy";
-  file.projection = "known";
+  file.method = model->has_potential() ? nullspace::Method::kPotential
+                                       : nullspace::Method::kPolicy;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model = std::move(model);
   const std::string path = test::TempDir() + "/" + name;
   WriteModelFile(path, file);

@@ -43,8 +43,8 @@ TEST(PlotScript, DrawsEveryFigureOfAnExperiment) {
   VectorXd weights(2);
   weights << 1.0, 0.2;
   ModelFile file;
-  file.method = "potential";
-  file.projection = "known";
+  file.method = nullspace::Method::kPotential;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model =
       std::make_shared<RbfPotential>(GaussianRbf(centres, 0.8), weights);
   WriteModelFile(dir + "/model.json", file);

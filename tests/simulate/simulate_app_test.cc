@@ -102,8 +102,8 @@ TEST(SimulateApp, WrongPotentialShowsAsLargeJointDifference) {
   VectorXd weights(1);
   weights << 3.0;
   ModelFile file;
-  file.method = "potential";
-  file.projection = "known";
+  file.method = nullspace::Method::kPotential;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model =
       std::make_shared<RbfPotential>(GaussianRbf(centres, 1.0), weights);
   WriteModelFile(dir + "/model.json", file);
@@ -135,8 +135,8 @@ TEST(SimulateApp, BadInputIsOneErrorLineAndNoOutput) {
   VectorXd weights(1);
   weights << 1.0;
   ModelFile file;
-  file.method = "potential";
-  file.projection = "known";
+  file.method = nullspace::Method::kPotential;
+  file.projection = nullspace::ProjectionMode::kKnown;
   file.model =
       std::make_shared<RbfPotential>(GaussianRbf(centres, 1.0), weights);
   WriteModelFile(dir + "/two.json", file);

@@ -91,7 +91,7 @@ TEST(PolicyStreamingTest, EqualsInMemoryFitKnownAndUnknown) {
     EXPECT_EQ(streamed.model.training["samples"], 3000);
     EXPECT_EQ(streamed.model.training["zero_actions_left_out"],
               projection == ProjectionMode::kUnknown ? 120 : 0);
-    EXPECT_EQ(streamed.model.method, "policy");
+    EXPECT_EQ(streamed.model.method, nullspace::Method::kPolicy);
   }
 }
 
