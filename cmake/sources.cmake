@@ -183,6 +183,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   base/output_set.h
   base/parallel_for.h
   base/signal_cleanup.h
+  base/simd_dispatch.h
   base/stopwatch.h
   solvers/chunk_dataset.h
   solvers/methods/rbf_fit_options.h

@@ -4,15 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-// Compiled once per instruction set and dispatched when the program loads
-// (GCC's target_clones, by CPU features: x86-64-v4 = AVX-512, v3 = AVX2 +
-// FMA; other compilers build the baseline only).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define NULLSPACE_VECTOR_CLONES \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define NULLSPACE_VECTOR_CLONES
-#endif
+#include "base/simd_dispatch.h"
 
 // exp has vector variants in glibc's libmvec (linked through libm): with
 // this declaration, -fopenmp-simd and -fno-math-errno (CMakeLists.txt) the
@@ -36,7 +28,7 @@ typedef double Lanes __attribute__((vector_size(64), aligned(8), may_alias));
 #define CONST_LANES(pointer) (*reinterpret_cast<const Lanes*>(pointer))
 
 // dx (D × m) and coefficient (m) are scratch.
-NULLSPACE_VECTOR_CLONES
+NULLSPACE_SIMD_CLONES
 void RowsKernel(const double* __restrict x, int dim,
                 const double* __restrict centres, int m,
                 double inverse_variance, const double* __restrict projection,

@@ -8,17 +8,8 @@
 #include <numeric>
 
 #include "base/parallel_for.h"
+#include "base/simd_dispatch.h"
 #include "solvers/linalg/blas.h"
-
-// The scaled copies below, once per instruction set (as
-// problems/rows/projected_gradient_rows.cc): the library is built for the
-// baseline, whose 2-wide stores made them a sixth of the kernel's time.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define NULLSPACE_VECTOR_CLONES \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define NULLSPACE_VECTOR_CLONES
-#endif
 
 namespace nullspace {
 namespace {
@@ -27,7 +18,9 @@ namespace {
 // (g_s > 0) or its bottom (g_s < 0), g_s = weights[s·stride]; rows with
 // g_s = 0 are skipped. Returns the number of positive rows; *negative_begin
 // receives the first negative row.
-NULLSPACE_VECTOR_CLONES
+// Once per instruction set (base/simd_dispatch.h): in the baseline's 2-wide
+// stores these scaled copies were a sixth of the kernel's time.
+NULLSPACE_SIMD_CLONES
 int SplitScaledRows(const double* features, int count, int k,
                     const double* weights, int stride, double* out,
                     int* negative_begin) {

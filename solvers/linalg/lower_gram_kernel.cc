@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "base/simd_dispatch.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -61,10 +63,8 @@ inline __mmask8 LowerLanes(int i0, int j, int cols) {
 // 8q … 8q+7 (zeros past the last column), its row k at out + (q·m + k)·8.
 // With `y`, also adds Aᵀy to b on the way (b += Σ_k y_k·row k, in row
 // order), so that the right-hand side costs no second pass over the rows.
-__attribute__((target("avx512f"))) void PackRows(const double* a, int m,
-                                                 int cols, int lda,
-                                                 const double* y, double* out,
-                                                 double* b) {
+NULLSPACE_TARGET_AVX512 void PackRows(const double* a, int m, int cols, int lda,
+                                      const double* y, double* out, double* b) {
   const int panels = (cols + kLanes - 1) / kLanes;
   for (int q = 0; q < panels; ++q) {
     const int width = std::min(kLanes, cols - q * kLanes);
@@ -92,9 +92,8 @@ __attribute__((target("avx512f"))) void PackRows(const double* a, int m,
 // the lanes in the lower triangle of the cols × cols matrix are read and
 // written (masked, so the lanes past the end of C are never touched).
 template <int MR>
-__attribute__((target("avx512f"))) void AddTile(const double* packed, int m,
-                                                int ip, int jp, int cols,
-                                                double* c, int ldc) {
+NULLSPACE_TARGET_AVX512 void AddTile(const double* packed, int m, int ip,
+                                     int jp, int cols, double* c, int ldc) {
   const int j0 = jp * kLanes;
   __mmask8 lanes[kLanes][MR];
   __m512d sum[kLanes][MR];
@@ -132,16 +131,13 @@ __attribute__((target("avx512f"))) void AddTile(const double* packed, int m,
 
 }  // namespace
 
-bool LowerGramKernelAvailable() {
-  // GCC's and Clang's check includes the operating system's support for
-  // the AVX-512 register state (XCR0).
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f");
-}
+bool LowerGramKernelAvailable() { return internal::CpuHasAvx512(); }
 
-__attribute__((target("avx512f"))) void AddNormalEquationsAvx512(
-    const double* a, int rows, int cols, int lda, const double* y, double* c,
-    int ldc, double* b) {
+NULLSPACE_TARGET_AVX512 void AddNormalEquationsAvx512(const double* a, int rows,
+                                                      int cols, int lda,
+                                                      const double* y,
+                                                      double* c, int ldc,
+                                                      double* b) {
   if (rows <= 0 || cols <= 0) return;
   const int panels = (cols + kLanes - 1) / kLanes;
   const int pass_rows = static_cast<int>(std::max<int64_t>(

@@ -11,23 +11,16 @@
 
 #include "base/argument_check.h"
 #include "base/parallel_for.h"
+#include "base/simd_dispatch.h"
 #include <nullspace/base/random.h>
 #include <nullspace/models/gaussian_rbf.h>
 
 namespace nullspace {
 namespace {
 
-// Compiled for AVX-512F, AVX2 and the baseline (GCC's target_clones, picked
-// by CPU feature) with floating-point contraction off (no fused
-// multiply-adds), so every clone rounds exactly alike and the centres do not
-// depend on the CPU.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define NULLSPACE_KMEANS_CLONES                               \
-  __attribute__((target_clones("avx512f", "avx2", "default"), \
-                 optimize("fp-contract=off")))
-#else
-#define NULLSPACE_KMEANS_CLONES
-#endif
+// The distance loops below are NULLSPACE_SIMD_CLONES_EXACT
+// (base/simd_dispatch.h): vectorised per CPU, yet rounded alike on every
+// CPU, so the centres do not depend on the machine.
 
 // The nearest centre to a point: the first index of the smallest squared
 // distance, the smallest and the second smallest (the smallest of the
@@ -107,8 +100,8 @@ inline __attribute__((always_inline)) double LowestLane(const Lanes& a) {
 // two smallest and the first index of its smallest, and the lanes are
 // merged at the end (the minimum and the first index among equal minima do
 // not depend on the lane count).
-NULLSPACE_KMEANS_CLONES Nearest NearestCentre(const double* by_dim, int k,
-                                              int dim, const double* x) {
+NULLSPACE_SIMD_CLONES_EXACT Nearest NearestCentre(const double* by_dim, int k,
+                                                  int dim, const double* x) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   constexpr int kGroups = kBlockCentres / 8;
   const int stride = CentreStride(k);
@@ -159,9 +152,10 @@ NULLSPACE_KMEANS_CLONES Nearest NearestCentre(const double* by_dim, int k,
 // distance[i] = squared distance from c to point i, the n points given
 // dimension-major (dim × n) so that the loops run over them; summed over d
 // in order, exactly as SquaredDistance.
-NULLSPACE_KMEANS_CLONES void SquaredDistances(const double* by_dim, int64_t n,
-                                              int dim, const double* c,
-                                              double* distance) {
+NULLSPACE_SIMD_CLONES_EXACT void SquaredDistances(const double* by_dim,
+                                                  int64_t n, int dim,
+                                                  const double* c,
+                                                  double* distance) {
   for (int64_t i = 0; i < n; ++i) {
     const double diff = by_dim[i] - c[0];
     distance[i] = diff * diff;  // = 0 + diff², as SquaredDistance starts
@@ -182,11 +176,11 @@ NULLSPACE_KMEANS_CLONES void SquaredDistances(const double* by_dim, int64_t n,
 // each point i bounds[2i] = the distance to its centre and bounds[2i+1] = the
 // distance to the nearest other one (∞ with one centre). Points with skip[i]
 // set are left alone (null: none). Returns whether an assignment changed.
-NULLSPACE_KMEANS_CLONES bool AssignRange(const RowMatrix& points,
-                                         const std::vector<double>& by_dim,
-                                         int k, int64_t begin, int64_t end,
-                                         const char* skip, int* assignment,
-                                         double* bounds) {
+NULLSPACE_SIMD_CLONES_EXACT bool AssignRange(const RowMatrix& points,
+                                             const std::vector<double>& by_dim,
+                                             int k, int64_t begin, int64_t end,
+                                             const char* skip, int* assignment,
+                                             double* bounds) {
   const int dim = static_cast<int>(points.cols());
   bool changed = false;
   for (int64_t i = begin; i < end; ++i) {
