@@ -34,6 +34,7 @@ set(NULLSPACE_SOURCES
   datasets/robot/robot_projector.cc
   datasets/robot/robot_replay.cc
   datasets/robot/robot_simulation.cc
+  datasets/simulation/planar_task_kinematics.cc
   datasets/io/velocity_estimate.cc
   problems/column_mapping_file.cc
   problems/robot_weighting_file.cc
@@ -192,7 +193,9 @@ set(NULLSPACE_INTERNAL_HEADERS
   base/progress.h
   base/enum_names.h
   base/yaml_reader.h
+  datasets/simulation/planar_task_kinematics.h
   datasets/simulation/simulation_util.h
+  datasets/simulation/task_kinematics.h
   datasets/training_checks.h
   datasets/trajectory_owners.h
   datasets/trajectory_sample.h

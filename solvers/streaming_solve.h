@@ -52,9 +52,18 @@ struct StreamingOptions {
 bool ShouldStream(const ProblemSpec& spec,
                   const StreamingOptions& options = {});
 
-// Solves a `method: potential` problem by streaming spec.data. Throws
-// InputError like FitPotential (bad rows name the file and line).
+// The streamed solvers, one per method, all of one shape: solve `spec` by
+// streaming spec.data; throw InputError like the in-memory fit (bad rows
+// name the file and line).
+//   potential  (above; like FitPotential)
+//   policy     model rbf (solvers/methods/policy_streaming.h; like SolvePolicy)
+//   integrate  (solvers/methods/integrate_streaming.h; like FitIntegrate, and a
+//              trajectory whose rows are not consecutive names its line)
 SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
+                                    const StreamingOptions& options = {});
+SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
+                                 const StreamingOptions& options = {});
+SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
                                     const StreamingOptions& options = {});
 
 }  // namespace nullspace

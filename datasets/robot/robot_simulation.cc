@@ -7,6 +7,7 @@
 
 #include "base/progress.h"
 #include "datasets/simulation/simulation_util.h"
+#include "datasets/simulation/task_kinematics.h"
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 #include <nullspace/datasets/robot/robot_constraint.h>
@@ -89,13 +90,66 @@ Eigen::VectorXd PositionMask(const RobotConstraint& c) {
 }
 
 // A random direction of the position rows at `speed`.
-Eigen::VectorXd TargetVelocity(const RobotConstraint& c, double speed,
-                               Random* rng) {
+Eigen::VectorXd RandomTaskVelocity(const RobotConstraint& c, double speed,
+                                   Random* rng) {
   const Eigen::VectorXd mask = PositionMask(c);
   Eigen::VectorXd v = rng->NormalVector(c.rows()).cwiseProduct(mask);
   if (v.norm() == 0) return v;
   return speed * v / v.norm();
 }
+
+// TaskKinematics (task_kinematics.h) of a URDF robot under a RobotSchedule:
+// every task row is constrained, the feedback acts on the position rows.
+class RobotTaskKinematics : public internal::TaskKinematics {
+ public:
+  RobotTaskKinematics(const ConstraintScheduleOptions& schedule,
+                      const RobotModel& robot, double friction = 0)
+      : robot_(robot), schedule_(schedule, robot), friction_(friction) {}
+
+  void Start(Random* rng) override { schedule_.Start(rng); }
+  bool Advance(double dt, Random* rng) override {
+    return schedule_.Advance(dt, rng);
+  }
+  int index() const override { return schedule_.index(); }
+  int rows() const override { return schedule_.constraint().rows(); }
+
+  void SetState(double, const Eigen::VectorXd& q) override { q_ = q; }
+  void Position(Eigen::VectorXd* position) const override {
+    schedule_.constraint().Position(robot_, q_, position);
+  }
+  void Jacobian(Eigen::MatrixXd* jacobian) const override {
+    schedule_.constraint().Jacobian(robot_, q_, jacobian);
+  }
+  void Bias(const Eigen::VectorXd& qdot, Eigen::VectorXd* bias) const override {
+    schedule_.constraint().Bias(robot_, q_, qdot, bias);
+  }
+  Eigen::MatrixXd SelectRows(const Eigen::MatrixXd& jacobian) const override {
+    return jacobian;
+  }
+  Eigen::VectorXd SelectTask(const Eigen::VectorXd& task) const override {
+    return task;
+  }
+  Eigen::VectorXd FeedbackPart(const Eigen::VectorXd& error) const override {
+    return error.cwiseProduct(PositionMask(schedule_.constraint()));
+  }
+  Eigen::VectorXd TargetVelocity(double speed, Random* rng) const override {
+    return RandomTaskVelocity(schedule_.constraint(), speed, rng);
+  }
+  // M(q) and h + g + D q̇ (D = friction·I).
+  void MassAndPassiveForces(const Eigen::VectorXd& qdot, Eigen::MatrixXd* mass,
+                            Eigen::VectorXd* passive) const override {
+    *mass = robot_.MassMatrix(q_);
+    *passive = robot_.CoriolisForces(q_, qdot) + robot_.GravityForces(q_) +
+               friction_ * qdot;
+  }
+  const char* state_name() const override { return "the joint positions"; }
+
+ private:
+  const RobotModel& robot_;
+  RobotSchedule schedule_;
+  double friction_;
+  Eigen::VectorXd q_;
+};
 
 void CheckRobotOptions(const RobotModel& robot, const Policy& policy,
                        const RmrcOptions& options, const char* what) {
@@ -130,79 +184,10 @@ Dataset SimulateRobotRmrc(const RobotModel& robot, const Policy& policy,
                           const RmrcOptions& options) {
   const int dim = robot.dof();
   CheckRobotOptions(robot, policy, options, "rmrc");
-  const bool weighted = options.weight.size() > 0;
-  if (weighted &&
-      (options.weight.rows() != dim || options.weight.cols() != dim ||
-       !options.weight.isApprox(options.weight.transpose(), 0) ||
-       Eigen::LLT<Eigen::MatrixXd>(options.weight).info() != Eigen::Success)) {
-    throw InputError(
-        "rmrc: the weight W must be a symmetric positive definite " +
-        std::to_string(dim) + "×" + std::to_string(dim) + " matrix");
-  }
-  RobotSchedule schedule(options.schedule, robot);
-  Random rng(options.seed);
-  Random noise_rng(NoiseSeed(options.seed));
-  Dataset data = Allocate(robot, policy, options);
-  NullSpaceProjection projector;
-  Eigen::MatrixXd jacobian;
-  Eigen::VectorXd position, target, velocity;
-  int64_t n = 0;
-  Progress progress(options.progress_label,
-                    static_cast<int64_t>(options.trajectories) * options.steps,
-                    "samples");
-  for (int traj = 0; traj < options.trajectories; ++traj) {
-    progress.Set(n);
-    Eigen::VectorXd q =
-        rng.UniformVector(options.start_low, options.start_high);
-    schedule.Start(&rng);
-    bool restart_target = true;
-    for (int step = 0; step < options.steps; ++step, ++n) {
-      const double t = step * options.dt;
-      const RobotConstraint& c = schedule.constraint();
-      c.Jacobian(robot, q, &jacobian);
-      if (weighted) {
-        projector.ComputeWeighted(jacobian, options.weight,
-                                  options.rank_tolerance);
-      } else {
-        projector.Compute(jacobian, options.rank_tolerance);
-      }
-      const Eigen::VectorXd a = policy.Action(q);
-      internal::CheckFinite(a, "the policy's action", traj, step);
-      const Eigen::VectorXd u_null = projector.projection() * a;
-      Eigen::VectorXd u_task = Eigen::VectorXd::Zero(dim);
-      if (options.tracking && c.rows() > 0) {
-        c.Position(robot, q, &position);
-        if (restart_target) {
-          target = position;
-          velocity = TargetVelocity(c, options.target_speed, &rng);
-          restart_target = false;
-        }
-        const Eigen::VectorXd command =
-            velocity + options.tracking_gain *
-                           (target - position).cwiseProduct(PositionMask(c));
-        u_task = projector.DampedPseudoInverse(options.singularity_damping) *
-                 command;
-      }
-      Eigen::VectorXd u = u_null;
-      if (options.noise > 0) {
-        for (int i = 0; i < dim; ++i)
-          u[i] += options.noise * noise_rng.Normal();
-      }
-      internal::StoreSample(n, traj, t, q, u, projector.projection(), a, policy,
-                            &data);
-      data.constraint[static_cast<size_t>(n)] = schedule.index();
-      Eigen::VectorXd qdot = u_task + u_null;
-      if (options.max_speed > 0 && qdot.norm() > options.max_speed) {
-        qdot *= options.max_speed / qdot.norm();
-      }
-      q += options.dt * qdot;
-      internal::CheckFinite(q, "the joint positions", traj, step);
-      if (options.tracking && !restart_target) target += options.dt * velocity;
-      if (schedule.Advance(options.dt, &rng)) restart_target = true;
-    }
-  }
-  progress.Set(n);
-  return data;
+  internal::CheckRmrcWeight(options.weight, dim);
+  RobotTaskKinematics kinematics(options.schedule, robot);
+  return internal::RunRmrc(&kinematics, policy, options,
+                           Allocate(robot, policy, options), nullptr);
 }
 
 int StableForceSubsteps(const RobotModel& robot, const Eigen::VectorXd& q,
@@ -225,7 +210,6 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
                                   const Policy& policy,
                                   const RmrcOptions& shared,
                                   const ForceControlOptions& options) {
-  const int dim = robot_in.dof();
   CheckRobotOptions(robot_in, policy, shared, "force control");
   if (!robot_in.has_inertia()) {
     ThrowInputError(robot_in.source(),
@@ -245,91 +229,15 @@ Dataset SimulateRobotForceControl(const RobotModel& robot_in,
   }
   RobotModel robot = robot_in;
   robot.SetGravity(Eigen::Vector3d(0, 0, -options.mass_model.gravity));
-  RobotSchedule schedule(shared.schedule, robot);
-  Random rng(shared.seed);
-  Random noise_rng(NoiseSeed(shared.seed));
-  Dataset data = Allocate(robot, policy, shared);
-  Eigen::VectorXd origin, velocity;
-  double start = 0;
-
-  struct State {
-    ForceCommand command;
-    Eigen::VectorXd action, acceleration;
-  };
-  const auto evaluate = [&](double t, const Eigen::VectorXd& q,
-                            const Eigen::VectorXd& qdot) {
-    const RobotConstraint& c = schedule.constraint();
-    Eigen::MatrixXd jacobian;
-    c.Jacobian(robot, q, &jacobian);
-    Eigen::VectorXd target = Eigen::VectorXd::Zero(c.rows());
-    if (c.rows() > 0) {
-      Eigen::VectorXd position, bias;
-      c.Position(robot, q, &position);
-      c.Bias(robot, q, qdot, &bias);
-      const Eigen::VectorXd goal = origin + (t - start) * velocity;
-      const Eigen::VectorXd error =
-          (goal - position).cwiseProduct(PositionMask(c));
-      const Eigen::VectorXd rate_error = velocity - jacobian * qdot;
-      target =
-          options.stiffness * error + options.task_damping * rate_error - bias;
-    }
-    const Eigen::MatrixXd mass = robot.MassMatrix(q);
-    const Eigen::VectorXd forces =
-        -(robot.CoriolisForces(q, qdot) + robot.GravityForces(q) +
-          options.mass_model.damping * qdot);
-    State state;
-    state.command =
-        ComputeForceCommand(mass, forces, jacobian, target, options.weighting,
-                            shared.rank_tolerance, shared.singularity_damping);
-    state.action = policy.Action(q);
-    const Eigen::VectorXd tau =
-        state.command.task_torque + state.command.projection * state.action;
-    state.acceleration = state.command.mass_inverse * (tau + forces);
-    return state;
-  };
-  const ArmDynamics::AccelerationFunction closed_loop =
-      [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-        return evaluate(t, q, qd).acceleration;
-      };
+  RobotTaskKinematics kinematics(shared.schedule, robot,
+                                 options.mass_model.damping);
   const int substeps = StableForceSubsteps(
       robot, 0.5 * (shared.start_low + shared.start_high), shared.dt,
       options.mass_model.damping, options.stiffness, options.task_damping,
       options.substeps);
-  const double h = shared.dt / substeps;
-  int64_t n = 0;
-  Progress progress(shared.progress_label,
-                    static_cast<int64_t>(shared.trajectories) * shared.steps,
-                    "samples");
-  for (int traj = 0; traj < shared.trajectories; ++traj) {
-    progress.Set(n);
-    Eigen::VectorXd q = rng.UniformVector(shared.start_low, shared.start_high);
-    Eigen::VectorXd qdot = Eigen::VectorXd::Zero(dim);
-    schedule.Start(&rng);
-    const auto start_target = [&](double t) {
-      const RobotConstraint& c = schedule.constraint();
-      c.Position(robot, q, &origin);
-      velocity = Eigen::VectorXd::Zero(c.rows());
-      if (shared.tracking && c.rows() > 0) {
-        velocity = TargetVelocity(c, shared.target_speed, &rng);
-      }
-      start = t;
-    };
-    start_target(0.0);
-    for (int step = 0; step < shared.steps; ++step, ++n) {
-      const double t = step * shared.dt;
-      const State state = evaluate(t, q, qdot);
-      internal::CheckFinite(state.action, "the policy's action", traj, step);
-      const Eigen::VectorXd u = internal::ObservedAction(
-          state.command.projection, state.action, shared.noise, &noise_rng);
-      internal::StoreSample(n, traj, t, q, u, state.command.projection,
-                            state.action, policy, &data);
-      data.constraint[static_cast<size_t>(n)] = schedule.index();
-      internal::Rk4Substeps(closed_loop, t, h, substeps, traj, step, &q, &qdot);
-      if (schedule.Advance(shared.dt, &rng)) start_target(t + shared.dt);
-    }
-  }
-  progress.Set(n);
-  return data;
+  return internal::RunForceControl(&kinematics, policy, shared, options,
+                                   substeps, Allocate(robot, policy, shared),
+                                   nullptr);
 }
 
 }  // namespace nullspace

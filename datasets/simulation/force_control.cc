@@ -7,7 +7,9 @@
 
 #include "base/argument_check.h"
 #include "base/progress.h"
+#include "datasets/simulation/planar_task_kinematics.h"
 #include "datasets/simulation/simulation_util.h"
+#include "datasets/simulation/task_kinematics.h"
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 #include <nullspace/datasets/simulation/constraint_schedule.h>
@@ -65,90 +67,6 @@ ForceCommand ComputeForceCommand(const Eigen::MatrixXd& mass,
   return command;
 }
 
-namespace {
-
-// The closed loop of one trajectory segment.
-class ForceLoop {
- public:
-  ForceLoop(const ArmDynamics& dynamics, const Policy& policy,
-            const ConstraintSchedule& schedule,
-            const ForceControlOptions& options, double rank_tolerance,
-            double singularity_damping)
-      : dynamics_(dynamics),
-        policy_(policy),
-        schedule_(schedule),
-        options_(options),
-        rank_tolerance_(rank_tolerance),
-        singularity_damping_(singularity_damping) {}
-
-  // Starts a target at the current task position, moving with `velocity`.
-  void StartTarget(double t, const Eigen::VectorXd& q,
-                   const Eigen::VectorXd& velocity) {
-    const ArmPose pose = dynamics_.arm().Compute(q);
-    schedule_.constraint().Position(&dynamics_.arm(), &pose, q, &origin_);
-    velocity_ = velocity;
-    start_ = t;
-  }
-
-  struct State {
-    ForceCommand command;
-    Eigen::VectorXd action, acceleration;
-    double task_error = 0, residual = 0;
-  };
-
-  State Evaluate(double t, const Eigen::VectorXd& q,
-                 const Eigen::VectorXd& qdot) const {
-    const PlanarArm& arm = dynamics_.arm();
-    const TaskConstraint& c = schedule_.constraint();
-    const ArmPose pose = arm.Compute(q);
-    Eigen::MatrixXd base_jacobian, selection;
-    c.Jacobian(&arm, &pose, &base_jacobian);
-    schedule_.Selection(t, &selection);
-    const Eigen::MatrixXd constraint = selection * base_jacobian;
-    Eigen::VectorXd target = Eigen::VectorXd::Zero(constraint.rows());
-    State state;
-    if (c.rows() > 0) {
-      Eigen::VectorXd position, bias;
-      c.Position(&arm, &pose, q, &position);
-      c.Bias(&arm, &pose, qdot, &bias);
-      const Eigen::VectorXd goal = origin_ + (t - start_) * velocity_;
-      const Eigen::VectorXd error = goal - position;
-      const Eigen::VectorXd rate_error = velocity_ - base_jacobian * qdot;
-      const Eigen::VectorXd wanted =
-          options_.stiffness * error + options_.task_damping * rate_error;
-      target = selection * (wanted - bias);
-      state.task_error = (selection * error).norm();
-    }
-    Eigen::MatrixXd mass;
-    Eigen::VectorXd forces;
-    dynamics_.MassAndPassiveForces(pose, qdot, &mass, &forces);
-    forces = -forces;
-    state.command = ComputeForceCommand(mass, forces, constraint, target,
-                                        options_.weighting, rank_tolerance_,
-                                        singularity_damping_);
-    state.action = policy_.Action(q);
-    const Eigen::VectorXd tau =
-        state.command.task_torque + state.command.projection * state.action;
-    state.acceleration = state.command.mass_inverse * (tau + forces);
-    if (constraint.rows() > 0) {
-      state.residual = (constraint * state.acceleration - target).norm();
-    }
-    return state;
-  }
-
- private:
-  const ArmDynamics& dynamics_;
-  const Policy& policy_;
-  const ConstraintSchedule& schedule_;
-  const ForceControlOptions& options_;
-  double rank_tolerance_;
-  double singularity_damping_;
-  Eigen::VectorXd origin_, velocity_;
-  double start_ = 0;
-};
-
-}  // namespace
-
 Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
                              const RmrcOptions& shared,
                              const ForceControlOptions& options,
@@ -166,38 +84,130 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
     throw InputError("force control: stiffness and damping must be ≥ 0");
   }
   const ArmDynamics dynamics(arm, options.mass_model);
-  ConstraintSchedule schedule(shared.schedule, &arm, dim);
+  internal::PlanarTaskKinematics kinematics(shared.schedule, &dynamics.arm(),
+                                            dim, &dynamics);
+  const int64_t total =
+      static_cast<int64_t>(shared.trajectories) * shared.steps;
+  return internal::RunForceControl(
+      &kinematics, policy, shared, options, options.substeps,
+      internal::AllocateDataset(dim, total, policy.has_potential()), trace);
+}
+
+namespace internal {
+namespace {
+
+// The closed loop of one trajectory segment.
+class ForceLoop {
+ public:
+  ForceLoop(TaskKinematics* kinematics, const Policy& policy,
+            const ForceControlOptions& options, double rank_tolerance,
+            double singularity_damping, bool diagnostics)
+      : kinematics_(kinematics),
+        policy_(policy),
+        options_(options),
+        rank_tolerance_(rank_tolerance),
+        singularity_damping_(singularity_damping),
+        diagnostics_(diagnostics) {}
+
+  // Starts a target at the current task position, moving with `velocity`.
+  void StartTarget(double t, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& velocity) {
+    kinematics_->SetState(t, q);
+    kinematics_->Position(&origin_);
+    velocity_ = velocity;
+    start_ = t;
+  }
+
+  struct State {
+    ForceCommand command;
+    Eigen::VectorXd action, acceleration;
+    double task_error = 0, residual = 0;  // with diagnostics only
+  };
+
+  State Evaluate(double t, const Eigen::VectorXd& q,
+                 const Eigen::VectorXd& qdot) {
+    kinematics_->SetState(t, q);
+    Eigen::MatrixXd base_jacobian;
+    kinematics_->Jacobian(&base_jacobian);
+    const Eigen::MatrixXd constraint = kinematics_->SelectRows(base_jacobian);
+    Eigen::VectorXd target = Eigen::VectorXd::Zero(constraint.rows());
+    State state;
+    if (kinematics_->rows() > 0) {
+      Eigen::VectorXd position, bias;
+      kinematics_->Position(&position);
+      kinematics_->Bias(qdot, &bias);
+      const Eigen::VectorXd goal = origin_ + (t - start_) * velocity_;
+      const Eigen::VectorXd error = kinematics_->FeedbackPart(goal - position);
+      const Eigen::VectorXd rate_error = velocity_ - base_jacobian * qdot;
+      const Eigen::VectorXd wanted =
+          options_.stiffness * error + options_.task_damping * rate_error;
+      target = kinematics_->SelectTask(wanted - bias);
+      if (diagnostics_)
+        state.task_error = kinematics_->SelectTask(error).norm();
+    }
+    Eigen::MatrixXd mass;
+    Eigen::VectorXd forces;
+    kinematics_->MassAndPassiveForces(qdot, &mass, &forces);
+    forces = -forces;
+    state.command = ComputeForceCommand(mass, forces, constraint, target,
+                                        options_.weighting, rank_tolerance_,
+                                        singularity_damping_);
+    state.action = policy_.Action(q);
+    const Eigen::VectorXd tau =
+        state.command.task_torque + state.command.projection * state.action;
+    state.acceleration = state.command.mass_inverse * (tau + forces);
+    if (diagnostics_ && constraint.rows() > 0) {
+      state.residual = (constraint * state.acceleration - target).norm();
+    }
+    return state;
+  }
+
+ private:
+  TaskKinematics* kinematics_;
+  const Policy& policy_;
+  const ForceControlOptions& options_;
+  double rank_tolerance_;
+  double singularity_damping_;
+  bool diagnostics_;
+  Eigen::VectorXd origin_, velocity_;
+  double start_ = 0;
+};
+
+}  // namespace
+
+Dataset RunForceControl(TaskKinematics* kinematics, const Policy& policy,
+                        const RmrcOptions& shared,
+                        const ForceControlOptions& options, int substeps,
+                        Dataset data, ForceTrace* trace) {
+  const int dim = data.dim;
   Random rng(shared.seed);
   Random noise_rng(NoiseSeed(shared.seed));
   const int64_t total =
       static_cast<int64_t>(shared.trajectories) * shared.steps;
-  Dataset data = internal::AllocateDataset(dim, total, policy.has_potential());
   if (trace != nullptr) {
     trace->qdot.setZero(total, dim);
     trace->task_error.setZero(total);
     trace->constraint_residual.setZero(total);
   }
-  ForceLoop loop(dynamics, policy, schedule, options, shared.rank_tolerance,
-                 shared.singularity_damping);
+  ForceLoop loop(kinematics, policy, options, shared.rank_tolerance,
+                 shared.singularity_damping, trace != nullptr);
   const ArmDynamics::AccelerationFunction closed_loop =
       [&loop](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
         return loop.Evaluate(t, q, qd).acceleration;
       };
-  const double h = shared.dt / options.substeps;
+  const double h = shared.dt / substeps;
   int64_t n = 0;
-  Progress progress(shared.progress_label,
-                    static_cast<int64_t>(shared.trajectories) * shared.steps,
-                    "samples");
+  Progress progress(shared.progress_label, total, "samples");
   for (int traj = 0; traj < shared.trajectories; ++traj) {
     progress.Set(n);
     Eigen::VectorXd q = rng.UniformVector(shared.start_low, shared.start_high);
     Eigen::VectorXd qdot = Eigen::VectorXd::Zero(dim);
-    schedule.Start(&rng);
+    kinematics->Start(&rng);
     auto start_target = [&](double t) {
-      const int k = schedule.constraint().rows();
+      const int k = kinematics->rows();
       Eigen::VectorXd velocity = Eigen::VectorXd::Zero(k);
       if (shared.tracking && k > 0) {
-        velocity = shared.target_speed * rng.UnitVector(k);
+        velocity = kinematics->TargetVelocity(shared.target_speed, &rng);
       }
       loop.StartTarget(t, q, velocity);
     };
@@ -210,18 +220,21 @@ Dataset SimulateForceControl(const PlanarArm& arm, const Policy& policy,
           state.command.projection, state.action, shared.noise, &noise_rng);
       internal::StoreSample(n, traj, t, q, u, state.command.projection,
                             state.action, policy, &data);
+      if (data.has_constraint()) {
+        data.constraint[static_cast<size_t>(n)] = kinematics->index();
+      }
       if (trace != nullptr) {
         trace->qdot.row(n) = qdot.transpose();
         trace->task_error[n] = state.task_error;
         trace->constraint_residual[n] = state.residual;
       }
-      internal::Rk4Substeps(closed_loop, t, h, options.substeps, traj, step, &q,
-                            &qdot);
-      if (schedule.Advance(shared.dt, &rng)) start_target(t + shared.dt);
+      internal::Rk4Substeps(closed_loop, t, h, substeps, traj, step, &q, &qdot);
+      if (kinematics->Advance(shared.dt, &rng)) start_target(t + shared.dt);
     }
   }
   progress.Set(n);
   return data;
 }
 
+}  // namespace internal
 }  // namespace nullspace

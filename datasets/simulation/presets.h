@@ -40,18 +40,22 @@ enum class SeedPotential { kQuadratic, kSinusoidal };
 const char* SeedPotentialName(SeedPotential potential);
 SeedPotential ParseSeedPotential(const std::string& name);  // InputError
 
-struct SeedExperimentOptions {
-  // The potential φ whose gradient is the null-space policy.
-  SeedPotential potential = SeedPotential::kQuadratic;
+// The trajectories of a preset (the seed experiment, raw_presets.h).
+struct TrajectoryPresetOptions {
   // Seed of the random numbers; use another one for a test set.
   uint64_t seed = 1;
   // Number of trajectories and samples per trajectory.
   int trajectories = 40;
   int steps = 40;
-  // Time step of q_{t+1} = q_t + dt·N∇φ.
+  // Time step of x_{t+1} = x_t + dt·u_t.
   double dt = 0.05;
   // Standard deviation of Gaussian noise on the recorded u.
   double noise = 0;
+};
+
+struct SeedExperimentOptions : TrajectoryPresetOptions {
+  // The potential φ whose gradient is the null-space policy.
+  SeedPotential potential = SeedPotential::kQuadratic;
 };
 
 // The seed experiment as a full spec (for variations: other schedules,

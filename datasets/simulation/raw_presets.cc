@@ -67,34 +67,55 @@ Dataset GenerateComponentToy(const ComponentToyOptions& options) {
   return data;
 }
 
-Dataset GenerateParabola(const ParabolaOptions& options) {
-  CheckCounts(options.trajectories, options.steps, options.noise, "parabola");
+namespace {
+
+// The parabola's and the two-link task's trajectories into `data`: from
+// x = start(rng), every step a = step(x, n, &projector) (which also sets
+// N of the sample's constraint), u = N a recorded with noise, x += dt·N a.
+template <typename Start, typename Step>
+void NullSpaceTrajectories(const TrajectoryPresetOptions& options, Start start,
+                           Step step_sample, Dataset* data) {
   Random rng(options.seed);
   Random noise_rng(NoiseSeed(options.seed));
-  const int64_t total = int64_t{options.trajectories} * options.steps;
-  Dataset data = internal::AllocateDataset(2, total, false);
   NullSpaceProjection projector;
-  Eigen::MatrixXd constraint(1, 2);
   int64_t n = 0;
   for (int tr = 0; tr < options.trajectories; ++tr) {
-    const double x1 = rng.Uniform(-1.0, 1.0);
-    Eigen::Vector2d x(x1, 2.0 * x1 * x1);
+    auto x = start(&rng);
     for (int step = 0; step < options.steps; ++step, ++n) {
-      constraint << 4.0 * x[0], -1.0;
-      projector.Compute(constraint);
-      const Eigen::Vector2d a = -x;
+      const Eigen::Vector2d a = step_sample(x, n, &projector);
       Eigen::Vector2d u = projector.projection() * a;
       const Eigen::Vector2d move = u;
       for (int i = 0; i < 2; ++i) u[i] += options.noise * noise_rng.Normal();
-      data.traj[static_cast<size_t>(n)] = tr;
-      data.t[n] = step * options.dt;
-      data.x.row(n) = x.transpose();
-      data.u.row(n) = u.transpose();
-      data.a.row(n) = a.transpose();
-      PutProjection(projector.projection(), &data, n);
+      data->traj[static_cast<size_t>(n)] = tr;
+      data->t[n] = step * options.dt;
+      data->x.row(n) = x.transpose();
+      data->u.row(n) = u.transpose();
+      data->a.row(n) = a.transpose();
+      PutProjection(projector.projection(), data, n);
       x += options.dt * move;
     }
   }
+}
+
+}  // namespace
+
+Dataset GenerateParabola(const ParabolaOptions& options) {
+  CheckCounts(options.trajectories, options.steps, options.noise, "parabola");
+  const int64_t total = int64_t{options.trajectories} * options.steps;
+  Dataset data = internal::AllocateDataset(2, total, false);
+  Eigen::MatrixXd constraint(1, 2);
+  NullSpaceTrajectories(
+      options,
+      [](Random* rng) {
+        const double x1 = rng->Uniform(-1.0, 1.0);
+        return Eigen::Vector2d(x1, 2.0 * x1 * x1);
+      },
+      [&](const Eigen::Vector2d& x, int64_t, NullSpaceProjection* projector) {
+        constraint << 4.0 * x[0], -1.0;
+        projector->Compute(constraint);
+        return Eigen::Vector2d(-x);
+      },
+      &data);
   SetComponent(&data);
   return data;
 }
@@ -106,38 +127,29 @@ Dataset GenerateTwoLinkTask(const TwoLinkTaskOptions& options) {
     throw InputError("two-link task: the task row must be 0 (x) or 1 (y)");
   }
   const PlanarArm arm({1.0, 1.0});
-  Random rng(options.seed);
-  Random noise_rng(NoiseSeed(options.seed));
   const int64_t total = int64_t{options.trajectories} * options.steps;
   Dataset data = internal::AllocateDataset(2, total, false);
   data.task_rows = 2;
   data.task_jacobian.resize(total, 4);
   const Eigen::Vector2d centre(0.5, 1.0);
-  NullSpaceProjection projector;
   Eigen::MatrixXd jacobian(2, 2);
-  int64_t n = 0;
-  for (int tr = 0; tr < options.trajectories; ++tr) {
-    Eigen::VectorXd q(2);
-    q << centre[0] + rng.Uniform(-1.0, 1.0), centre[1] + rng.Uniform(-1.0, 1.0);
-    for (int step = 0; step < options.steps; ++step, ++n) {
-      const ArmPose pose = arm.Compute(q);
-      arm.PositionJacobian(pose, arm.Hand(), &jacobian);
-      projector.Compute(jacobian.row(options.task_row));
-      const Eigen::Vector2d a = -(q - centre);
-      Eigen::Vector2d u = projector.projection() * a;
-      const Eigen::Vector2d move = u;
-      for (int i = 0; i < 2; ++i) u[i] += options.noise * noise_rng.Normal();
-      data.traj[static_cast<size_t>(n)] = tr;
-      data.t[n] = step * options.dt;
-      data.x.row(n) = q.transpose();
-      data.u.row(n) = u.transpose();
-      data.a.row(n) = a.transpose();
-      PutProjection(projector.projection(), &data, n);
-      data.task_jacobian.row(n) << jacobian(0, 0), jacobian(0, 1),
-          jacobian(1, 0), jacobian(1, 1);
-      q += options.dt * move;
-    }
-  }
+  NullSpaceTrajectories(
+      options,
+      [&](Random* rng) {
+        Eigen::VectorXd q(2);
+        q << centre[0] + rng->Uniform(-1.0, 1.0),
+            centre[1] + rng->Uniform(-1.0, 1.0);
+        return q;
+      },
+      [&](const Eigen::VectorXd& q, int64_t n, NullSpaceProjection* projector) {
+        const ArmPose pose = arm.Compute(q);
+        arm.PositionJacobian(pose, arm.Hand(), &jacobian);
+        projector->Compute(jacobian.row(options.task_row));
+        data.task_jacobian.row(n) << jacobian(0, 0), jacobian(0, 1),
+            jacobian(1, 0), jacobian(1, 1);
+        return Eigen::Vector2d(-(q - centre));
+      },
+      &data);
   SetComponent(&data);
   return data;
 }
@@ -157,6 +169,19 @@ bool IsRawPreset(const std::string& preset) {
   return preset == "component_toy" || preset == "parabola" ||
          preset == "two_link_task";
 }
+
+namespace {
+
+void ApplyTrajectoryFlags(const GenerateFlags& flags, uint64_t seed,
+                          TrajectoryPresetOptions* options) {
+  if (flags.trajectories) options->trajectories = *flags.trajectories;
+  if (flags.steps) options->steps = *flags.steps;
+  if (flags.dt) options->dt = *flags.dt;
+  if (flags.noise) options->noise = *flags.noise;
+  options->seed = seed;
+}
+
+}  // namespace
 
 Dataset GenerateRawPreset(const std::string& preset, const GenerateFlags& flags,
                           std::string* summary) {
@@ -190,20 +215,12 @@ Dataset GenerateRawPreset(const std::string& preset, const GenerateFlags& flags,
     data = GenerateComponentToy(options);
   } else if (preset == "parabola") {
     ParabolaOptions options;
-    if (flags.trajectories) options.trajectories = *flags.trajectories;
-    if (flags.steps) options.steps = *flags.steps;
-    if (flags.dt) options.dt = *flags.dt;
-    if (flags.noise) options.noise = *flags.noise;
-    options.seed = seed;
+    ApplyTrajectoryFlags(flags, seed, &options);
     data = GenerateParabola(options);
   } else if (preset == "two_link_task") {
     TwoLinkTaskOptions options;
-    if (flags.trajectories) options.trajectories = *flags.trajectories;
-    if (flags.steps) options.steps = *flags.steps;
-    if (flags.dt) options.dt = *flags.dt;
-    if (flags.noise) options.noise = *flags.noise;
+    ApplyTrajectoryFlags(flags, seed, &options);
     if (flags.task_row) options.task_row = *flags.task_row;
-    options.seed = seed;
     data = GenerateTwoLinkTask(options);
   } else {
     throw InputError("unknown raw preset '" + preset + "'");

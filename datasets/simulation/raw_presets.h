@@ -34,6 +34,7 @@
 #include <nullspace/datasets/simulation/generate_flags.h>
 #include <nullspace/datasets/simulation/generate_spec.h>
 #include <nullspace/datasets/simulation/policy.h>
+#include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
 
@@ -46,22 +47,13 @@ struct ComponentToyOptions {
 };
 Dataset GenerateComponentToy(const ComponentToyOptions& options);
 
-struct ParabolaOptions {
-  uint64_t seed = 1;
-  int trajectories = 40;
-  int steps = 25;
-  double dt = 0.05;
-  double noise = 0.0;
+struct ParabolaOptions : TrajectoryPresetOptions {
+  ParabolaOptions() { steps = 25; }
 };
 Dataset GenerateParabola(const ParabolaOptions& options);
 
-struct TwoLinkTaskOptions {
-  uint64_t seed = 1;
-  int trajectories = 40;
-  int steps = 40;
-  double dt = 0.05;
+struct TwoLinkTaskOptions : TrajectoryPresetOptions {
   int task_row = 0;  // r: 0 the hand's x, 1 its y
-  double noise = 0.0;
 };
 Dataset GenerateTwoLinkTask(const TwoLinkTaskOptions& options);
 

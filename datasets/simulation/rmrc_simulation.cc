@@ -1,10 +1,11 @@
 #include "datasets/simulation/rmrc_simulation.h"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "base/progress.h"
+#include "datasets/simulation/planar_task_kinematics.h"
 #include "datasets/simulation/simulation_util.h"
+#include "datasets/simulation/task_kinematics.h"
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 #include <nullspace/datasets/simulation/null_space_projection.h>
@@ -21,29 +22,31 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
                      " joints but the state has " + std::to_string(dim) +
                      " dimensions");
   }
-  const bool weighted = options.weight.size() > 0;
-  if (weighted) {
-    if (options.weight.rows() != dim || options.weight.cols() != dim ||
-        !options.weight.isApprox(options.weight.transpose(), 0) ||
-        Eigen::LLT<Eigen::MatrixXd>(options.weight).info() != Eigen::Success) {
-      throw InputError(
-          "rmrc: the weight W must be a symmetric positive "
-          "definite " +
-          std::to_string(dim) + "×" + std::to_string(dim) + " matrix");
-    }
-  }
+  internal::CheckRmrcWeight(options.weight, dim);
   if (!(options.max_speed >= 0) || !(options.tracking_gain >= 0) ||
       !std::isfinite(options.target_speed)) {
     throw InputError(
         "rmrc: max_speed, tracking_gain must be ≥ 0 and "
         "target_speed finite");
   }
-  ConstraintSchedule schedule(options.schedule, arm, dim);
+  internal::PlanarTaskKinematics kinematics(options.schedule, arm, dim);
+  const int64_t total =
+      static_cast<int64_t>(options.trajectories) * options.steps;
+  return internal::RunRmrc(
+      &kinematics, policy, options,
+      internal::AllocateDataset(dim, total, policy.has_potential()), trace);
+}
+
+namespace internal {
+
+Dataset RunRmrc(TaskKinematics* kinematics, const Policy& policy,
+                const RmrcOptions& options, Dataset data, RmrcTrace* trace) {
+  const int dim = data.dim;
+  const bool weighted = options.weight.size() > 0;
   Random rng(options.seed);
   Random noise_rng(NoiseSeed(options.seed));
   const int64_t total =
       static_cast<int64_t>(options.trajectories) * options.steps;
-  Dataset data = internal::AllocateDataset(dim, total, policy.has_potential());
   if (trace != nullptr) {
     trace->constraint.assign(static_cast<size_t>(total), 0);
     trace->rank.assign(static_cast<size_t>(total), 0);
@@ -52,26 +55,21 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
   }
 
   NullSpaceProjection projector;
-  ArmPose pose;
-  Eigen::MatrixXd base_jacobian, selection, jacobian;
+  Eigen::MatrixXd base_jacobian, jacobian;
   Eigen::VectorXd position, target, velocity, command, u_task(dim), u;
   int64_t n = 0;
-  Progress progress(options.progress_label,
-                    static_cast<int64_t>(options.trajectories) * options.steps,
-                    "samples");
+  Progress progress(options.progress_label, total, "samples");
   for (int traj = 0; traj < options.trajectories; ++traj) {
     progress.Set(n);
     Eigen::VectorXd x =
         rng.UniformVector(options.start_low, options.start_high);
-    schedule.Start(&rng);
+    kinematics->Start(&rng);
     bool restart_target = true;
     for (int step = 0; step < options.steps; ++step, ++n) {
       const double t = step * options.dt;
-      if (arm != nullptr) arm->Compute(x, &pose);
-      const TaskConstraint& c = schedule.constraint();
-      c.Jacobian(arm, &pose, &base_jacobian);
-      schedule.Selection(t, &selection);
-      jacobian.noalias() = selection * base_jacobian;
+      kinematics->SetState(t, x);
+      kinematics->Jacobian(&base_jacobian);
+      jacobian = kinematics->SelectRows(base_jacobian);
       if (weighted) {
         projector.ComputeWeighted(jacobian, options.weight,
                                   options.rank_tolerance);
@@ -83,19 +81,22 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
       const Eigen::VectorXd u_null = projector.projection() * a;
       u_task.setZero();
       double task_error = 0;
-      if (options.tracking && c.rows() > 0) {
-        c.Position(arm, &pose, x, &position);
+      if (options.tracking && kinematics->rows() > 0) {
+        kinematics->Position(&position);
         if (restart_target) {
           target = position;
-          velocity = options.target_speed * rng.UnitVector(c.rows());
+          velocity = kinematics->TargetVelocity(options.target_speed, &rng);
           restart_target = false;
         }
-        command = selection *
-                  (velocity + options.tracking_gain * (target - position));
+        command = kinematics->SelectTask(
+            velocity + options.tracking_gain *
+                           kinematics->FeedbackPart(target - position));
         u_task.noalias() =
             projector.DampedPseudoInverse(options.singularity_damping) *
             command;
-        task_error = (selection * (target - position)).norm();
+        if (trace != nullptr) {
+          task_error = kinematics->SelectTask(target - position).norm();
+        }
       }
       u = u_null;
       if (options.noise > 0) {
@@ -104,8 +105,11 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
       }
       internal::StoreSample(n, traj, t, x, u, projector.projection(), a, policy,
                             &data);
+      if (data.has_constraint()) {
+        data.constraint[static_cast<size_t>(n)] = kinematics->index();
+      }
       if (trace != nullptr) {
-        trace->constraint[static_cast<size_t>(n)] = schedule.pool_index();
+        trace->constraint[static_cast<size_t>(n)] = kinematics->index();
         trace->rank[static_cast<size_t>(n)] = projector.rank();
         trace->task_error[n] = task_error;
         trace->u_task.row(n) = u_task.transpose();
@@ -115,13 +119,15 @@ Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
         xdot *= options.max_speed / xdot.norm();
       }
       x += options.dt * xdot;
-      internal::CheckFinite(x, "the state", traj, step);
+      internal::CheckFinite(x, kinematics->state_name(), traj, step);
       if (options.tracking && !restart_target) target += options.dt * velocity;
-      if (schedule.Advance(options.dt, &rng)) restart_target = true;
+      if (kinematics->Advance(options.dt, &rng)) restart_target = true;
     }
   }
   progress.Set(n);
   return data;
 }
+
+}  // namespace internal
 
 }  // namespace nullspace

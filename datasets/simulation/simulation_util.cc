@@ -1,5 +1,6 @@
 #include "datasets/simulation/simulation_util.h"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 
 #include <nullspace/base/error.h>
@@ -31,6 +32,17 @@ void CheckSimulationOptions(const std::string& what, int dim,
   if (!(noise >= 0) || !std::isfinite(noise)) fail("noise must be ≥ 0");
   if (static_cast<double>(trajectories) * steps > 2e9) {
     fail("too many samples");
+  }
+}
+
+void CheckRmrcWeight(const Eigen::MatrixXd& weight, int dim) {
+  if (weight.size() > 0 &&
+      (weight.rows() != dim || weight.cols() != dim ||
+       !weight.isApprox(weight.transpose(), 0) ||
+       Eigen::LLT<Eigen::MatrixXd>(weight).info() != Eigen::Success)) {
+    throw InputError(
+        "rmrc: the weight W must be a symmetric positive definite " +
+        std::to_string(dim) + "×" + std::to_string(dim) + " matrix");
   }
 }
 

@@ -19,6 +19,10 @@ void CheckSimulationOptions(const std::string& what, int dim,
                             double dt, const Eigen::VectorXd& start_low,
                             const Eigen::VectorXd& start_high, double noise);
 
+// Throws InputError unless `weight` (RmrcOptions::weight) is empty or a
+// symmetric positive definite dim × dim matrix.
+void CheckRmrcWeight(const Eigen::MatrixXd& weight, int dim);
+
 // Allocates every column of a data set of `samples` rows.
 Dataset AllocateDataset(int dim, int64_t samples, bool with_phi);
 

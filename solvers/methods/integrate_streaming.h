@@ -19,17 +19,8 @@
 #ifndef NULLSPACE_SOLVERS_METHODS_INTEGRATE_STREAMING_H_
 #define NULLSPACE_SOLVERS_METHODS_INTEGRATE_STREAMING_H_
 
-#include <nullspace/problems/problem_file.h>
-#include <nullspace/solvers/solve.h>
+// SolveIntegrateStreaming is declared with the other streamed solvers, in one
+// shape.
 #include <nullspace/solvers/streaming_solve.h>
-
-namespace nullspace {
-
-// Throws InputError like the in-memory FitIntegrate (bad rows name the file
-// and line; a trajectory whose rows are not consecutive names its line).
-SolveResult SolveIntegrateStreaming(const ProblemSpec& spec,
-                                    const StreamingOptions& options = {});
-
-}  // namespace nullspace
 
 #endif  // NULLSPACE_SOLVERS_METHODS_INTEGRATE_STREAMING_H_

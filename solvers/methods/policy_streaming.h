@@ -19,17 +19,8 @@
 #ifndef NULLSPACE_SOLVERS_METHODS_POLICY_STREAMING_H_
 #define NULLSPACE_SOLVERS_METHODS_POLICY_STREAMING_H_
 
-#include <nullspace/problems/problem_file.h>
-#include <nullspace/solvers/solve.h>
+// SolvePolicyStreaming is declared with the other streamed solvers, in one
+// shape.
 #include <nullspace/solvers/streaming_solve.h>
-
-namespace nullspace {
-
-// Solves a `method: policy`, model rbf problem by streaming spec.data.
-// Throws InputError like the in-memory SolvePolicy.
-SolveResult SolvePolicyStreaming(const ProblemSpec& spec,
-                                 const StreamingOptions& options = {});
-
-}  // namespace nullspace
 
 #endif  // NULLSPACE_SOLVERS_METHODS_POLICY_STREAMING_H_

@@ -40,6 +40,37 @@ TEST(GenerateCommandTest, SameSeedGivesByteIdenticalFiles) {
   }
 }
 
+// The URDF robots' simulators (RMRC and force control, one loop each with
+// the planar arm's): the same seed gives the same bytes, another seed
+// other data.
+TEST(GenerateCommandTest, SameSeedGivesByteIdenticalRobotFiles) {
+  const std::string robots =
+      std::string(NULLSPACE_SOURCE_DIR) + "/datasets/robots/";
+  const std::string specs[] = {
+      "robot: {urdf: " + robots +
+          "panda.urdf}\ntrajectories: 2\nsteps: 12\nnoise: 0.01\n"
+          "constraints: {pool: [hand, hand_orientation, none], schedule: "
+          "switching, switch_rate: 3}\n"
+          "control: {type: rmrc, tracking: yes, max_speed: 1.5}\n",
+      "robot: {urdf: " + robots +
+          "planar3.urdf}\ntrajectories: 2\nsteps: 8\n"
+          "control: {type: force, weighting: osf, tracking: yes}\n"};
+  for (const std::string& spec : specs) {
+    const std::string path = test::WriteTempFile("robot_spec.yaml", spec);
+    const std::string run = "generate --spec " + path + " --output ";
+    const auto a = RunApp(run + Out("ra.csv"));
+    const auto b = RunApp(run + Out("rb.csv"));
+    const auto c = RunApp(run + Out("rc.csv") + " --seed 2");
+    ASSERT_EQ(a.status, 0) << spec << ": " << a.err;
+    ASSERT_EQ(b.status, 0) << b.err;
+    ASSERT_EQ(c.status, 0) << c.err;
+    const std::string first = ReadFile(Out("ra.csv"));
+    EXPECT_GT(first.size(), 1000u);
+    EXPECT_EQ(first, ReadFile(Out("rb.csv"))) << spec;
+    EXPECT_NE(first, ReadFile(Out("rc.csv"))) << spec;
+  }
+}
+
 TEST(GenerateCommandTest, SeedPresetMatchesTheLibrary) {
   const auto r = RunApp(
       "generate seed --potential sinusoidal --seed 3 "
