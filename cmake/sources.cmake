@@ -19,6 +19,7 @@ set(NULLSPACE_RUNTIME_SOURCES
   models/gaussian_rbf.cc
   models/json_fields.cc
   models/local_linear_policy.cc
+  models/method.cc
   models/model_file.cc
   models/policy_model.cc
   models/rbf_policy.cc
@@ -33,6 +34,7 @@ set(NULLSPACE_SOURCES
   datasets/robot/robot_projector.cc
   datasets/robot/robot_replay.cc
   datasets/robot/robot_simulation.cc
+  datasets/simulation/planar_task_kinematics.cc
   datasets/io/velocity_estimate.cc
   problems/column_mapping_file.cc
   problems/robot_weighting_file.cc
@@ -154,6 +156,7 @@ set(NULLSPACE_PUBLIC_HEADERS
   models/gaussian_rbf.h
   models/constraint_model.h
   models/local_linear_policy.h
+  models/method.h
   models/model_file.h
   models/policy_model.h
   models/rbf_policy.h
@@ -181,18 +184,23 @@ set(NULLSPACE_INTERNAL_HEADERS
   base/output_set.h
   base/parallel_for.h
   base/signal_cleanup.h
+  base/simd_dispatch.h
   base/stopwatch.h
   solvers/chunk_dataset.h
   solvers/methods/rbf_fit_options.h
   solvers/methods/rbf_hyperparameters.h
   base/atomic_file.h
   base/progress.h
+  base/enum_names.h
   base/yaml_reader.h
+  datasets/simulation/planar_task_kinematics.h
   datasets/simulation/simulation_util.h
+  datasets/simulation/task_kinematics.h
   datasets/training_checks.h
   datasets/trajectory_owners.h
   datasets/trajectory_sample.h
   models/json_fields.h
+  models/method_names.h
   solvers/selection/kmeans.h
   problems/rows/block_sparse_cost.h
   problems/rows/component_residual.h

@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "base/atomic_file.h"
+#include "base/enum_names.h"
 #include "base/yaml_reader.h"
+#include "models/method_names.h"
 #include "problems/column_mapping_file.h"
 #include "problems/robot_weighting_file.h"
 #include <nullspace/base/error.h>
@@ -20,27 +22,12 @@
 namespace nullspace {
 namespace {
 
-template <typename Enum>
-struct EnumName {
-  Enum value;
-  const char* name;
-};
-
-const EnumName<Method> kMethods[] = {
-    {Method::kPotential, "potential"}, {Method::kIntegrate, "integrate"},
-    {Method::kPolicy, "policy"},       {Method::kEuclid, "euclid"},
-    {Method::kComponent, "component"}, {Method::kConstraint, "constraint"}};
 const EnumName<ConstraintForm> kConstraintForms[] = {
     {ConstraintForm::kConstant, "constant"},
     {ConstraintForm::kState, "state"},
     {ConstraintForm::kTask, "task"}};
 const EnumName<Observations> kObservations[] = {
     {Observations::kNullSpace, "null_space"}, {Observations::kRaw, "raw"}};
-const EnumName<ProjectionMode> kProjections[] = {
-    {ProjectionMode::kAuto, "auto"},
-    {ProjectionMode::kKnown, "known"},
-    {ProjectionMode::kUnknown, "unknown"},
-    {ProjectionMode::kRobot, "robot"}};
 const EnumName<IntegrationRule> kRules[] = {
     {IntegrationRule::kEuler, "euler"},
     {IntegrationRule::kTrapezoid, "trapezoid"}};
@@ -58,99 +45,6 @@ const EnumName<LinearSolverKind> kLinearSolvers[] = {
     {LinearSolverKind::kDenseNormalCholesky, "dense_normal_cholesky"},
     {LinearSolverKind::kSparseNormalCholesky, "sparse_normal_cholesky"},
     {LinearSolverKind::kNormalEquations, "normal_equations"}};
-
-template <typename Enum, size_t N>
-const char* NameOf(const EnumName<Enum> (&table)[N], Enum value) {
-  for (const auto& entry : table) {
-    if (entry.value == value) return entry.name;
-  }
-  return "?";
-}
-
-template <typename Enum, size_t N>
-bool ValueOf(const EnumName<Enum> (&table)[N], const std::string& name,
-             Enum* value) {
-  for (const auto& entry : table) {
-    if (name == entry.name) {
-      *value = entry.value;
-      return true;
-    }
-  }
-  return false;
-}
-
-template <typename Enum, size_t N>
-std::string Choices(const EnumName<Enum> (&table)[N]) {
-  std::string out;
-  for (size_t i = 0; i < N; ++i) {
-    if (i > 0) out += i + 1 == N ? " or " : ", ";
-    out += std::string("'") + table[i].name + "'";
-  }
-  return out;
-}
-
-// Reads one YAML node with error messages that name the key and place.
-class Reader : public YamlReader {
- public:
-  explicit Reader(std::string path)
-      : YamlReader(std::move(path),
-                   "a problem file must be a mapping of keys "
-                   "(data:, method:, …)") {}
-
-  bool IsAuto(const YAML::Node& node) const {
-    return node.IsScalar() && node.Scalar() == "auto";
-  }
-
-  double Number(const YAML::Node& node, const std::string& key, double minimum,
-                bool exclusive, const std::string& what) const {
-    const std::string text = Scalar(node, key);
-    double value = 0.0;
-    size_t used = 0;
-    bool ok = !text.empty();
-    if (ok) {
-      try {
-        value = std::stod(text, &used);
-      } catch (...) {
-        ok = false;
-      }
-    }
-    if (!ok || used != text.size() || !std::isfinite(value) ||
-        (exclusive ? value <= minimum : value < minimum)) {
-      Fail(node, key, "must be " + what + ", not '" + text + "'");
-    }
-    return value;
-  }
-
-  int Integer(const YAML::Node& node, const std::string& key, int minimum,
-              const std::string& what) const {
-    const std::string text = Scalar(node, key);
-    long long value = 0;
-    size_t used = 0;
-    bool ok = !text.empty();
-    if (ok) {
-      try {
-        value = std::stoll(text, &used);
-      } catch (...) {
-        ok = false;
-      }
-    }
-    if (!ok || used != text.size() || value < minimum || value > 1000000000) {
-      Fail(node, key, "must be " + what + ", not '" + text + "'");
-    }
-    return static_cast<int>(value);
-  }
-
-  template <typename Enum, size_t N>
-  Enum Choice(const YAML::Node& node, const std::string& key,
-              const EnumName<Enum> (&table)[N]) const {
-    const std::string text = Scalar(node, key);
-    Enum value;
-    if (!ValueOf(table, text, &value)) {
-      Fail(node, key, "must be " + Choices(table) + ", not '" + text + "'");
-    }
-    return value;
-  }
-};
 
 // Deepest nesting accepted; a valid problem file needs 2 (model.width).
 constexpr int kMaxYamlDepth = 100;
@@ -205,8 +99,6 @@ void CheckYamlNesting(const std::string& text, const std::string& path) {
 
 }  // namespace
 
-const char* ToString(Method v) { return NameOf(kMethods, v); }
-const char* ToString(ProjectionMode v) { return NameOf(kProjections, v); }
 const char* ToString(IntegrationRule v) { return NameOf(kRules, v); }
 const char* ToString(LossKind v) { return NameOf(kLosses, v); }
 const char* ToString(ModelType v) { return NameOf(kModelTypes, v); }
@@ -219,12 +111,6 @@ bool FromString(const std::string& s, ConstraintForm* v) {
 }
 bool FromString(const std::string& s, Observations* v) {
   return ValueOf(kObservations, s, v);
-}
-bool FromString(const std::string& s, Method* v) {
-  return ValueOf(kMethods, s, v);
-}
-bool FromString(const std::string& s, ProjectionMode* v) {
-  return ValueOf(kProjections, s, v);
 }
 bool FromString(const std::string& s, IntegrationRule* v) {
   return ValueOf(kRules, s, v);
@@ -245,7 +131,9 @@ bool FromString(const std::string& s, LinearSolverKind* v) {
 ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
   CheckYamlNesting(text, path);
   const YAML::Node root = LoadYamlDocument(text, path);
-  const Reader in(path);
+  const YamlReader in(path,
+                      "a problem file must be a mapping of keys "
+                      "(data:, method:, …)");
   ProblemSpec spec;
   spec.path = path;
   bool has_data = false, has_method = false;
@@ -274,7 +162,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
           }},
          {"method",
           [&](const YAML::Node& n) {
-            spec.method = in.Choice(n, "method", kMethods);
+            spec.method = in.Choice(n, "method", kMethodNames);
             has_method = true;
           }},
          {"projection",
@@ -286,7 +174,7 @@ ProblemSpec ParseProblem(const std::string& text, const std::string& path) {
               spec.projection = ProjectionMode::kKnown;
               spec.projection_model = text;
             } else {
-              spec.projection = in.Choice(n, "projection", kProjections);
+              spec.projection = in.Choice(n, "projection", kProjectionNames);
             }
           }},
          {"observations",
