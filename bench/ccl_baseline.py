@@ -24,24 +24,14 @@ Usage:
   ccl_baseline.py constraint TRAIN.csv TEST.csv  → JSON {seconds, nppe, npoe}
 """
 import json
+import os
 import sys
 import time
 
 import numpy as np
 
-
-def load(path):
-    with open(path) as f:
-        for header_index, line in enumerate(f):
-            if not line.startswith("#"):
-                break
-    names = [name.strip() for name in line.strip().split(",")]
-    data = np.loadtxt(path, delimiter=",", skiprows=header_index + 1, ndmin=2)
-    return {name: data[:, i] for i, name in enumerate(names)}
-
-
-def columns(table, prefix, count):
-    return np.stack([table[f"{prefix}{i}"] for i in range(1, count + 1)], 1)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from csv_table import columns, load  # noqa: E402
 
 
 def dimension(table):

@@ -29,26 +29,15 @@ Prints one JSON line: {"seconds": ..., "cpu_seconds": ..., "nupe": ...,
 """
 import argparse
 import json
+import os
 import resource
 import sys
 import time
 
 import numpy as np
 
-
-def load(path):
-    """Reads a nullspace CSV into a dict of columns (comments skipped)."""
-    with open(path) as f:
-        for header_index, line in enumerate(f):
-            if not line.startswith("#"):
-                break
-    names = [name.strip() for name in line.strip().split(",")]
-    data = np.loadtxt(path, delimiter=",", skiprows=header_index + 1, ndmin=2)
-    return {name: data[:, i] for i, name in enumerate(names)}
-
-
-def columns(table, prefix, dim):
-    return np.stack([table[f"{prefix}{d + 1}"] for d in range(dim)], axis=1)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from csv_table import columns, load  # noqa: E402
 
 
 def basis_gradients(x, centres, width):

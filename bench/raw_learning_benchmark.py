@@ -30,6 +30,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import ccl_baseline  # noqa: E402
+import csv_table  # noqa: E402
 
 
 def run(app, *args):
@@ -88,7 +89,7 @@ def main():
             fits.append(wall)
             cpus.append(cpu)
         mine = metrics(args.app, model, test)
-        table_train, table_test = ccl_baseline.load(train), ccl_baseline.load(test)
+        table_train, table_test = csv_table.load(train), csv_table.load(test)
         for _ in range(args.repeats):
             base = (ccl_baseline.component(table_train, table_test)
                     if kind == "component" else

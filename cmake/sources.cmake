@@ -90,6 +90,7 @@ set(NULLSPACE_SOURCES
   solvers/methods/constraint_solver.cc
   solvers/methods/euclid_reconstruction.cc
   solvers/methods/euclid_solver.cc
+  solvers/methods/fit_clock.cc
   solvers/selection/hyperparameter_search.cc
   solvers/methods/integrate_solver.cc
   solvers/methods/largest_norm.cc
@@ -215,6 +216,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/methods/component_fit.h
   solvers/methods/constraint_fit.h
   solvers/methods/euclid_reconstruction.h
+  solvers/methods/fit_clock.h
   solvers/selection/hyperparameter_search.h
   solvers/methods/integrate_solver.h
   solvers/methods/largest_norm.h

@@ -12,9 +12,9 @@
 #include "problems/rows/component_residual.h"
 #include "problems/rows/ridge_cost.h"
 #include "solvers/linalg/ceres_options.h"
-#include "solvers/selection/hyperparameter_search.h"
 #include "solvers/selection/rbf_centres.h"
 #include <nullspace/base/error.h>
+#include <nullspace/base/random.h>
 
 namespace nullspace {
 namespace {
@@ -35,6 +35,7 @@ struct Trial {
   RowMatrix w;
   int iterations = 0;
   bool converged = true;
+  double cost = kInfinity;  // the fitted objective
 };
 
 // W = argmin (1/S)Σ‖Wᵀb_n − u_n‖² + λ‖W‖².
@@ -60,11 +61,18 @@ double ComponentObjective(const RowMatrix& features, const RowMatrix& u,
   return sum;
 }
 
-// Iterations of a candidate of the held-out search (ranking candidates
-// needs no more: the final fit, started from the choice, finishes the job);
-// a width's first fit starts from the ridge regression and gets more.
-constexpr int kSearchIterations = 15;
-constexpr int kFirstSearchIterations = 30;
+// Iterations of a candidate of the search (ranking candidates needs no
+// more: the chosen one is polished afterwards).
+constexpr int kSearchIterations = 20;
+// The final fit's iterations when it only polishes a candidate fitted on
+// the same samples.
+constexpr int kPolishIterations = 30;
+// Folds of the approximate cross-validation.
+constexpr int kFolds = 10;
+// At most this many samples (a fixed-seed random subset) take part in the
+// search, so that its cost does not grow with the data; the final fit uses
+// every sample.
+constexpr int64_t kMaxSearchSamples = 2000;
 
 // `search_iterations` > 0: a candidate of the search, at most that many
 // iterations and a looser tolerance; 0: the final fit.
@@ -92,7 +100,7 @@ Trial FitFrom(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
   }
   ProblemShape shape{s, p, false};
   ceres::Solver::Options options = MakeNonlinearSolverOptions(solver, shape);
-  options.function_tolerance = search_iterations > 0 ? 1e-8 : 1e-10;
+  options.function_tolerance = search_iterations > 0 ? 1e-6 : 1e-10;
   if (search_iterations > 0) {
     options.max_num_iterations =
         std::min(options.max_num_iterations, search_iterations);
@@ -103,7 +111,92 @@ Trial FitFrom(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
   trial.w = std::move(w);
   trial.iterations = static_cast<int>(summary.iterations.size());
   trial.converged = summary.termination_type == ceres::CONVERGENCE;
+  trial.cost = 2.0 * summary.final_cost;  // Σr² + λS‖w‖² (robust: Σρ)
   return trial;
+}
+
+// P_v u row by row: the part of each command along its v (zero where v is).
+RowMatrix ProjectOntoComponent(const RowMatrix& v, const RowMatrix& u) {
+  RowMatrix out(u.rows(), u.cols());
+  for (int64_t n = 0; n < u.rows(); ++n) {
+    const double vv = v.row(n).squaredNorm();
+    if (vv > 0.0) {
+      out.row(n) = (v.row(n).dot(u.row(n)) / vv) * v.row(n);
+    } else {
+      out.row(n).setZero();
+    }
+  }
+  return out;
+}
+
+// Fold k of sample n: a fixed-seed random deal of the samples into `folds`
+// nearly equal folds.
+std::vector<int> FoldIds(int64_t samples, int folds, unsigned seed) {
+  std::vector<int> ids(samples);
+  for (int64_t n = 0; n < samples; ++n) ids[n] = static_cast<int>(n % folds);
+  Random rng(seed);
+  rng.Shuffle(&ids);
+  return ids;
+}
+
+// Approximate k-fold cross-validation of a fit w (fitted on every sample of
+// `features`, `u`) at ridge λ: for each fold f one Gauss–Newton step from w
+// on the objective without that fold's samples,
+//   w_f = w + (H − J_fᵀJ_f)⁻¹ J_fᵀ r_f,   H = JᵀJ + λS I,
+// (at the optimum Jᵀr + λS w = 0, so −J_fᵀr_f is the fold-out gradient),
+// then the fold's samples are scored with w_f by the same objective. Returns
+// Σ_f Σ_{n∈f} r_n(w_f)², or +∞ when a fold's system is not definite. Every
+// sample is held out once at the cost of one fit (instead of k).
+double CrossValidatedObjective(const RowMatrix& features, const RowMatrix& u,
+                               const RowMatrix& w, double ridge,
+                               double epsilon, const std::vector<int>& folds,
+                               int fold_count) {
+  const int64_t s = features.rows();
+  const int k = static_cast<int>(features.cols());
+  const int dim = static_cast<int>(u.cols());
+  const int p = k * dim;
+  const RowMatrix v = features * w;
+  Eigen::MatrixXd jacobian(s, p);
+  Eigen::VectorXd r(s);
+  Eigen::VectorXd g(dim);
+  for (int64_t n = 0; n < s; ++n) {
+    r[n] = ComponentResidual(u.row(n).data(), v.row(n).data(), dim,
+                             epsilon * epsilon, g.data());
+    for (int j = 0; j < k; ++j) {
+      jacobian.block(n, int64_t{j} * dim, 1, dim) =
+          features(n, j) * g.transpose();
+    }
+  }
+  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(p, p);
+  full.selfadjointView<Eigen::Lower>().rankUpdate(jacobian.transpose());
+  full.diagonal().array() += ridge * static_cast<double>(s) + 1e-14;
+  double total = 0.0;
+  for (int f = 0; f < fold_count; ++f) {
+    std::vector<int64_t> rows;
+    for (int64_t n = 0; n < s; ++n)
+      if (folds[n] == f) rows.push_back(n);
+    if (rows.empty()) continue;
+    Eigen::MatrixXd jf(static_cast<int64_t>(rows.size()), p);
+    Eigen::VectorXd rf(jf.rows());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      jf.row(i) = jacobian.row(rows[i]);
+      rf[i] = r[rows[i]];
+    }
+    Eigen::MatrixXd out = full;
+    out.selfadjointView<Eigen::Lower>().rankUpdate(jf.transpose(), -1.0);
+    const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(out);
+    if (llt.info() != Eigen::Success) return kInfinity;
+    const Eigen::VectorXd step = llt.solve(jf.transpose() * rf);
+    RowMatrix wf = w;
+    Eigen::Map<Eigen::VectorXd>(wf.data(), p) += step;
+    for (int64_t n : rows) {
+      const Eigen::RowVectorXd vn = features.row(n) * wf;
+      const double rn = ComponentResidual(u.row(n).data(), vn.data(), dim,
+                                          epsilon * epsilon, nullptr);
+      total += rn * rn;
+    }
+  }
+  return total;
 }
 
 RowMatrix Rows(const RowMatrix& m, const std::vector<int64_t>& rows) {
@@ -156,34 +249,39 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   }
   // ε of the residual's smoothing: far below any command worth fitting.
   const double epsilon = 1e-9 * largest;
+  // The search's samples: all, or a fixed-seed subset of kMaxSearchSamples
+  // (so its cost, and the automatic centre count, stop growing with S).
+  std::vector<int64_t> search_rows;
+  if (s > kMaxSearchSamples) {
+    std::vector<int64_t> order(s);
+    for (int64_t n = 0; n < s; ++n) order[n] = n;
+    Random rng(spec.seed);
+    rng.Shuffle(&order);
+    search_rows.assign(order.begin(), order.begin() + kMaxSearchSamples);
+    std::sort(search_rows.begin(), search_rows.end());
+  }
+  const bool subsampled = !search_rows.empty();
+  const int64_t search_samples = subsampled ? kMaxSearchSamples : s;
   RbfCentresOptions centre_options;
   centre_options.centres = options.centres;
-  const RbfCentres placed = PlaceRbfCentres(spec, data.x, s, centre_options);
+  const RbfCentres placed =
+      PlaceRbfCentres(spec, data.x, search_samples, centre_options);
   const double u_energy = data.u.squaredNorm();
 
   ComponentFit fit;
   fit.centres = static_cast<int>(placed.centres.rows());
   fit.centres_auto = !spec.model.centres && !options.centres;
   fit.length_scale = placed.length_scale;
-  std::vector<double> widths;
+  std::vector<double> widths;  // descending
   if (spec.model.width) {
     widths = {*spec.model.width};
   } else {
     for (double f : options.width_factors)
       widths.push_back(f * placed.length_scale);
+    std::sort(widths.begin(), widths.end(), std::greater<double>());
     fit.width_auto = true;
   }
   fit.regularization_auto = !spec.model.regularization;
-
-  // Held-out split (same helper as the linear fits' search).
-  const std::vector<char> held =
-      HeldOutMask(s, options.validation_fraction, spec.seed);
-  std::vector<int64_t> train, validation;
-  for (int64_t n = 0; n < s; ++n) (held[n] ? validation : train).push_back(n);
-  const RowMatrix u_train = Rows(data.u, train);
-  const RowMatrix u_validation = Rows(data.u, validation);
-  const double validation_energy = std::max(u_validation.squaredNorm(), 1e-300);
-
   std::vector<double> ridges;  // as factors of the feature scale, descending
   if (spec.model.regularization) {
     ridges = {*spec.model.regularization};
@@ -191,59 +289,77 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
     ridges = options.ridge_factors;
     std::sort(ridges.begin(), ridges.end(), std::greater<double>());
   }
-  // The search: widths from the widest down; at each width λ from the
-  // largest down, the first fit started from the ridge regression of u and
-  // each later one from the last (a continuation: the smoother fit is close
-  // to the next, which then needs few iterations). Chaining the widths too
-  // (the last width's v̂ regressed onto the new features) was tried and
-  // kept the limit-cycle toy in the wide widths' poor local minimum
-  // (held-out 7e-3 where a fresh start reaches 2e-5).
+
+  // The search, on every search sample (no split): widths from the widest
+  // down; at each width λ from the largest down. Each candidate is fitted
+  // from two starts and keeps the one with the lower objective: the last
+  // candidate of its width (a continuation; a width's first starts from the
+  // ridge regression of u, as CCL) and the ridge regression of P_v̂ u, v̂ the
+  // best candidate so far (the data's own component along the best
+  // direction found: it escapes the poor local minima that the wide widths'
+  // continuation falls into). Candidates are scored by the approximate
+  // 10-fold cross-validation of the same objective (CrossValidatedObjective:
+  // every sample held out once, no ground truth); the best is then polished
+  // (or, on a subsample, refitted on every sample from its weights).
   const QuietCeresLogging quiet;
+  const RowMatrix x_search = subsampled ? Rows(data.x, search_rows) : data.x;
+  const RowMatrix u_search = subsampled ? Rows(data.u, search_rows) : data.u;
+  const double search_energy = std::max(u_search.squaredNorm(), 1e-300);
+  const std::vector<int> folds = FoldIds(search_samples, kFolds, spec.seed);
   std::string search;
   Candidate best;
+  RowMatrix best_v;  // v̂ of the best candidate at the search samples
   int search_iterations = 0, widths_tried = 0, since_best = 0;
   const bool search_needed = widths.size() > 1 || fit.regularization_auto;
   if (search_needed) {
-    const RowMatrix x_train = Rows(data.x, train);
-    const RowMatrix x_validation = Rows(data.x, validation);
-    for (int index = static_cast<int>(widths.size()) - 1; index >= 0; --index) {
-      const double width = widths[index];
+    for (const double width : widths) {
       const GaussianRbf basis(placed.centres, width);
-      const RowMatrix f_train = NormalisedFeatureMatrix(basis, x_train);
-      const RowMatrix f_validation =
-          NormalisedFeatureMatrix(basis, x_validation);
+      const RowMatrix features = NormalisedFeatureMatrix(basis, x_search);
       const double scale =
-          f_train.squaredNorm() / (f_train.rows() * f_train.cols());
+          features.squaredNorm() / (features.rows() * features.cols());
       ++widths_tried;
       bool improved = false;
       RowMatrix w;
       for (size_t r = 0; r < ridges.size(); ++r) {
         const double ridge =
             spec.model.regularization ? ridges[r] : ridges[r] * scale;
-        const bool first = r == 0;
-        if (first) w = RidgeRegression(f_train, u_train, ridge);
-        Trial trial =
-            FitFrom(f_train, u_train, w, ridge, epsilon, spec.solver,
-                    first ? kFirstSearchIterations : kSearchIterations);
+        std::vector<RowMatrix> starts;
+        starts.push_back(r == 0 ? RidgeRegression(features, u_search, ridge)
+                                : w);
+        if (best_v.size() > 0) {
+          starts.push_back(RidgeRegression(
+              features, ProjectOntoComponent(best_v, u_search), ridge));
+        }
+        Trial chosen;
+        for (RowMatrix& start : starts) {
+          Trial trial = FitFrom(features, u_search, std::move(start), ridge,
+                                epsilon, spec.solver, kSearchIterations);
+          search_iterations += trial.iterations;
+          if (trial.w.allFinite() && trial.cost < chosen.cost) {
+            chosen = std::move(trial);
+          }
+        }
         Candidate c;
         c.width = width;
         c.ridge = ridge;
-        c.iterations = trial.iterations;
-        c.error =
-            ComponentObjective(f_validation, u_validation, trial.w, epsilon) /
-            validation_energy;
+        c.iterations = chosen.iterations;
+        if (chosen.w.size() > 0) {
+          c.error = CrossValidatedObjective(features, u_search, chosen.w,
+                                            ridge, epsilon, folds, kFolds) /
+                    search_energy;
+          w = chosen.w;
+        }
         if (!std::isfinite(c.error)) c.error = kInfinity;
-        if (trial.w.allFinite()) w = trial.w;
         char line[200];
         std::snprintf(line, sizeof line,
-                      "    width %.4g, λ %.3g: held-out Σr²/Σ‖u‖² %.4e (%d "
-                      "iterations)\n",
+                      "    width %.4g, λ %.3g: cross-validated Σr²/Σ‖u‖² "
+                      "%.4e (%d iterations)\n",
                       c.width, c.ridge, c.error, c.iterations);
         search += line;
-        search_iterations += c.iterations;
         // Ties keep the earlier: the wider width, the larger λ.
         if (c.error < best.error) {
-          c.w = std::move(trial.w);
+          best_v = features * chosen.w;
+          c.w = std::move(chosen.w);
           best = std::move(c);
           improved = true;
         }
@@ -266,11 +382,14 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   const GaussianRbf basis(placed.centres, best_width);
   const RowMatrix features = NormalisedFeatureMatrix(basis, data.x);
   const RowMatrix ridge_start = RidgeRegression(features, data.u, best_ridge);
-  // The final fit on every sample starts from the chosen candidate's weights
-  // (fitted on 80 % of them: a few iterations finish it).
   const RowMatrix& start = best.w.size() > 0 ? best.w : ridge_start;
+  SolverSpec final_solver = spec.solver;
+  if (best.w.size() > 0 && !subsampled) {
+    final_solver.max_iterations =
+        std::min(final_solver.max_iterations, kPolishIterations);
+  }
   const Trial final_fit =
-      FitFrom(features, data.u, start, best_ridge, epsilon, spec.solver, 0);
+      FitFrom(features, data.u, start, best_ridge, epsilon, final_solver, 0);
   fit.width = best_width;
   fit.regularization = best_ridge;
   fit.validation_error = best_error;
@@ -300,11 +419,12 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   fit.report = line;
   if (search_needed) {
     std::snprintf(line, sizeof line,
-                  "  held-out (%zu of %lld samples) Σr²/Σ‖u‖² of the choice: "
-                  "%.4e (%d of %zu widths tried, %d LM iterations; the "
-                  "final fit starts from the choice's weights)\n",
-                  validation.size(), static_cast<long long>(s), best_error,
-                  widths_tried, widths.size(), search_iterations);
+                  "  %d-fold cross-validated Σr²/Σ‖u‖² of the choice: %.4e "
+                  "(search on %lld of %lld samples, %d of %zu widths tried, "
+                  "%d LM iterations)\n",
+                  kFolds, best_error, static_cast<long long>(search_samples),
+                  static_cast<long long>(s), widths_tried, widths.size(),
+                  search_iterations);
     fit.report += line + search;
   }
   return fit;

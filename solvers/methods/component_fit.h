@@ -4,17 +4,18 @@
 //   min (1/S) Σ_n ρ(r_n²) + λ‖W‖²,  r_n = (u_nᵀv̂_n − ‖v̂_n‖²)/‖v̂_n‖
 // (problems/rows/component_residual.h; r_n² = ‖P_v̂ u_n − v̂_n‖²).
 //
-// As in CCL the fit starts from the plain ridge regression of u on the
-// features (v̂ = E[u | x] when the task parts average out), then Ceres'
-// Levenberg–Marquardt with the analytic Jacobian (robust losses from
-// `solver.loss`). Centres: k-means++ (solvers/selection/rbf_centres.h, auto
-// count); width and λ: candidates of a grid (widths × the mean nearest-centre
-// distance, ridges × tr(FᵀF)/(S·K)) are fitted on 80% of the samples and
-// scored on the other 20% with the same objective, Σ r² / Σ‖u‖² (no ground
-// truth needed), along continuation paths (widths from the widest down
-// until width_patience do not improve; λ from the largest down, each fit
-// started from the last); the best is refitted on every sample from its
-// weights.
+// Centres: k-means++ (solvers/selection/rbf_centres.h, auto count from at
+// most 2000 samples). Width and λ: candidates of a grid (widths × the mean
+// nearest-centre distance, ridges × tr(FᵀF)/(S·K)), each fitted on the
+// search samples by Ceres' Levenberg–Marquardt with the analytic Jacobian
+// from two starts (the previous candidate of its width, and the ridge
+// regression of P_v̂ u for the best v̂ so far; a width's first also from
+// the ridge regression of u, as CCL), scored by an approximate 10-fold
+// cross-validation of the same objective Σr²/Σ‖u‖² (no ground truth
+// needed; one Gauss–Newton step per fold from the fit). The search runs
+// along continuation paths (widths from the widest down until
+// width_patience do not improve; λ from the largest down). The best is
+// polished on every sample (robust losses from `solver.loss`).
 //
 //   ComponentFit fit = FitComponent(spec, data);   // data: x and raw u
 //   fit.model->Evaluate(x, v);
@@ -35,8 +36,7 @@ namespace nullspace {
 
 struct ComponentFitOptions {
   std::vector<double> width_factors = {1.0, 2.0, 4.0, 8.0, 16.0};
-  std::vector<double> ridge_factors = {1e-3, 1e-5, 1e-7};
-  double validation_fraction = 0.2;
+  std::vector<double> ridge_factors = {1e-3, 1e-5, 1e-7, 1e-9};
   // The search stops after this many widths in a row (from the widest
   // down) that did not improve the best held-out error.
   int width_patience = 2;
@@ -49,7 +49,7 @@ struct ComponentFit {
   int centres = 0;
   double width = 0.0, regularization = 0.0, length_scale = 0.0;
   bool width_auto = false, regularization_auto = false, centres_auto = false;
-  double validation_error = 0.0;  // held-out Σr²/Σ‖u‖² of the choice
+  double validation_error = 0.0;  // cross-validated Σr²/Σ‖u‖² of the choice
   double training_error = 0.0;    // Σr²/Σ‖u‖² over every sample
   double initial_error = 0.0;     // the same for the ridge-regression start
   int iterations = 0;

@@ -2,12 +2,11 @@
 // (solvers/methods/component_fit.h); the model file stores v̂(x) as an
 // rbf_policy under method "component" (`predict` writes v1…vD).
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <string>
 
 #include "solvers/methods/component_fit.h"
+#include "solvers/methods/fit_clock.h"
 #include "solvers/methods/method_solvers.h"
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/metrics.h>
@@ -49,14 +48,9 @@ std::string DescribeComponentMetrics(const Dataset& data, const RowMatrix& v,
 }
 
 SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();  // all threads' CPU time
+  const FitClock clock;
   const ComponentFit fit = FitComponent(spec, data);
-  const double fit_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  const double fit_cpu_seconds =
-      static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  const std::string fit_line = clock.ReportLine();
   const RowMatrix v = fit.model->EvaluateRows(data.x);
   SolveResult result;
   result.model.method = "component";
@@ -74,12 +68,7 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
       "‖P_v u − v‖), " +
       std::to_string(data.size()) + " samples in " + data.path + "\n" +
       fit.report;
-  char line[160];
-  // The learner's own time (the process also starts, reads and writes):
-  // what bench/raw_learning_benchmark.py compares.
-  std::snprintf(line, sizeof line, "  fit: %.4f s (CPU %.4f s)\n", fit_seconds,
-                fit_cpu_seconds);
-  report += line;
+  report += fit_line;  // bench/raw_learning_benchmark.py reads it
   report += DescribeComponentMetrics(data, v, &result.model.training);
   result.report = report;
   result.converged = fit.converged;

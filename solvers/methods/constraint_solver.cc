@@ -1,12 +1,11 @@
 // method: constraint — constraint learning from null-space motions
 // (solvers/methods/constraint_fit.h); the model file stores the rows A(x) under
 // method "constraint" (`predict` writes N1_1…ND_D and A1_1…Ak_D).
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <string>
 
 #include "solvers/methods/constraint_fit.h"
+#include "solvers/methods/fit_clock.h"
 #include "solvers/methods/method_solvers.h"
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/metrics.h>
@@ -65,14 +64,9 @@ std::string DescribeConstraintMetrics(const Dataset& data,
 }
 
 SolveResult SolveConstraint(const ProblemSpec& spec, const Dataset& data) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();  // all threads' CPU time
+  const FitClock clock;
   const ConstraintFit fit = FitConstraint(spec, data, data.u);
-  const double fit_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  const double fit_cpu_seconds =
-      static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  const std::string fit_line = clock.ReportLine();
   SolveResult result;
   result.model.method = "constraint";
   result.model.projection = "unknown";
@@ -86,11 +80,7 @@ SolveResult SolveConstraint(const ProblemSpec& spec, const Dataset& data) {
   std::string report = "method: constraint (residual ‖A u‖), " +
                        std::to_string(data.size()) + " samples in " +
                        data.path + "\n" + fit.report;
-  char line[96];
-  // The learner's own time (bench/raw_learning_benchmark.py reads it).
-  std::snprintf(line, sizeof line, "  fit: %.4f s (CPU %.4f s)\n", fit_seconds,
-                fit_cpu_seconds);
-  report += line;
+  report += fit_line;  // bench/raw_learning_benchmark.py reads it
   report += DescribeConstraintMetrics(data, data.u,
                                       PredictProjections(*fit.model, data),
                                       &result.model.training);
