@@ -11,6 +11,7 @@
 
 #include "problems/rows/component_residual.h"
 #include "problems/rows/ridge_cost.h"
+#include "solvers/linalg/blas.h"
 #include "solvers/linalg/ceres_options.h"
 #include "solvers/selection/rbf_centres.h"
 #include <nullspace/base/error.h>
@@ -115,6 +116,145 @@ Trial FitFrom(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
   return trial;
 }
 
+// The Gauss–Newton system of Σr² at w: JᵀJ (full, symmetric) and Jᵀr, with
+// the residuals r; optionally the Jacobian itself (row n = b_nᵀ ⊗ g_nᵀ,
+// g_n = ∂r_n/∂v, weights in w's row-major order). JᵀJ by the project's
+// normal-equations block (solvers/linalg/blas.h: the AVX-512 rank-k kernel
+// where the CPU has it), 512 rows at a time.
+void GaussNewtonSystem(const RowMatrix& features, const RowMatrix& u,
+                       const RowMatrix& w, double epsilon, Eigen::MatrixXd* jtj,
+                       Eigen::VectorXd* jtr, Eigen::VectorXd* r,
+                       RowMatrix* jacobian_out) {
+  const int64_t s = features.rows();
+  const int k = static_cast<int>(features.cols());
+  const int dim = static_cast<int>(u.cols());
+  const int p = k * dim;
+  const RowMatrix v = features * w;
+  r->resize(s);
+  jtj->setZero(p, p);
+  jtr->setZero(p);
+  constexpr int64_t kRows = 512;
+  RowMatrix local;
+  RowMatrix* jacobian = jacobian_out;
+  if (jacobian != nullptr) {
+    jacobian->resize(s, p);
+  } else {
+    local.resize(std::min(s, kRows), p);
+  }
+  Eigen::VectorXd g(dim);
+  for (int64_t begin = 0; begin < s; begin += kRows) {
+    const int64_t end = std::min(s, begin + kRows);
+    RowMatrix& rows = jacobian != nullptr ? *jacobian : local;
+    const int64_t offset = jacobian != nullptr ? begin : 0;
+    for (int64_t n = begin; n < end; ++n) {
+      (*r)[n] = ComponentResidual(u.row(n).data(), v.row(n).data(), dim,
+                                  epsilon * epsilon, g.data());
+      double* row = rows.row(n - offset).data();
+      for (int j = 0; j < k; ++j) {
+        for (int d = 0; d < dim; ++d) row[j * dim + d] = features(n, j) * g[d];
+      }
+    }
+    AddNormalEquationsBlock(rows.row(begin - offset).data(),
+                            static_cast<int>(end - begin), p, p,
+                            r->data() + begin, jtj->data(), p, jtr->data());
+  }
+  jtj->triangularView<Eigen::StrictlyUpper>() = jtj->transpose();
+}
+
+// Levenberg–Marquardt of our own for the unweighted objective
+// Σr² + λS‖w‖² (no robust loss), with MATLAB's damping
+//   (H + μ diag(H)) δ = −(Jᵀr + λS w),   H = JᵀJ + λS I,
+// μ divided by 10 after an accepted step and multiplied by 10 after a
+// rejected one. JᵀJ is formed from its Kronecker structure, J_n =
+// b_nᵀ ⊗ (∂r/∂v)_nᵀ (GaussNewtonSystem). On the CCL toy
+// Ceres' trust-region LM stalled on the wide widths (20 iterations left
+// the held-out error 10–100× above this method's).
+double ObjectiveWithRidge(const RowMatrix& features, const RowMatrix& u,
+                          const RowMatrix& w, double ridge, double epsilon) {
+  return ComponentObjective(features, u, w, epsilon) +
+         ridge * static_cast<double>(features.rows()) * w.squaredNorm();
+}
+
+Trial LevenbergMarquardt(const RowMatrix& features, const RowMatrix& u,
+                         RowMatrix w, double ridge, double epsilon,
+                         int max_iterations, double tolerance) {
+  const int64_t s = features.rows();
+  const int k = static_cast<int>(features.cols());
+  const int dim = static_cast<int>(u.cols());
+  const int p = k * dim;
+  const double prior = ridge * static_cast<double>(s);
+  Trial trial;
+  trial.converged = false;
+  double cost = ObjectiveWithRidge(features, u, w, ridge, epsilon);
+  double mu = 1e-3;
+  Eigen::VectorXd r(s);
+  Eigen::MatrixXd hessian(p, p);
+  bool fresh = false;  // hessian/gradient belong to the current w
+  Eigen::VectorXd gradient(p);
+  int iteration = 0;
+  for (; iteration < max_iterations; ++iteration) {
+    if (!fresh) {
+      Eigen::VectorXd jtr;
+      GaussNewtonSystem(features, u, w, epsilon, &hessian, &jtr, &r, nullptr);
+      gradient = jtr + prior * Eigen::Map<const Eigen::VectorXd>(w.data(), p);
+      hessian.diagonal().array() += prior;
+      fresh = true;
+    }
+    Eigen::MatrixXd damped = hessian;
+    damped.diagonal() += mu * (hessian.diagonal().array() + 1e-12).matrix();
+    const Eigen::LLT<Eigen::MatrixXd> llt(damped);
+    RowMatrix trial_w = w;
+    bool accepted = false;
+    double trial_cost = kInfinity;
+    if (llt.info() == Eigen::Success) {
+      const Eigen::VectorXd step = llt.solve(-gradient);
+      Eigen::Map<Eigen::VectorXd>(trial_w.data(), p) += step;
+      trial_cost = ObjectiveWithRidge(features, u, trial_w, ridge, epsilon);
+      accepted = std::isfinite(trial_cost) && trial_cost < cost;
+    }
+    if (accepted) {
+      const bool done = cost - trial_cost < tolerance * cost;
+      w = std::move(trial_w);
+      cost = trial_cost;
+      mu = std::max(mu / 10.0, 1e-12);
+      fresh = false;
+      if (done) {
+        trial.converged = true;
+        ++iteration;
+        break;
+      }
+    } else {
+      mu *= 10.0;
+      if (mu > 1e12) {
+        trial.converged = true;  // no descent left at this precision
+        ++iteration;
+        break;
+      }
+    }
+  }
+  trial.w = std::move(w);
+  trial.iterations = iteration;
+  trial.cost = cost;
+  return trial;
+}
+
+// A candidate's or the final fit: our LM without a robust loss, Ceres'
+// (FitFrom) with one. `search_iterations` > 0: a candidate of the search
+// (at most that many iterations, looser tolerance); 0: the final fit.
+Trial Fit(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
+          double ridge, double epsilon, const SolverSpec& solver,
+          int search_iterations) {
+  if (solver.loss != LossKind::kNone) {
+    return FitFrom(features, u, std::move(w), ridge, epsilon, solver,
+                   search_iterations);
+  }
+  return search_iterations > 0
+             ? LevenbergMarquardt(features, u, std::move(w), ridge, epsilon,
+                                  search_iterations, 1e-6)
+             : LevenbergMarquardt(features, u, std::move(w), ridge, epsilon,
+                                  solver.max_iterations, 1e-10);
+}
+
 // P_v u row by row: the part of each command along its v (zero where v is).
 RowMatrix ProjectOntoComponent(const RowMatrix& v, const RowMatrix& u) {
   RowMatrix out(u.rows(), u.cols());
@@ -148,27 +288,16 @@ std::vector<int> FoldIds(int64_t samples, int folds, unsigned seed) {
 // Σ_f Σ_{n∈f} r_n(w_f)², or +∞ when a fold's system is not definite. Every
 // sample is held out once at the cost of one fit (instead of k).
 double CrossValidatedObjective(const RowMatrix& features, const RowMatrix& u,
-                               const RowMatrix& w, double ridge,
-                               double epsilon, const std::vector<int>& folds,
-                               int fold_count) {
+                               const RowMatrix& w, double ridge, double epsilon,
+                               const std::vector<int>& folds, int fold_count) {
   const int64_t s = features.rows();
   const int k = static_cast<int>(features.cols());
   const int dim = static_cast<int>(u.cols());
   const int p = k * dim;
-  const RowMatrix v = features * w;
-  Eigen::MatrixXd jacobian(s, p);
-  Eigen::VectorXd r(s);
-  Eigen::VectorXd g(dim);
-  for (int64_t n = 0; n < s; ++n) {
-    r[n] = ComponentResidual(u.row(n).data(), v.row(n).data(), dim,
-                             epsilon * epsilon, g.data());
-    for (int j = 0; j < k; ++j) {
-      jacobian.block(n, int64_t{j} * dim, 1, dim) =
-          features(n, j) * g.transpose();
-    }
-  }
-  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(p, p);
-  full.selfadjointView<Eigen::Lower>().rankUpdate(jacobian.transpose());
+  Eigen::MatrixXd full;
+  Eigen::VectorXd jtr, r;
+  RowMatrix jacobian;
+  GaussNewtonSystem(features, u, w, epsilon, &full, &jtr, &r, &jacobian);
   full.diagonal().array() += ridge * static_cast<double>(s) + 1e-14;
   double total = 0.0;
   for (int f = 0; f < fold_count; ++f) {
@@ -332,8 +461,8 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
         }
         Trial chosen;
         for (RowMatrix& start : starts) {
-          Trial trial = FitFrom(features, u_search, std::move(start), ridge,
-                                epsilon, spec.solver, kSearchIterations);
+          Trial trial = Fit(features, u_search, std::move(start), ridge,
+                            epsilon, spec.solver, kSearchIterations);
           search_iterations += trial.iterations;
           if (trial.w.allFinite() && trial.cost < chosen.cost) {
             chosen = std::move(trial);
@@ -344,8 +473,8 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
         c.ridge = ridge;
         c.iterations = chosen.iterations;
         if (chosen.w.size() > 0) {
-          c.error = CrossValidatedObjective(features, u_search, chosen.w,
-                                            ridge, epsilon, folds, kFolds) /
+          c.error = CrossValidatedObjective(features, u_search, chosen.w, ridge,
+                                            epsilon, folds, kFolds) /
                     search_energy;
           w = chosen.w;
         }
@@ -389,7 +518,7 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
         std::min(final_solver.max_iterations, kPolishIterations);
   }
   const Trial final_fit =
-      FitFrom(features, data.u, start, best_ridge, epsilon, final_solver, 0);
+      Fit(features, data.u, start, best_ridge, epsilon, final_solver, 0);
   fit.width = best_width;
   fit.regularization = best_ridge;
   fit.validation_error = best_error;

@@ -50,8 +50,8 @@ struct ComponentFit {
   double width = 0.0, regularization = 0.0, length_scale = 0.0;
   bool width_auto = false, regularization_auto = false, centres_auto = false;
   double validation_error = 0.0;  // cross-validated Σr²/Σ‖u‖² of the choice
-  double training_error = 0.0;    // Σr²/Σ‖u‖² over every sample
-  double initial_error = 0.0;     // the same for the ridge-regression start
+  double training_error = 0.0;  // Σr²/Σ‖u‖² over every sample
+  double initial_error = 0.0;   // the same for the ridge-regression start
   int iterations = 0;
   bool converged = true;
   std::string report;

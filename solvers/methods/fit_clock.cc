@@ -5,8 +5,7 @@
 namespace nullspace {
 
 FitClock::FitClock()
-    : wall_start_(std::chrono::steady_clock::now()),
-      cpu_start_(std::clock()) {}
+    : wall_start_(std::chrono::steady_clock::now()), cpu_start_(std::clock()) {}
 
 double FitClock::WallSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() -
