@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Time of the component and constraint learners against the number of
 samples, at a fixed model size (so that the cost per sample should be
-constant): 16 k-means centres, width and λ given (no search), one start.
+constant): 16 k-means centres, width and λ given (no search), one start;
+or, with --auto, the component learner with every setting automatic (the
+search runs on at most 2000 samples and the centre count follows them, so
+the cost above that should grow linearly: the final fit on every sample).
 
   bench/raw_scaling_benchmark.py [--app build/nullspace] [--min 1000]
-      [--max 1000000] [--threads 1]
+      [--max 1000000] [--threads 1] [--auto]
 
 Data: `generate component_toy --samples N` and `generate parabola
 --trajectories N/25 --steps 25`. The time is the learner's own (`fit:` line
@@ -38,6 +41,8 @@ def main():
     parser.add_argument("--min", type=int, default=1000)
     parser.add_argument("--max", type=int, default=1000000)
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--auto", action="store_true",
+                        help="component learner, automatic settings only")
     args = parser.parse_args()
     folder = tempfile.mkdtemp()
     data = os.path.join(folder, "data.csv")
@@ -51,6 +56,8 @@ def main():
          "model: {centres: 16, width: 0.45, regularization: 1e-6}\n"
          "constraint: {form: state, rows: 1, starts: 1}\n"),
     ]
+    if args.auto:
+        setups = [("component", setups[0][1], "")]
     rows = []
     n = args.min
     sizes = []

@@ -65,8 +65,8 @@ double ComponentObjective(const RowMatrix& features, const RowMatrix& u,
 // Iterations of a candidate of the search (ranking candidates needs no
 // more: the chosen one is polished afterwards).
 constexpr int kSearchIterations = 20;
-// The final fit's iterations when it only polishes a candidate fitted on
-// the same samples.
+// The final fit's iterations when it starts from the chosen candidate
+// (fitted on the same samples, or on the search subsample).
 constexpr int kPolishIterations = 30;
 // Folds of the approximate cross-validation.
 constexpr int kFolds = 10;
@@ -513,7 +513,7 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   const RowMatrix ridge_start = RidgeRegression(features, data.u, best_ridge);
   const RowMatrix& start = best.w.size() > 0 ? best.w : ridge_start;
   SolverSpec final_solver = spec.solver;
-  if (best.w.size() > 0 && !subsampled) {
+  if (best.w.size() > 0) {  // a polish (or, subsampled, a refit from near)
     final_solver.max_iterations =
         std::min(final_solver.max_iterations, kPolishIterations);
   }

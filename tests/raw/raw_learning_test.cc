@@ -251,6 +251,36 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
   }
 }
 
+// Accuracy regression on CCL's 2-D set-up (500 raw commands, noise 0.01;
+// train seeds 1 and 3, test seed 2): nUPE of v on the test set. Measured
+// (2026-12-18): limit cycle 8.2e-6 and 1.7e-5 (the numpy port of CCL's
+// learner with its demo settings: 3.6e-5 and 7.0e-5; this learner before
+// the cross-validated two-start search: 2.3e-4 and 1.1e-4); linear 3.3e-5
+// and 4.6e-6 (port: 6.3e-5 and 1.8e-5).
+TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
+  struct Case {
+    ToyPolicy policy;
+    uint64_t seed;
+    double bound;
+  };
+  for (const Case& c :
+       {Case{ToyPolicy::kLimitCycle, 1, 2e-5},
+        Case{ToyPolicy::kLimitCycle, 3, 3.5e-5},
+        Case{ToyPolicy::kLinear, 1, 5e-5}, Case{ToyPolicy::kLinear, 3, 1e-5}}) {
+    ComponentToyOptions options;
+    options.policy = c.policy;
+    options.seed = c.seed;
+    const Dataset train = GenerateComponentToy(options);
+    options.seed = 2;
+    const Dataset test = GenerateComponentToy(options);
+    const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
+    const double nupe = Nupe(test.v, fit.model->EvaluateRows(test.x));
+    EXPECT_LT(nupe, c.bound)
+        << ToyPolicyName(c.policy) << " seed " << c.seed << "\n"
+        << fit.report;
+  }
+}
+
 TEST(ComponentFitTest, ZeroCommandsAreAnInputError) {
   Dataset data;
   data.path = "data.csv";
