@@ -145,7 +145,8 @@ void GaussNewtonSystem(const RowMatrix& features, const RowMatrix& u,
   for (int64_t begin = 0; begin < s; begin += kRows) {
     const int64_t end = std::min(s, begin + kRows);
     RowMatrix& rows = jacobian != nullptr ? *jacobian : local;
-    const int64_t offset = jacobian != nullptr ? begin : 0;
+    const int64_t offset =
+        jacobian != nullptr ? 0 : begin;  // row of n − offset
     for (int64_t n = begin; n < end; ++n) {
       (*r)[n] = ComponentResidual(u.row(n).data(), v.row(n).data(), dim,
                                   epsilon * epsilon, g.data());

@@ -252,6 +252,7 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
 }
 
 // Accuracy regression on CCL's 2-D set-up (500 raw commands, noise 0.01;
+// one set of 1000, so that the fit's 512-row blocks are more than one;
 // train seeds 1 and 3, test seed 2): nUPE of v on the test set. Measured
 // (2026-12-18): limit cycle 8.2e-6 and 1.7e-5 (the numpy port of CCL's
 // learner with its demo settings: 3.6e-5 and 7.0e-5; this learner before
@@ -262,6 +263,7 @@ TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
     ToyPolicy policy;
     uint64_t seed;
     double bound;
+    int samples = 500;
   };
   for (const Case& c :
        {Case{ToyPolicy::kLimitCycle, 1, 2e-5},
@@ -270,7 +272,9 @@ TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
     ComponentToyOptions options;
     options.policy = c.policy;
     options.seed = c.seed;
+    options.samples = c.samples;
     const Dataset train = GenerateComponentToy(options);
+    options.samples = 500;
     options.seed = 2;
     const Dataset test = GenerateComponentToy(options);
     const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
