@@ -10,6 +10,10 @@ namespace nullspace {
 
 using RowMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// Rows of samples read in place wherever they are: a RowMatrix, a data
+// set's matrix (datasets/data_matrix.h), a block of rows. Take
+// `const ConstRowMatrixRef&` where a `const RowMatrix&` would copy them.
+using ConstRowMatrixRef = Eigen::Ref<const RowMatrix>;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 

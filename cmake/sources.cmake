@@ -135,6 +135,7 @@ set(NULLSPACE_PUBLIC_HEADERS
   datasets/simulation/arm_dynamics.h
   datasets/simulation/constraint_schedule.h
   datasets/io/csv.h
+  datasets/data_matrix.h
   datasets/dataset.h
   datasets/simulation/force_control.h
   datasets/simulation/generate_flags.h

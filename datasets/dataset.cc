@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "base/parallel_for.h"
@@ -178,10 +179,11 @@ Dataset DatasetFromCsv(const CsvTable& table,
   data.dim = dim;
   data.lines = table.lines;
   // Copied at the end, once every column is known to be there.
-  std::vector<Gather> gathers = {{&data.x, VectorOrder(map.x, dim)}};
+  RowMatrix x, u, projection;  // data.x, data.u, data.projection
+  std::vector<Gather> gathers = {{&x, VectorOrder(map.x, dim)}};
   if (!map.u.empty()) {
     CheckVectorColumns(table, map.u, "u", dim);
-    gathers.push_back({&data.u, VectorOrder(map.u, dim)});
+    gathers.push_back({&u, VectorOrder(map.u, dim)});
   } else if (required.u) {
     ThrowInputError(table.path, "no action columns u1…u" + std::to_string(dim) +
                                     " (needed for training)");
@@ -230,7 +232,7 @@ Dataset DatasetFromCsv(const CsvTable& table,
         order.push_back(it->second);
       }
     }
-    gathers.push_back({&data.projection, order});
+    gathers.push_back({&projection, order});
     if (map.projection.size() != static_cast<size_t>(dim) * dim) {
       ThrowInputError(table.path,
                       "projection columns N{row}_{col} exceed the state "
@@ -307,6 +309,9 @@ Dataset DatasetFromCsv(const CsvTable& table,
                     "no 'constraint' column (needed for 'projection: robot')");
   }
   GatherColumns(table, gathers, required.threads);
+  data.x = std::move(x);
+  data.u = std::move(u);
+  data.projection = std::move(projection);
   if (table.values.rows() > 0 && map.t >= 0) data.t = table.values.col(map.t);
   if (table.values.rows() > 0 && map.phi >= 0) {
     data.phi = table.values.col(map.phi);
@@ -337,7 +342,7 @@ Dataset Dataset::Subset(const std::vector<int64_t>& rows) const {
   out.path = path;
   out.dim = dim;
   const int64_t n = static_cast<int64_t>(rows.size());
-  auto pick = [&](const RowMatrix& from, RowMatrix* to) {
+  auto pick = [&](const auto& from, auto* to) {
     if (from.rows() == 0) return;
     to->resize(n, from.cols());
     for (int64_t i = 0; i < n; ++i) to->row(i) = from.row(rows[i]);
@@ -438,7 +443,7 @@ RowMatrix DatasetValues(const Dataset& data) {
     ++c;
   }
   if (data.has_t()) values.col(c++) = data.t;
-  auto put = [&](const RowMatrix& m) {
+  auto put = [&](const ConstRowMatrixRef& m) {
     values.middleCols(c, m.cols()) = m;
     c += m.cols();
   };

@@ -2,6 +2,11 @@
 // (docs/interface.md): states x, observed null-space actions u, optionally
 // the projection N of every sample, trajectory ids, times and ground truth.
 //
+// x, u and projection are DataMatrix (datasets/data_matrix.h): they own
+// their values or view memory another object keeps alive (nullspace.fit's
+// numpy arrays); they read as Eigen matrices and own their values once
+// written.
+//
 // Invariants (checked by `DatasetFromCsv` and `Dataset::Validate`): every
 // present matrix has one row per sample; `x`, `u`, `a` and `v` have D
 // columns;
@@ -16,6 +21,7 @@
 #include <vector>
 
 #include <nullspace/base/matrix.h>
+#include <nullspace/datasets/data_matrix.h>
 #include <nullspace/datasets/io/csv.h>
 
 namespace nullspace {
@@ -23,9 +29,9 @@ namespace nullspace {
 struct Dataset {
   std::string path;           // where it came from, for error messages
   int dim = 0;                // D
-  RowMatrix x;                // N×D states
-  RowMatrix u;                // N×D observed actions (empty when absent)
-  RowMatrix projection;       // N×(D·D) projections (empty when absent)
+  DataMatrix x;               // N×D states
+  DataMatrix u;               // N×D observed actions (empty when absent)
+  DataMatrix projection;      // N×(D·D) projections (empty when absent)
   std::vector<int64_t> traj;  // trajectory id per sample (empty when absent)
   VectorXd t;                 // time per sample (empty when absent)
   RowMatrix a;                // N×D true policy (empty when absent)

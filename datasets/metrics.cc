@@ -21,7 +21,7 @@ double ScaleOf(double largest) {
 }
 
 // Σ_d var_d(m) with population variances.
-double TotalVariance(const RowMatrix& m) {
+double TotalVariance(const ConstRowMatrixRef& m) {
   const Eigen::RowVectorXd mean = m.colwise().mean();
   return (m.rowwise() - mean).squaredNorm() / static_cast<double>(m.rows());
 }
@@ -51,7 +51,7 @@ void CheckSizes(bool same, int64_t rows, const char* metric) {
 
 }  // namespace
 
-double Nupe(const RowMatrix& truth, const RowMatrix& estimate) {
+double Nupe(const ConstRowMatrixRef& truth, const ConstRowMatrixRef& estimate) {
   CheckSizes(truth.rows() == estimate.rows() && truth.cols() == estimate.cols(),
              truth.rows(), "nUPE");
   const double scale = ScaleOf(truth.cwiseAbs().maxCoeff());
@@ -60,8 +60,8 @@ double Nupe(const RowMatrix& truth, const RowMatrix& estimate) {
                     TotalVariance(t), "nUPE");
 }
 
-double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
-            const RowMatrix& projection) {
+double Ncpe(const ConstRowMatrixRef& truth, const ConstRowMatrixRef& estimate,
+            const ConstRowMatrixRef& projection) {
   const int64_t n = truth.rows();
   const int dim = static_cast<int>(truth.cols());
   CheckSizes(n == estimate.rows() && n == projection.rows() &&
@@ -82,8 +82,8 @@ double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
   return Normalised(sum, n, TotalVariance(constrained_truth), "nCPE");
 }
 
-double Noce(const RowMatrix& observed, const RowMatrix& estimate,
-            const RowMatrix& projection) {
+double Noce(const ConstRowMatrixRef& observed, const ConstRowMatrixRef& estimate,
+            const ConstRowMatrixRef& projection) {
   CHECK_EQ(observed.rows(), estimate.rows());
   CHECK_EQ(observed.rows(), projection.rows());
   CHECK_EQ(observed.cols(), estimate.cols());
@@ -106,7 +106,7 @@ double Noce(const RowMatrix& observed, const RowMatrix& estimate,
 namespace {
 
 // N̂_n applied to row n of m.
-RowMatrix ApplyProjections(const RowMatrix& projection, const RowMatrix& m) {
+RowMatrix ApplyProjections(const ConstRowMatrixRef& projection, const ConstRowMatrixRef& m) {
   const int dim = static_cast<int>(m.cols());
   CHECK_EQ(projection.rows(), m.rows());
   CHECK_EQ(projection.cols(), int64_t{dim} * dim);
@@ -122,15 +122,15 @@ RowMatrix ApplyProjections(const RowMatrix& projection, const RowMatrix& m) {
 
 }  // namespace
 
-double Npoe(const RowMatrix& u, const RowMatrix& estimated_projection) {
+double Npoe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_projection) {
   CHECK_GT(u.rows(), 0);
   return Normalised(
       (u - ApplyProjections(estimated_projection, u)).squaredNorm(), u.rows(),
       TotalVariance(u), "nPOE", "the observed action u");
 }
 
-double Nppe(const RowMatrix& a, const RowMatrix& projection,
-            const RowMatrix& estimated_projection) {
+double Nppe(const ConstRowMatrixRef& a, const ConstRowMatrixRef& projection,
+            const ConstRowMatrixRef& estimated_projection) {
   CHECK_GT(a.rows(), 0);
   const RowMatrix truth = ApplyProjections(projection, a);
   return Normalised(
@@ -139,7 +139,7 @@ double Nppe(const RowMatrix& a, const RowMatrix& projection,
       "the constrained true policy N a");
 }
 
-double Nnpe(const RowMatrix& u, const RowMatrix& estimated_component) {
+double Nnpe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_component) {
   CHECK_EQ(u.rows(), estimated_component.rows());
   CHECK_EQ(u.cols(), estimated_component.cols());
   CHECK_GT(u.rows(), 0);

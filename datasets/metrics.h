@@ -27,30 +27,30 @@
 namespace nullspace {
 
 // Normalised unconstrained policy error. `truth` and `estimate` are N×D.
-double Nupe(const RowMatrix& truth, const RowMatrix& estimate);
+double Nupe(const ConstRowMatrixRef& truth, const ConstRowMatrixRef& estimate);
 
 // Normalised constrained policy error; `projection` is N×D² as in Dataset.
-double Ncpe(const RowMatrix& truth, const RowMatrix& estimate,
-            const RowMatrix& projection);
+double Ncpe(const ConstRowMatrixRef& truth, const ConstRowMatrixRef& estimate,
+            const ConstRowMatrixRef& projection);
 
 // Normalised observed constrained error: the prediction, projected by each
 // sample's N, against the observed action u itself. Needs no ground truth,
 // so held-out real recordings can be scored; equals nCPE when u = N a
 // exactly. `observed` and `estimate` are N×D, `projection` N×D².
-double Noce(const RowMatrix& observed, const RowMatrix& estimate,
-            const RowMatrix& projection);
+double Noce(const ConstRowMatrixRef& observed, const ConstRowMatrixRef& estimate,
+            const ConstRowMatrixRef& projection);
 // Normalised projected observation error of an estimated projection N̂
 // (N×D², as Dataset's N columns) on observations u.
-double Npoe(const RowMatrix& u, const RowMatrix& estimated_projection);
+double Npoe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_projection);
 
 // Normalised projected policy error: true policy a, true and estimated
 // projections.
-double Nppe(const RowMatrix& a, const RowMatrix& projection,
-            const RowMatrix& estimated_projection);
+double Nppe(const ConstRowMatrixRef& a, const ConstRowMatrixRef& projection,
+            const ConstRowMatrixRef& estimated_projection);
 
 // Normalised null-space projection error of an estimated component v̂ on raw
 // commands u (v̂_n = 0 contributes ‖v̂_n‖² = 0, P_0 = 0).
-double Nnpe(const RowMatrix& u, const RowMatrix& estimated_component);
+double Nnpe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_component);
 
 // RMS difference of two potentials after removing the best constant offset
 // (their mean difference).

@@ -31,7 +31,7 @@ void CheckScale(const std::string& path, double largest, const char* what,
           "): rescale " + symbol + " (change its units)");
 }
 
-double LargestMagnitude(const RowMatrix& m) {
+double LargestMagnitude(const ConstRowMatrixRef& m) {
   return m.size() > 0 ? m.cwiseAbs().maxCoeff() : 0.0;
 }
 
@@ -43,7 +43,7 @@ void CheckDataScale(const std::string& path, double largest_u,
   CheckScale(path, largest_x, "states", "x");
 }
 
-VectorXd ActionNorms(const RowMatrix& u) {
+VectorXd ActionNorms(const ConstRowMatrixRef& u) {
   VectorXd norms(u.rows());
   for (Eigen::Index i = 0; i < u.rows(); ++i) norms(i) = u.row(i).stableNorm();
   return norms;

@@ -40,7 +40,7 @@ inline constexpr double kSmallestScale = 1e-100;
 inline constexpr double kLargestScale = 1e100;
 
 // ‖u_n‖ of every row, computed without overflow or underflow.
-VectorXd ActionNorms(const RowMatrix& u);
+VectorXd ActionNorms(const ConstRowMatrixRef& u);
 // The zero-action rule above, given ActionNorms and their maximum.
 inline bool IsZeroAction(double norm, double largest) {
   return !(norm > kZeroActionRelative * largest) || !(norm > 0.0);

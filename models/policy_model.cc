@@ -31,7 +31,7 @@ Eigen::VectorXd PolicyModel::Evaluate(
   return a;
 }
 
-RowMatrix PolicyModel::EvaluateRows(const RowMatrix& x) const {
+RowMatrix PolicyModel::EvaluateRows(const ConstRowMatrixRef& x) const {
   CheckSize("x", x.cols(), dim());
   RowMatrix a(x.rows(), x.cols());
   for (Eigen::Index n = 0; n < x.rows(); ++n) {

@@ -33,7 +33,7 @@ class PolicyModel {
   Eigen::VectorXd Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   // Row n of the result is a(row n of `x`): the prediction over a data
   // set's states. Throws std::invalid_argument unless x has dim() columns.
-  RowMatrix EvaluateRows(const RowMatrix& x) const;
+  RowMatrix EvaluateRows(const ConstRowMatrixRef& x) const;
   // True when the model is a potential, a = ∇φ.
   virtual bool has_potential() const { return false; }
   // φ(x); only for models with has_potential().

@@ -5,10 +5,14 @@
 // Every binding to the C++ library is in this file, so that a change of the
 // library's API is adapted in one place. What crosses the boundary:
 //
-//   - Input arrays are copied once into the library's Dataset (which owns
-//     Eigen matrices), converting dtype and layout in that same pass
-//     (numpy.copyto into the Dataset's memory); points to evaluate are read
-//     in place when they are float64 and C-contiguous.
+//   - Input arrays X, U, N (and the metrics' arrays) are read in place
+//     when they are float64, C-contiguous and aligned: the library's
+//     Dataset views their memory (datasets/data_matrix.h) and keeps the
+//     arrays alive; other arrays are copied once, converting dtype and
+//     layout in that same pass (numpy.copyto into the Dataset's memory).
+//     traj and t are copied (n numbers each). Points to evaluate are read
+//     in place when they are float64 and C-contiguous. Arrays read in place
+//     must not be changed while fit runs (it runs without the GIL).
 //   - Arrays returned (predictions, generated data sets) are numpy arrays
 //     over memory allocated for them, never copied again.
 //   - Solves, evaluations and simulations run with the GIL released. Models
@@ -195,6 +199,43 @@ RowMatrix MatrixArgument(py::handle object, const std::string& name,
   return out;
 }
 
+// True when numpy's `array` is native float64, C-contiguous and aligned:
+// its memory reads as a RowMatrix's.
+bool ReadableInPlace(const py::array& array) {
+  constexpr int kAligned = py::detail::npy_api::NPY_ARRAY_ALIGNED_;
+  return py::isinstance<py::array_t<double, py::array::c_style>>(array) &&
+         (array.flags() & kAligned) != 0;
+}
+
+// Keeps `array` alive for as long as a data set's matrix views it; the
+// last owner may be released on a thread without the GIL.
+std::shared_ptr<const void> KeepAlive(const py::array& array) {
+  return std::shared_ptr<const py::object>(new py::object(array),
+                                           [](const py::object* held) {
+                                             py::gil_scoped_acquire gil;
+                                             delete held;
+                                           });
+}
+
+// As MatrixArgument, as a data set's matrix: the array's own memory when
+// ReadableInPlace (no copy; every value checked finite in place), else one
+// converting copy.
+DataMatrix DataArgument(py::handle object, const std::string& name,
+                        const std::vector<py::ssize_t>& expected,
+                        const std::string& described) {
+  const py::array array = RealArray(object, name);
+  if (!ReadableInPlace(array)) {
+    return MatrixArgument(array, name, expected, described);
+  }
+  CheckShape(array, name, expected, described);
+  const py::ssize_t rows = array.ndim() > 0 ? array.shape(0) : 1;
+  py::ssize_t cols = 1;
+  for (py::ssize_t d = 1; d < array.ndim(); ++d) cols *= array.shape(d);
+  const double* values = static_cast<const double*>(array.data());
+  CheckFinite(values, array.size(), name, ShapeOf(array));
+  return DataMatrix::View(values, rows, cols, KeepAlive(array));
+}
+
 VectorXd VectorArgument(py::handle object, const std::string& name,
                         py::ssize_t size) {
   const py::array array = RealArray(object, name);
@@ -236,16 +277,15 @@ Dataset DatasetFromArrays(py::handle x, py::handle u, py::handle projection,
                           py::handle traj, py::handle t) {
   Dataset data;
   data.path = kDataPath;
-  data.x = MatrixArgument(x, "X", {-1, -1}, "(n, D)");
+  data.x = DataArgument(x, "X", {-1, -1}, "(n, D)");
   const py::ssize_t n = data.x.rows();
   const py::ssize_t dim = data.x.cols();
   if (dim < 1) ArgumentError("X", "must have at least one column (D ≥ 1)");
   if (n == 0) ThrowInputError(kDataPath, "no samples to learn from");
   data.dim = static_cast<int>(dim);
-  if (!u.is_none()) data.u = MatrixArgument(u, "U", {n, dim}, "(n, D)");
+  if (!u.is_none()) data.u = DataArgument(u, "U", {n, dim}, "(n, D)");
   if (!projection.is_none()) {
-    data.projection =
-        MatrixArgument(projection, "N", {n, dim, dim}, "(n, D, D)");
+    data.projection = DataArgument(projection, "N", {n, dim, dim}, "(n, D, D)");
   }
   if (!t.is_none()) data.t = VectorArgument(t, "t", n);
   if (!traj.is_none()) data.traj = TrajectoryIds(traj, n);
@@ -504,19 +544,34 @@ std::shared_ptr<Model> Fit(const std::string& problem, py::handle x,
 
 // The metrics of docs/metrics.md on arrays.
 double NupeOf(py::handle truth, py::handle estimate) {
-  const RowMatrix a = MatrixArgument(truth, "truth", {-1, -1}, "(n, D)");
-  const RowMatrix b =
-      MatrixArgument(estimate, "estimate", {a.rows(), a.cols()}, "(n, D)");
+  const DataMatrix a = DataArgument(truth, "truth", {-1, -1}, "(n, D)");
+  const DataMatrix b =
+      DataArgument(estimate, "estimate", {a.rows(), a.cols()}, "(n, D)");
   return Nupe(a, b);
 }
 
 double NcpeOf(py::handle truth, py::handle estimate, py::handle projection) {
-  const RowMatrix a = MatrixArgument(truth, "truth", {-1, -1}, "(n, D)");
-  const RowMatrix b =
-      MatrixArgument(estimate, "estimate", {a.rows(), a.cols()}, "(n, D)");
-  const RowMatrix n = MatrixArgument(
+  const DataMatrix a = DataArgument(truth, "truth", {-1, -1}, "(n, D)");
+  const DataMatrix b =
+      DataArgument(estimate, "estimate", {a.rows(), a.cols()}, "(n, D)");
+  const DataMatrix n = DataArgument(
       projection, "N", {a.rows(), a.cols(), a.cols()}, "(n, D, D)");
   return Ncpe(a, b, n);
+}
+
+// Test hook (python/tests/test_no_copy.py): where fit's data set holds X,
+// U and N — the arrays' own addresses when they were read in place.
+py::dict DatasetAddresses(py::handle x, py::handle u, py::handle projection) {
+  const Dataset data =
+      DatasetFromArrays(x, u, projection, py::none(), py::none());
+  py::dict out;
+  auto address = [](const DataMatrix& m) {
+    return reinterpret_cast<uintptr_t>(m.data());
+  };
+  out["X"] = address(data.x);
+  if (data.has_u()) out["U"] = address(data.u);
+  if (data.has_projection()) out["N"] = address(data.projection);
+  return out;
 }
 
 double PotentialErrorOf(py::handle truth, py::handle estimate) {
@@ -818,6 +873,10 @@ PYBIND11_MODULE(_nullspace, m) {
         py::arg("N"), py::arg("traj"), py::arg("t"), py::arg("write_output"),
         "Solves the problem document `problem` on the arrays (use "
         "nullspace.fit)");
+  m.def("_dataset_addresses", &DatasetAddresses, py::arg("X"), py::arg("U"),
+        py::arg("N"),
+        "Test hook: the addresses of fit's data set's X, U, N (the arrays' "
+        "own when read in place)");
   m.def("nupe", &NupeOf, py::arg("truth"), py::arg("estimate"),
         "Normalised unconstrained policy error (docs/metrics.md)");
   m.def("ncpe", &NcpeOf, py::arg("truth"), py::arg("estimate"), py::arg("N"),

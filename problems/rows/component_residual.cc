@@ -24,7 +24,7 @@ double ComponentResidual(const double* u, const double* v, int dim,
 }
 
 ComponentCost::ComponentCost(const RowMatrix& features,
-                             const RowMatrix& commands, int64_t begin,
+                             const ConstRowMatrixRef& commands, int64_t begin,
                              int64_t end, double epsilon)
     : features_(features),
       commands_(commands),

@@ -30,7 +30,7 @@ class ComponentCost : public ceres::CostFunction {
  public:
   // `features` S×K and `commands` S×D must outlive the cost. Requires
   // 0 <= begin < end <= S (CHECKed).
-  ComponentCost(const RowMatrix& features, const RowMatrix& commands,
+  ComponentCost(const RowMatrix& features, const ConstRowMatrixRef& commands,
                 int64_t begin, int64_t end, double epsilon);
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -38,7 +38,7 @@ class ComponentCost : public ceres::CostFunction {
 
  private:
   const RowMatrix& features_;
-  const RowMatrix& commands_;
+  const ConstRowMatrixRef commands_;  // views the caller's
   int64_t begin_, end_;
   double epsilon_squared_;
 };

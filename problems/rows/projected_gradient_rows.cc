@@ -137,7 +137,7 @@ double NormWeightedDirection(const double* u, int dim, double scale,
   return weight * norm;
 }
 
-double ActionScale(const RowMatrix& u) {
+double ActionScale(const ConstRowMatrixRef& u) {
   if (u.rows() == 0) return 0.0;
   return std::sqrt(u.squaredNorm() / static_cast<double>(u.rows()));
 }

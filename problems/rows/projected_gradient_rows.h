@@ -43,7 +43,7 @@ double NormWeightedDirection(const double* u, int dim, double scale,
 
 // The RMS action norm sqrt(Σ_n ‖u_n‖² / rows) over all rows of `u`: the
 // scale of the norm weighting. 0 when every u is zero.
-double ActionScale(const RowMatrix& u);
+double ActionScale(const ConstRowMatrixRef& u);
 
 }  // namespace nullspace
 

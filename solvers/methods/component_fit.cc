@@ -38,7 +38,7 @@ struct Trial {
 };
 
 // W = argmin (1/S)Σ‖Wᵀb_n − u_n‖² + λ‖W‖².
-RowMatrix RidgeRegression(const RowMatrix& features, const RowMatrix& u,
+RowMatrix RidgeRegression(const RowMatrix& features, const ConstRowMatrixRef& u,
                           double ridge) {
   const int64_t s = features.rows();
   Eigen::MatrixXd normal = features.transpose() * features;
@@ -47,7 +47,7 @@ RowMatrix RidgeRegression(const RowMatrix& features, const RowMatrix& u,
 }
 
 // Σ r_n² of the component residual.
-double ComponentObjective(const RowMatrix& features, const RowMatrix& u,
+double ComponentObjective(const RowMatrix& features, const ConstRowMatrixRef& u,
                           const RowMatrix& w, double epsilon) {
   const RowMatrix v = features * w;
   double sum = 0.0;
@@ -68,9 +68,9 @@ constexpr int kFirstSearchIterations = 30;
 
 // `search_iterations` > 0: a candidate of the search, at most that many
 // iterations and a looser tolerance; 0: the final fit.
-Trial FitFrom(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
-              double ridge, double epsilon, const SolverSpec& solver,
-              int search_iterations) {
+Trial FitFrom(const RowMatrix& features, const ConstRowMatrixRef& u,
+              RowMatrix w, double ridge, double epsilon,
+              const SolverSpec& solver, int search_iterations) {
   const int64_t s = features.rows();
   const int p = static_cast<int>(w.size());
   ceres::Problem::Options problem_options;
@@ -106,7 +106,7 @@ Trial FitFrom(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
   return trial;
 }
 
-RowMatrix Rows(const RowMatrix& m, const std::vector<int64_t>& rows) {
+RowMatrix Rows(const ConstRowMatrixRef& m, const std::vector<int64_t>& rows) {
   RowMatrix out(static_cast<int64_t>(rows.size()), m.cols());
   for (size_t i = 0; i < rows.size(); ++i) out.row(i) = m.row(rows[i]);
   return out;
@@ -115,7 +115,7 @@ RowMatrix Rows(const RowMatrix& m, const std::vector<int64_t>& rows) {
 }  // namespace
 
 RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis,
-                                  const RowMatrix& x) {
+                                  const ConstRowMatrixRef& x) {
   const RbfPolicy features(basis, RowMatrix::Zero(basis.size(), basis.dim()),
                            true);
   RowMatrix f(x.rows(), basis.size());

@@ -64,7 +64,8 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
                           const ComponentFitOptions& options = {});
 
 // The normalised feature matrix S×K of `basis` at the rows of x.
-RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis, const RowMatrix& x);
+RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis,
+                                  const ConstRowMatrixRef& x);
 
 }  // namespace nullspace
 

@@ -178,7 +178,7 @@ void RunOnThreads(int count, int threads,
   });
 }
 
-RowMatrix Rows(const RowMatrix& m, const std::vector<int64_t>& rows) {
+RowMatrix Rows(const ConstRowMatrixRef& m, const std::vector<int64_t>& rows) {
   RowMatrix out(static_cast<int64_t>(rows.size()), m.cols());
   for (size_t i = 0; i < rows.size(); ++i) out.row(i) = m.row(rows[i]);
   return out;
@@ -501,7 +501,7 @@ nlohmann::json ConstraintFit::Hyperparameters() const {
 }
 
 ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
-                            const RowMatrix& motions,
+                            const ConstRowMatrixRef& motions,
                             const ConstraintFitOptions& options) {
   const int dim = data.dim;
   const bool task = spec.constraint.form == ConstraintForm::kTask;

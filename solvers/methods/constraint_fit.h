@@ -75,7 +75,7 @@ inline constexpr double kInconsistentShare = 0.05;
 // data.x). Throws InputError naming data.path on degenerate data (every
 // motion zero, k ≥ D, rows not determined, no J columns for form task).
 ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
-                            const RowMatrix& motions,
+                            const ConstRowMatrixRef& motions,
                             const ConstraintFitOptions& options = {});
 
 }  // namespace nullspace

@@ -41,7 +41,7 @@ RowMatrix PredictProjections(const ConstraintModel& model,
 }
 
 std::string DescribeConstraintMetrics(const Dataset& data,
-                                      const RowMatrix& motions,
+                                      const ConstRowMatrixRef& motions,
                                       const RowMatrix& projections,
                                       nlohmann::json* training) {
   std::string report;

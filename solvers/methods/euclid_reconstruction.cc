@@ -15,7 +15,7 @@
 
 namespace nullspace {
 
-int64_t CountRepeatedRows(const RowMatrix& m,
+int64_t CountRepeatedRows(const ConstRowMatrixRef& m,
                           const std::vector<Eigen::Index>& rows) {
   std::vector<Eigen::Index> order(rows);
   auto less = [&](Eigen::Index a, Eigen::Index b) {
@@ -89,7 +89,8 @@ EuclidPoint SolveEuclidPoint(const RowMatrix& observations,
   return point;
 }
 
-EuclidReconstruction ReconstructPolicy(const RowMatrix& x, const RowMatrix& u,
+EuclidReconstruction ReconstructPolicy(const ConstRowMatrixRef& x,
+                                       const ConstRowMatrixRef& u,
                                        const EuclidOptions& options) {
   CHECK_EQ(x.rows(), u.rows());
   CHECK_EQ(x.cols(), u.cols());

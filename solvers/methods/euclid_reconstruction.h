@@ -79,7 +79,7 @@ struct EuclidPoint {
 
 // The number of rows among `rows` of `m` that exactly repeat another of
 // them (a sort of the row indices, O(m log m)).
-int64_t CountRepeatedRows(const RowMatrix& m,
+int64_t CountRepeatedRows(const ConstRowMatrixRef& m,
                           const std::vector<Eigen::Index>& rows);
 
 // Solves one point's system from its observations (rows a_iᵀ, m×D).
@@ -116,7 +116,8 @@ struct EuclidReconstruction {
 
 // Groups the rows of (x, u) into points (StateIndex, options.tolerance) and
 // solves each. x and u are N×D with N >= 1 (CHECKed).
-EuclidReconstruction ReconstructPolicy(const RowMatrix& x, const RowMatrix& u,
+EuclidReconstruction ReconstructPolicy(const ConstRowMatrixRef& x,
+                                       const ConstRowMatrixRef& u,
                                        const EuclidOptions& options = {});
 
 }  // namespace nullspace

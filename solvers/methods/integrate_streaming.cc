@@ -28,7 +28,7 @@ namespace {
 Dataset JoinRows(const Dataset& a, const Dataset& b) {
   if (a.size() == 0) return b;
   Dataset out = b;
-  auto join = [](const RowMatrix& top, const RowMatrix& bottom, RowMatrix* to) {
+  auto join = [](const auto& top, const auto& bottom, auto* to) {
     if (bottom.rows() == 0) return;
     to->resize(top.rows() + bottom.rows(), bottom.cols());
     to->topRows(top.rows()) = top;

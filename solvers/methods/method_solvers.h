@@ -38,7 +38,7 @@ inline constexpr double kZeroComponentShare = 1e-4;
 // Report lines (and training entries) of nPOE on `motions` and, when the
 // data has a and N columns, nPPE.
 std::string DescribeConstraintMetrics(const Dataset& data,
-                                      const RowMatrix& motions,
+                                      const ConstRowMatrixRef& motions,
                                       const RowMatrix& projections,
                                       nlohmann::json* training);
 

@@ -76,7 +76,8 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
     for (size_t i = 0; i < samples.size(); ++i)
       taking_part.row(i) = data.x.row(samples[i]);
   }
-  const RowMatrix& points = known ? data.x : taking_part;
+  const ConstRowMatrixRef points =
+      known ? ConstRowMatrixRef(data.x) : ConstRowMatrixRef(taking_part);
   const auto centres_start = std::chrono::steady_clock::now();
   // Known projections in rank(N_n) rows each
   // (problems/rows/projection_factors.h; least squares only), factored while

@@ -16,7 +16,7 @@ namespace nullspace {
 namespace {
 
 // N̂_n u_n.
-RowMatrix Project(const RowMatrix& projections, const RowMatrix& u) {
+RowMatrix Project(const RowMatrix& projections, const ConstRowMatrixRef& u) {
   const int dim = static_cast<int>(u.cols());
   RowMatrix out(u.rows(), dim);
   for (int64_t n = 0; n < u.rows(); ++n) {

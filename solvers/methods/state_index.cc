@@ -14,7 +14,7 @@ namespace {
 
 // nanoflann's view of the rows of a RowMatrix.
 struct RowsAdaptor {
-  const RowMatrix& m;
+  const ConstRowMatrixRef& m;
   size_t kdtree_get_point_count() const {
     return static_cast<size_t>(m.rows());
   }
@@ -42,7 +42,7 @@ int64_t Find(std::vector<int64_t>& parent, int64_t i) {
 }  // namespace
 
 struct StateIndex::Tree {
-  explicit Tree(const RowMatrix& states)
+  explicit Tree(const ConstRowMatrixRef& states)
       : adaptor{states},
         tree(static_cast<int>(states.cols()), adaptor,
              nanoflann::KDTreeSingleIndexAdaptorParams(16)) {}
@@ -50,7 +50,7 @@ struct StateIndex::Tree {
   KdTree tree;
 };
 
-StateIndex::StateIndex(const RowMatrix& states) : states_(states) {
+StateIndex::StateIndex(const ConstRowMatrixRef& states) : states_(states) {
   CHECK_GE(states.cols(), 1);
 }
 
@@ -87,7 +87,7 @@ namespace {
 
 // Tolerance 0: rows with exactly equal states, found by sorting the rows by
 // state (ties by row), so each point's rows are a run in increasing order.
-std::vector<StateGroup> GroupEqualStates(const RowMatrix& x) {
+std::vector<StateGroup> GroupEqualStates(const ConstRowMatrixRef& x) {
   const int64_t n = x.rows();
   const Eigen::Index dim = x.cols();
   std::vector<int64_t> order(static_cast<size_t>(n));
@@ -122,7 +122,7 @@ std::vector<StateGroup> GroupEqualStates(const RowMatrix& x) {
 
 std::vector<StateGroup> GroupStates(const StateIndex& index, double tolerance) {
   CHECK(tolerance >= 0.0);
-  const RowMatrix& x = index.states();
+  const ConstRowMatrixRef& x = index.states();
   if (tolerance == 0.0) return GroupEqualStates(x);
   const int64_t n = x.rows();
   std::vector<int64_t> parent(static_cast<size_t>(n));

@@ -28,12 +28,12 @@ namespace nullspace {
 // Invariant: `states` outlives the index and is not modified while it lives.
 class StateIndex {
  public:
-  explicit StateIndex(const RowMatrix& states);
+  explicit StateIndex(const ConstRowMatrixRef& states);
   ~StateIndex();
   StateIndex(const StateIndex&) = delete;
   StateIndex& operator=(const StateIndex&) = delete;
 
-  const RowMatrix& states() const { return states_; }
+  const ConstRowMatrixRef& states() const { return states_; }
 
   // Rows whose state is within `radius` (Euclidean, inclusive) of `query`
   // (D values), in increasing row order. radius 0: exactly equal states.
@@ -41,7 +41,7 @@ class StateIndex {
 
  private:
   struct Tree;
-  const RowMatrix& states_;
+  const ConstRowMatrixRef states_;
   // Built on the first Within: GroupStates with tolerance 0 sorts instead.
   mutable std::once_flag built_;
   mutable std::unique_ptr<Tree> tree_;

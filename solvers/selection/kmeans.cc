@@ -182,7 +182,7 @@ NULLSPACE_KMEANS_CLONES void SquaredDistances(const double* by_dim, int64_t n,
 // each point i bounds[2i] = the distance to its centre and bounds[2i+1] = the
 // distance to the nearest other one (∞ with one centre). Points with skip[i]
 // set are left alone (null: none). Returns whether an assignment changed.
-NULLSPACE_KMEANS_CLONES bool AssignRange(const RowMatrix& points,
+NULLSPACE_KMEANS_CLONES bool AssignRange(const ConstRowMatrixRef& points,
                                          const std::vector<double>& by_dim,
                                          int k, int64_t begin, int64_t end,
                                          const char* skip, int* assignment,
@@ -251,7 +251,7 @@ void PruneWithBounds(const RowMatrix& centres, const std::vector<double>& moved,
 
 }  // namespace
 
-RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
+RowMatrix KMeansCentres(const ConstRowMatrixRef& all_points, int count,
                         const KMeansOptions& options) {
   RequireArgument(all_points.rows() >= 1 && all_points.cols() >= 1,
                   "KMeansCentres: at least one point needed");
@@ -263,7 +263,6 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
 
   // A fixed random subset bounds the cost.
   RowMatrix subset;
-  const RowMatrix* points_ptr = &all_points;
   if (options.max_points > 0 && all_points.rows() > options.max_points) {
     std::vector<int64_t> order(all_points.rows());
     std::iota(order.begin(), order.end(), 0);
@@ -274,9 +273,9 @@ RowMatrix KMeansCentres(const RowMatrix& all_points, int count,
     for (int64_t i = 0; i < options.max_points; ++i) {
       subset.row(i) = all_points.row(order[i]);
     }
-    points_ptr = &subset;
   }
-  const RowMatrix& points = *points_ptr;
+  const ConstRowMatrixRef points =
+      subset.rows() > 0 ? ConstRowMatrixRef(subset) : all_points;
   const int64_t n = points.rows();
 
   // k-means++ seeding.
@@ -382,7 +381,7 @@ int AutoCentreCount(int64_t equations, int dim) {
 }
 
 double MeanNearestCentreDistance(const RowMatrix& centres,
-                                 const RowMatrix& points) {
+                                 const ConstRowMatrixRef& points) {
   const int k = static_cast<int>(centres.rows());
   const int dim = static_cast<int>(centres.cols());
   if (k == 1) {

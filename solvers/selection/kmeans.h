@@ -42,7 +42,7 @@ struct KMeansOptions {
 // Returns min(count, distinct points) centres (rows, same columns as
 // `points`). Requires finite points, points.rows() >= 1 and count >= 1
 // (std::invalid_argument otherwise).
-RowMatrix KMeansCentres(const RowMatrix& points, int count,
+RowMatrix KMeansCentres(const ConstRowMatrixRef& points, int count,
                         const KMeansOptions& options = {});
 
 // The default number of centres for a linear-in-the-weights fit with
@@ -56,7 +56,7 @@ int AutoCentreCount(int64_t equations, int dim);
 // natural length scale for Gaussian widths. With one centre, returns the RMS
 // distance of `points` to it (or 1 when that is zero).
 double MeanNearestCentreDistance(const RowMatrix& centres,
-                                 const RowMatrix& points);
+                                 const ConstRowMatrixRef& points);
 
 }  // namespace nullspace
 

@@ -10,7 +10,8 @@
 
 namespace nullspace {
 
-RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
+RbfCentres PlaceRbfCentres(const ProblemSpec& spec,
+                           const ConstRowMatrixRef& points,
                            int64_t equations,
                            const RbfCentresOptions& options) {
   RbfCentres placed;

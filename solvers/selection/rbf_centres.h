@@ -40,7 +40,8 @@ struct RbfCentres {
 // `points`: the training states (N×D, N >= 1); `equations`: the number of
 // scalar equations the fit will have (for the auto count). Throws
 // InputError naming spec.path when given centres have the wrong dimension.
-RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
+RbfCentres PlaceRbfCentres(const ProblemSpec& spec,
+                           const ConstRowMatrixRef& points,
                            int64_t equations, const RbfCentresOptions& options);
 
 // The report line of methods that assume orthogonal projections (the

@@ -22,7 +22,8 @@ namespace nullspace {
 namespace {
 
 // The CCL peer: returns its predictions at `test`.
-RowMatrix CclPolicyPrediction(const Dataset& train, const RowMatrix& test,
+RowMatrix CclPolicyPrediction(const Dataset& train,
+                              const ConstRowMatrixRef& test,
                               double sigma_squared) {
   const int grid = 10, k = grid * grid, dim = 2;
   RowMatrix centres(k, 2);
