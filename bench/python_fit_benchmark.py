@@ -142,6 +142,7 @@ def main():
                 "cli_wall_s": round(wall, 3), "cli_csv_read_s": read,
                 "cli_solve_s": round(wall - read, 3),
                 "cli_cpu_s_with_csv": round(cli_cpu, 3),
+                "cli_peak_mib": round(cli_peak, 1),
                 "fit_s": round(fit["seconds"], 3),
                 "fit_cpu_s": round(fit["cpu_seconds"], 3),
                 "fit_process_cpu_s": round(fit_cpu, 3),
