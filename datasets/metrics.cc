@@ -82,7 +82,8 @@ double Ncpe(const ConstRowMatrixRef& truth, const ConstRowMatrixRef& estimate,
   return Normalised(sum, n, TotalVariance(constrained_truth), "nCPE");
 }
 
-double Noce(const ConstRowMatrixRef& observed, const ConstRowMatrixRef& estimate,
+double Noce(const ConstRowMatrixRef& observed,
+            const ConstRowMatrixRef& estimate,
             const ConstRowMatrixRef& projection) {
   CHECK_EQ(observed.rows(), estimate.rows());
   CHECK_EQ(observed.rows(), projection.rows());
@@ -106,7 +107,8 @@ double Noce(const ConstRowMatrixRef& observed, const ConstRowMatrixRef& estimate
 namespace {
 
 // N̂_n applied to row n of m.
-RowMatrix ApplyProjections(const ConstRowMatrixRef& projection, const ConstRowMatrixRef& m) {
+RowMatrix ApplyProjections(const ConstRowMatrixRef& projection,
+                           const ConstRowMatrixRef& m) {
   const int dim = static_cast<int>(m.cols());
   CHECK_EQ(projection.rows(), m.rows());
   CHECK_EQ(projection.cols(), int64_t{dim} * dim);
@@ -122,7 +124,8 @@ RowMatrix ApplyProjections(const ConstRowMatrixRef& projection, const ConstRowMa
 
 }  // namespace
 
-double Npoe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_projection) {
+double Npoe(const ConstRowMatrixRef& u,
+            const ConstRowMatrixRef& estimated_projection) {
   CHECK_GT(u.rows(), 0);
   return Normalised(
       (u - ApplyProjections(estimated_projection, u)).squaredNorm(), u.rows(),
@@ -139,7 +142,8 @@ double Nppe(const ConstRowMatrixRef& a, const ConstRowMatrixRef& projection,
       "the constrained true policy N a");
 }
 
-double Nnpe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_component) {
+double Nnpe(const ConstRowMatrixRef& u,
+            const ConstRowMatrixRef& estimated_component) {
   CHECK_EQ(u.rows(), estimated_component.rows());
   CHECK_EQ(u.cols(), estimated_component.cols());
   CHECK_GT(u.rows(), 0);

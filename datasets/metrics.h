@@ -37,11 +37,13 @@ double Ncpe(const ConstRowMatrixRef& truth, const ConstRowMatrixRef& estimate,
 // sample's N, against the observed action u itself. Needs no ground truth,
 // so held-out real recordings can be scored; equals nCPE when u = N a
 // exactly. `observed` and `estimate` are N×D, `projection` N×D².
-double Noce(const ConstRowMatrixRef& observed, const ConstRowMatrixRef& estimate,
+double Noce(const ConstRowMatrixRef& observed,
+            const ConstRowMatrixRef& estimate,
             const ConstRowMatrixRef& projection);
 // Normalised projected observation error of an estimated projection N̂
 // (N×D², as Dataset's N columns) on observations u.
-double Npoe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_projection);
+double Npoe(const ConstRowMatrixRef& u,
+            const ConstRowMatrixRef& estimated_projection);
 
 // Normalised projected policy error: true policy a, true and estimated
 // projections.
@@ -50,7 +52,8 @@ double Nppe(const ConstRowMatrixRef& a, const ConstRowMatrixRef& projection,
 
 // Normalised null-space projection error of an estimated component v̂ on raw
 // commands u (v̂_n = 0 contributes ‖v̂_n‖² = 0, P_0 = 0).
-double Nnpe(const ConstRowMatrixRef& u, const ConstRowMatrixRef& estimated_component);
+double Nnpe(const ConstRowMatrixRef& u,
+            const ConstRowMatrixRef& estimated_component);
 
 // RMS difference of two potentials after removing the best constant offset
 // (their mean difference).

@@ -11,8 +11,7 @@
 namespace nullspace {
 
 RbfCentres PlaceRbfCentres(const ProblemSpec& spec,
-                           const ConstRowMatrixRef& points,
-                           int64_t equations,
+                           const ConstRowMatrixRef& points, int64_t equations,
                            const RbfCentresOptions& options) {
   RbfCentres placed;
   if (options.centres) {

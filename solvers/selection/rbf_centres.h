@@ -41,8 +41,8 @@ struct RbfCentres {
 // scalar equations the fit will have (for the auto count). Throws
 // InputError naming spec.path when given centres have the wrong dimension.
 RbfCentres PlaceRbfCentres(const ProblemSpec& spec,
-                           const ConstRowMatrixRef& points,
-                           int64_t equations, const RbfCentresOptions& options);
+                           const ConstRowMatrixRef& points, int64_t equations,
+                           const RbfCentresOptions& options);
 
 // The report line of methods that assume orthogonal projections (the
 // unknown-projection residual, integrate): says so, and — when the data
