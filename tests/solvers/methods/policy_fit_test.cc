@@ -94,8 +94,7 @@ TEST(PolicyFit, InconsistencyResidualWeightingAndZeroActions) {
   data.path = "w.csv";
   data.dim = 2;
   data.x = RowMatrix::Zero(3, 2);
-  data.u.resize(3, 2);
-  data.u << 3, 4, 0, 0, 0.6, 0.8;
+  data.u = (RowMatrix(3, 2) << 3, 4, 0, 0, 0.6, 0.8).finished();
   const PolicyResiduals weighted = InconsistencyResiduals(data);
   ASSERT_EQ(weighted.size(), 2);
   EXPECT_EQ(weighted.left_out, 1);
