@@ -121,7 +121,7 @@ Trial FitFrom(const RowMatrix& features, const ConstRowMatrixRef& u,
 // g_n = ∂r_n/∂v, weights in w's row-major order). JᵀJ by the project's
 // normal-equations block (solvers/linalg/blas.h: the AVX-512 rank-k kernel
 // where the CPU has it), 512 rows at a time.
-void GaussNewtonSystem(const RowMatrix& features, const RowMatrix& u,
+void GaussNewtonSystem(const RowMatrix& features, const ConstRowMatrixRef& u,
                        const RowMatrix& w, double epsilon, Eigen::MatrixXd* jtj,
                        Eigen::VectorXd* jtr, Eigen::VectorXd* r,
                        RowMatrix* jacobian_out) {
@@ -170,13 +170,13 @@ void GaussNewtonSystem(const RowMatrix& features, const RowMatrix& u,
 // b_nᵀ ⊗ (∂r/∂v)_nᵀ (GaussNewtonSystem). On the CCL toy
 // Ceres' trust-region LM stalled on the wide widths (20 iterations left
 // the held-out error 10–100× above this method's).
-double ObjectiveWithRidge(const RowMatrix& features, const RowMatrix& u,
+double ObjectiveWithRidge(const RowMatrix& features, const ConstRowMatrixRef& u,
                           const RowMatrix& w, double ridge, double epsilon) {
   return ComponentObjective(features, u, w, epsilon) +
          ridge * static_cast<double>(features.rows()) * w.squaredNorm();
 }
 
-Trial LevenbergMarquardt(const RowMatrix& features, const RowMatrix& u,
+Trial LevenbergMarquardt(const RowMatrix& features, const ConstRowMatrixRef& u,
                          RowMatrix w, double ridge, double epsilon,
                          int max_iterations, double tolerance) {
   const int64_t s = features.rows();
@@ -242,7 +242,7 @@ Trial LevenbergMarquardt(const RowMatrix& features, const RowMatrix& u,
 // A candidate's or the final fit: our LM without a robust loss, Ceres'
 // (FitFrom) with one. `search_iterations` > 0: a candidate of the search
 // (at most that many iterations, looser tolerance); 0: the final fit.
-Trial Fit(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
+Trial Fit(const RowMatrix& features, const ConstRowMatrixRef& u, RowMatrix w,
           double ridge, double epsilon, const SolverSpec& solver,
           int search_iterations) {
   if (solver.loss != LossKind::kNone) {
@@ -257,7 +257,7 @@ Trial Fit(const RowMatrix& features, const RowMatrix& u, RowMatrix w,
 }
 
 // P_v u row by row: the part of each command along its v (zero where v is).
-RowMatrix ProjectOntoComponent(const RowMatrix& v, const RowMatrix& u) {
+RowMatrix ProjectOntoComponent(const RowMatrix& v, const ConstRowMatrixRef& u) {
   RowMatrix out(u.rows(), u.cols());
   for (int64_t n = 0; n < u.rows(); ++n) {
     const double vv = v.row(n).squaredNorm();
@@ -288,8 +288,9 @@ std::vector<int> FoldIds(int64_t samples, int folds, unsigned seed) {
 // then the fold's samples are scored with w_f by the same objective. Returns
 // Σ_f Σ_{n∈f} r_n(w_f)², or +∞ when a fold's system is not definite. Every
 // sample is held out once at the cost of one fit (instead of k).
-double CrossValidatedObjective(const RowMatrix& features, const RowMatrix& u,
-                               const RowMatrix& w, double ridge, double epsilon,
+double CrossValidatedObjective(const RowMatrix& features,
+                               const ConstRowMatrixRef& u, const RowMatrix& w,
+                               double ridge, double epsilon,
                                const std::vector<int>& folds, int fold_count) {
   const int64_t s = features.rows();
   const int k = static_cast<int>(features.cols());
@@ -432,8 +433,10 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   // every sample held out once, no ground truth); the best is then polished
   // (or, on a subsample, refitted on every sample from its weights).
   const QuietCeresLogging quiet;
-  const RowMatrix x_search = subsampled ? Rows(data.x, search_rows) : data.x;
-  const RowMatrix u_search = subsampled ? Rows(data.u, search_rows) : data.u;
+  const RowMatrix x_search =
+      subsampled ? Rows(data.x, search_rows) : RowMatrix(data.x);
+  const RowMatrix u_search =
+      subsampled ? Rows(data.u, search_rows) : RowMatrix(data.u);
   const double search_energy = std::max(u_search.squaredNorm(), 1e-300);
   const std::vector<int> folds = FoldIds(search_samples, kFolds, spec.seed);
   std::string search;
