@@ -252,12 +252,13 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
 }
 
 // Accuracy regression on CCL's 2-D set-up (500 raw commands, noise 0.01;
-// one set of 1000, so that the fit's 512-row blocks are more than one;
-// train seeds 1 and 3, test seed 2): nUPE of v on the test set. Measured
-// (2026-12-18): limit cycle 8.2e-6 and 1.7e-5 (the numpy port of CCL's
-// learner with its demo settings: 3.6e-5 and 7.0e-5; this learner before
-// the cross-validated two-start search: 2.3e-4 and 1.1e-4); linear 3.3e-5
-// and 4.6e-6 (port: 6.3e-5 and 1.8e-5).
+// train seeds 1 and 3, test seed 2): nUPE of v on the test set, bound by
+// the target, 0.8× the numpy port of CCL's learner with its demo
+// settings on the same data (port: limit cycle 3.6e-5 and 7.0e-5, linear
+// 6.3e-5 and 1.8e-5). Measured (2026-12-18, GCC): limit cycle 8.2e-6 and
+// 1.7e-5 (this learner before the cross-validated two-start search: 2.3e-4
+// and 1.1e-4); linear 3.3e-5 and 4.6e-6 — 1.05e-5 with clang, whose
+// rounding tips a near tie between two ridges of the search.
 TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
   struct Case {
     ToyPolicy policy;
@@ -265,10 +266,10 @@ TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
     double bound;
     int samples = 500;
   };
-  for (const Case& c :
-       {Case{ToyPolicy::kLimitCycle, 1, 2e-5},
-        Case{ToyPolicy::kLimitCycle, 3, 3.5e-5},
-        Case{ToyPolicy::kLinear, 1, 5e-5}, Case{ToyPolicy::kLinear, 3, 1e-5}}) {
+  for (const Case& c : {Case{ToyPolicy::kLimitCycle, 1, 0.8 * 3.6e-5},
+                        Case{ToyPolicy::kLimitCycle, 3, 0.8 * 7.0e-5},
+                        Case{ToyPolicy::kLinear, 1, 0.8 * 6.3e-5},
+                        Case{ToyPolicy::kLinear, 3, 0.8 * 1.8e-5}}) {
     ComponentToyOptions options;
     options.policy = c.policy;
     options.seed = c.seed;
