@@ -275,6 +275,7 @@ HyperparameterChoice SearchHyperparameters(
     }
     const std::vector<std::vector<HeldOutScore>> scores =
         ScoreFolds(train, parts, ridges, options.threads);
+    double width_best = std::numeric_limits<double>::infinity();  // this σ's
     for (size_t r = 0; r < ridges.size(); ++r) {
       const double ridge = ridges[r];
       HyperparameterCandidate candidate;
@@ -310,6 +311,7 @@ HyperparameterChoice SearchHyperparameters(
       choice.candidates.push_back(candidate);
       if (!candidate.ok) continue;
       const double error = can_validate ? candidate.validation_error : 0.0;
+      width_best = std::min(width_best, error);
       // Strictly better only: ties keep the earlier (larger) ridge.
       if (!found || error < best_error * (1.0 - 1e-9)) {
         found = true;
@@ -331,14 +333,6 @@ HyperparameterChoice SearchHyperparameters(
     // better (the 7-link arm's unknown projection: 4.64e-3, 4.66e-3,
     // 4.68e-3, then 3e-5 four widths later).
     if (found) {
-      double width_best = std::numeric_limits<double>::infinity();
-      for (size_t c = choice.candidates.size() - ridges.size();
-           c < choice.candidates.size(); ++c) {
-        if (choice.candidates[c].ok) {
-          width_best =
-              std::min(width_best, choice.candidates[c].validation_error);
-        }
-      }
       const bool on_plateau =
           options.width_plateau > 0.0 &&
           width_best <= best_error * (1.0 + options.width_plateau);
