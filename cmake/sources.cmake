@@ -93,6 +93,7 @@ set(NULLSPACE_SOURCES
   solvers/methods/euclid_reconstruction.cc
   solvers/methods/euclid_solver.cc
   solvers/methods/fit_clock.cc
+  solvers/selection/held_out_rows.cc
   solvers/selection/hyperparameter_search.cc
   solvers/methods/integrate_solver.cc
   solvers/methods/largest_norm.cc
@@ -100,6 +101,7 @@ set(NULLSPACE_SOURCES
   solvers/linalg/linear_least_squares.cc
   solvers/linalg/reduced_normal_equations.cc
   solvers/linalg/lower_gram_kernel.cc
+  solvers/methods/policy_features.cc
   solvers/methods/policy_fit.cc
   solvers/methods/policy_residuals.cc
   solvers/methods/policy_solver.cc
@@ -226,6 +228,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/methods/constraint_fit.h
   solvers/methods/euclid_reconstruction.h
   solvers/methods/fit_clock.h
+  solvers/selection/held_out_rows.h
   solvers/selection/hyperparameter_search.h
   solvers/methods/integrate_solver.h
   solvers/methods/largest_norm.h
@@ -234,6 +237,7 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/linalg/reduced_normal_equations.h
   solvers/linalg/lower_gram_kernel.h
   solvers/methods/method_solvers.h
+  solvers/methods/policy_features.h
   solvers/methods/policy_fit.h
   solvers/methods/policy_residuals.h
   solvers/methods/potential_solver.h

@@ -17,6 +17,7 @@
 #include "solvers/linalg/ceres_linear_fit.h"
 #include "solvers/linalg/linear_fit_report.h"
 #include "solvers/linalg/linear_least_squares.h"
+#include "solvers/methods/policy_features.h"
 #include "solvers/selection/hyperparameter_search.h"
 #include "solvers/selection/kmeans.h"
 #include "solvers/selection/solver_path.h"
@@ -316,12 +317,11 @@ int AutoLocalModels(const PolicyResiduals& r) {
 std::unique_ptr<PolicyRows> MakeRbfRows(const PolicyResiduals& r,
                                         const RowMatrix& centres, double width,
                                         bool normalised) {
-  auto probe = std::make_shared<const RbfPolicy>(
-      GaussianRbf(centres, width), RowMatrix::Zero(centres.rows(), r.dim),
-      normalised);
+  auto features =
+      std::make_shared<const PolicyFeatures>(centres, width, normalised);
   return std::make_unique<PolicyRows>(
       &r, static_cast<int>(centres.rows()),
-      [probe](const double* x, double* f) { probe->Features(x, f); });
+      [features](const double* x, double* f) { (*features)(x, f); });
 }
 
 }  // namespace
@@ -409,6 +409,11 @@ RbfPolicyChoice ChooseRbfPolicy(const PolicyResiduals& r,
   // scale (test nUPE 9.2e-2) over 2.8× four widths further (1.0e-3).
   search.width_patience = r.size() > search.max_samples ? 2 : 0;
   search.width_plateau = 0.05;
+  // One fold held out (700 weights > all_folds_max_parameters): its rows
+  // are scored directly, only the training part is accumulated (the 7-link
+  // arm, N = 10⁵, unknown projection: the search 0.76 → 0.60 CPU-s, the
+  // same choice).
+  search.score_held_out_rows = true;
   search.validation_fraction = options.validation_fraction;
   search.seed = options.seed;
   search.threads = options.solver.threads;

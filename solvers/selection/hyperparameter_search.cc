@@ -15,6 +15,7 @@
 #include "base/progress.h"
 #include "solvers/linalg/blas.h"
 #include "solvers/linalg/linear_least_squares.h"
+#include "solvers/selection/held_out_rows.h"
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 
@@ -105,35 +106,24 @@ struct HeldOutScore {
   std::string failure;  // SolveRidge's message when !ok
 };
 
-// scores[f][r]: fold f's training sums solved at ridges[r], scored on its
-// held-out sums. The folds are independent: they are shared among threads.
-std::vector<std::vector<HeldOutScore>> ScoreFolds(
+// solutions[f][r]: fold f's training sums solved at ridges[r]. Every
+// (fold, ridge) pair is independent: the pairs are shared among threads,
+// each solve single-threaded in BLAS. (Sharing folds only left one thread
+// for the search of a wide model, where one fold is scored, and OpenBLAS'
+// own threads then spun on sched_yield between its small calls: a quarter
+// of the CPU samples of a policy solve, issue 21.)
+std::vector<std::vector<RidgeSolution>> SolveFolds(
     const std::vector<NormalEquations>& train,
-    const std::vector<NormalEquations>& held_out,
     const std::vector<double>& ridges, int threads) {
   const int folds = static_cast<int>(train.size());
-  std::vector<std::vector<HeldOutScore>> scores(
-      folds, std::vector<HeldOutScore>(ridges.size()));
-  // Every (fold, ridge) pair is independent: the pairs are shared among
-  // threads, each solve single-threaded in BLAS. (Sharing folds only left
-  // one thread for the search of a wide model, where one fold is scored,
-  // and OpenBLAS' own threads then spun on sched_yield between its small
-  // calls: a quarter of the CPU samples of a policy solve, issue 21.)
+  std::vector<std::vector<RidgeSolution>> solutions(
+      folds, std::vector<RidgeSolution>(ridges.size()));
   const int pairs = folds * static_cast<int>(ridges.size());
   auto work = [&](int first, int stride) {
     for (int i = first; i < pairs; i += stride) {
       const int f = i / static_cast<int>(ridges.size());
       const size_t r = static_cast<size_t>(i) % ridges.size();
-      {
-        const RidgeSolution solution = SolveRidge(train[f], ridges[r]);
-        HeldOutScore& score = scores[f][r];
-        score.ok = solution.ok;
-        if (solution.ok) {
-          score.squared = SquaredResidual(held_out[f], solution.w);
-        } else {
-          score.failure = solution.message;
-        }
-      }
+      solutions[f][r] = SolveRidge(train[f], ridges[r]);
     }
   };
   const int count = ParallelWorkers(pairs, threads, 1);
@@ -142,6 +132,58 @@ std::vector<std::vector<HeldOutScore>> ScoreFolds(
   std::optional<SingleThreadedBlas> single_threaded_blas;
   if (count > 1) single_threaded_blas.emplace();
   RunWorkers(count, [&](int worker) { work(worker, count); });
+  return solutions;
+}
+
+// A solution's score, its squared error `squared` when it could be solved.
+HeldOutScore Score(const RidgeSolution& solution, double squared) {
+  HeldOutScore score;
+  score.ok = solution.ok;
+  if (solution.ok) {
+    score.squared = squared;
+  } else {
+    score.failure = solution.message;
+  }
+  return score;
+}
+
+// scores[f][r]: fold f's training sums solved at ridges[r], scored on its
+// held-out sums.
+std::vector<std::vector<HeldOutScore>> ScoreFolds(
+    const std::vector<NormalEquations>& train,
+    const std::vector<NormalEquations>& held_out,
+    const std::vector<double>& ridges, int threads) {
+  const std::vector<std::vector<RidgeSolution>> solutions =
+      SolveFolds(train, ridges, threads);
+  std::vector<std::vector<HeldOutScore>> scores(solutions.size());
+  for (size_t f = 0; f < solutions.size(); ++f) {
+    for (const RidgeSolution& solution : solutions[f]) {
+      scores[f].push_back(
+          Score(solution,
+                solution.ok ? SquaredResidual(held_out[f], solution.w) : 0.0));
+    }
+  }
+  return scores;
+}
+
+// One training part solved at every ridge, scored row by row on the
+// held-out samples (solvers/selection/held_out_rows.h): scores[0][r].
+std::vector<std::vector<HeldOutScore>> ScoreHeldOutRows(
+    const NormalEquations& train, const LinearRows& rows,
+    const std::vector<int64_t>& held_out, const std::vector<double>& ridges,
+    int threads) {
+  const std::vector<RidgeSolution> solutions =
+      SolveFolds({train}, ridges, threads)[0];
+  std::vector<const VectorXd*> weights;
+  for (const RidgeSolution& s : solutions) {
+    weights.push_back(s.ok ? &s.w : nullptr);
+  }
+  const std::vector<double> squared =
+      HeldOutSquaredResiduals(rows, held_out, weights, threads);
+  std::vector<std::vector<HeldOutScore>> scores(1);
+  for (size_t r = 0; r < solutions.size(); ++r) {
+    scores[0].push_back(Score(solutions[r], squared[r]));
+  }
   return scores;
 }
 
@@ -217,52 +259,89 @@ HyperparameterChoice SearchHyperparameters(
     const std::vector<int>& fold = cached->second;
     const int folds =
         fold.empty() ? 0 : *std::max_element(fold.begin(), fold.end()) + 1;
-    // Each fold's sums in one pass over the samples; a fold's training
-    // part is everything else.
-    std::vector<NormalEquations> parts =
-        folds > 0
-            ? AccumulatePartNormalEquations(*rows, fold, folds, options.threads)
-            : std::vector<NormalEquations>(1);
-    NormalEquations total(rows->num_parameters());
-    for (int f = 0; f < folds; ++f) total.Add(parts[f]);
     int nonempty = 0;
-    for (int f = 0; f < folds; ++f) nonempty += parts[f].samples > 0;
-    const bool can_validate = nonempty >= 2;
-    if (!can_validate && !fixed_width && width != length_scale) {
-      // Too few samples to hold any out: width = the length scale, on the
-      // same samples.
-      width = length_scale;
-      rows = rows_for_width(width);
-      std::vector<int> kept(fold.size(), 0);
-      for (size_t n = 0; n < fold.size(); ++n) {
-        if (fold[n] < 0) kept[n] = -1;
+    {
+      std::vector<char> seen(static_cast<size_t>(std::max(folds, 0)), 0);
+      for (int f : fold) {
+        if (f >= 0) seen[f] = 1;
       }
-      total = std::move(
-          AccumulatePartNormalEquations(*rows, kept, 1, options.threads)[0]);
+      nonempty = static_cast<int>(std::count(seen.begin(), seen.end(), 1));
     }
-    // Folds whose held-out error is measured: all of them when a solve is
-    // cheap, else the first (one 1/F hold-out, as a plain split).
-    const int evaluated =
-        !can_validate                                                ? 0
-        : rows->num_parameters() <= options.all_folds_max_parameters ? folds
-                                                                     : 1;
-    std::vector<NormalEquations> train(evaluated);
-    for (int f = 0; f < evaluated; ++f) {
-      train[f] = total;
-      train[f].Subtract(parts[f]);
+    const int p = rows->num_parameters();
+    // A wide model with the option set holds out the first fold only and
+    // scores its rows directly (held_out_rows.h): only the training part
+    // is accumulated.
+    const bool rows_scored = options.score_held_out_rows && nonempty >= 2 &&
+                             p > options.all_folds_max_parameters;
+    std::vector<NormalEquations> parts;
+    NormalEquations total;  // every sample's sums (not when rows_scored)
+    std::vector<NormalEquations> train;
+    std::vector<int64_t> held_samples;
+    std::vector<double> held_yy;  // Σ‖y‖² of each evaluated fold
+    bool can_validate = false;
+    int evaluated = 0;
+    double scale = 0.0;
+    if (rows_scored) {
+      std::vector<int> train_part(fold.size(), -1);
+      for (size_t n = 0; n < fold.size(); ++n) {
+        if (fold[n] > 0) train_part[n] = 0;
+        if (fold[n] == 0) held_samples.push_back(static_cast<int64_t>(n));
+      }
+      train =
+          AccumulatePartNormalEquations(*rows, train_part, 1, options.threads);
+      const HeldOutSums held = SumHeldOut(*rows, held_samples, options.threads);
+      held_yy.push_back(held.yy);
+      can_validate = true;
+      evaluated = 1;
+      const int64_t all_rows = train[0].rows + held.rows;
+      scale = all_rows > 0 ? (train[0].lhs.trace() + held.trace) /
+                                 (static_cast<double>(p) * all_rows)
+                           : 0.0;
+      choice.train_samples = train[0].samples;
+      choice.validation_samples = held.samples;
+    } else {
+      // Each fold's sums in one pass over the samples; a fold's training
+      // part is everything else.
+      parts = folds > 0 ? AccumulatePartNormalEquations(*rows, fold, folds,
+                                                        options.threads)
+                        : std::vector<NormalEquations>(1);
+      total = NormalEquations(p);
+      for (int f = 0; f < folds; ++f) total.Add(parts[f]);
+      can_validate = nonempty >= 2;
+      if (!can_validate && !fixed_width && width != length_scale) {
+        // Too few samples to hold any out: width = the length scale, on the
+        // same samples.
+        width = length_scale;
+        rows = rows_for_width(width);
+        std::vector<int> kept(fold.size(), 0);
+        for (size_t n = 0; n < fold.size(); ++n) {
+          if (fold[n] < 0) kept[n] = -1;
+        }
+        total = std::move(
+            AccumulatePartNormalEquations(*rows, kept, 1, options.threads)[0]);
+      }
+      // Folds whose held-out error is measured: all of them when a solve is
+      // cheap, else the first (one 1/F hold-out, as a plain split).
+      evaluated = !can_validate                           ? 0
+                  : p <= options.all_folds_max_parameters ? folds
+                                                          : 1;
+      train.resize(evaluated);
+      for (int f = 0; f < evaluated; ++f) {
+        train[f] = total;
+        train[f].Subtract(parts[f]);
+        held_yy.push_back(parts[f].yy);
+      }
+      choice.train_samples = can_validate ? train[0].samples : total.samples;
+      choice.validation_samples = can_validate ? parts[0].samples : 0;
+      scale = total.rows > 0
+                  ? total.lhs.trace() / (static_cast<double>(p) * total.rows)
+                  : 0.0;
     }
-    choice.train_samples = can_validate ? train[0].samples : total.samples;
-    choice.validation_samples = can_validate ? parts[0].samples : 0;
     choice.folds = evaluated;
     choice.planned_folds = folds;
     choice.max_parameters_all_folds = options.all_folds_max_parameters;
-    choice.parameters = rows->num_parameters();
+    choice.parameters = p;
     choice.unit = options.unit;
-    const int p = rows->num_parameters();
-    const double scale =
-        total.rows > 0
-            ? total.lhs.trace() / (static_cast<double>(p) * total.rows)
-            : 0.0;
     std::vector<double> ridges;
     if (fixed_ridge) {
       ridges.push_back(*fixed_ridge);
@@ -274,7 +353,9 @@ HyperparameterChoice SearchHyperparameters(
       for (double f : options.ridge_factors) ridges.push_back(f * scale);
     }
     const std::vector<std::vector<HeldOutScore>> scores =
-        ScoreFolds(train, parts, ridges, options.threads);
+        rows_scored ? ScoreHeldOutRows(train[0], *rows, held_samples, ridges,
+                                       options.threads)
+                    : ScoreFolds(train, parts, ridges, options.threads);
     double width_best = std::numeric_limits<double>::infinity();  // this σ's
     for (size_t r = 0; r < ridges.size(); ++r) {
       const double ridge = ridges[r];
@@ -296,7 +377,7 @@ HyperparameterChoice SearchHyperparameters(
           break;
         }
         squared += score.squared;
-        denominator += parts[f].yy;
+        denominator += held_yy[f];
       }
       if (candidate.ok && can_validate) {
         candidate.validation_error =

@@ -65,6 +65,12 @@ struct HyperparameterSearchOptions {
   // Above this many parameters a solve is expensive: the samples are split
   // into 1/validation_fraction folds and only the first is held out.
   int all_folds_max_parameters = 400;
+  // When only the first fold is evaluated: score its samples row by row
+  // (solvers/selection/held_out_rows.h) instead of accumulating its normal
+  // equations, and accumulate only the training part. The same errors up
+  // to rounding (the direct sums have no cancellation), at 1/F less
+  // accumulation and one P×P sum per width instead of F.
+  bool score_held_out_rows = false;
   // Fraction of the samples held out when only one fold is evaluated.
   double validation_fraction = 0.2;
   // Seed of the held-out split.
