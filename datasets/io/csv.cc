@@ -48,6 +48,9 @@ std::string Quote(std::string_view field) {
   return out + "'";
 }
 
+// Bytes read at a time (CsvReader::NextLine).
+constexpr size_t kReadBlock = size_t{1} << 16;
+
 // A number's first characters: a digit or '.', after an optional '-'
 // (from_chars also accepts "nan" and "inf" spellings; the format does not).
 bool StartsLikeNumber(std::string_view text) {
@@ -170,12 +173,22 @@ void AppendCsvNumber(double value, std::string* out) {
 CsvReader::CsvReader(const std::string& path) : path_(path) {
   CheckPathText(path);
   struct stat info;
-  if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+  const bool stated = stat(path.c_str(), &info) == 0;
+  if (stated && S_ISDIR(info.st_mode)) {
     ThrowInputError(path, "is a directory, not a file");
   }
   file_ = IsStandardStream(path) ? stdin : std::fopen(path.c_str(), "rb");
   if (file_ == nullptr) {
     ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
+  }
+  if (file_ != stdin && stated && S_ISREG(info.st_mode) && info.st_size > 0) {
+    // Room for the whole file (or one batch of it) at once: growing the
+    // buffer by doubling copied it each time (the heap keeps large blocks,
+    // app/main.cc, so realloc moves them).
+    capacity_ = std::min(static_cast<size_t>(info.st_size), kMaxBatchBytes) +
+                2 * kReadBlock;
+    buffer_ = static_cast<char*>(std::malloc(capacity_));
+    if (buffer_ == nullptr) capacity_ = 0;  // NextLine grows it as before
   }
   // The destructor does not run when a constructor throws.
   try {
@@ -301,7 +314,7 @@ bool CsvReader::NextLine(std::string_view* line) {
   // Reads in blocks and never holds more than one line (at most
   // kMaxLineBytes) plus one block, whatever the file (no line breaks at all,
   // /dev/zero, a pipe).
-  constexpr size_t kBlock = size_t{1} << 16;
+  constexpr size_t kBlock = kReadBlock;
   size_t searched = begin_;
   while (true) {
     const void* found =
