@@ -18,6 +18,9 @@ DECLARE_string(columns);
 
 namespace nullspace {
 
+using internal::ParseColumnMappingText;
+using internal::PredictProjections;
+
 const char kEvaluateUsage[] =
     "usage: nullspace evaluate --model MODEL.json --data TEST.csv "
     "[--columns MAPPING]\n"

@@ -54,6 +54,9 @@ DEFINE_int32(task_row, 0,
 
 namespace nullspace {
 
+using internal::AtomicFile;
+using internal::OutputSet;
+
 const char kGenerateUsage[] =
     "usage: nullspace generate PRESET --output DATA.csv [flags]\n"
     "       nullspace generate --spec FILE.yaml [--output DATA.csv] [flags]\n"

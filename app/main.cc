@@ -263,7 +263,7 @@ int Main(int argc, char** argv) {
 }  // namespace nullspace
 
 int main(int argc, char** argv) {
-  nullspace::LimitBlasIdleSpinning();
+  nullspace::internal::LimitBlasIdleSpinning();
   // The fits allocate and free many matrices of P² doubles (4 MB at 700
   // weights: every fold's normal equations, every width). glibc gives
   // such blocks back to the system and takes fresh pages for the next,

@@ -31,6 +31,10 @@ DECLARE_string(columns);
 
 namespace nullspace {
 
+using internal::AtomicFile;
+using internal::OutputSet;
+using internal::ParseColumnMappingText;
+
 const char kPredictUsage[] =
     "usage: nullspace predict --model MODEL.json --input POINTS.csv "
     "--output OUT.csv [--columns MAPPING]\n"

@@ -14,6 +14,13 @@
 #endif
 
 namespace nullspace {
+
+using internal::AddDoubleDouble;
+using internal::Communicator;
+using internal::SetBlasThreads;
+using internal::SetWorld;
+using internal::SharedError;
+
 namespace {
 
 #ifdef NULLSPACE_WITH_MPI

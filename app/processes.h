@@ -28,7 +28,7 @@ class Processes {
   void EndJobAfter(const std::exception& e);
 
  private:
-  std::unique_ptr<Communicator> world_;
+  std::unique_ptr<internal::Communicator> world_;
 };
 
 }  // namespace nullspace

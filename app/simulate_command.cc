@@ -55,6 +55,11 @@ DEFINE_double(task_tolerance, 1e-6,
 
 namespace nullspace {
 
+using internal::AtomicFile;
+using internal::OutputFolder;
+using internal::OutputSet;
+using internal::Progress;
+
 const char kSimulateUsage[] =
     "usage: nullspace simulate --model MODEL.json --output DIR [flags]\n"
     "\n"

@@ -50,6 +50,11 @@ DEFINE_string(robot_grid_joints, "1,2",
               "simulate: the two joints (1-based) of the robot's phi/a grid.");
 
 namespace nullspace {
+
+using internal::AtomicFile;
+using internal::OutputFolder;
+using internal::OutputSet;
+
 namespace {
 
 bool FlagIsDefault(const char* name) {

@@ -20,6 +20,11 @@ DECLARE_int32(threads);
 
 namespace nullspace {
 
+using internal::AtomicFile;
+using internal::Communicator;
+using internal::OutputSet;
+using internal::World;
+
 const char kSolveUsage[] =
     "usage: nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]\n"
     "\n"

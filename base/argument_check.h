@@ -10,12 +10,12 @@
 #include <stdexcept>
 #include <string>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 inline void RequireArgument(bool condition, const char* message) {
   if (!condition) throw std::invalid_argument(message);
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_ARGUMENT_CHECK_H_

@@ -17,7 +17,7 @@
 #include "base/signal_cleanup.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 std::string TemporaryPathFor(const std::string& path) {
@@ -187,4 +187,4 @@ std::string ReadWholeTextFile(const std::string& path, size_t max_bytes) {
   return ReadFileBounded(path, max_bytes, true);
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

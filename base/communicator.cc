@@ -3,7 +3,7 @@
 #include <exception>
 #include <new>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 Communicator* world = nullptr;
@@ -56,4 +56,4 @@ Communicator& World() {
 
 void SetWorld(Communicator* installed) { world = installed; }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -19,7 +19,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // An InputError every process raised together (Agree); rank 0 prints it,
 // the others end with status 1 silently.
@@ -81,6 +81,6 @@ Communicator& World();
 // Installs `world` (not owned; null: back to one process).
 void SetWorld(Communicator* world);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_COMMUNICATOR_H_

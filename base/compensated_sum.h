@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // (hi, lo) += (value_hi, value_lo), both double-double numbers.
 inline void AddDoubleDouble(double* hi, double* lo, double value_hi,
@@ -69,6 +69,6 @@ inline std::vector<double> RoundPacked(const std::vector<double>& packed,
   return total;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_COMPENSATED_SUM_H_

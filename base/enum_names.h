@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <string>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 template <typename Enum>
 struct EnumName {
@@ -50,6 +50,6 @@ std::string Choices(const EnumName<Enum> (&table)[N]) {
   return out;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_ENUM_NAMES_H_

@@ -3,7 +3,7 @@
 #include <cstdarg>
 #include <cstdio>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 std::string Format(const char* format, ...) {
   va_list arguments;
@@ -18,4 +18,4 @@ std::string Format(const char* format, ...) {
   return text;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -6,12 +6,12 @@
 
 #include <string>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // `format` with `...` as std::snprintf formats them, whatever the length.
 std::string Format(const char* format, ...)
     __attribute__((format(printf, 1, 2)));
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_FORMAT_H_

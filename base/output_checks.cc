@@ -7,7 +7,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 const char* KindOf(mode_t mode) {
@@ -84,4 +84,4 @@ bool CheckOutputPath(const std::string& path,
   return true;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // "-": standard output for an output, standard input for an input.
 inline bool IsStandardStream(const std::string& path) { return path == "-"; }
@@ -35,6 +35,6 @@ bool CheckOutputPath(const std::string& path,
                      const std::vector<std::string>& inputs,
                      struct stat* existing);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_OUTPUT_CHECKS_H_

@@ -9,7 +9,7 @@
 #include "base/output_checks.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // The folder part of `path` ("." when there is none) and the name.
@@ -79,4 +79,4 @@ OutputFolder::~OutputFolder() {
   if (created_ && !kept_) std::filesystem::remove(path_, error);
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

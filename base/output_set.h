@@ -26,7 +26,7 @@
 
 #include "base/atomic_file.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class OutputSet {
  public:
@@ -70,6 +70,6 @@ class OutputFolder {
   bool kept_ = false;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_OUTPUT_SET_H_

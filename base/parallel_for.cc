@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 int ResolveThreads(int requested) {
   if (requested > 0) return requested;
@@ -49,4 +49,4 @@ void RunWorkers(int workers, const std::function<void(int)>& body) {
   }
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

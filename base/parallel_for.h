@@ -20,7 +20,7 @@
 #include <type_traits>
 #include <utility>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // The thread count `requested` stands for: itself when positive, otherwise
 // (0, auto) the machine's hardware threads, at least 1.
@@ -62,6 +62,6 @@ void ParallelFor(int64_t count, int threads, int64_t min_per_worker,
   });
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_PARALLEL_FOR_H_

@@ -7,7 +7,7 @@
 
 #include "base/stopwatch.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Seconds before the first draw: 1, or NULLSPACE_PROGRESS_DELAY (tests).
@@ -119,4 +119,4 @@ ProgressTicker::~ProgressTicker() {
   progress_.Finish();
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

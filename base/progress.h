@@ -21,7 +21,7 @@
 #include <string>
 #include <thread>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Where progress lines go instead of a terminal (Python's logging, say):
 // called with each line as it would be drawn, `last` on the final one, from
@@ -84,6 +84,6 @@ class ProgressTicker {
   std::thread thread_;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_PROGRESS_H_

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <mutex>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // A slot is free (0), being filled or emptied by the program (1), or holds a
@@ -82,4 +82,4 @@ void UnregisterTemporaryFile(int slot) {
   slots[slot].state.store(0);
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -13,7 +13,7 @@
 
 #include <string>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Most temporary files registered at once; later ones are not removed on a
 // signal (they are still removed on errors and normal exit).
@@ -29,6 +29,6 @@ int RegisterTemporaryFile(const std::string& path);
 // The file of `slot` was renamed or removed: forget it. -1 is ignored.
 void UnregisterTemporaryFile(int slot);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_SIGNAL_CLEANUP_H_

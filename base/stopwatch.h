@@ -6,7 +6,7 @@
 
 #include <chrono>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 inline double SecondsBetween(std::chrono::steady_clock::time_point start,
                              std::chrono::steady_clock::time_point end) {
@@ -17,6 +17,6 @@ inline double SecondsSince(std::chrono::steady_clock::time_point start) {
   return SecondsBetween(start, std::chrono::steady_clock::now());
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_STOPWATCH_H_

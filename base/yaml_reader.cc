@@ -10,7 +10,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 void YamlReader::Fail(const YAML::Node& node, const std::string& key,
                       const std::string& message) const {
@@ -295,4 +295,4 @@ std::string ResolveRelativeTo(const std::string& file,
   return file.substr(0, slash + 1) + path;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

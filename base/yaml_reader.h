@@ -23,7 +23,7 @@
 
 #include "base/enum_names.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class YamlReader {
  public:
@@ -107,6 +107,6 @@ YAML::Node LoadYamlDocument(const std::string& text, const std::string& path);
 // input or output, unchanged).
 std::string ResolveRelativeTo(const std::string& file, const std::string& path);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_YAML_READER_H_

@@ -41,6 +41,14 @@ extern "C" void cblas_dgemm(int order, int trans_a, int trans_b, int m, int n,
                             int ldc);
 
 namespace nullspace {
+
+using internal::AddLowerGramAvx512;
+using internal::AddLowerGramBlas;
+using internal::AddNormalEquationsAvx512;
+using internal::AddTransposeTimes;
+using internal::LowerGramKernelAvailable;
+using internal::SingleThreadedBlas;
+
 namespace {
 
 std::vector<double> RandomValues(size_t count) {
@@ -66,10 +74,11 @@ __attribute__((target("avx512f"), noinline)) double FmaChains(int64_t steps) {
     NULLSPACE_FMA(0)
     NULLSPACE_FMA(1)
     NULLSPACE_FMA(2)
-    NULLSPACE_FMA(3) NULLSPACE_FMA(4) NULLSPACE_FMA(5) NULLSPACE_FMA(6)
-        NULLSPACE_FMA(7) NULLSPACE_FMA(8) NULLSPACE_FMA(9) NULLSPACE_FMA(10)
-            NULLSPACE_FMA(11) NULLSPACE_FMA(12) NULLSPACE_FMA(13)
-                NULLSPACE_FMA(14) NULLSPACE_FMA(15)
+    NULLSPACE_FMA(3)
+    NULLSPACE_FMA(4) NULLSPACE_FMA(5) NULLSPACE_FMA(6) NULLSPACE_FMA(7)
+        NULLSPACE_FMA(8) NULLSPACE_FMA(9) NULLSPACE_FMA(10) NULLSPACE_FMA(11)
+            NULLSPACE_FMA(12) NULLSPACE_FMA(13) NULLSPACE_FMA(14)
+                NULLSPACE_FMA(15)
 #undef NULLSPACE_FMA
   }
   __m512d sum = chain[0];

@@ -11,6 +11,10 @@
 #include <nullspace/datasets/io/column_mapping.h>
 
 namespace nullspace {
+
+using internal::AtomicFile;
+using internal::ParallelFor;
+
 namespace {
 
 // Largest state dimension D accepted.

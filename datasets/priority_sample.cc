@@ -6,7 +6,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // SplitMix64's finaliser: a well-mixed 64-bit hash step.
@@ -106,4 +106,4 @@ void PrioritySample::InDataOrder(RowMatrix* values,
   }
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -19,7 +19,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // The seeded pseudo-random key of `count` values (a row's key here; a
 // trajectory id's in datasets/trajectory_sample.h).
@@ -57,6 +57,6 @@ class PrioritySample {
   RowMatrix rows_;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_DATASETS_PRIORITY_SAMPLE_H_

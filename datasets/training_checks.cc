@@ -6,7 +6,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 std::string Magnitude(double value) {
@@ -110,4 +110,4 @@ void CheckTrainingData(const Dataset& data, const TrainingChecks& checks) {
   }
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

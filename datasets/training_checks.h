@@ -30,7 +30,7 @@
 
 #include <nullspace/datasets/dataset.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // ‖u_n‖ <= kZeroActionRelative · max‖u‖ is a zero action.
 inline constexpr double kZeroActionRelative = 1e-12;
@@ -62,6 +62,6 @@ void CheckTrainingData(const Dataset& data, const TrainingChecks& checks);
 void CheckDataScale(const std::string& path, double largest_u,
                     double largest_x);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_DATASETS_TRAINING_CHECKS_H_

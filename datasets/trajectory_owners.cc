@@ -6,7 +6,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 void TrajectoryOwners::Record(int64_t traj, int shard, int64_t line) {
   if (shard == last_shard_ && traj == last_traj_) return;  // the same run
@@ -62,4 +62,4 @@ void TrajectoryOwners::Check(const std::vector<std::string>& paths) const {
                       ": a trajectory must lie in one shard");
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

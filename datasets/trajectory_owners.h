@@ -16,7 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class TrajectoryOwners {
  public:
@@ -41,6 +41,6 @@ class TrajectoryOwners {
   int last_shard_ = -1;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_DATASETS_TRAJECTORY_OWNERS_H_

@@ -8,7 +8,7 @@
 #include "datasets/priority_sample.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 TrajectorySample::TrajectorySample(int64_t budget, int columns, uint64_t seed)
     : budget_(budget), columns_(columns), seed_(seed) {}
@@ -122,4 +122,4 @@ void TrajectorySample::InDataOrder(RowMatrix* values,
   }
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

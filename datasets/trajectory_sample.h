@@ -25,7 +25,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class TrajectorySample {
  public:
@@ -72,6 +72,6 @@ class TrajectorySample {
   Trajectory open_;  // the trajectory being read
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_DATASETS_TRAJECTORY_SAMPLE_H_

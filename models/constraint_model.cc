@@ -9,6 +9,13 @@
 
 namespace nullspace {
 
+using internal::JsonInteger;
+using internal::JsonMatrix;
+using internal::JsonNumber;
+using internal::JsonString;
+using internal::MatrixToJson;
+using internal::RequireArgument;
+
 bool OrthonormalRows(const RowMatrix& m, RowMatrix* a) {
   const Eigen::MatrixXd gram = m * m.transpose();
   Eigen::LLT<Eigen::MatrixXd> llt(gram);

@@ -2,10 +2,11 @@
 
 #include <cmath>
 
-
 #include "base/argument_check.h"
 
 namespace nullspace {
+
+using internal::RequireArgument;
 
 GaussianRbf::GaussianRbf(RowMatrix centres, double width)
     : centres_(std::move(centres)),

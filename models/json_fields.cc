@@ -6,7 +6,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 [[noreturn]] void Fail(const std::string& path, const std::string& key,
@@ -128,4 +128,4 @@ nlohmann::json VectorToJson(const VectorXd& v) {
   return out;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

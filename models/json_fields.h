@@ -9,7 +9,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 const nlohmann::json& JsonField(const nlohmann::json& object,
                                 const std::string& key,
@@ -34,6 +34,6 @@ nlohmann::json MatrixToJson(const RowMatrix& m);
 nlohmann::json FiniteOrNull(double value);
 nlohmann::json VectorToJson(const VectorXd& v);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_MODELS_JSON_FIELDS_H_

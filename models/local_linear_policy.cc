@@ -10,6 +10,11 @@
 
 namespace nullspace {
 
+using internal::JsonMatrix;
+using internal::JsonNumber;
+using internal::MatrixToJson;
+using internal::RequireArgument;
+
 LocalLinearPolicy::LocalLinearPolicy(RowMatrix centres, double width,
                                      RowMatrix weights)
     : centres_(std::move(centres)),

@@ -3,6 +3,11 @@
 
 namespace nullspace {
 
+using internal::kMethodNames;
+using internal::kProjectionNames;
+using internal::NameOf;
+using internal::ValueOf;
+
 const char* ToString(Method v) { return NameOf(kMethodNames, v); }
 const char* ToString(ProjectionMode v) { return NameOf(kProjectionNames, v); }
 bool FromString(const std::string& s, Method* v) {

@@ -6,7 +6,7 @@
 #include "base/enum_names.h"
 #include <nullspace/models/method.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 inline constexpr EnumName<Method> kMethodNames[] = {
     {Method::kPotential, "potential"}, {Method::kIntegrate, "integrate"},
@@ -18,6 +18,6 @@ inline constexpr EnumName<ProjectionMode> kProjectionNames[] = {
     {ProjectionMode::kUnknown, "unknown"},
     {ProjectionMode::kRobot, "robot"}};
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_MODELS_METHOD_NAMES_H_

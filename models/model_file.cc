@@ -13,6 +13,14 @@
 #include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
+
+using internal::AtomicFile;
+using internal::JsonField;
+using internal::JsonInteger;
+using internal::JsonNumber;
+using internal::JsonString;
+using internal::ReadWholeTextFile;
+
 namespace {
 
 // Deepest nesting of arrays and objects accepted. A model file needs 4

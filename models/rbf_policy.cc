@@ -8,6 +8,12 @@
 
 namespace nullspace {
 
+using internal::JsonField;
+using internal::JsonMatrix;
+using internal::JsonNumber;
+using internal::MatrixToJson;
+using internal::RequireArgument;
+
 RbfPolicy::RbfPolicy(GaussianRbf basis, RowMatrix weights, bool normalised)
     : basis_(std::move(basis)),
       weights_(std::move(weights)),

@@ -8,6 +8,13 @@
 
 namespace nullspace {
 
+using internal::JsonMatrix;
+using internal::JsonNumber;
+using internal::JsonVector;
+using internal::MatrixToJson;
+using internal::RequireArgument;
+using internal::VectorToJson;
+
 RbfPotential::RbfPotential(GaussianRbf basis, VectorXd weights)
     : basis_(std::move(basis)), weights_(std::move(weights)) {
   RequireArgument(weights_.size() == basis_.size(),

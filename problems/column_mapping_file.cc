@@ -5,7 +5,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 MappingOrigin OriginOf(const YAML::Node& node, const YamlReader& in,
@@ -132,4 +132,4 @@ ColumnMapping ParseColumnMappingText(const std::string& text,
   }
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -19,7 +19,7 @@
 #include "base/yaml_reader.h"
 #include <nullspace/datasets/io/column_mapping.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Parses the mapping `node` (the value of key `section`, "columns"). Errors
 // name the file, line, column and key.
@@ -31,6 +31,6 @@ ColumnMapping ParseColumnMapping(const YAML::Node& node, const YamlReader& in,
 ColumnMapping ParseColumnMappingText(const std::string& text,
                                      const std::string& origin);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_COLUMN_MAPPING_FILE_H_

@@ -20,6 +20,20 @@
 #include <nullspace/datasets/io/shards.h>
 
 namespace nullspace {
+
+using internal::EnumName;
+using internal::kMethodNames;
+using internal::kProjectionNames;
+using internal::LoadYamlDocument;
+using internal::NameOf;
+using internal::ParseColumnMapping;
+using internal::ParseRobotWeighting;
+using internal::ReadWholeTextFile;
+using internal::ResolveRelativeTo;
+using internal::RobotWeightingName;
+using internal::ValueOf;
+using internal::YamlReader;
+
 namespace {
 
 const EnumName<ConstraintForm> kConstraintForms[] = {

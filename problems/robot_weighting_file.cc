@@ -4,7 +4,7 @@
 
 #include <nullspace/datasets/io/csv.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 RobotWeighting ParseRobotWeighting(const YAML::Node& node,
                                    const YamlReader& in) {
@@ -56,4 +56,4 @@ const char* RobotWeightingName(const RobotWeighting& weighting) {
   return "identity";
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

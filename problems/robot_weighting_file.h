@@ -15,7 +15,7 @@
 #include "base/yaml_reader.h"
 #include <nullspace/datasets/robot/robot_source.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Parses the value of `robot.weight`; errors name the file, line and key.
 RobotWeighting ParseRobotWeighting(const YAML::Node& node,
@@ -24,6 +24,6 @@ RobotWeighting ParseRobotWeighting(const YAML::Node& node,
 // "identity", "rac", "osf" or "diagonal".
 const char* RobotWeightingName(const RobotWeighting& weighting);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROBOT_WEIGHTING_FILE_H_

@@ -54,6 +54,10 @@
 namespace py = pybind11;
 
 namespace nullspace {
+
+using internal::LimitBlasIdleSpinning;
+using internal::SetProgressSink;
+
 namespace {
 
 // The names errors give to fit's options (the problem document built from

@@ -1,6 +1,6 @@
 #include "solvers/chunk_dataset.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
                      const RobotProjector* robot, int threads) {
@@ -9,4 +9,4 @@ Dataset ChunkDataset(const CsvTable& table, const DatasetRequirements& required,
   return data;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -18,6 +18,23 @@
 #include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
+
+using internal::BlasThreads;
+using internal::CheckTrainingData;
+using internal::Communicator;
+using internal::RobotWeightingName;
+using internal::SecondsSince;
+using internal::SolveComponent;
+using internal::SolveConstraint;
+using internal::SolveEuclid;
+using internal::SolveIntegrate;
+using internal::SolvePolicy;
+using internal::SolvePotential;
+using internal::SolveWithLearntProjection;
+using internal::TrainingChecks;
+using internal::UsesLearntProjection;
+using internal::World;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;

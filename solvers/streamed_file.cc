@@ -22,6 +22,23 @@
 #include <nullspace/solvers/solve.h>
 
 namespace nullspace {
+
+using internal::ActionNorms;
+using internal::CheckDataScale;
+using internal::CheckTrainingData;
+using internal::ChunkDataset;
+using internal::Communicator;
+using internal::CompensatedSum;
+using internal::OverlapLaunch;
+using internal::PrioritySample;
+using internal::Progress;
+using internal::RoundPacked;
+using internal::SecondsSince;
+using internal::TrainingChecks;
+using internal::TrajectoryOwners;
+using internal::TrajectorySample;
+using internal::World;
+
 namespace {
 
 // One chunk of rows of one shard as a validated Dataset; null at the end of

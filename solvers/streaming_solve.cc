@@ -32,6 +32,42 @@
 #include <nullspace/solvers/streamed_file.h>
 
 namespace nullspace {
+
+using internal::AccumulateNormalEquations;
+using internal::AccumulateSparseNormalEquations;
+using internal::Communicator;
+using internal::DescribePenalty;
+using internal::FactorProjections;
+using internal::HyperparameterChoice;
+using internal::HyperparameterSearchOptions;
+using internal::InPenaltyCoordinates;
+using internal::kRbfCutoff;
+using internal::LinearRows;
+using internal::MakePotentialRows;
+using internal::NormalEquations;
+using internal::PlaceRbfCentres;
+using internal::Progress;
+using internal::ProjectionFactors;
+using internal::RbfCentres;
+using internal::RbfCentresOptions;
+using internal::RbfHyperparameters;
+using internal::ReducedNormalEquations;
+using internal::RidgeSolution;
+using internal::RkhsWhitening;
+using internal::SearchHyperparameters;
+using internal::SearchSampleBudget;
+using internal::SecondsSince;
+using internal::SolveRidge;
+using internal::SparseAccumulationStats;
+using internal::SpatialOrder;
+using internal::SquaredResidual;
+using internal::TruncatedPotentialRows;
+using internal::TruncationRadius;
+using internal::UseRkhsPenalty;
+using internal::WhitenedRows;
+using internal::WhitenRbfBasis;
+using internal::World;
+
 namespace {
 
 // The samples of a chunk that take part: all (known, empty) or those with

@@ -19,6 +19,13 @@
 #include <nullspace/base/error.h>
 
 namespace nullspace {
+
+using internal::AtomicFile;
+using internal::CheckPathText;
+using internal::IsStandardStream;
+using internal::ParallelFor;
+using internal::ParallelWorkers;
+
 namespace {
 
 std::string_view Trim(std::string_view s) {

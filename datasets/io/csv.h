@@ -28,7 +28,9 @@
 
 namespace nullspace {
 
+namespace internal {
 class AtomicFile;
+}  // namespace internal
 
 struct CsvTable {
   std::string path;                  // for error messages
@@ -152,8 +154,8 @@ void AppendCsvNumber(double value, std::string* out);
 void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
               const RowMatrix& values);
 // The same into `file` (of an OutputSet), which the caller commits.
-void WriteCsv(AtomicFile* file, const std::vector<std::string>& columns,
-              const RowMatrix& values);
+void WriteCsv(internal::AtomicFile* file,
+              const std::vector<std::string>& columns, const RowMatrix& values);
 
 }  // namespace nullspace
 

@@ -20,6 +20,12 @@
 #include <nullspace/datasets/simulation/task_constraint.h>
 
 namespace nullspace {
+
+using internal::LoadYamlDocument;
+using internal::ReadWholeTextFile;
+using internal::ResolveRelativeTo;
+using internal::YamlReader;
+
 namespace {
 
 // Rethrows an InputError from a check as "file:line:column: 'key' message".

@@ -12,6 +12,8 @@
 
 namespace nullspace {
 
+using internal::ParallelFor;
+
 RobotProjector::RobotProjector(const RobotSource& source,
                                const std::vector<std::string>& constraints,
                                const std::string& problem,

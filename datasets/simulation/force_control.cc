@@ -18,6 +18,11 @@
 
 namespace nullspace {
 
+using internal::Progress;
+using internal::RequireArgument;
+using internal::RunForceControl;
+using internal::TaskKinematics;
+
 const char* ForceWeightingName(ForceWeighting weighting) {
   return weighting == ForceWeighting::kRac ? "rac" : "osf";
 }

@@ -10,6 +10,8 @@
 
 namespace nullspace {
 
+using internal::RequireArgument;
+
 void NullSpaceProjection::Compute(const Eigen::MatrixXd& jacobian,
                                   double tolerance) {
   Finish(jacobian, nullptr, nullptr, tolerance);

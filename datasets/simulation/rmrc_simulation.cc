@@ -12,6 +12,10 @@
 
 namespace nullspace {
 
+using internal::Progress;
+using internal::RunRmrc;
+using internal::TaskKinematics;
+
 Dataset SimulateRmrc(const PlanarArm* arm, int dim, const Policy& policy,
                      const RmrcOptions& options, RmrcTrace* trace) {
   internal::CheckSimulationOptions("rmrc", dim, policy, options.trajectories,

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 BlockSparseRowsCost::BlockSparseRowsCost(const LocalLinearRows* rows,
                                          int64_t begin, int64_t end,
@@ -126,4 +126,4 @@ int64_t AddBlockSparseResiduals(const LocalLinearRows& rows, double* w,
   return nonzeros;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -23,7 +23,7 @@
 
 #include "problems/rows/truncated_rbf_rows.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class BlockSparseRowsCost : public ceres::CostFunction {
  public:
@@ -51,6 +51,6 @@ int64_t AddBlockSparseResiduals(const LocalLinearRows& rows, double* w,
                                 int block_size, ceres::LossFunction* loss,
                                 int batch_rows, ceres::Problem* problem);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_BLOCK_SPARSE_COST_H_

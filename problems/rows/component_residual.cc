@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 double ComponentResidual(const double* u, const double* v, int dim,
                          double epsilon_squared, double* gradient) {
@@ -62,4 +62,4 @@ bool ComponentCost::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -24,7 +24,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class ComponentCost : public ceres::CostFunction {
  public:
@@ -48,6 +48,6 @@ class ComponentCost : public ceres::CostFunction {
 double ComponentResidual(const double* u, const double* v, int dim,
                          double epsilon_squared, double* gradient);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_COMPONENT_RESIDUAL_H_

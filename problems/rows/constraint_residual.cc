@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 namespace {
 
@@ -177,4 +177,4 @@ bool ConstraintPriorCost::Evaluate(double const* const* parameters,
   return true;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -27,7 +27,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // The samples a constraint cost reads (all S×…, outliving the cost).
 struct ConstraintSamples {
@@ -76,6 +76,6 @@ int ConstraintResidualSize(const ConstraintSamples& samples);
 bool ConstraintResidual(const ConstraintSamples& samples, int64_t n,
                         const double* w, double* residual, double* jacobian);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_CONSTRAINT_RESIDUAL_H_

@@ -12,7 +12,7 @@
 
 #include "problems/rows/linear_rows.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class ForwardingRows : public LinearRows {
  public:
@@ -43,6 +43,6 @@ class ForwardingRows : public LinearRows {
   std::unique_ptr<LinearRows> rows_;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_FORWARDING_ROWS_H_

@@ -19,7 +19,7 @@
 
 #include "problems/rows/linear_rows.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class KroneckerRows : public LinearRows {
  public:
@@ -50,6 +50,6 @@ class KroneckerRows : public LinearRows {
   }
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_KRONECKER_ROWS_H_

@@ -23,7 +23,7 @@
 
 #include <cstdint>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class LinearRows {
  public:
@@ -50,6 +50,6 @@ class LinearRows {
   virtual double ResidualOffset(int64_t) const { return 0.0; }
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_LINEAR_ROWS_H_

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 LinearRowsCost::LinearRowsCost(const LinearRows* rows, int64_t begin,
                                int64_t end, double scale)
@@ -80,4 +80,4 @@ int64_t AddLinearRowsResiduals(const LinearRows& rows, double* w,
   return blocks;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -22,7 +22,7 @@
 
 #include "problems/rows/linear_rows.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class LinearRowsCost : public ceres::CostFunction {
  public:
@@ -52,6 +52,6 @@ int64_t AddLinearRowsResiduals(const LinearRows& rows, double* w,
                                ceres::LossFunction* loss, int batch_size,
                                ceres::Problem* problem, double scale = 1.0);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_LINEAR_ROWS_COST_H_

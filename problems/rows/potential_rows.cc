@@ -10,7 +10,7 @@
 #include "problems/rows/projected_gradient_rows.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 KnownProjectionRows::KnownProjectionRows(const GaussianRbf* basis,
                                          const Dataset* data,
@@ -112,4 +112,4 @@ std::vector<int64_t> SamplesWithAction(const Dataset& data, int64_t* left_out) {
   return kept;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

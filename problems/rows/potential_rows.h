@@ -35,7 +35,7 @@
 #include <nullspace/datasets/dataset.h>
 #include <nullspace/models/gaussian_rbf.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class KnownProjectionRows : public LinearRows {
  public:
@@ -111,6 +111,6 @@ std::unique_ptr<LinearRows> MakePotentialRows(
 std::vector<int64_t> SamplesWithAction(const Dataset& data,
                                        int64_t* left_out = nullptr);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_POTENTIAL_ROWS_H_

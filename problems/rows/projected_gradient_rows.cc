@@ -17,7 +17,7 @@ double exp(double) noexcept;
 }
 #endif
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Eight doubles as one value (GCC/clang vector extension): one AVX-512
@@ -134,4 +134,4 @@ double ActionScale(const RowMatrix& u) {
   return std::sqrt(u.squaredNorm() / static_cast<double>(u.rows()));
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -23,7 +23,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // The rows of `centres` (K × D) dimension-major: D × K, row-major.
 std::vector<double> CentresByDimension(const RowMatrix& centres);
@@ -45,6 +45,6 @@ double NormWeightedDirection(const double* u, int dim, double scale,
 // scale of the norm weighting. 0 when every u is zero.
 double ActionScale(const RowMatrix& u);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_PROJECTED_GRADIENT_ROWS_H_

@@ -9,7 +9,7 @@
 
 #include "base/parallel_for.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Relative size of a pivot that counts as zero, and of the largest entry
@@ -124,4 +124,4 @@ ProjectionFactors FactorProjections(const Dataset& data, int threads) {
   return factors;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -34,7 +34,7 @@
 #include <nullspace/base/matrix.h>
 #include <nullspace/datasets/dataset.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct ProjectionFactors {
   int dim = 0;
@@ -84,6 +84,6 @@ inline KnownResidualRows KnownRowsOf(const Dataset& data,
 // `threads` threads (0: all cores).
 ProjectionFactors FactorProjections(const Dataset& data, int threads);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_PROJECTION_FACTORS_H_

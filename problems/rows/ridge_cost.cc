@@ -2,7 +2,7 @@
 
 #include <glog/logging.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 RidgeCost::RidgeCost(int size, double scale) : size_(size), scale_(scale) {
   CHECK_GE(size, 1);
@@ -21,4 +21,4 @@ bool RidgeCost::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -6,7 +6,7 @@
 
 #include <ceres/cost_function.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class RidgeCost : public ceres::CostFunction {
  public:
@@ -21,6 +21,6 @@ class RidgeCost : public ceres::CostFunction {
   double scale_;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_RIDGE_COST_H_

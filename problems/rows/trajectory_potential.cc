@@ -7,7 +7,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 std::vector<TrajectoryRange> SplitTrajectories(const Dataset& data) {
   if (!data.has_traj()) {
@@ -128,4 +128,4 @@ void CentredTrajectoryRows::Rows(int64_t n, double* jacobian,
   y.array() -= y.mean();
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

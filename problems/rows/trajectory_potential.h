@@ -36,7 +36,7 @@
 #include <nullspace/models/gaussian_rbf.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Rows [begin, end) of a data set: one trajectory.
 struct TrajectoryRange {
@@ -104,6 +104,6 @@ class CentredTrajectoryRows : public LinearRows {
   int max_rows_ = 0;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_TRAJECTORY_POTENTIAL_H_

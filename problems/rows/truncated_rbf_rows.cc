@@ -9,7 +9,7 @@
 
 #include "problems/rows/projected_gradient_rows.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct NearCentres::Tree {
   // nanoflann dataset adaptor over the rows of a RowMatrix.
@@ -181,4 +181,4 @@ double TruncatedPotentialRows::NearFraction(int64_t max_samples) const {
   return total / (static_cast<double>(count) * basis_->size());
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -32,7 +32,7 @@
 #include <nullspace/datasets/dataset.h>
 #include <nullspace/models/gaussian_rbf.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // LinearRows whose sample n depends only on a few parameters.
 class LocalLinearRows : public LinearRows {
@@ -120,6 +120,6 @@ class TruncatedPotentialRows : public LocalLinearRows {
       centres_by_dim_;  // problems/rows/projected_gradient_rows.h
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_TRUNCATED_RBF_ROWS_H_

@@ -14,7 +14,7 @@
 
 #include "problems/rows/forwarding_rows.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class WeightedRows : public ForwardingRows {
  public:
@@ -45,6 +45,6 @@ class WeightedRows : public ForwardingRows {
   std::vector<double> roots_;  // √ω_n
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_WEIGHTED_ROWS_H_

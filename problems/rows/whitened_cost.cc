@@ -4,7 +4,7 @@
 
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 WhitenedCost::WhitenedCost(ceres::CostFunction* cost, const MatrixXd* transform)
     : cost_(cost), transform_(transform) {
@@ -48,4 +48,4 @@ bool WhitenedCost::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

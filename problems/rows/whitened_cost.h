@@ -14,7 +14,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class WhitenedCost : public ceres::CostFunction {
  public:
@@ -28,6 +28,6 @@ class WhitenedCost : public ceres::CostFunction {
   const MatrixXd* transform_;  // T: P × Q
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_WHITENED_COST_H_

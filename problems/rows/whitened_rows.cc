@@ -4,7 +4,7 @@
 
 #include <vector>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 WhitenedRows::WhitenedRows(std::unique_ptr<LinearRows> rows, MatrixXd transform)
     : ForwardingRows(std::move(rows)), transform_(std::move(transform)) {
@@ -22,4 +22,4 @@ void WhitenedRows::Rows(int64_t n, double* jacobian, double* target) const {
   out.noalias() = b * transform_;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -12,7 +12,7 @@
 #include "problems/rows/forwarding_rows.h"
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class WhitenedRows : public ForwardingRows {
  public:
@@ -30,6 +30,6 @@ class WhitenedRows : public ForwardingRows {
   MatrixXd transform_;  // T: P × Q
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_PROBLEMS_ROWS_WHITENED_ROWS_H_

@@ -28,7 +28,7 @@ void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a,
              const int* lda, double* b, const int* ldb, int* info);
 }
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 [[noreturn]] void ThrowLapackArgumentError(const char* routine, int info) {
@@ -149,4 +149,4 @@ void LimitBlasIdleSpinning() {
   blas_thread_shutdown_();
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -23,7 +23,7 @@
 #ifndef NULLSPACE_SOLVERS_LINALG_BLAS_H_
 #define NULLSPACE_SOLVERS_LINALG_BLAS_H_
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // C += AᵀA (lower triangle) and b += Aᵀy. `a`: rows × cols, row-major, row
 // r at a + r·lda (lda >= cols). `c`: column-major, column l at c + l·ldc
@@ -97,6 +97,6 @@ void LimitBlasIdleSpinning();
 // plain run and gets the same centres, search and solve.
 void SetBlasThreads(int threads);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_BLAS_H_

@@ -9,7 +9,7 @@
 #include "problems/rows/ridge_cost.h"
 #include "solvers/linalg/ceres_options.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 CeresLinearFit FitLinearRowsWithCeres(const LinearRows& rows, double ridge,
                                       const SolverSpec& solver,
@@ -43,4 +43,4 @@ CeresLinearFit FitLinearRowsWithCeres(const LinearRows& rows, double ridge,
   return fit;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -22,7 +22,7 @@
 #include <nullspace/base/matrix.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct CeresLinearFit {
   VectorXd w;                      // the fitted parameters
@@ -41,6 +41,6 @@ CeresLinearFit FitLinearRowsWithCeres(const LinearRows& rows, double ridge,
                                       const SolverSpec& solver,
                                       const VectorXd& initial = VectorXd());
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_CERES_LINEAR_FIT_H_

@@ -11,7 +11,7 @@
 #include "solvers/linalg/linear_least_squares.h"
 #include "solvers/selection/solver_choice.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 ceres::Solver::Options MakeSolverOptions(const SolverSpec& spec,
                                          const ProblemShape& shape) {
@@ -171,4 +171,4 @@ std::string DescribeSummary(const ceres::Solver::Summary& summary,
   return out;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

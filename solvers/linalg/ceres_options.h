@@ -37,7 +37,7 @@
 #include "solvers/selection/solver_choice.h"
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Solver options: linear solver as above, iterations = max_iterations,
 // threads resolved (0: all cores), tight tolerances, no console output.
@@ -106,6 +106,6 @@ void SolveQuietly(const ceres::Solver::Options& options,
                   ceres::Problem* problem, ceres::Solver::Summary* summary,
                   const std::string& progress_label = "solve: Ceres fit");
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_CERES_OPTIONS_H_

@@ -11,7 +11,7 @@
 #include "base/simd_dispatch.h"
 #include "solvers/linalg/blas.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Row s of `features` (count × k) times √|g_s| into the top of `out`
@@ -208,4 +208,4 @@ double KroneckerSquaredResidual(const KroneckerRows& rows, const VectorXd& w,
   return std::accumulate(sums.begin(), sums.end(), 0.0);
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

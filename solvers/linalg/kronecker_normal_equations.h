@@ -25,7 +25,7 @@
 #include "solvers/linalg/linear_least_squares.h"
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // As AccumulatePartNormalEquations: sample n to part[n] (< 0: nowhere;
 // empty `part`: all to part 0).
@@ -38,6 +38,6 @@ std::vector<NormalEquations> AccumulateKroneckerParts(
 double KroneckerSquaredResidual(const KroneckerRows& rows, const VectorXd& w,
                                 int threads);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_KRONECKER_NORMAL_EQUATIONS_H_

@@ -12,7 +12,7 @@
 #include "solvers/selection/solver_choice.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 FinalLinearFit FitLinearRowsFinal(const LinearRows& rows, double ridge,
                                   const SolverSpec& solver,
@@ -178,4 +178,4 @@ std::vector<double> RobustSampleWeights(const LinearRows& rows,
   return weights;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -12,7 +12,7 @@
 #include <nullspace/base/matrix.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct FinalLinearFit {
   VectorXd w;
@@ -57,6 +57,6 @@ std::vector<double> RobustSampleWeights(const LinearRows& rows,
 // The IRLS weight ρ'(s) of a squared residual norm s under the loss.
 double RobustWeight(double squared, const SolverSpec& solver);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_LINEAR_FIT_REPORT_H_

@@ -15,7 +15,7 @@
 #include "solvers/linalg/blas.h"
 #include "solvers/linalg/kronecker_normal_equations.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Rows folded into the partial sums at once by one BLAS rank-k update
@@ -276,4 +276,4 @@ double SquaredResidual(const LinearRows& rows, const VectorXd& w, int threads) {
   return total;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -27,7 +27,7 @@
 #include "problems/rows/linear_rows.h"
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Sums over a set of samples. Invariant: lhs is P×P symmetric (both
 // triangles filled), rhs has P entries.
@@ -99,6 +99,6 @@ double SquaredResidual(const NormalEquations& equations, const VectorXd& w);
 double SquaredResidual(const LinearRows& rows, const VectorXd& w,
                        int threads = 0);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_LINEAR_LEAST_SQUARES_H_

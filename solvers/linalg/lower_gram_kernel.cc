@@ -12,7 +12,7 @@
 #include <immintrin.h>
 #endif
 
-namespace nullspace {
+namespace nullspace::internal {
 
 #if defined(__x86_64__)
 
@@ -172,4 +172,4 @@ void AddNormalEquationsAvx512(const double*, int, int, int, const double*,
 
 #endif
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

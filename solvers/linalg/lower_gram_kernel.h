@@ -16,7 +16,7 @@
 #ifndef NULLSPACE_SOLVERS_LINALG_LOWER_GRAM_KERNEL_H_
 #define NULLSPACE_SOLVERS_LINALG_LOWER_GRAM_KERNEL_H_
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // The widest C that AddNormalEquationsBlock gives this kernel (the measured
 // crossover with dsyrk, see above).
@@ -39,6 +39,6 @@ inline void AddLowerGramAvx512(const double* a, int rows, int cols, int lda,
   AddNormalEquationsAvx512(a, rows, cols, lda, nullptr, c, ldc, nullptr);
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_LOWER_GRAM_KERNEL_H_

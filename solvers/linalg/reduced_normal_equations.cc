@@ -4,7 +4,7 @@
 
 #include "base/communicator.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 ReducedNormalEquations::ReducedNormalEquations(int64_t k)
     : k_(k), exact_(k * k + k + 1) {}
@@ -43,4 +43,4 @@ NormalEquations ReducedNormalEquations::ReduceToRoot(
   return sums;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

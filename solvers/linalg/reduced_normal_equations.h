@@ -18,7 +18,7 @@
 #include "base/compensated_sum.h"
 #include "solvers/linalg/linear_least_squares.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class ReducedNormalEquations {
  public:
@@ -40,6 +40,6 @@ class ReducedNormalEquations {
   int64_t samples_ = 0, rows_ = 0;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_REDUCED_NORMAL_EQUATIONS_H_

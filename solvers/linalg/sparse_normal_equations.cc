@@ -9,7 +9,7 @@
 #include "base/parallel_for.h"
 #include "solvers/linalg/blas.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Dense batches (every parameter touched) are gathered into one block of
@@ -183,4 +183,4 @@ void AccumulateSparseNormalEquations(const LocalLinearRows& rows, int threads,
   }
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

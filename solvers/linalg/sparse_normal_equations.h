@@ -28,7 +28,7 @@
 #include "problems/rows/truncated_rbf_rows.h"
 #include "solvers/linalg/linear_least_squares.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct SparseAccumulationStats {
   int64_t batches = 0;
@@ -46,6 +46,6 @@ void AccumulateSparseNormalEquations(const LocalLinearRows& rows, int threads,
                                      SparseAccumulationStats* stats = nullptr,
                                      int batch_rows = 256);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_LINALG_SPARSE_NORMAL_EQUATIONS_H_

@@ -16,7 +16,7 @@
 #include "solvers/selection/rbf_centres.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Samples per Ceres residual block without a robust loss.
@@ -310,4 +310,4 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   return fit;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

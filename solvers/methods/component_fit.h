@@ -31,7 +31,7 @@
 #include <nullspace/models/rbf_policy.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct ComponentFitOptions {
   std::vector<double> width_factors = {1.0, 2.0, 4.0, 8.0, 16.0};
@@ -66,6 +66,6 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
 // The normalised feature matrix S×K of `basis` at the rows of x.
 RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis, const RowMatrix& x);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_COMPONENT_FIT_H_

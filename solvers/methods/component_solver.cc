@@ -12,7 +12,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/metrics.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 std::string DescribeComponentMetrics(const Dataset& data, const RowMatrix& v,
                                      nlohmann::json* figures) {
@@ -86,4 +86,4 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
   return result;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

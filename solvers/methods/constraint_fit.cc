@@ -21,7 +21,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Samples per Ceres residual block without a robust loss.
@@ -643,4 +643,4 @@ ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
   return fit;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

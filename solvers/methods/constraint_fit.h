@@ -36,7 +36,7 @@
 #include <nullspace/models/constraint_model.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // rows: auto keeps rows that leave at most this fraction of the motions'
 // energy unannihilated on held-out samples.
@@ -78,6 +78,6 @@ ConstraintFit FitConstraint(const ProblemSpec& spec, const Dataset& data,
                             const RowMatrix& motions,
                             const ConstraintFitOptions& options = {});
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_CONSTRAINT_FIT_H_

@@ -11,7 +11,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/metrics.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 RowMatrix PredictProjections(const ConstraintModel& model,
                              const Dataset& points) {
@@ -99,4 +99,4 @@ SolveResult SolveConstraint(const ProblemSpec& spec, const Dataset& data) {
   return result;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

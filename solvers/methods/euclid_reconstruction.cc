@@ -13,7 +13,7 @@
 #include "solvers/linalg/linear_least_squares.h"
 #include "solvers/methods/state_index.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 int64_t CountRepeatedRows(const RowMatrix& m,
                           const std::vector<Eigen::Index>& rows) {
@@ -208,4 +208,4 @@ RowMatrix EuclidReconstruction::Table() const {
   return table;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -35,7 +35,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct EuclidOptions {
   // Rows whose states differ by at most this (Euclidean) are one point.
@@ -119,6 +119,6 @@ struct EuclidReconstruction {
 EuclidReconstruction ReconstructPolicy(const RowMatrix& x, const RowMatrix& u,
                                        const EuclidOptions& options = {});
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_EUCLID_RECONSTRUCTION_H_

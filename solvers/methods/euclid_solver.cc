@@ -11,7 +11,7 @@
 #include "solvers/selection/rbf_centres.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data) {
   EuclidOptions options;
@@ -58,4 +58,4 @@ SolveResult SolveEuclid(const ProblemSpec& spec, const Dataset& data) {
   return result;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

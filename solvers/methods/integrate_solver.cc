@@ -26,7 +26,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/models/rbf_potential.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 IntegrateChoice ChooseIntegrate(const ProblemSpec& spec, const Dataset& data,
                                 const RbfFitOptions& options, int64_t file_rows,
@@ -348,4 +348,4 @@ SolveResult SolveIntegrate(const ProblemSpec& spec, const Dataset& data) {
   return FitIntegrate(spec, data, RbfFitOptions());
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

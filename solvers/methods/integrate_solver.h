@@ -26,7 +26,7 @@
 #include <nullspace/problems/problem_file.h>
 #include <nullspace/solvers/solve.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // The first half of FitIntegrate: the trajectories, the integrated values
 // φ̃, the centres and the width/ridge search. `file_rows` and
@@ -58,6 +58,6 @@ nlohmann::json IntegrateHyperparameters(const ProblemSpec& spec,
 SolveResult FitIntegrate(const ProblemSpec& spec, const Dataset& data,
                          const RbfFitOptions& options);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_INTEGRATE_SOLVER_H_

@@ -22,6 +22,29 @@
 #include <nullspace/solvers/streamed_file.h>
 
 namespace nullspace {
+
+using internal::AccumulateNormalEquations;
+using internal::CentredTrajectoryRows;
+using internal::ChooseIntegrate;
+using internal::Communicator;
+using internal::IntegrateAlongTrajectories;
+using internal::IntegrateChoice;
+using internal::IntegrateHyperparameters;
+using internal::NormalEquations;
+using internal::Progress;
+using internal::RbfFitOptions;
+using internal::ReducedNormalEquations;
+using internal::RidgeSolution;
+using internal::RkhsWhitening;
+using internal::SecondsSince;
+using internal::SolveRidge;
+using internal::SplitTrajectories;
+using internal::SquaredResidual;
+using internal::TrajectoryRange;
+using internal::WhitenedRows;
+using internal::WhitenRbfBasis;
+using internal::World;
+
 namespace {
 
 // The rows of `a` followed by those of `b` (the same columns).

@@ -8,7 +8,7 @@
 #include "solvers/methods/state_index.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 std::vector<int64_t> SelectLargestNorm(const RowMatrix& x, const RowMatrix& u,
                                        double radius) {
@@ -102,4 +102,4 @@ LargestNormTraining TrainWithLargestNorm(const RowMatrix& x, const RowMatrix& u,
   return out;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -31,7 +31,7 @@
 #include <nullspace/base/matrix.h>
 #include <nullspace/models/policy_model.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Rows n with ‖u_n‖ >= ‖u_m‖ for every row m whose state is within `radius`
 // of x_n (ties go to the smaller row index); increasing order.
@@ -69,6 +69,6 @@ LargestNormTraining TrainWithLargestNorm(const RowMatrix& x, const RowMatrix& u,
                                          const LargestNormOptions& options,
                                          const std::string& path = "data");
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_LARGEST_NORM_H_

@@ -5,7 +5,7 @@
 
 #include <nullspace/solvers/solve.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // method: potential (solvers/methods/potential_solver.cc)
 SolveResult SolvePotential(const ProblemSpec& spec, const Dataset& data,
@@ -42,6 +42,6 @@ std::string DescribeConstraintMetrics(const Dataset& data,
                                       const RowMatrix& projections,
                                       nlohmann::json* training);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_METHOD_SOLVERS_H_

@@ -24,7 +24,7 @@
 #include <nullspace/models/local_linear_policy.h>
 #include <nullspace/models/rbf_policy.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Width candidates, as multiples of the mean nearest-centre distance:
@@ -531,4 +531,4 @@ PolicyFit FitPolicy(const PolicyResiduals& r, const PolicyFitOptions& options) {
   return fit;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

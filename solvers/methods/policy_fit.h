@@ -44,7 +44,7 @@
 #include <nullspace/models/policy_model.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct PolicyFitOptions {
   ModelType type = ModelType::kRbf;      // rbf_policy or local_linear_policy
@@ -117,6 +117,6 @@ std::unique_ptr<KroneckerRows> RbfPolicyRows(const PolicyResiduals& residuals,
 // RMS of R_n a(x_n) − y_n over all rows.
 double ResidualRms(const PolicyModel& model, const PolicyResiduals& residuals);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_POLICY_FIT_H_

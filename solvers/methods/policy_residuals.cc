@@ -4,7 +4,7 @@
 
 #include "datasets/training_checks.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Appends samples of equal block size.
@@ -149,4 +149,4 @@ PolicyResiduals DirectResiduals(const RowMatrix& x, const RowMatrix& targets,
   return r;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -39,7 +39,7 @@
 #include <nullspace/base/matrix.h>
 #include <nullspace/datasets/dataset.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct PolicyResiduals {
   std::string path;  // the data file, for messages
@@ -77,6 +77,6 @@ PolicyResiduals ReconstructionResiduals(const EuclidReconstruction& r,
 PolicyResiduals DirectResiduals(const RowMatrix& x, const RowMatrix& targets,
                                 const std::string& path);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_POLICY_RESIDUALS_H_

@@ -13,7 +13,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/solvers/selection/model_size_check.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Rows that repeat another row exactly (same x and u).
@@ -80,4 +80,4 @@ SolveResult SolvePolicy(const ProblemSpec& spec, const Dataset& data,
   return result;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -23,6 +23,31 @@
 
 namespace nullspace {
 
+using internal::AccumulateNormalEquations;
+using internal::ChooseRbfPolicy;
+using internal::Communicator;
+using internal::HyperparameterChoice;
+using internal::InconsistencyResiduals;
+using internal::InconsistencyWeighting;
+using internal::KnownProjectionResiduals;
+using internal::KroneckerRows;
+using internal::NormalEquations;
+using internal::OrthogonalProjectionNote;
+using internal::PolicyCentreCount;
+using internal::PolicyFit;
+using internal::PolicyFitOptions;
+using internal::PolicyFitOptionsFromSpec;
+using internal::PolicyResiduals;
+using internal::Progress;
+using internal::RbfPolicyChoice;
+using internal::RbfPolicyRows;
+using internal::ReducedNormalEquations;
+using internal::RidgeSolution;
+using internal::SecondsSince;
+using internal::SolveRidge;
+using internal::SquaredResidual;
+using internal::World;
+
 namespace {
 
 // On rank 0: the solve of the reduced sums, the model and the report.

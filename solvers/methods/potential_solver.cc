@@ -24,7 +24,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/models/rbf_potential.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                          ProjectionMode projection,
@@ -237,4 +237,4 @@ SolveResult SolvePotential(const ProblemSpec& spec, const Dataset& data,
   return FitPotential(spec, data, projection, RbfFitOptions());
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

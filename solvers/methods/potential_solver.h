@@ -31,7 +31,7 @@
 #include <nullspace/problems/problem_file.h>
 #include <nullspace/solvers/solve.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // `projection` must be resolved (known or unknown). Throws InputError when
 // the data cannot determine the model.
@@ -39,6 +39,6 @@ SolveResult FitPotential(const ProblemSpec& spec, const Dataset& data,
                          ProjectionMode projection,
                          const RbfFitOptions& options);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_POTENTIAL_SOLVER_H_

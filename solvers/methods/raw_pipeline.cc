@@ -12,7 +12,7 @@
 #include <nullspace/datasets/metrics.h>
 #include <nullspace/models/model_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // N̂_n u_n.
@@ -140,4 +140,4 @@ PreparedData ApplyConstraintModel(const ProblemSpec& spec,
   return prepared;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

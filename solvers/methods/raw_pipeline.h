@@ -25,7 +25,7 @@
 #include <nullspace/problems/problem_file.h>
 #include <nullspace/solvers/solve.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct PreparedData {
   Dataset data;  // u and N columns as the method sees them
@@ -50,6 +50,6 @@ PreparedData LearnProjectionFromRaw(const ProblemSpec& spec,
 // dimension.
 PreparedData ApplyConstraintModel(const ProblemSpec& spec, const Dataset& data);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_RAW_PIPELINE_H_

@@ -7,7 +7,7 @@
 #include "solvers/selection/hyperparameter_search.h"
 #include "solvers/selection/rbf_centres.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct RbfFitOptions {
   // Centre placement (fixed centres, k-means settings).
@@ -20,6 +20,6 @@ struct RbfFitOptions {
   bool ceres_from_zero = false;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_RBF_FIT_OPTIONS_H_

@@ -2,7 +2,7 @@
 
 #include "solvers/selection/rkhs_penalty.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 nlohmann::json RbfHyperparameters(const ProblemSpec& spec,
                                   const HyperparameterChoice& choice,
@@ -19,4 +19,4 @@ nlohmann::json RbfHyperparameters(const ProblemSpec& spec,
   return hyper;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -11,7 +11,7 @@
 #include "solvers/selection/rbf_centres.h"
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // `centres_auto`: the count was chosen, not given; `rkhs`: the RKHS
 // penalty (solvers/selection/rkhs_penalty.h) rather than the plain ridge.
@@ -20,6 +20,6 @@ nlohmann::json RbfHyperparameters(const ProblemSpec& spec,
                                   const RbfCentres& centres, bool centres_auto,
                                   bool rkhs);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_RBF_HYPERPARAMETERS_H_

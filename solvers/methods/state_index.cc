@@ -9,7 +9,7 @@
 #include <numeric>
 #include <utility>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // nanoflann's view of the rows of a RowMatrix.
@@ -180,4 +180,4 @@ std::vector<StateGroup> GroupStates(const StateIndex& index, double tolerance) {
   return groups;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

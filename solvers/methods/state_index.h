@@ -23,7 +23,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Invariant: `states` outlives the index and is not modified while it lives.
 class StateIndex {
@@ -62,6 +62,6 @@ struct StateGroup {
 // rows are sorted by state instead of searched (O(N log N), no tree).
 std::vector<StateGroup> GroupStates(const StateIndex& index, double tolerance);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_STATE_INDEX_H_

@@ -18,7 +18,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 std::vector<char> HeldOutMask(int64_t samples, double fraction, unsigned seed) {
   std::vector<char> mask(samples, 0);
@@ -413,4 +413,4 @@ nlohmann::json HyperparameterChoice::ToJson() const {
   return json;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -36,7 +36,7 @@
 
 #include "problems/rows/linear_rows.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct HyperparameterSearchOptions {
   // Candidate widths, as multiples of the length scale. They are tried from
@@ -135,6 +135,6 @@ HyperparameterChoice SearchHyperparameters(
     std::optional<double> fixed_width, std::optional<double> fixed_ridge,
     const HyperparameterSearchOptions& options, const std::string& path);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_SELECTION_HYPERPARAMETER_SEARCH_H_

@@ -15,7 +15,7 @@
 #include <nullspace/base/random.h>
 #include <nullspace/models/gaussian_rbf.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // The distance loops below are NULLSPACE_SIMD_CLONES_EXACT
@@ -401,4 +401,4 @@ double MeanNearestCentreDistance(const RowMatrix& centres,
   return mean > 0.0 ? mean : 1.0;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -20,7 +20,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct KMeansOptions {
   // Lloyd iterations after the k-means++ seeding (stops early when no
@@ -58,6 +58,6 @@ int AutoCentreCount(int64_t equations, int dim);
 double MeanNearestCentreDistance(const RowMatrix& centres,
                                  const RowMatrix& points);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_SELECTION_KMEANS_H_

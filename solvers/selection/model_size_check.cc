@@ -15,6 +15,9 @@
 
 namespace nullspace {
 
+using internal::LoadYamlDocument;
+using internal::ResolveThreads;
+
 double NormalEquationsBytes(int64_t weights, int threads) {
   const double p = static_cast<double>(weights);
   return (ResolveThreads(threads) + 2) * p * p * sizeof(double);

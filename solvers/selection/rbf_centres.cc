@@ -8,7 +8,7 @@
 #include <nullspace/datasets/dataset.h>
 #include <nullspace/solvers/selection/model_size_check.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
                            int64_t equations,
@@ -79,4 +79,4 @@ std::string OrthogonalProjectionNote(const Dataset& data) {
   return note;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

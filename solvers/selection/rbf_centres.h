@@ -18,7 +18,7 @@
 #include <nullspace/datasets/dataset.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct RbfCentresOptions {
   // Fixed centres (K×D); when set, the problem's `centres` is ignored.
@@ -48,6 +48,6 @@ RbfCentres PlaceRbfCentres(const ProblemSpec& spec, const RowMatrix& points,
 // carry N columns — warns if some N_n is not symmetric (W ≠ I).
 std::string OrthogonalProjectionNote(const Dataset& data);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_SELECTION_RBF_CENTRES_H_

@@ -8,7 +8,7 @@
 #include "problems/rows/whitened_rows.h"
 #include <nullspace/models/gaussian_rbf.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 MatrixXd RbfKernelMatrix(const GaussianRbf& basis) {
   const int k = basis.size();
@@ -76,4 +76,4 @@ std::unique_ptr<LinearRows> InPenaltyCoordinates(
                                         WhitenRbfBasis(basis).transform);
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -33,7 +33,7 @@
 #include <nullspace/models/gaussian_rbf.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Relative eigenvalue floor of the whitening (see above).
 inline constexpr double kRkhsTolerance = 1e-15;
@@ -77,6 +77,6 @@ std::string DescribePenalty(bool rkhs);
 std::unique_ptr<LinearRows> InPenaltyCoordinates(
     std::unique_ptr<LinearRows> rows, const GaussianRbf& basis, bool rkhs);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_SELECTION_RKHS_PENALTY_H_

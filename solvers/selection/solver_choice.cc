@@ -5,7 +5,7 @@
 
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 void ThrowNormalEquationsWithLoss(const std::string& path) {
@@ -142,4 +142,4 @@ bool UsesNormalEquations(const SolverSpec& solver, const std::string& path) {
   return true;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

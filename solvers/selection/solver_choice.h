@@ -25,7 +25,7 @@
 
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Ceres stores Jacobian non-zeros in an int: stay below this.
 inline constexpr int64_t kCeresNonzeroLimit = int64_t{2000000000};
@@ -75,6 +75,6 @@ ceres::LinearSolverType ChooseLinearSolver(LinearSolverKind kind,
 // `path` when that is asked with a robust loss.
 bool UsesNormalEquations(const SolverSpec& solver, const std::string& path);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_SELECTION_SOLVER_CHOICE_H_

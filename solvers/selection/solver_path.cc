@@ -20,7 +20,7 @@
 #include "solvers/linalg/sparse_normal_equations.h"
 #include <nullspace/base/error.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 constexpr int kBlockSize = 8;
@@ -213,4 +213,4 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
   return fit;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -42,7 +42,7 @@
 #include <nullspace/models/gaussian_rbf.h>
 #include <nullspace/problems/problem_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // Relative cut-off of the truncated Gaussians.
 inline constexpr double kRbfCutoff = 1e-8;
@@ -71,6 +71,6 @@ FinalLinearFit FitPotentialWeights(const GaussianRbf& basis,
                                    const std::string& path,
                                    const ProjectionFactors* factors = nullptr);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_SELECTION_SOLVER_PATH_H_

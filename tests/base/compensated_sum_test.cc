@@ -9,6 +9,11 @@
 #include <nullspace/base/random.h>
 
 namespace nullspace {
+
+using internal::AddDoubleDouble;
+using internal::CompensatedSum;
+using internal::RoundPacked;
+
 namespace {
 
 TEST(CompensatedSum, TotalDoesNotDependOnTheGrouping) {

@@ -11,6 +11,13 @@
 #include <vector>
 
 namespace nullspace {
+
+using internal::OverlapLaunch;
+using internal::ParallelFor;
+using internal::ParallelWorkers;
+using internal::ResolveThreads;
+using internal::RunWorkers;
+
 namespace {
 
 TEST(ParallelForTest, ResolveThreadsKeepsACountAndMapsAutoToTheCores) {

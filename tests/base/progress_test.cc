@@ -10,6 +10,11 @@
 #include <vector>
 
 namespace nullspace {
+
+using internal::Progress;
+using internal::ProgressTicker;
+using internal::SetProgressSink;
+
 namespace {
 
 TEST(Progress, LineShowsCountPercentageAndTimeLeft) {

@@ -10,6 +10,9 @@
 #include <nullspace/base/random.h>
 
 namespace nullspace {
+
+using internal::PrioritySample;
+
 namespace {
 
 RowMatrix Rows(int64_t n, uint64_t seed) {

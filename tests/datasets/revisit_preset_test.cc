@@ -8,6 +8,11 @@
 #include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
+
+using internal::EuclidPoint;
+using internal::EuclidReconstruction;
+using internal::ReconstructPolicy;
+
 namespace {
 
 TEST(RevisitPreset, EuclidReconstructsEveryPointExactly) {

@@ -14,6 +14,10 @@
 #include <nullspace/base/error.h>
 
 namespace nullspace {
+
+using internal::TrajectoryOwners;
+using internal::TrajectorySample;
+
 namespace {
 
 // 120 trajectories of 5 to 40 rows; column 0 is the trajectory id, row r is

@@ -19,6 +19,14 @@
 #include <nullspace/models/local_linear_policy.h>
 
 namespace nullspace {
+
+using internal::FitPolicy;
+using internal::InconsistencyResiduals;
+using internal::InconsistencyWeighting;
+using internal::PolicyFit;
+using internal::PolicyFitOptions;
+using internal::SolvePolicy;
+
 namespace {
 
 // The CCL peer: returns its predictions at `test`.

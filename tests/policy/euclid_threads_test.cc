@@ -11,6 +11,15 @@
 #include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
+
+using internal::EuclidOptions;
+using internal::EuclidPoint;
+using internal::EuclidReconstruction;
+using internal::GroupStates;
+using internal::ReconstructPolicy;
+using internal::StateGroup;
+using internal::StateIndex;
+
 namespace {
 
 Dataset Revisits(int points, unsigned seed) {

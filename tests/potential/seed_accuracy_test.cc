@@ -14,6 +14,11 @@
 #include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
+
+using internal::FitIntegrate;
+using internal::FitPotential;
+using internal::RbfFitOptions;
+
 namespace {
 
 ProblemSpec Spec(Method method, ProjectionMode projection) {

@@ -154,7 +154,7 @@ inline Dataset MakeTrajectoryData(const PotentialFunction& potential,
 struct SmallTrajectoryProblem {
   Dataset data;
   GaussianRbf basis;
-  std::vector<TrajectoryRange> trajs;
+  std::vector<internal::TrajectoryRange> trajs;
   VectorXd values;
 };
 
@@ -164,10 +164,10 @@ inline SmallTrajectoryProblem MakeSmallTrajectoryProblem() {
   options.steps = 6;
   SmallTrajectoryProblem problem;
   problem.data = MakeTrajectoryData(SinusoidalPotential, options);
-  problem.basis = GaussianRbf(KMeansCentres(problem.data.x, 5), 0.6);
-  problem.trajs = SplitTrajectories(problem.data);
-  problem.values = IntegrateAlongTrajectories(problem.data, problem.trajs,
-                                              IntegrationRule::kTrapezoid);
+  problem.basis = GaussianRbf(internal::KMeansCentres(problem.data.x, 5), 0.6);
+  problem.trajs = internal::SplitTrajectories(problem.data);
+  problem.values = internal::IntegrateAlongTrajectories(
+      problem.data, problem.trajs, IntegrationRule::kTrapezoid);
   return problem;
 }
 

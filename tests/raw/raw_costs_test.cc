@@ -15,6 +15,15 @@
 #include <nullspace/base/matrix.h>
 
 namespace nullspace {
+
+using internal::ComponentCost;
+using internal::ComponentResidual;
+using internal::ConstraintCost;
+using internal::ConstraintPriorCost;
+using internal::ConstraintResidual;
+using internal::ConstraintResidualSize;
+using internal::ConstraintSamples;
+
 namespace {
 
 bool Check(const ceres::CostFunction& cost, double* w) {

@@ -17,6 +17,15 @@
 #include <nullspace/solvers/solve.h>
 
 namespace nullspace {
+
+using internal::ComponentFit;
+using internal::ComponentFitOptions;
+using internal::ConstraintFit;
+using internal::FitComponent;
+using internal::FitConstraint;
+using internal::kZeroComponentShare;
+using internal::PredictProjections;
+
 namespace {
 
 ProblemSpec Spec(Method method) {

@@ -16,6 +16,9 @@
 #include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
+
+using internal::KMeansCentres;
+
 namespace {
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();

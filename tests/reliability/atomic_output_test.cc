@@ -25,6 +25,10 @@
 #include <nullspace/models/model_file.h>
 
 namespace nullspace {
+
+using internal::AtomicFile;
+using internal::OutputSet;
+
 namespace {
 
 using test::FailsCleanly;

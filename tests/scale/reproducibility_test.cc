@@ -11,6 +11,12 @@
 #include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
+
+using internal::FitIntegrate;
+using internal::MakeSolverOptions;
+using internal::ProblemShape;
+using internal::RbfFitOptions;
+
 namespace {
 
 TEST(ReproducibilityTest, CeresSchurPathsRunOnOneThread) {

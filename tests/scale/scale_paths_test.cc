@@ -23,6 +23,31 @@
 #include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
+
+using internal::AccumulateNormalEquations;
+using internal::AccumulateSparseNormalEquations;
+using internal::AddLowerGramAvx512;
+using internal::AddLowerGramBlas;
+using internal::AddNormalEquationsAvx512;
+using internal::AddNormalEquationsBlock;
+using internal::AddTransposeTimes;
+using internal::ChooseSolverPath;
+using internal::FactorCholeskyLower;
+using internal::FinalLinearFit;
+using internal::FitPotential;
+using internal::FitPotentialWeights;
+using internal::KnownProjectionRows;
+using internal::LimitBlasIdleSpinning;
+using internal::LowerGramKernelAvailable;
+using internal::NormalEquations;
+using internal::RbfFitOptions;
+using internal::SamplesWithAction;
+using internal::SingleThreadedBlas;
+using internal::SolveCholeskyLower;
+using internal::SolverPath;
+using internal::SparseAccumulationStats;
+using internal::TruncatedPotentialRows;
+
 namespace {
 
 using test::MakeSyntheticData;

@@ -19,6 +19,10 @@
 #include <nullspace/solvers/solve.h>
 
 namespace nullspace {
+
+using internal::KMeansCentres;
+using internal::KMeansOptions;
+
 namespace {
 
 TEST(ThreadCountTest, CsvReadingAndGatheringDoNotDependOnThreads) {

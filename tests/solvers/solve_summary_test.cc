@@ -14,6 +14,12 @@
 #include <nullspace/solvers/solve.h>
 
 namespace nullspace {
+
+using internal::ChooseLinearSolver;
+using internal::kCeresDenseQrFlops;
+using internal::ProblemShape;
+using internal::UsesNormalEquations;
+
 namespace {
 
 TEST(SolveSummaryTest, SolveReadsTheDataAndSummarisesTheFit) {

@@ -14,6 +14,16 @@
 #include <nullspace/base/random.h>
 
 namespace nullspace {
+
+using internal::AccumulateNormalEquations;
+using internal::FactorProjections;
+using internal::FinalLinearFit;
+using internal::FitPotentialWeights;
+using internal::KnownProjectionRows;
+using internal::NormalEquations;
+using internal::ProjectionFactors;
+using internal::SquaredResidual;
+
 namespace {
 
 using test::MakeSyntheticData;

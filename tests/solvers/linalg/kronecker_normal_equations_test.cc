@@ -15,6 +15,26 @@
 #include <nullspace/base/random.h>
 
 namespace nullspace {
+
+using internal::AccumulateKroneckerParts;
+using internal::AccumulateNormalEquations;
+using internal::AccumulatePartNormalEquations;
+using internal::CeresLinearFit;
+using internal::FitLinearRowsWithCeres;
+using internal::FitPolicy;
+using internal::InconsistencyResiduals;
+using internal::KnownProjectionResiduals;
+using internal::KroneckerRows;
+using internal::LinearRows;
+using internal::NormalEquations;
+using internal::PolicyFit;
+using internal::PolicyFitOptions;
+using internal::PolicyResiduals;
+using internal::RbfPolicyRows;
+using internal::RidgeSolution;
+using internal::SolveRidge;
+using internal::SquaredResidual;
+
 namespace {
 
 // Random factors: K features, blocks of 0…4 rows of D signed entries (some

@@ -21,6 +21,33 @@
 #include "tests/potential/synthetic_data.h"
 
 namespace nullspace {
+
+using internal::AccumulateNormalEquations;
+using internal::AccumulatePartNormalEquations;
+using internal::CentredTrajectoryRows;
+using internal::CeresLinearFit;
+using internal::FitLinearRowsWithCeres;
+using internal::HeldOutMask;
+using internal::HyperparameterCandidate;
+using internal::HyperparameterChoice;
+using internal::HyperparameterSearchOptions;
+using internal::KMeansCentres;
+using internal::KnownProjectionRows;
+using internal::LinearRows;
+using internal::LinearRowsCost;
+using internal::MeanNearestCentreDistance;
+using internal::NormalEquations;
+using internal::RidgeCost;
+using internal::RidgeSolution;
+using internal::RowsForWidth;
+using internal::SamplesWithAction;
+using internal::SearchHyperparameters;
+using internal::SolveRidge;
+using internal::SquaredResidual;
+using internal::TrajectoryPotentialCost;
+using internal::TrajectoryRange;
+using internal::UnknownProjectionRows;
+
 namespace {
 
 using test::MakeSyntheticData;

@@ -14,6 +14,16 @@
 #include <nullspace/base/random.h>
 
 namespace nullspace {
+
+using internal::EuclidOptions;
+using internal::EuclidPoint;
+using internal::EuclidReconstruction;
+using internal::GroupStates;
+using internal::ReconstructPolicy;
+using internal::SolveEuclidPoint;
+using internal::StateGroup;
+using internal::StateIndex;
+
 namespace {
 
 using test::RandomProjection;

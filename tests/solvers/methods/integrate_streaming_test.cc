@@ -16,6 +16,10 @@
 #include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
+
+using internal::FitIntegrate;
+using internal::RbfFitOptions;
+
 namespace {
 
 ProblemSpec IntegrateSpec(const std::string& data) {

@@ -14,6 +14,12 @@
 #include <nullspace/datasets/metrics.h>
 
 namespace nullspace {
+
+using internal::LargestNormOptions;
+using internal::LargestNormTraining;
+using internal::SelectLargestNorm;
+using internal::TrainWithLargestNorm;
+
 namespace {
 
 using test::RandomProjection;

@@ -18,6 +18,15 @@
 #include <nullspace/models/model_file.h>
 
 namespace nullspace {
+
+using internal::FitPolicy;
+using internal::InconsistencyResiduals;
+using internal::InconsistencyWeighting;
+using internal::KnownProjectionResiduals;
+using internal::PolicyFit;
+using internal::PolicyFitOptions;
+using internal::PolicyResiduals;
+
 namespace {
 
 using test::RandomProjection;

@@ -14,6 +14,14 @@
 #include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
+
+using internal::FitIntegrate;
+using internal::FitPotential;
+using internal::IntegrateAlongTrajectories;
+using internal::RbfFitOptions;
+using internal::SplitTrajectories;
+using internal::TrajectoryRange;
+
 namespace {
 
 using test::MakeSyntheticData;

@@ -7,6 +7,12 @@
 #include <vector>
 
 namespace nullspace {
+
+using internal::AutoCentreCount;
+using internal::KMeansCentres;
+using internal::KMeansOptions;
+using internal::MeanNearestCentreDistance;
+
 namespace {
 
 TEST(KMeansTest, FindsWellSeparatedClusters) {

@@ -14,6 +14,10 @@
 #include <nullspace/solvers/selection/model_size_check.h>
 
 namespace nullspace {
+
+using internal::PlaceRbfCentres;
+using internal::RbfCentresOptions;
+
 namespace {
 
 std::string BigProblem() {

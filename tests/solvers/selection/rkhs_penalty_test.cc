@@ -22,6 +22,31 @@
 #include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
+
+using internal::AccumulateNormalEquations;
+using internal::FitPotential;
+using internal::FoldAssignment;
+using internal::HyperparameterSearchOptions;
+using internal::KMeansCentres;
+using internal::KnownProjectionRows;
+using internal::kRkhsMaxCentres;
+using internal::kRkhsTolerance;
+using internal::LinearRows;
+using internal::LinearRowsCost;
+using internal::NormalEquations;
+using internal::RbfFitOptions;
+using internal::RbfKernelMatrix;
+using internal::RkhsWhitening;
+using internal::SamplesWithAction;
+using internal::SolveRidge;
+using internal::TrajectoryPotentialCost;
+using internal::TrajectoryRange;
+using internal::UnknownProjectionRows;
+using internal::UseRkhsPenalty;
+using internal::WhitenedCost;
+using internal::WhitenedRows;
+using internal::WhitenRbfBasis;
+
 namespace {
 
 using test::MakeSyntheticData;
