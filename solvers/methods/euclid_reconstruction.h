@@ -35,7 +35,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 struct EuclidOptions {
   // Rows whose states differ by at most this (Euclidean) are one point.
@@ -120,6 +120,6 @@ EuclidReconstruction ReconstructPolicy(const ConstRowMatrixRef& x,
                                        const ConstRowMatrixRef& u,
                                        const EuclidOptions& options = {});
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_EUCLID_RECONSTRUCTION_H_
