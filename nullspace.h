@@ -8,6 +8,7 @@
 #ifndef NULLSPACE_NULLSPACE_H_
 #define NULLSPACE_NULLSPACE_H_
 
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 #include <nullspace/base/matrix.h>
 #include <nullspace/base/random.h>

@@ -54,7 +54,6 @@ DEFINE_int32(task_row, 0,
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::OutputSet;
 
 const char kGenerateUsage[] =

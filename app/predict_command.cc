@@ -31,7 +31,6 @@ DECLARE_string(columns);
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::OutputSet;
 using internal::ParseColumnMappingText;
 

@@ -55,7 +55,6 @@ DEFINE_double(task_tolerance, 1e-6,
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::OutputFolder;
 using internal::OutputSet;
 using internal::Progress;

@@ -51,7 +51,6 @@ DEFINE_string(robot_grid_joints, "1,2",
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::OutputFolder;
 using internal::OutputSet;
 

@@ -20,7 +20,6 @@ DECLARE_int32(threads);
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::Communicator;
 using internal::OutputSet;
 using internal::World;

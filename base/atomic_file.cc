@@ -1,5 +1,3 @@
-#include "base/atomic_file.h"
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -15,9 +13,17 @@
 
 #include "base/output_checks.h"
 #include "base/signal_cleanup.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 
-namespace nullspace::internal {
+namespace nullspace {
+
+using internal::CheckOutputPath;
+using internal::CheckPathText;
+using internal::IsStandardStream;
+using internal::RegisterTemporaryFile;
+using internal::UnregisterTemporaryFile;
+
 namespace {
 
 std::string TemporaryPathFor(const std::string& path) {
@@ -187,4 +193,4 @@ std::string ReadWholeTextFile(const std::string& path, size_t max_bytes) {
   return ReadFileBounded(path, max_bytes, true);
 }
 
-}  // namespace nullspace::internal
+}  // namespace nullspace

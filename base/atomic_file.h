@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace nullspace::internal {
+namespace nullspace {
 
 class AtomicFile {
  public:
@@ -69,6 +69,6 @@ std::string ReadWholeFile(const std::string& path,
 std::string ReadWholeTextFile(const std::string& path,
                               size_t max_bytes = size_t{1} << 32);
 
-}  // namespace nullspace::internal
+}  // namespace nullspace
 
 #endif  // NULLSPACE_BASE_ATOMIC_FILE_H_

@@ -24,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-#include "base/atomic_file.h"
+#include <nullspace/base/atomic_file.h>
 
 namespace nullspace::internal {
 

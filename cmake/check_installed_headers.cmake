@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
-# ctest: no installed header includes a header that is not installed.
+# ctest: no installed header includes a header that is not installed, or
+# names the internal namespace (its declarations are not installed either).
 #   cmake -DSOURCE_DIR=… -DPUBLIC_HEADERS="a.h;b.h" -DINTERNAL_HEADERS="…"
 #         -P cmake/check_installed_headers.cmake
 # An include "X" or <nullspace/X> that names a header of the project (in
@@ -8,6 +9,11 @@ cmake_minimum_required(VERSION 3.18)
 set(errors)
 set(public ${PUBLIC_HEADERS} version.h nullspace.h)
 foreach(header ${PUBLIC_HEADERS})
+  file(STRINGS ${SOURCE_DIR}/${header} internal_uses REGEX "internal::|namespace internal")
+  foreach(line ${internal_uses})
+    string(STRIP "${line}" line)
+    list(APPEND errors "${header} names the internal namespace: ${line}")
+  endforeach()
   file(STRINGS ${SOURCE_DIR}/${header} lines REGEX "^[ \t]*#[ \t]*include")
   foreach(line ${lines})
     if(NOT line MATCHES "#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"]")
@@ -26,6 +32,6 @@ endforeach()
 list(LENGTH PUBLIC_HEADERS count)
 if(errors)
   string(REPLACE ";" "\n  " text "${errors}")
-  message(FATAL_ERROR "installed headers include internal ones:\n  ${text}")
+  message(FATAL_ERROR "installed headers use internal ones:\n  ${text}")
 endif()
 message(STATUS "${count} installed headers include only installed headers")

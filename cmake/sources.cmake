@@ -123,6 +123,7 @@ set(NULLSPACE_SOURCES
 
 set(NULLSPACE_PUBLIC_HEADERS
   nullspace.h
+  base/atomic_file.h
   datasets/io/column_mapping.h
   datasets/io/hdf5_reader.h
   datasets/io/recording.h
@@ -191,7 +192,6 @@ set(NULLSPACE_INTERNAL_HEADERS
   solvers/chunk_dataset.h
   solvers/methods/rbf_fit_options.h
   solvers/methods/rbf_hyperparameters.h
-  base/atomic_file.h
   base/progress.h
   base/enum_names.h
   base/yaml_reader.h

@@ -13,7 +13,6 @@
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::ParallelFor;
 
 namespace {

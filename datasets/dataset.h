@@ -113,7 +113,7 @@ RowMatrix DatasetValues(const Dataset& data);
 // Writes a data set in the interface's CSV format, atomically.
 void WriteDataset(const std::string& path, const Dataset& data);
 // The same into `file` (of an OutputSet), which the caller commits.
-void WriteDataset(internal::AtomicFile* file, const Dataset& data);
+void WriteDataset(AtomicFile* file, const Dataset& data);
 
 }  // namespace nullspace
 

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "base/atomic_file.h"
 #include "models/json_fields.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 #include <nullspace/models/local_linear_policy.h>
 #include <nullspace/models/rbf_policy.h>
@@ -14,12 +14,10 @@
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::JsonField;
 using internal::JsonInteger;
 using internal::JsonNumber;
 using internal::JsonString;
-using internal::ReadWholeTextFile;
 
 namespace {
 

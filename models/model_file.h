@@ -21,9 +21,7 @@
 
 namespace nullspace {
 
-namespace internal {
 class AtomicFile;
-}  // namespace internal
 
 inline constexpr const char* kModelFormat = "nullspace-model";
 inline constexpr int kModelVersion = 1;
@@ -66,7 +64,7 @@ ModelFile ModelFileFromJson(const nlohmann::json& json,
 // Writes atomically (temporary file, fsync, rename).
 void WriteModelFile(const std::string& path, const ModelFile& file);
 // The same into `out` (of an OutputSet), which the caller commits.
-void WriteModelFile(internal::AtomicFile* out, const ModelFile& file);
+void WriteModelFile(AtomicFile* out, const ModelFile& file);
 ModelFile ReadModelFile(const std::string& path);
 // Parses model-file text; `path` names it in errors. A key that appears twice
 // in one object is an error (as in YAML files), not "the last one wins".

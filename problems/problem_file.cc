@@ -10,12 +10,12 @@
 #include <string_view>
 #include <vector>
 
-#include "base/atomic_file.h"
 #include "base/enum_names.h"
 #include "base/yaml_reader.h"
 #include "models/method_names.h"
 #include "problems/column_mapping_file.h"
 #include "problems/robot_weighting_file.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/io/shards.h>
 
@@ -28,7 +28,6 @@ using internal::LoadYamlDocument;
 using internal::NameOf;
 using internal::ParseColumnMapping;
 using internal::ParseRobotWeighting;
-using internal::ReadWholeTextFile;
 using internal::ResolveRelativeTo;
 using internal::RobotWeightingName;
 using internal::ValueOf;

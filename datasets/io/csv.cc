@@ -13,14 +13,13 @@
 #include <limits>
 #include <set>
 
-#include "base/atomic_file.h"
 #include "base/output_checks.h"
 #include "base/parallel_for.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::CheckPathText;
 using internal::IsStandardStream;
 using internal::ParallelFor;

@@ -28,9 +28,7 @@
 
 namespace nullspace {
 
-namespace internal {
 class AtomicFile;
-}  // namespace internal
 
 struct CsvTable {
   std::string path;                  // for error messages
@@ -154,8 +152,8 @@ void AppendCsvNumber(double value, std::string* out);
 void WriteCsv(const std::string& path, const std::vector<std::string>& columns,
               const RowMatrix& values);
 // The same into `file` (of an OutputSet), which the caller commits.
-void WriteCsv(internal::AtomicFile* file,
-              const std::vector<std::string>& columns, const RowMatrix& values);
+void WriteCsv(AtomicFile* file, const std::vector<std::string>& columns,
+              const RowMatrix& values);
 
 }  // namespace nullspace
 

@@ -9,8 +9,8 @@
 #include <set>
 #include <vector>
 
-#include "base/atomic_file.h"
 #include "base/yaml_reader.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/robot/robot_constraint.h>
 #include <nullspace/datasets/robot/robot_model.h>
@@ -22,7 +22,6 @@
 namespace nullspace {
 
 using internal::LoadYamlDocument;
-using internal::ReadWholeTextFile;
 using internal::ResolveRelativeTo;
 using internal::YamlReader;
 

@@ -26,7 +26,6 @@
 
 namespace nullspace {
 
-using internal::AtomicFile;
 using internal::OutputSet;
 
 namespace {
