@@ -20,6 +20,10 @@ DECLARE_int32(threads);
 
 namespace nullspace {
 
+using internal::Communicator;
+using internal::OutputSet;
+using internal::World;
+
 const char kSolveUsage[] =
     "usage: nullspace solve PROBLEM.yaml [--output MODEL.json] [--threads N]\n"
     "\n"

@@ -24,9 +24,9 @@
 #include <utility>
 #include <vector>
 
-#include "base/atomic_file.h"
+#include <nullspace/base/atomic_file.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class OutputSet {
  public:
@@ -70,6 +70,6 @@ class OutputFolder {
   bool kept_ = false;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_BASE_OUTPUT_SET_H_

@@ -9,8 +9,8 @@
 #include <set>
 #include <vector>
 
-#include "base/atomic_file.h"
 #include "base/yaml_reader.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/robot/robot_constraint.h>
 #include <nullspace/datasets/robot/robot_model.h>
@@ -20,6 +20,11 @@
 #include <nullspace/datasets/simulation/task_constraint.h>
 
 namespace nullspace {
+
+using internal::LoadYamlDocument;
+using internal::ResolveRelativeTo;
+using internal::YamlReader;
+
 namespace {
 
 // Rethrows an InputError from a check as "file:line:column: 'key' message".

@@ -10,7 +10,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/metrics.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 RowMatrix PredictProjections(const ConstraintModel& model,
                              const Dataset& points) {
@@ -89,4 +89,4 @@ SolveResult SolveConstraint(const ProblemSpec& spec, const Dataset& data) {
   return result;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -13,7 +13,7 @@
 #include "solvers/linalg/linear_least_squares.h"
 #include "solvers/methods/state_index.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 
 int64_t CountRepeatedRows(const ConstRowMatrixRef& m,
                           const std::vector<Eigen::Index>& rows) {
@@ -209,4 +209,4 @@ RowMatrix EuclidReconstruction::Table() const {
   return table;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
