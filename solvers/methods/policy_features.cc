@@ -5,7 +5,7 @@
 
 #include "base/simd_dispatch.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // exp(x) for x <= 0 in a form the compiler vectorises: x = k·ln 2 + r,
@@ -89,4 +89,4 @@ void PolicyFeatures::operator()(const double* x, double* features) const {
   for (int i = 0; i < k; ++i) features[i] /= sum;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

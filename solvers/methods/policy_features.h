@@ -12,7 +12,7 @@
 
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 class PolicyFeatures {
  public:
@@ -30,6 +30,6 @@ class PolicyFeatures {
   bool normalised_;
 };
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_METHODS_POLICY_FEATURES_H_

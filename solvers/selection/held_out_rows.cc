@@ -4,7 +4,7 @@
 
 #include "base/parallel_for.h"
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Samples per worker: enough to pay for a thread and its row buffer.
@@ -90,4 +90,4 @@ std::vector<double> HeldOutSquaredResiduals(
   return squared;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

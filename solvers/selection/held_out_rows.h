@@ -20,7 +20,7 @@
 #include "problems/rows/linear_rows.h"
 #include <nullspace/base/matrix.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 // What the search needs of the held-out part besides its errors: the sums
 // NormalEquations would hold for it, except BᵀB and Bᵀy.
@@ -42,6 +42,6 @@ std::vector<double> HeldOutSquaredResiduals(
     const LinearRows& rows, const std::vector<int64_t>& samples,
     const std::vector<const VectorXd*>& weights, int threads);
 
-}  // namespace nullspace
+}  // namespace nullspace::internal
 
 #endif  // NULLSPACE_SOLVERS_SELECTION_HELD_OUT_ROWS_H_

@@ -11,6 +11,9 @@
 #include <nullspace/models/rbf_policy.h>
 
 namespace nullspace {
+
+using internal::PolicyFeatures;
+
 namespace {
 
 TEST(PolicyFeatures, EqualTheRbfPolicysFeatures) {

@@ -15,6 +15,20 @@
 #include <nullspace/base/random.h>
 
 namespace nullspace {
+
+using internal::AccumulatePartNormalEquations;
+using internal::HeldOutSquaredResiduals;
+using internal::HeldOutSums;
+using internal::HyperparameterCandidate;
+using internal::HyperparameterChoice;
+using internal::HyperparameterSearchOptions;
+using internal::LinearRows;
+using internal::NormalEquations;
+using internal::RowsForWidth;
+using internal::SearchHyperparameters;
+using internal::SquaredResidual;
+using internal::SumHeldOut;
+
 namespace {
 
 // y = sin(3x₁) + x₂² sampled at random 2-D points, one or two rows per
