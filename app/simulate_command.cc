@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/simulate_outputs.h"
 #include "base/output_checks.h"
-#include "base/output_set.h"
 #include "base/progress.h"
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/io/csv.h>
@@ -55,8 +55,6 @@ DEFINE_double(task_tolerance, 1e-6,
 
 namespace nullspace {
 
-using internal::OutputFolder;
-using internal::OutputSet;
 using internal::Progress;
 
 const char kSimulateUsage[] =
@@ -253,15 +251,8 @@ int RunSimulate(const std::vector<std::string>& positional) {
   }
   // The folder and every file in it are checked (temporary files made)
   // before the work; all files are replaced together at the end.
-  OutputFolder folder(FLAGS_output);
-  OutputSet outputs({FLAGS_model});
-  std::vector<AtomicFile*> task_files;
-  for (const std::string& task : tasks) {
-    task_files.push_back(&outputs.Add(FLAGS_output + "/" + task + ".csv"));
-  }
-  AtomicFile* grid_file = FLAGS_grid_points > 0
-                              ? &outputs.Add(FLAGS_output + "/grid.csv")
-                              : nullptr;
+  SimulateOutputs outputs(FLAGS_output, tasks, FLAGS_grid_points > 0,
+                          {FLAGS_model});
   const ModelFile model = ReadModelFile(FLAGS_model);
   if (model.dim() != arm.links()) {
     ThrowInputError(FLAGS_model, "has dimension " +
@@ -335,11 +326,12 @@ int RunSimulate(const std::vector<std::string>& positional) {
     rows.middleRows(0, length) = ReplayRows(run.truth, 0);
     rows.middleRows(length, length) = ReplayRows(run.learnt, 1);
     rows.middleRows(2 * length, length) = ReplayRows(run.none, 2);
-    WriteCsv(task_files[i], columns, rows);
+    WriteCsv(outputs.task_file(i), columns, rows);
   }
-  if (grid_file != nullptr) WriteCsv(grid_file, grid.columns, grid.values);
+  if (outputs.grid_file() != nullptr) {
+    WriteCsv(outputs.grid_file(), grid.columns, grid.values);
+  }
   outputs.Commit();
-  folder.Keep();
 
   std::printf("# %s vs %s; hand moves (%g, %g) in %g s from q = (%s)\n",
               truth->Describe().c_str(), learnt.Describe().c_str(), move[0],

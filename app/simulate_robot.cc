@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "base/output_set.h"
+#include "app/simulate_outputs.h"
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/io/csv.h>
 #include <nullspace/datasets/robot/robot_model.h>
@@ -50,9 +50,6 @@ DEFINE_string(robot_grid_joints, "1,2",
               "simulate: the two joints (1-based) of the robot's phi/a grid.");
 
 namespace nullspace {
-
-using internal::OutputFolder;
-using internal::OutputSet;
 
 namespace {
 
@@ -90,15 +87,8 @@ int RunSimulateRobot(const RobotSource& source,
                      const std::vector<std::string>& tasks) {
   // As on the planar arm: the folder and every file in it are checked
   // (temporary files made) before the work, and replaced together at the end.
-  OutputFolder folder(FLAGS_output);
-  OutputSet outputs({FLAGS_model, source.urdf});
-  std::vector<AtomicFile*> task_files;
-  for (const std::string& task : tasks) {
-    task_files.push_back(&outputs.Add(FLAGS_output + "/" + task + ".csv"));
-  }
-  AtomicFile* grid_file = FLAGS_grid_points > 0
-                              ? &outputs.Add(FLAGS_output + "/grid.csv")
-                              : nullptr;
+  SimulateOutputs outputs(FLAGS_output, tasks, FLAGS_grid_points > 0,
+                          {FLAGS_model, source.urdf});
   const RobotModel robot = RobotModel::FromSource(source);
   const int dof = robot.dof();
   const ModelFile model = ReadModelFile(FLAGS_model);
@@ -221,11 +211,12 @@ int RunSimulateRobot(const RobotSource& source,
     rows.middleRows(0, length) = RobotReplayRows(run.truth, 0);
     rows.middleRows(length, length) = RobotReplayRows(run.learnt, 1);
     rows.middleRows(2 * length, length) = RobotReplayRows(run.none, 2);
-    WriteCsv(task_files[k], columns, rows);
+    WriteCsv(outputs.task_file(k), columns, rows);
   }
-  if (grid_file != nullptr) WriteCsv(grid_file, grid_columns, grid);
+  if (outputs.grid_file() != nullptr) {
+    WriteCsv(outputs.grid_file(), grid_columns, grid);
+  }
   outputs.Commit();
-  folder.Keep();
 
   const auto differences = [&](const RobotReplay& a, const RobotReplay& b,
                                double* rms, double* max, double* final) {

@@ -28,15 +28,7 @@ pool="[hand, hand_z+hand_orientation, 'link:panda_link4', none]"
 # small: the policy visibly moves the joints during the replay.
 start=0.4,0.3,-0.3,-1.2,0.3,2.2,0.4
 
-python=${PYTHON:-}
-if [ -z "$python" ]; then
-  for candidate in python3 /usr/bin/python3; do
-    if "$candidate" -c "import matplotlib, numpy" 2>/dev/null; then
-      python=$candidate
-      break
-    fi
-  done
-fi
+source scripts/plotting_python.sh
 
 for potential in quadratic sinusoidal; do
   dir=$out/$potential

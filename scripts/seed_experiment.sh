@@ -23,15 +23,7 @@ out=${1:-${OUT_DIR:-out/seed}}
 bash scripts/build.sh >/dev/null
 app=build/nullspace
 
-python=${PYTHON:-}
-if [ -z "$python" ]; then
-  for candidate in python3 /usr/bin/python3; do
-    if "$candidate" -c "import matplotlib, numpy" 2>/dev/null; then
-      python=$candidate
-      break
-    fi
-  done
-fi
+source scripts/plotting_python.sh
 if [ -z "$python" ]; then
   echo "error: no python3 with numpy and matplotlib (apt-get install" \
        "python3-numpy python3-matplotlib, or set PYTHON)" >&2

@@ -11,11 +11,14 @@
 #include <string>
 
 #include "tests/robot/robot_test_util.h"
+#include "tests/solve_test_util.h"
 #include <nullspace/base/random.h>
 #include <nullspace/datasets/robot/robot_constraint.h>
 #include <nullspace/datasets/simulation/null_space_projection.h>
 
 namespace nullspace {
+
+using test::RandomMatrix;
 namespace {
 
 using Factorization = NullSpaceProjection::Factorization;
@@ -23,14 +26,6 @@ using Factorization = NullSpaceProjection::Factorization;
 // The agreement the Cholesky path promises (the header: ~1e-12, here with
 // a margin for the factor-of-k slack of the 1-norm condition estimate).
 constexpr double kTolerance = 1e-11;
-
-Eigen::MatrixXd RandomMatrix(int rows, int cols, Random* rng) {
-  Eigen::MatrixXd m(rows, cols);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) m(r, c) = rng->Uniform(-1.0, 1.0);
-  }
-  return m;
-}
 
 // A k×n matrix with singular values 1, …, σ_min (log-spaced).
 Eigen::MatrixXd WithConditioning(int k, int n, double sigma_min, Random* rng) {

@@ -10,28 +10,20 @@
 
 #include "solvers/methods/integrate_solver.h"
 #include "solvers/methods/potential_solver.h"
+#include "tests/solve_test_util.h"
 #include <nullspace/datasets/metrics.h>
 #include <nullspace/datasets/simulation/presets.h>
 
 namespace nullspace {
+
+using test::MinimalSpec;
+using test::TestNupe;
 
 using internal::FitIntegrate;
 using internal::FitPotential;
 using internal::RbfFitOptions;
 
 namespace {
-
-ProblemSpec Spec(Method method, ProjectionMode projection) {
-  ProblemSpec spec;
-  spec.path = "problem.yaml";
-  spec.method = method;
-  spec.projection = projection;
-  return spec;
-}
-
-double TestNupe(const SolveResult& result, const Dataset& test) {
-  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
-}
 
 Dataset Seed(SeedPotential potential, uint64_t seed) {
   SeedExperimentOptions options;
@@ -73,7 +65,7 @@ TEST(SeedAccuracyTest, DefaultAutoSettingsMeetTheThresholds) {
   for (const SeedCase& c : cases) {
     const Dataset train = Seed(c.potential, 1);
     const Dataset test = Seed(c.potential, 2);
-    const ProblemSpec spec = Spec(c.method, c.projection);
+    const ProblemSpec spec = MinimalSpec(c.method, c.projection);
     const SolveResult result =
         c.method == Method::kIntegrate
             ? FitIntegrate(spec, train, RbfFitOptions())
@@ -98,8 +90,8 @@ void ExpectSinusoidBounds(SeedExperimentOptions options, const char* label,
        {std::pair{ProjectionMode::kKnown, known_bound},
         std::pair{ProjectionMode::kUnknown, unknown_bound}}) {
     const SolveResult result =
-        FitPotential(Spec(Method::kPotential, projection), train, projection,
-                     RbfFitOptions());
+        FitPotential(MinimalSpec(Method::kPotential, projection), train,
+                     projection, RbfFitOptions());
     const double nupe = TestNupe(result, test);
     std::printf("[ accuracy ] seed sinusoidal %s, %s: %.3e\n",
                 ToString(projection), label, nupe);
@@ -164,7 +156,7 @@ TEST(SeedAccuracyTest, HuberLossResistsOutliers) {
       for (int d = 0; d < noisy.dim; ++d)
         outliers.u(n, d) = 10.0 * rms * normal(rng);
     }
-    ProblemSpec plain = Spec(Method::kPotential, projection);
+    ProblemSpec plain = MinimalSpec(Method::kPotential, projection);
     ProblemSpec huber = plain;
     huber.solver.loss = LossKind::kHuber;
     huber.solver.loss_scale = 3.0 * sigma;

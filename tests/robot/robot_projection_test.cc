@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "tests/robot/robot_test_util.h"
+#include "tests/solve_test_util.h"
 #include "tests/test_util.h"
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/dataset.h>
@@ -20,6 +21,8 @@
 #include <nullspace/solvers/streaming_solve.h>
 
 namespace nullspace {
+
+using test::TestNupe;
 namespace {
 
 using test::RunApp;
@@ -149,10 +152,6 @@ TEST(RobotProjection, GenerateWritesTheNOfIndependentKinematics) {
       EXPECT_LT(d.x(n, i), robot.joints()[i].upper);
     }
   }
-}
-
-double TestNupe(const SolveResult& result, const Dataset& test) {
-  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
 }
 
 GenerateSpec PandaGenerateSpec(uint64_t seed) {

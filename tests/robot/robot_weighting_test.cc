@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "tests/robot/robot_test_util.h"
+#include "tests/solve_test_util.h"
 #include "tests/test_util.h"
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/metrics.h>
@@ -18,6 +19,8 @@
 #include <nullspace/solvers/solve.h>
 
 namespace nullspace {
+
+using test::TestNupe;
 namespace {
 
 using test::ShippedRobot;
@@ -132,10 +135,6 @@ TEST(RobotWeighting, RacAndOsfRecomputeForceControlsN) {
     EXPECT_LT(worst, 1e-9) << ForceWeightingName(weighting);
     EXPECT_GT(identity_differs, 1e-2) << ForceWeightingName(weighting);
   }
-}
-
-double TestNupe(const SolveResult& result, const Dataset& test) {
-  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
 }
 
 // Learning a quadratic potential from RAC force-control data without N

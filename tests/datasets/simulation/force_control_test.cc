@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "tests/solve_test_util.h"
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 #include <nullspace/datasets/simulation/arm_dynamics.h>
@@ -13,15 +14,9 @@
 #include <nullspace/datasets/simulation/task_constraint.h>
 
 namespace nullspace {
-namespace {
 
-Eigen::MatrixXd RandomMatrix(int rows, int cols, Random* rng) {
-  Eigen::MatrixXd m(rows, cols);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) m(r, c) = rng->Uniform(-1.0, 1.0);
-  }
-  return m;
-}
+using test::RandomMatrix;
+namespace {
 
 const PlanarArm& TestArm() {
   static const PlanarArm arm({1.0, 0.8, 0.6});

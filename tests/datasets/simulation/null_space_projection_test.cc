@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/solve_test_util.h"
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 #include <nullspace/datasets/simulation/null_space_projection.h>
@@ -12,15 +13,9 @@
 #include <nullspace/datasets/simulation/task_constraint.h>
 
 namespace nullspace {
-namespace {
 
-Eigen::MatrixXd RandomMatrix(int rows, int cols, Random* rng) {
-  Eigen::MatrixXd m(rows, cols);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) m(r, c) = rng->Uniform(-1.0, 1.0);
-  }
-  return m;
-}
+using test::RandomMatrix;
+namespace {
 
 Eigen::MatrixXd RandomSpd(int n, Random* rng) {
   const Eigen::MatrixXd b = RandomMatrix(n, n, rng);

@@ -8,12 +8,16 @@
 #include "problems/rows/trajectory_potential.h"
 #include "solvers/methods/integrate_solver.h"
 #include "tests/potential/synthetic_data.h"
+#include "tests/solve_test_util.h"
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 #include <nullspace/datasets/metrics.h>
 #include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
+
+using test::MinimalSpec;
+using test::TestNupe;
 
 using internal::FitIntegrate;
 using internal::FitPotential;
@@ -28,18 +32,6 @@ using test::MakeSyntheticData;
 using test::MakeTrajectoryData;
 using test::SyntheticOptions;
 using test::TrajectoryOptions;
-
-ProblemSpec Spec(Method method, ProjectionMode projection) {
-  ProblemSpec spec;
-  spec.path = "problem.yaml";
-  spec.method = method;
-  spec.projection = projection;
-  return spec;
-}
-
-double TestNupe(const SolveResult& result, const Dataset& test) {
-  return Nupe(test.a, result.model.model->EvaluateRows(test.x));
-}
 
 RbfPotential GeneratingPotential(int centres, int dim, double width,
                                  unsigned seed) {
@@ -63,7 +55,7 @@ TEST(PotentialSolverTest, RecoversGeneratingWeightsExactly) {
       MakeSyntheticData(test::RbfPotentialFunction(truth), options);
   for (ProjectionMode projection :
        {ProjectionMode::kKnown, ProjectionMode::kUnknown}) {
-    ProblemSpec spec = Spec(Method::kPotential, projection);
+    ProblemSpec spec = MinimalSpec(Method::kPotential, projection);
     spec.model.width = 0.7;
     spec.model.regularization = 0.0;
     RbfFitOptions fit;
@@ -84,7 +76,7 @@ TEST(PotentialSolverTest, UnknownProjectionLeavesOutZeroActions) {
   options.samples = 200;
   Dataset data = MakeSyntheticData(test::QuadraticPotential, options);
   for (int n = 0; n < 7; ++n) data.u.row(n * 10).setZero();
-  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kUnknown);
+  ProblemSpec spec = MinimalSpec(Method::kPotential, ProjectionMode::kUnknown);
   const SolveResult result =
       FitPotential(spec, data, ProjectionMode::kUnknown, RbfFitOptions());
   EXPECT_EQ(result.model.training["samples_left_out"], 7);
@@ -101,7 +93,7 @@ TEST(PotentialSolverTest, DegenerateInputIsAnInputError) {
   SyntheticOptions options;
   options.samples = 50;
   const Dataset data = MakeSyntheticData(test::QuadraticPotential, options);
-  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  ProblemSpec spec = MinimalSpec(Method::kPotential, ProjectionMode::kKnown);
   spec.model.width = 1e-200;  // 1/σ² overflows
   EXPECT_THROW(
       FitPotential(spec, data, ProjectionMode::kKnown, RbfFitOptions()),
@@ -141,7 +133,7 @@ TEST(PotentialSolverTest, NonConvergenceIsReported) {
   SyntheticOptions options;
   options.samples = 100;
   const Dataset data = MakeSyntheticData(test::QuadraticPotential, options);
-  ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  ProblemSpec spec = MinimalSpec(Method::kPotential, ProjectionMode::kKnown);
   spec.model.centres = 10;
   spec.solver.max_iterations = 0;
   RbfFitOptions from_zero;
@@ -167,7 +159,8 @@ TEST(PotentialSolverTest, TinyLossScaleIsNotASilentZeroModel) {
   const Dataset test = MakeSyntheticData(test::QuadraticPotential, options);
   for (double scale : {1e-300, 1e-14, 1e-6}) {
     for (LossKind loss : {LossKind::kHuber, LossKind::kCauchy}) {
-      ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+      ProblemSpec spec =
+          MinimalSpec(Method::kPotential, ProjectionMode::kKnown);
       spec.solver.loss = loss;
       spec.solver.loss_scale = scale;
       const SolveResult result =
@@ -214,7 +207,7 @@ TEST(PotentialSolverTest, AutoSettingsAreAccurateOnSmoothPotentials) {
       const Dataset train = MakeSyntheticData(c.potential, train_options);
       const Dataset test = MakeSyntheticData(c.potential, test_options);
       const SolveResult result =
-          FitPotential(Spec(Method::kPotential, c.projection), train,
+          FitPotential(MinimalSpec(Method::kPotential, c.projection), train,
                        c.projection, RbfFitOptions());
       const double nupe = TestNupe(result, test);
       EXPECT_LT(nupe, c.threshold) << c.name << " D=" << dim << "\n"
@@ -239,7 +232,8 @@ TEST(PotentialSolverTest, AutoSettingsAreScaleInvariant) {
     data.a /= s;
     return data;
   };
-  const ProblemSpec spec = Spec(Method::kPotential, ProjectionMode::kKnown);
+  const ProblemSpec spec =
+      MinimalSpec(Method::kPotential, ProjectionMode::kKnown);
   const SolveResult base =
       FitPotential(spec, train, ProjectionMode::kKnown, RbfFitOptions());
   const double reference = TestNupe(base, test);
@@ -301,7 +295,7 @@ TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
       MakeSyntheticData(test::QuadraticPotential, test_options);
   for (IntegrationRule rule :
        {IntegrationRule::kTrapezoid, IntegrationRule::kEuler}) {
-    ProblemSpec spec = Spec(Method::kIntegrate, ProjectionMode::kAuto);
+    ProblemSpec spec = MinimalSpec(Method::kIntegrate, ProjectionMode::kAuto);
     spec.integration = rule;
     const SolveResult result = FitIntegrate(spec, train, RbfFitOptions());
     EXPECT_TRUE(result.converged) << result.report;
@@ -312,7 +306,7 @@ TEST(IntegrateTest, FitsQuadraticPotentialFromTrajectories) {
   }
   // Ceres (offset blocks) and the normal equations (offsets eliminated)
   // solve the same problem.
-  ProblemSpec spec = Spec(Method::kIntegrate, ProjectionMode::kAuto);
+  ProblemSpec spec = MinimalSpec(Method::kIntegrate, ProjectionMode::kAuto);
   spec.model.centres = 40;
   spec.model.width = 0.5;
   spec.model.regularization = 1e-6;
