@@ -42,18 +42,24 @@ std::vector<double> State(int dim) {
   return x;
 }
 
-void BM_RbfPotentialEvaluate(benchmark::State& state) {
-  const int dim = static_cast<int>(state.range(0));
-  const int k = static_cast<int>(state.range(1));
-  const RbfPotential model(GaussianRbf(Centres(k, dim), 0.5),
-                           VectorXd::LinSpaced(k, -1.0, 1.0));
+// One a = model(x) per iteration, at a fixed state.
+template <typename Model>
+void EvaluateLoop(const Model& model, int dim, benchmark::State* state) {
   std::vector<double> x = State(dim), a(dim);
-  for (auto _ : state) {
+  for (auto _ : *state) {
     benchmark::DoNotOptimize(x.data());
     model.Evaluate(x.data(), a.data());
     benchmark::DoNotOptimize(a.data());
     benchmark::ClobberMemory();
   }
+}
+
+void BM_RbfPotentialEvaluate(benchmark::State& state) {
+  const int dim = static_cast<int>(state.range(0));
+  const int k = static_cast<int>(state.range(1));
+  const RbfPotential model(GaussianRbf(Centres(k, dim), 0.5),
+                           VectorXd::LinSpaced(k, -1.0, 1.0));
+  EvaluateLoop(model, dim, &state);
 }
 
 void BM_RbfPotentialPotential(benchmark::State& state) {
@@ -74,13 +80,7 @@ void BM_RbfPolicyEvaluate(benchmark::State& state) {
   const int k = static_cast<int>(state.range(1));
   const RbfPolicy model(GaussianRbf(Centres(k, dim), 0.5),
                         RowMatrix::Constant(k, dim, 0.25), /*normalised=*/true);
-  std::vector<double> x = State(dim), a(dim);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(x.data());
-    model.Evaluate(x.data(), a.data());
-    benchmark::DoNotOptimize(a.data());
-    benchmark::ClobberMemory();
-  }
+  EvaluateLoop(model, dim, &state);
 }
 
 // Baseline: Σ_k Σ_d c_kd x_d, K·D multiply-adds over the same K×D array.

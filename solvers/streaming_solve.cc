@@ -115,10 +115,8 @@ bool ShouldStream(const ProblemSpec& spec, const StreamingOptions& options) {
 SolveResult SolvePotentialStreaming(const ProblemSpec& spec,
                                     const StreamingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  CHECK_GT(options.chunk_rows, 0);
-  CHECK_GT(options.reservoir, 0);
   // On P processes (base/communicator.h) each reads its own shards; rank 0
-  // places the centres, searches and solves.
+  // places the centres, searches and solves. ReadReservoir checks the options.
   Communicator& world = World();
   const bool root = world.rank() == 0;
   // Pass 1: validation, statistics and the sample (solvers/streamed_file.h).

@@ -57,6 +57,18 @@ struct SyntheticOptions {
   int max_constraints = -1;  // k in 0…max (default D−1)
 };
 
+// N = I − A⁺A for a k × dim matrix A of standard normal draws (row by row);
+// the identity when k = 0.
+inline Eigen::MatrixXd RandomProjection(int dim, int k, Random* rng) {
+  Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(dim, dim);
+  if (k == 0) return projection;
+  Eigen::MatrixXd a(k, dim);
+  for (int r = 0; r < k; ++r) {
+    for (int c = 0; c < dim; ++c) a(r, c) = rng->Normal();
+  }
+  return projection - a.completeOrthogonalDecomposition().pseudoInverse() * a;
+}
+
 inline Dataset MakeSyntheticData(const PotentialFunction& potential,
                                  const SyntheticOptions& options) {
   Random rng(options.seed);
@@ -77,13 +89,7 @@ inline Dataset MakeSyntheticData(const PotentialFunction& potential,
     for (int d = 0; d < dim; ++d) x(d) = rng.Uniform(-options.box, options.box);
     data.phi(i) = potential(x, &g);
     const int k = static_cast<int>(rng.UniformInt(max_k + 1));
-    Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(dim, dim);
-    if (k > 0) {
-      Eigen::MatrixXd a(k, dim);
-      for (int r = 0; r < k; ++r)
-        for (int c = 0; c < dim; ++c) a(r, c) = rng.Normal();
-      projection -= a.completeOrthogonalDecomposition().pseudoInverse() * a;
-    }
+    const Eigen::MatrixXd projection = RandomProjection(dim, k, &rng);
     data.x.row(i) = x.transpose();
     data.a.row(i) = g.transpose();
     data.u.row(i) = (projection * g).transpose();
@@ -126,13 +132,7 @@ inline Dataset MakeTrajectoryData(const PotentialFunction& potential,
   for (int j = 0; j < options.trajectories; ++j) {
     for (int d = 0; d < dim; ++d) x(d) = rng.Uniform(-options.box, options.box);
     const int k = static_cast<int>(rng.UniformInt(dim));
-    Eigen::MatrixXd projection = Eigen::MatrixXd::Identity(dim, dim);
-    if (k > 0) {
-      Eigen::MatrixXd a(k, dim);
-      for (int r = 0; r < k; ++r)
-        for (int c = 0; c < dim; ++c) a(r, c) = rng.Normal();
-      projection -= a.completeOrthogonalDecomposition().pseudoInverse() * a;
-    }
+    const Eigen::MatrixXd projection = RandomProjection(dim, k, &rng);
     for (int t = 0; t < options.steps; ++t, ++i) {
       data.phi(i) = potential(x, &g);
       const Eigen::VectorXd u = projection * g;
