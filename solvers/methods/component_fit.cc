@@ -291,6 +291,7 @@ std::vector<int> FoldIds(int64_t samples, int folds, unsigned seed) {
 double CrossValidatedObjective(const RowMatrix& features,
                                const ConstRowMatrixRef& u, const RowMatrix& w,
                                double ridge, double epsilon,
+                               double score_epsilon,
                                const std::vector<int>& folds, int fold_count) {
   const int64_t s = features.rows();
   const int k = static_cast<int>(features.cols());
@@ -322,12 +323,21 @@ double CrossValidatedObjective(const RowMatrix& features,
     Eigen::Map<Eigen::VectorXd>(wf.data(), p) += step;
     for (int64_t n : rows) {
       const Eigen::RowVectorXd vn = features.row(n) * wf;
-      const double rn = ComponentResidual(u.row(n).data(), vn.data(), dim,
-                                          epsilon * epsilon, nullptr);
+      const double rn =
+          ComponentResidual(u.row(n).data(), vn.data(), dim,
+                            score_epsilon * score_epsilon, nullptr);
       total += rn * rn;
     }
   }
   return total;
+}
+
+// The smoothed objective's trivial minimiser: v̂ = 0 makes every r_n = 0
+// once ‖v̂_n‖ ≪ ε (a model too stiff for v shrinks there). A fit whose rms
+// ‖v̂‖ is below the smoothing ε has collapsed and is not a component.
+bool Collapsed(const RowMatrix& features, const RowMatrix& w, double epsilon) {
+  return (features * w).squaredNorm() <
+         epsilon * epsilon * static_cast<double>(features.rows());
 }
 
 RowMatrix Rows(const ConstRowMatrixRef& m, const std::vector<int64_t>& rows) {
@@ -380,6 +390,17 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   }
   // ε of the residual's smoothing: far below any command worth fitting.
   const double epsilon = 1e-9 * largest;
+  // The search's ε: kSearchSmoothing × the rms command. |r_n| has a kink
+  // where v̂_n crosses zero (r = sign(ĉ)c − |ĉ| along the component's
+  // line), and the null-space component does cross zero (the limit cycle's
+  // v = N a vanishes on a curve): there Gauss–Newton crawls and stops in
+  // minima whose zero curve is misplaced (CCL toy, limit cycle seed 11:
+  // test nUPE 3.5e-3 after 1000 iterations at ε = 1e-9 max‖u‖, 3.4e-5
+  // after 20 at 0.01 rms‖u‖). Smoothing changes only the residuals of
+  // samples with ‖v̂‖ ≲ ε, which are at the noise level anyway.
+  const double search_epsilon = std::max(
+      epsilon, options.search_smoothing *
+                   std::sqrt(data.u.squaredNorm() / static_cast<double>(s)));
   // The search's samples: all, or a fixed-seed subset of kMaxSearchSamples
   // (so its cost, and the automatic centre count, stop growing with S).
   std::vector<int64_t> search_rows;
@@ -457,8 +478,9 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
         const double ridge =
             spec.model.regularization ? ridges[r] : ridges[r] * scale;
         std::vector<RowMatrix> starts;
-        starts.push_back(r == 0 ? RidgeRegression(features, u_search, ridge)
-                                : w);
+        starts.push_back(r == 0 || w.size() == 0
+                             ? RidgeRegression(features, u_search, ridge)
+                             : w);
         if (best_v.size() > 0) {
           starts.push_back(RidgeRegression(
               features, ProjectOntoComponent(best_v, u_search), ridge));
@@ -466,11 +488,13 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
         Trial chosen;
         for (RowMatrix& start : starts) {
           Trial trial = Fit(features, u_search, std::move(start), ridge,
-                            epsilon, spec.solver, kSearchIterations);
+                            search_epsilon, spec.solver, kSearchIterations);
           search_iterations += trial.iterations;
-          if (trial.w.allFinite() && trial.cost < chosen.cost) {
-            chosen = std::move(trial);
+          if (!trial.w.allFinite() ||
+              Collapsed(features, trial.w, search_epsilon)) {
+            continue;
           }
+          if (trial.cost < chosen.cost) chosen = std::move(trial);
         }
         Candidate c;
         c.width = width;
@@ -478,7 +502,8 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
         c.iterations = chosen.iterations;
         if (chosen.w.size() > 0) {
           c.error = CrossValidatedObjective(features, u_search, chosen.w, ridge,
-                                            epsilon, folds, kFolds) /
+                                            search_epsilon, search_epsilon,
+                                            folds, kFolds) /
                     search_energy;
           w = chosen.w;
         }
@@ -515,7 +540,12 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   const GaussianRbf basis(placed.centres, best_width);
   const RowMatrix features = NormalisedFeatureMatrix(basis, data.x);
   const RowMatrix ridge_start = RidgeRegression(features, data.u, best_ridge);
-  const RowMatrix& start = best.w.size() > 0 ? best.w : ridge_start;
+  RowMatrix start = best.w;
+  if (start.size() == 0) {  // nothing searched: the smoothed fit first
+    start = Fit(features, data.u, ridge_start, best_ridge, search_epsilon,
+                spec.solver, kPolishIterations)
+                .w;
+  }
   SolverSpec final_solver = spec.solver;
   if (best.w.size() > 0) {  // a polish (or, subsampled, a refit from near)
     final_solver.max_iterations =

@@ -12,7 +12,10 @@
 // regression of P_v̂ u for the best v̂ so far; a width's first also from
 // the ridge regression of u, as CCL), scored by an approximate 10-fold
 // cross-validation of the same objective Σr²/Σ‖u‖² (no ground truth
-// needed; one Gauss–Newton step per fold from the fit). The search runs
+// needed; one Gauss–Newton step per fold from the fit). The search fits
+// and scores a smoothed residual (‖v̂‖ → √(‖v̂‖² + ε²), ε = 1 % of the rms
+// command: |r| has a kink where v̂ crosses zero, and v does cross zero), the
+// final fit the exact one from the chosen weights. The search runs
 // along continuation paths (widths from the widest down until
 // width_patience do not improve; λ from the largest down). The best is
 // polished on every sample (robust losses from `solver.loss`).
@@ -40,6 +43,9 @@ struct ComponentFitOptions {
   // The search stops after this many widths in a row (from the widest
   // down) that did not improve the best held-out error.
   int width_patience = 2;
+  // The search's smoothing of ‖v̂‖ in the residual, as a fraction of the
+  // rms command (component_fit.cc: FitComponent).
+  double search_smoothing = 0.01;
   // Fixed centres (C++ API, e.g. to recover a known generating model).
   std::optional<RowMatrix> centres;
 };

@@ -286,6 +286,38 @@ TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
   }
 }
 
+// Fresh seeds on which the learner lost to the CCL port before the search
+// smoothed ‖v̂‖ in the residual (ComponentFitOptions::search_smoothing):
+// the limit cycle's v = N a vanishes on a curve, where |r| has a kink and
+// Levenberg–Marquardt stopped in minima with the zero curve misplaced.
+// Test seed 2; bounds 0.8× the port's nUPE on the same data (limit cycle
+// 11: 3.28e-5, 21: 3.81e-5, 28: 6.57e-5; linear 29: 1.27e-5). Before:
+// 1.7e-4 (5.2×), 4.5e-5 (1.17×), 7.7e-5 (1.17×), 1.2e-5 (0.95×); after
+// (2026-12-18, GCC): 1.0e-5, 9.5e-6, 2.6e-5, 5.6e-6.
+TEST(ComponentFitTest, ComponentsCrossingZeroOnFreshSeeds) {
+  struct Case {
+    ToyPolicy policy;
+    uint64_t seed;
+    double bound;
+  };
+  for (const Case& c : {Case{ToyPolicy::kLimitCycle, 11, 0.8 * 3.28e-5},
+                        Case{ToyPolicy::kLimitCycle, 21, 0.8 * 3.81e-5},
+                        Case{ToyPolicy::kLimitCycle, 28, 0.8 * 6.57e-5},
+                        Case{ToyPolicy::kLinear, 29, 0.8 * 1.27e-5}}) {
+    ComponentToyOptions options;
+    options.policy = c.policy;
+    options.seed = c.seed;
+    const Dataset train = GenerateComponentToy(options);
+    options.seed = 2;
+    const Dataset test = GenerateComponentToy(options);
+    const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
+    const double nupe = Nupe(test.v, fit.model->EvaluateRows(test.x));
+    EXPECT_LT(nupe, c.bound)
+        << ToyPolicyName(c.policy) << " seed " << c.seed << "\n"
+        << fit.report;
+  }
+}
+
 TEST(ComponentFitTest, ZeroCommandsAreAnInputError) {
   Dataset data;
   data.path = "data.csv";
