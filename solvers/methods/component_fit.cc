@@ -64,7 +64,7 @@ double ComponentObjective(const RowMatrix& features, const ConstRowMatrixRef& u,
 
 // Iterations of a candidate of the search (ranking candidates needs no
 // more: the chosen one is polished afterwards).
-constexpr int kSearchIterations = 20;
+constexpr int kSearchIterations = 10;
 // The final fit's iterations when it starts from the chosen candidate
 // (fitted on the same samples, or on the search subsample).
 constexpr int kPolishIterations = 30;

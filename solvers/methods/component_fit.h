@@ -42,7 +42,7 @@ struct ComponentFitOptions {
   std::vector<double> ridge_factors = {1e-3, 1e-5, 1e-7, 1e-9};
   // The search stops after this many widths in a row (from the widest
   // down) that did not improve the best held-out error.
-  int width_patience = 2;
+  int width_patience = 1;
   // The search's smoothing of ‖v̂‖ in the residual, as a fraction of the
   // rms command (component_fit.cc: FitComponent).
   double search_smoothing = 0.01;

@@ -122,6 +122,22 @@ double Objective(const ConstraintSamples& samples, const RowMatrix& w) {
 // at most this many iterations (enough to rank them).
 constexpr int kSearchIterations = 15;
 
+// At most this many samples (training and held-out parts together) take
+// part in the width/λ search.
+constexpr int64_t kMaxSearchSamples = 4000;
+
+// `rows` itself when it has at most `count` entries, else a fixed-seed
+// random subset of `count` of them in ascending order.
+std::vector<int64_t> RandomSubset(std::vector<int64_t> rows, size_t count,
+                                  uint64_t seed) {
+  if (rows.size() <= count) return rows;
+  Random rng(seed);
+  rng.Shuffle(&rows);
+  rows.resize(count);
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
 // `threads`: Ceres' threads (1 when the caller runs refinements on threads
 // of its own).
 Trial Refine(const ConstraintSamples& samples, RowMatrix w,
@@ -214,6 +230,16 @@ class Fitter {
     for (int64_t n = 0; n < u_.rows(); ++n) {
       (held[n] ? validation_ : train_).push_back(n);
     }
+    // The width/λ search fits and scores at most kMaxSearchSamples of them
+    // (fixed-seed subsets of both parts), so that its cost stops growing
+    // with the data; the chosen model is fitted on every sample.
+    const double f = options.validation_fraction;
+    search_train_ = RandomSubset(
+        train_, static_cast<size_t>(std::ceil((1.0 - f) * kMaxSearchSamples)),
+        spec.seed);
+    search_validation_ = RandomSubset(
+        validation_, static_cast<size_t>(std::ceil(f * kMaxSearchSamples)),
+        spec.seed + 1);
   }
 
   int task_rows() const { return m_; }
@@ -283,6 +309,16 @@ class Fitter {
     return s;
   }
 
+  // The prior's weights W₀: the constant solution at each of `kk` centres.
+  RowMatrix Prior(const RowMatrix& constant, int kk, int k) const {
+    RowMatrix prior(kk, int64_t{k} * m_);
+    for (int j = 0; j < kk; ++j) {
+      prior.row(j) =
+          Eigen::Map<const Eigen::RowVectorXd>(constant.data(), k * m_);
+    }
+    return prior;
+  }
+
   // Best of the starts for one width and prior weight on the samples `rows`.
   Trial BestStart(const RowMatrix& features, const RowMatrix& centres,
                   const std::vector<int64_t>& rows, const RowMatrix& constant,
@@ -295,12 +331,8 @@ class Fitter {
     if (task_) jac = Rows(jacobian_, rows);
     const ConstraintSamples samples =
         SamplesOf(f, u, task_ ? &jac : nullptr, k);
-    const int kk = static_cast<int>(features.cols());
-    RowMatrix prior(kk, int64_t{k} * m_);
-    for (int j = 0; j < kk; ++j) {
-      prior.row(j) =
-          Eigen::Map<const Eigen::RowVectorXd>(constant.data(), k * m_);
-    }
+    const RowMatrix prior =
+        Prior(constant, static_cast<int>(features.cols()), k);
     const RowMatrix local = LocalStart(f, c, centres, constant, k);
     std::vector<RowMatrix> guesses = {local, prior};
     Random rng(spec_.seed);
@@ -367,12 +399,12 @@ class Fitter {
         const double ridge = ridges[i % ridges.size()];
         const RowMatrix features = NormalisedFeatureMatrix(
             GaussianRbf(placed.centres, width), data_.x);
-        const Trial t = BestStart(features, placed.centres, train_, constant, k,
-                                  ridge, 1, false, 1);
+        const Trial t = BestStart(features, placed.centres, search_train_,
+                                  constant, k, ridge, 1, false, 1);
         if (std::isfinite(t.objective)) {
           const ConstraintModel model(task_ ? "task" : "state", dim_, k, m_,
                                       GaussianRbf(placed.centres, width), t.w);
-          errors[i] = Score(model, validation_);
+          errors[i] = Score(model, search_validation_);
         }
       });
       for (int i = 0; i < count; ++i) {
@@ -398,9 +430,30 @@ class Fitter {
     }
     const GaussianRbf basis(placed.centres, best_width);
     const RowMatrix features = NormalisedFeatureMatrix(basis, data_.x);
-    const Trial t =
-        BestStart(features, placed.centres, All(), constant, k, best_ridge,
-                  spec_.constraint.starts, true, threads);
+    Trial t;
+    if (static_cast<int64_t>(search_train_.size() + search_validation_.size()) <
+        s) {
+      // Many samples: the starts are compared on the search's samples, and
+      // only the best is refined on every sample (4 starts on 10⁵ samples
+      // were most of the fit's time).
+      std::vector<int64_t> rows = search_train_;
+      rows.insert(rows.end(), search_validation_.begin(),
+                  search_validation_.end());
+      std::sort(rows.begin(), rows.end());
+      const Trial start =
+          BestStart(features, placed.centres, rows, constant, k, best_ridge,
+                    spec_.constraint.starts, false, threads);
+      if (std::isfinite(start.objective)) {
+        const ConstraintSamples samples =
+            SamplesOf(features, u_, task_ ? &jacobian_ : nullptr, k);
+        t = Refine(samples, start.w,
+                   Prior(constant, static_cast<int>(features.cols()), k),
+                   best_ridge, spec_.solver, false, threads);
+      }
+    } else {
+      t = BestStart(features, placed.centres, All(), constant, k, best_ridge,
+                    spec_.constraint.starts, true, threads);
+    }
     if (!std::isfinite(t.objective)) {
       ThrowInputError(data_.path,
                       "constraint learning: the rows are rank deficient at "
@@ -414,13 +467,13 @@ class Fitter {
     if (search) {
       result->validation_error = best_error;
     } else {  // fixed width and λ: still a held-out score (for rows: auto)
-      const Trial held = BestStart(features, placed.centres, train_, constant,
-                                   k, best_ridge, 1, false, threads);
+      const Trial held = BestStart(features, placed.centres, search_train_,
+                                   constant, k, best_ridge, 1, false, threads);
       result->validation_error =
           std::isfinite(held.objective)
               ? Score(ConstraintModel(task_ ? "task" : "state", dim_, k, m_,
                                       basis, held.w),
-                      validation_)
+                      search_validation_)
               : std::numeric_limits<double>::infinity();
     }
   }
@@ -433,6 +486,7 @@ class Fitter {
   bool task_ = false;
   RowMatrix jacobian_, c_;
   std::vector<int64_t> train_, validation_;
+  std::vector<int64_t> search_train_, search_validation_;  // ⊆ the above
 };
 
 // Revisited states whose motions c_n (in the rows' m-dimensional space)
