@@ -28,7 +28,12 @@ import os
 import sys
 import time
 
-import numpy as np
+# One BLAS thread, so that the CPU seconds compare with nullspace's
+# single-threaded fit (set before numpy loads its BLAS).
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from csv_table import columns, load  # noqa: E402
@@ -98,7 +103,7 @@ def demo_features(x_fit):
 def component(train, test):
     dim = dimension(train)
     x, u = columns(train, "x", dim), columns(train, "u", dim)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     phi = demo_features(x)
     b = phi(x)
     k = b.shape[1]
@@ -120,11 +125,12 @@ def component(train, test):
     w = levenberg_marquardt(rj, w0.ravel(), iterations=1000,
                             tolerance=1e-9).reshape(k, dim)
     seconds = time.perf_counter() - start
+    cpu_seconds = time.process_time() - cpu
     xt, vt = columns(test, "x", dim), columns(test, "v", dim)
     vhat = phi(xt) @ w
     var = ((vt - vt.mean(0)) ** 2).mean(0).sum()
     nupe = ((vt - vhat) ** 2).sum() / (len(vt) * var)
-    return {"seconds": seconds, "nupe_v": nupe}
+    return {"seconds": seconds, "cpu_seconds": cpu_seconds, "nupe_v": nupe}
 
 
 def hyperspherical(theta):
@@ -140,7 +146,7 @@ def hyperspherical(theta):
 def constraint(train, test, seed=1):
     dim = dimension(train)
     x, u = columns(train, "x", dim), columns(train, "u", dim)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     scale = np.abs(x).max() * 1.1
     b = grid_features(x / scale)
     k = b.shape[1]
@@ -163,10 +169,11 @@ def constraint(train, test, seed=1):
 
     w = levenberg_marquardt(rj, w0)
     seconds = time.perf_counter() - start
+    cpu_seconds = time.process_time() - cpu
     xt, ut = columns(test, "x", dim), columns(test, "u", dim)
     alpha = hyperspherical(grid_features(xt / scale) @ w.reshape(k, dim - 1))
     nhat = np.eye(dim)[None] - alpha[:, :, None] * alpha[:, None, :]
-    out = {"seconds": seconds}
+    out = {"seconds": seconds, "cpu_seconds": cpu_seconds}
     du = ut - np.einsum("nij,nj->ni", nhat, ut)
     out["npoe"] = (du ** 2).sum() / (len(ut) * ((ut - ut.mean(0)) ** 2).mean(0).sum())
     if "a1" in test and "N1_1" in test:

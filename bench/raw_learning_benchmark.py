@@ -4,6 +4,7 @@ baseline (bench/ccl_baseline.py) on the same data: accuracy on a held-out
 test set (other seed) and wall time of the fit.
 
   bench/raw_learning_benchmark.py [--app build/nullspace] [--repeats 3]
+  bench/raw_learning_benchmark.py --seeds 11-30   # component, per seed
 
 Set-ups (CCL's demos): the component toy (500 raw commands, fixed random
 constraint with a task part, noise 0.01; linear attractor and limit cycle)
@@ -14,7 +15,14 @@ the whole `nullspace solve` process; the baseline's the fit alone. The
 ratios are against the baseline of the same run and against CCL's own
 times under Octave as issue 18 gives them (`ccl_learnv_ncl` 15–38 s per 500
 raw commands; `ccl_learna_alpha` 1.3–1.9 s per 1000 trajectory samples).
-Prints one JSON line per set-up and a markdown table.
+Prints one JSON line per set-up and a markdown table. Both sides run on one
+thread (nullspace `solver: {threads: 1}`, one BLAS thread for numpy), so
+the CPU seconds compare; "× baseline (CPU)" is the ratio of CPU seconds.
+
+With --seeds A-B: the component set-ups only, trained on each seed from A
+to B (test seed 2), one row per seed and policy: nUPE of v for both, the
+ratio (the issue's target: at most 0.8), the CPU seconds of both fits and
+their ratio.
 """
 import argparse
 import json
@@ -25,7 +33,8 @@ import sys
 import tempfile
 import time
 
-import numpy as np
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")  # before numpy loads its BLAS
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -53,13 +62,60 @@ def metrics(app, model, data):
     return {line.split()[0]: float(line.split()[1]) for line in out.splitlines()}
 
 
+def component_seeds(app, first, last, folder):
+    """Per-seed component comparison (test seed 2)."""
+    rows = []
+    for policy in ("linear", "limit_cycle"):
+        test = os.path.join(folder, f"test_{policy}.csv")
+        run(app, "generate", "component_toy", "--policy", policy, "--seed",
+            "2", "--output", test)
+        table_test = csv_table.load(test)
+        for seed in range(first, last + 1):
+            train = os.path.join(folder, "train.csv")
+            run(app, "generate", "component_toy", "--policy", policy,
+                "--seed", str(seed), "--output", train)
+            problem = os.path.join(folder, "problem.yaml")
+            model = os.path.join(folder, "model.json")
+            with open(problem, "w") as f:
+                f.write(f"data: {train}\nmethod: component\noutput: {model}\n"
+                        "solver: {threads: 1}\n")
+            _, cpu = fit_seconds(run(app, "solve", problem))
+            mine = metrics(app, model, test)["nUPE_v"]
+            base = ccl_baseline.component(csv_table.load(train), table_test)
+            row = {"policy": policy, "seed": seed, "nullspace_nUPE_v": mine,
+                   "baseline_nUPE_v": base["nupe_v"],
+                   "nupe_ratio": mine / base["nupe_v"],
+                   "nullspace_fit_cpu_seconds": cpu,
+                   "baseline_cpu_seconds": base["cpu_seconds"],
+                   "speed_ratio": base["cpu_seconds"] / cpu}
+            print(json.dumps(row), flush=True)
+            rows.append(row)
+    print("\n| policy | seed | nUPE(v) nullspace / baseline (ratio) | "
+          "fit CPU s nullspace / baseline (×) |")
+    print("|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['policy']} | {r['seed']} | {r['nullspace_nUPE_v']:.2e} / "
+              f"{r['baseline_nUPE_v']:.2e} ({r['nupe_ratio']:.2f}) | "
+              f"{r['nullspace_fit_cpu_seconds']:.3f} / "
+              f"{r['baseline_cpu_seconds']:.3f} ({r['speed_ratio']:.1f}×) |")
+    wins = sum(r["nupe_ratio"] <= 0.8 for r in rows)
+    print(f"\nnUPE ratio <= 0.8 on {wins} of {len(rows)}; speed ratio "
+          f"{min(r['speed_ratio'] for r in rows):.1f}–"
+          f"{max(r['speed_ratio'] for r in rows):.1f}×")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--app", default=os.path.join(HERE, "..", "build",
                                                       "nullspace"))
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--seeds", help="A-B: per-seed component table")
     args = parser.parse_args()
     folder = tempfile.mkdtemp()
+    if args.seeds:
+        first, last = (int(v) for v in args.seeds.split("-"))
+        component_seeds(args.app, first, last, folder)
+        return
     setups = [
         ("component linear", "component", ["component_toy", "--policy", "linear"], "component"),
         ("component limit cycle", "component", ["component_toy", "--policy", "limit_cycle"], "component"),
@@ -77,10 +133,11 @@ def main():
         problem = os.path.join(folder, "problem.yaml")
         model = os.path.join(folder, "model.json")
         with open(problem, "w") as f:
-            f.write(f"data: {train}\nmethod: {method}\noutput: {model}\n")
+            f.write(f"data: {train}\nmethod: {method}\noutput: {model}\n"
+                    "solver: {threads: 1}\n")
             if method == "constraint":
                 f.write("constraint: {form: state, rows: 1}\n")
-        ours, fits, cpus, theirs = [], [], [], []
+        ours, fits, cpus, theirs, their_cpus = [], [], [], [], []
         for _ in range(args.repeats):
             start = time.perf_counter()
             report = run(args.app, "solve", problem)
@@ -95,6 +152,7 @@ def main():
                     if kind == "component" else
                     ccl_baseline.constraint(table_train, table_test))
             theirs.append(base["seconds"])
+            their_cpus.append(base["cpu_seconds"])
         samples = len(table_train["x1"])
         per = 500 if kind == "component" else 1000
         octave = [t * samples / per for t in OCTAVE[kind]]
@@ -103,8 +161,10 @@ def main():
                "nullspace_fit_seconds": min(fits),
                "nullspace_fit_cpu_seconds": min(cpus),
                "baseline_seconds": min(theirs),
+               "baseline_cpu_seconds": min(their_cpus),
                "ratio_baseline": min(theirs) / min(fits),
-               "ratio_octave": [t / min(fits) for t in octave]}
+               "ratio_baseline_cpu": min(their_cpus) / min(cpus),
+               "ratio_octave": [t / min(cpus) for t in octave]}
         if kind == "component":
             row["nullspace_nUPE_v"] = mine.get("nUPE_v")
             row["baseline_nUPE_v"] = base["nupe_v"]
@@ -116,7 +176,8 @@ def main():
         print(json.dumps(row))
         rows.append(row)
     print("\n| set-up | accuracy (nullspace / baseline) | fit s, wall (CPU) | "
-          "process s | baseline s | × baseline | × CCL (Octave) |")
+          "process s | baseline s, wall (CPU) | × baseline (CPU) | "
+          "× CCL (Octave, our CPU) |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
         if "nullspace_nUPE_v" in r:
@@ -128,7 +189,8 @@ def main():
         print(f"| {r['setup']} | {acc} | {r['nullspace_fit_seconds']:.3f} "
               f"({r['nullspace_fit_cpu_seconds']:.3f}) | "
               f"{r['nullspace_process_seconds']:.3f} | "
-              f"{r['baseline_seconds']:.3f} | {r['ratio_baseline']:.1f}× | "
+              f"{r['baseline_seconds']:.3f} ({r['baseline_cpu_seconds']:.3f}) | "
+              f"{r['ratio_baseline_cpu']:.1f}× | "
               f"{low:.0f}–{high:.0f}× |")
 
 
