@@ -1,5 +1,3 @@
-#include "base/atomic_file.h"
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -15,9 +13,17 @@
 
 #include "base/output_checks.h"
 #include "base/signal_cleanup.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 
 namespace nullspace {
+
+using internal::CheckOutputPath;
+using internal::CheckPathText;
+using internal::IsStandardStream;
+using internal::RegisterTemporaryFile;
+using internal::UnregisterTemporaryFile;
+
 namespace {
 
 std::string TemporaryPathFor(const std::string& path) {

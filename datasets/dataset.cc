@@ -12,6 +12,9 @@
 #include <nullspace/datasets/io/column_mapping.h>
 
 namespace nullspace {
+
+using internal::ParallelFor;
+
 namespace {
 
 // Largest state dimension D accepted.

@@ -5,14 +5,20 @@
 #include <stdexcept>
 #include <vector>
 
-#include "base/atomic_file.h"
 #include "models/json_fields.h"
+#include <nullspace/base/atomic_file.h>
 #include <nullspace/base/error.h>
 #include <nullspace/models/local_linear_policy.h>
 #include <nullspace/models/rbf_policy.h>
 #include <nullspace/models/rbf_potential.h>
 
 namespace nullspace {
+
+using internal::JsonField;
+using internal::JsonInteger;
+using internal::JsonNumber;
+using internal::JsonString;
+
 namespace {
 
 // Deepest nesting of arrays and objects accepted. A model file needs 4

@@ -17,7 +17,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/base/random.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 namespace {
 
 // Samples per Ceres residual block without a robust loss.
@@ -593,4 +593,4 @@ ComponentFit FitComponent(const ProblemSpec& spec, const Dataset& data,
   return fit;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -11,7 +11,7 @@
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/metrics.h>
 
-namespace nullspace {
+namespace nullspace::internal {
 
 std::string DescribeComponentMetrics(const Dataset& data, const RowMatrix& v,
                                      nlohmann::json* figures) {
@@ -75,4 +75,4 @@ SolveResult SolveComponent(const ProblemSpec& spec, const Dataset& data) {
   return result;
 }
 
-}  // namespace nullspace
+}  // namespace nullspace::internal

@@ -25,6 +25,9 @@
 #include <nullspace/models/model_file.h>
 
 namespace nullspace {
+
+using internal::OutputSet;
+
 namespace {
 
 using test::FailsCleanly;
