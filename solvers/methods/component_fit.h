@@ -7,15 +7,15 @@
 // Centres: k-means++ (solvers/selection/rbf_centres.h, auto count from at
 // most 2000 samples). Width and λ: candidates of a grid (widths × the mean
 // nearest-centre distance, ridges × tr(FᵀF)/(S·K)), each fitted on the
-// search samples by Ceres' Levenberg–Marquardt with the analytic Jacobian
-// from two starts (the previous candidate of its width, and the ridge
-// regression of P_v̂ u for the best v̂ so far; a width's first also from
-// the ridge regression of u, as CCL), scored by an approximate 10-fold
-// cross-validation of the same objective Σr²/Σ‖u‖² (no ground truth
-// needed; one Gauss–Newton step per fold from the fit). The search fits
-// and scores a smoothed residual (‖v̂‖ → √(‖v̂‖² + ε²), ε = 1 % of the rms
-// command: |r| has a kink where v̂ crosses zero, and v does cross zero), the
-// final fit the exact one from the chosen weights. The search runs
+// search samples by Levenberg–Marquardt with the analytic Jacobian (our
+// own; Ceres' with a robust loss), at most 10 iterations, from two starts (the
+// previous candidate of its width, and the ridge regression of P_v̂ u for the
+// best v̂ so far; a width's first also from the ridge regression of u, as CCL),
+// scored by an approximate 10-fold cross-validation of the same objective
+// Σr²/Σ‖u‖² (no ground truth needed; one Gauss–Newton step per fold from the
+// fit). The search fits and scores a smoothed residual (‖v̂‖ → √(‖v̂‖² + ε²), ε =
+// 1 % of the rms command: |r| has a kink where v̂ crosses zero, and v does cross
+// zero), the final fit the exact one from the chosen weights. The search runs
 // along continuation paths (widths from the widest down until
 // width_patience do not improve; λ from the largest down). The best is
 // polished on every sample (robust losses from `solver.loss`).

@@ -267,7 +267,9 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
 // 6.3e-5 and 1.8e-5). Measured (2026-12-18, GCC): limit cycle 8.2e-6 and
 // 1.7e-5 (this learner before the cross-validated two-start search: 2.3e-4
 // and 1.1e-4); linear 3.3e-5 and 4.6e-6 — 1.05e-5 with clang, whose
-// rounding tips a near tie between two ridges of the search.
+// rounding tips a near tie between two ridges of the search. With the
+// search's smoothed residual (session raw5): limit cycle 8.2e-6 and 1.7e-5,
+// linear 3.1e-6 and 4.6e-6.
 TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
   struct Case {
     ToyPolicy policy;
