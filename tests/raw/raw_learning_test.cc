@@ -5,6 +5,7 @@
 
 #include <Eigen/QR>
 #include <cmath>
+#include <initializer_list>
 
 #include "solvers/methods/component_fit.h"
 #include "solvers/methods/constraint_fit.h"
@@ -260,6 +261,30 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
   }
 }
 
+// One CCL toy case: train on `seed` (500 raw commands), test on seed 2,
+// nUPE of v on the test set below `bound`.
+struct ToyCase {
+  ToyPolicy policy;
+  uint64_t seed;
+  double bound;
+};
+
+void ExpectToyTestNupesBelow(std::initializer_list<ToyCase> cases) {
+  for (const ToyCase& c : cases) {
+    ComponentToyOptions options;
+    options.policy = c.policy;
+    options.seed = c.seed;
+    const Dataset train = GenerateComponentToy(options);
+    options.seed = 2;
+    const Dataset test = GenerateComponentToy(options);
+    const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
+    const double nupe = Nupe(test.v, fit.model->EvaluateRows(test.x));
+    EXPECT_LT(nupe, c.bound)
+        << ToyPolicyName(c.policy) << " seed " << c.seed << "\n"
+        << fit.report;
+  }
+}
+
 // Accuracy regression on CCL's 2-D set-up (500 raw commands, noise 0.01;
 // train seeds 1 and 3, test seed 2): nUPE of v on the test set, bound by
 // the target, 0.8× the numpy port of CCL's learner with its demo
@@ -271,30 +296,10 @@ TEST(ComponentFitTest, LearnsTheCclToyComponents) {
 // search's smoothed residual (session raw5): limit cycle 8.2e-6 and 1.7e-5,
 // linear 3.1e-6 and 4.6e-6.
 TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
-  struct Case {
-    ToyPolicy policy;
-    uint64_t seed;
-    double bound;
-    int samples = 500;
-  };
-  for (const Case& c : {Case{ToyPolicy::kLimitCycle, 1, 0.8 * 3.6e-5},
-                        Case{ToyPolicy::kLimitCycle, 3, 0.8 * 7.0e-5},
-                        Case{ToyPolicy::kLinear, 1, 0.8 * 6.3e-5},
-                        Case{ToyPolicy::kLinear, 3, 0.8 * 1.8e-5}}) {
-    ComponentToyOptions options;
-    options.policy = c.policy;
-    options.seed = c.seed;
-    options.samples = c.samples;
-    const Dataset train = GenerateComponentToy(options);
-    options.samples = 500;
-    options.seed = 2;
-    const Dataset test = GenerateComponentToy(options);
-    const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
-    const double nupe = Nupe(test.v, fit.model->EvaluateRows(test.x));
-    EXPECT_LT(nupe, c.bound)
-        << ToyPolicyName(c.policy) << " seed " << c.seed << "\n"
-        << fit.report;
-  }
+  ExpectToyTestNupesBelow({ToyCase{ToyPolicy::kLimitCycle, 1, 0.8 * 3.6e-5},
+                           ToyCase{ToyPolicy::kLimitCycle, 3, 0.8 * 7.0e-5},
+                           ToyCase{ToyPolicy::kLinear, 1, 0.8 * 6.3e-5},
+                           ToyCase{ToyPolicy::kLinear, 3, 0.8 * 1.8e-5}});
 }
 
 // Fresh seeds on which the learner lost to the CCL port before the search
@@ -306,27 +311,10 @@ TEST(ComponentFitTest, CclToyTestAccuracyOnFixedSeeds) {
 // 1.7e-4 (5.2×), 4.5e-5 (1.17×), 7.7e-5 (1.17×), 1.2e-5 (0.95×); after
 // (2026-12-18, GCC): 1.0e-5, 9.5e-6, 2.6e-5, 5.6e-6.
 TEST(ComponentFitTest, ComponentsCrossingZeroOnFreshSeeds) {
-  struct Case {
-    ToyPolicy policy;
-    uint64_t seed;
-    double bound;
-  };
-  for (const Case& c : {Case{ToyPolicy::kLimitCycle, 11, 0.8 * 3.28e-5},
-                        Case{ToyPolicy::kLimitCycle, 21, 0.8 * 3.81e-5},
-                        Case{ToyPolicy::kLimitCycle, 28, 0.8 * 6.57e-5},
-                        Case{ToyPolicy::kLinear, 29, 0.8 * 1.27e-5}}) {
-    ComponentToyOptions options;
-    options.policy = c.policy;
-    options.seed = c.seed;
-    const Dataset train = GenerateComponentToy(options);
-    options.seed = 2;
-    const Dataset test = GenerateComponentToy(options);
-    const ComponentFit fit = FitComponent(Spec(Method::kComponent), train);
-    const double nupe = Nupe(test.v, fit.model->EvaluateRows(test.x));
-    EXPECT_LT(nupe, c.bound)
-        << ToyPolicyName(c.policy) << " seed " << c.seed << "\n"
-        << fit.report;
-  }
+  ExpectToyTestNupesBelow({ToyCase{ToyPolicy::kLimitCycle, 11, 0.8 * 3.28e-5},
+                           ToyCase{ToyPolicy::kLimitCycle, 21, 0.8 * 3.81e-5},
+                           ToyCase{ToyPolicy::kLimitCycle, 28, 0.8 * 6.57e-5},
+                           ToyCase{ToyPolicy::kLinear, 29, 0.8 * 1.27e-5}});
 }
 
 TEST(ComponentFitTest, ZeroCommandsAreAnInputError) {
