@@ -1,6 +1,7 @@
 #include "datasets/io/hdf5_reader.h"
 
 #include <hdf5.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -277,6 +278,11 @@ struct Part {
 bool IsHdf5File(const std::string& path) {
   static const char kSignature[8] = {'\x89', 'H',  'D',    'F',
                                      '\r',   '\n', '\x1a', '\n'};
+  // Only a regular file can be HDF5 (the library seeks). Opening anything
+  // else to look would consume what a FIFO or a terminal delivers, and the
+  // reader that opens it next would wait for input that never comes.
+  struct stat info;
+  if (stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   char head[8];

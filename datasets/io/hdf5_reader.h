@@ -31,7 +31,8 @@ namespace nullspace {
 
 // True when the file starts with the HDF5 signature (at byte 0 or after a
 // user block of 512, 1024, 2048, … bytes); false for anything else,
-// unreadable files included.
+// unreadable files and anything not a regular file (a FIFO, "-") included,
+// without opening them.
 bool IsHdf5File(const std::string& path);
 
 // Reads an HDF5 recording. `required` as for DatasetFromCsv (u is not

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -485,11 +486,13 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryFile) {
             static_cast<char*>(nullptr));
       _exit(127);
     }
+    const sighandler_t previous = signal(SIGPIPE, SIG_IGN);
     const int fd = open(fifo.c_str(), O_WRONLY);
     ASSERT_GE(fd, 0);
     const std::string rows = "x1,x2\n0.1,0.2\n0.3,0.4\n";
-    ASSERT_EQ(write(fd, rows.data(), rows.size()),
-              static_cast<ssize_t>(rows.size()));
+    const ssize_t written = write(fd, rows.data(), rows.size());
+    signal(SIGPIPE, previous);
+    EXPECT_EQ(written, static_cast<ssize_t>(rows.size()));
     // Wait (at most 10 s) for the temporary output to exist: predict is
     // then writing and blocked on the rest of the input.
     bool temporary = false;
@@ -509,6 +512,51 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryFile) {
     EXPECT_EQ(ListDir(dir),
               (std::vector<std::string>{"input.fifo", "model.json"}));
   }
+}
+
+// A FIFO input (a shell's `--input <(zcat data.csv.gz)`) is opened once:
+// predict used to open it to look for the HDF5 signature first, which took
+// the writer's data and left the real reader waiting for ever.
+TEST(OutputSafety, PredictReadsAFifoInputOnce) {
+  const std::string dir = FreshDir("fifo_input");
+  const std::string model = WriteSmallModel(dir + "/model.json", 2);
+  const std::string fifo = dir + "/input.fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    freopen("/dev/null", "w", stderr);
+    execl(NULLSPACE_APP, NULLSPACE_APP, "predict", "--model", model.c_str(),
+          "--input", fifo.c_str(), "--output", (dir + "/out.csv").c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // A reader that closes early must fail this test, not kill it.
+  const sighandler_t previous = signal(SIGPIPE, SIG_IGN);
+  const int fd = open(fifo.c_str(), O_WRONLY);
+  ASSERT_GE(fd, 0);
+  const std::string rows = "x1,x2\n0.1,0.2\n0.3,0.4\n";
+  const ssize_t written = write(fd, rows.data(), rows.size());
+  close(fd);
+  signal(SIGPIPE, previous);
+  EXPECT_EQ(written, static_cast<ssize_t>(rows.size()));
+  // At most 20 s for predict to finish; a predict waiting for a second
+  // writer is killed and the test fails.
+  int status = 0;
+  pid_t done = 0;
+  for (int i = 0; i < 2000 && done == 0; ++i) {
+    done = waitpid(child, &status, WNOHANG);
+    if (done == 0) usleep(10000);
+  }
+  if (done == 0) {
+    kill(child, SIGKILL);
+    waitpid(child, &status, 0);
+    FAIL() << "predict still waits for input after its writer closed";
+  }
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << "status " << status;
+  const std::string out = ReadFile(dir + "/out.csv");
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 3) << out;
 }
 
 // Issue 15 item 6: every output of solve is checked before the work. The

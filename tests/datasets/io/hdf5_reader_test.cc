@@ -1,11 +1,18 @@
 // HDF5 recordings: robomimic's layout (one group per demonstration) and flat
 // files, written here with the HDF5 C API; every bad file is one InputError
 // naming the file and the dataset.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <thread>
 
 #include "tests/test_util.h"
 #include <nullspace/base/error.h>
@@ -98,6 +105,27 @@ TEST(Hdf5Reader, RecognisedBySignatureNotName) {
   EXPECT_TRUE(IsHdf5File(h5));
   EXPECT_FALSE(IsHdf5File(WriteTempFile("plain.hdf5", "x1,u1\n1,2\n")));
   EXPECT_FALSE(IsHdf5File(TempDir() + "/missing.h5"));
+}
+
+// Looking for the signature must not open a FIFO: that would take the data
+// of its writer (a shell's `<(zcat data.csv.gz)`) from the CSV reader that
+// opens it next. With no writer, an open would block; the test unblocks it.
+TEST(Hdf5Reader, DoesNotOpenAFifoToLookForTheSignature) {
+  const std::string fifo = TempDir() + "/look.fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::atomic<bool> returned{false};
+  std::thread looker([&] {
+    EXPECT_FALSE(IsHdf5File(fifo));
+    returned = true;
+  });
+  for (int i = 0; i < 200 && !returned; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const bool opened = !returned;
+  if (opened) close(open(fifo.c_str(), O_WRONLY));  // lets the open return
+  looker.join();
+  EXPECT_FALSE(opened) << "IsHdf5File opened the FIFO";
+  std::remove(fifo.c_str());
 }
 
 TEST(Hdf5Reader, RobomimicDemosBecomeTrajectoriesInNaturalOrder) {
