@@ -466,6 +466,38 @@ TEST(OutputSafety, ModeIsKeptAndHardLinksAreRefused) {
   EXPECT_EQ(ReadFile(dir + "/other.csv"), "old\n");
 }
 
+// Starts `predict` on the input FIFO dir/input.fifo (made here), writing
+// dir/out.csv; its standard error is discarded. -1 when it cannot start.
+pid_t StartPredictOnFifo(const std::string& dir, const std::string& model) {
+  const std::string fifo = dir + "/input.fifo";
+  if (mkfifo(fifo.c_str(), 0600) != 0) return -1;
+  const pid_t child = fork();
+  if (child == 0) {
+    freopen("/dev/null", "w", stderr);
+    // A shell's background job ignores SIGINT; the app must still react.
+    signal(SIGINT, SIG_DFL);
+    execl(NULLSPACE_APP, NULLSPACE_APP, "predict", "--model", model.c_str(),
+          "--input", fifo.c_str(), "--output", (dir + "/out.csv").c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return child;
+}
+
+// Opens dir/input.fifo for writing (once predict has it open) and writes
+// two points; returns the descriptor, or -1 when the open or the write
+// fails (a reader that closes early fails the test instead of killing it).
+int WritePointsToFifo(const std::string& dir) {
+  const sighandler_t previous = signal(SIGPIPE, SIG_IGN);
+  const int fd = open((dir + "/input.fifo").c_str(), O_WRONLY);
+  const std::string rows = "x1,x2\n0.1,0.2\n0.3,0.4\n";
+  const bool written = fd >= 0 && write(fd, rows.data(), rows.size()) ==
+                                      static_cast<ssize_t>(rows.size());
+  signal(SIGPIPE, previous);
+  if (!written && fd >= 0) close(fd);
+  return written ? fd : -1;
+}
+
 // Issue 15 item 5: SIGINT and SIGTERM while predict writes leave no
 // temporary file, and the process still ends by that signal.
 TEST(OutputSafety, SignalsRemoveTheTemporaryFile) {
@@ -473,26 +505,10 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryFile) {
     SCOPED_TRACE(signal_number);
     const std::string dir = FreshDir("signalled");
     const std::string model = WriteSmallModel(dir + "/model.json", 2);
-    const std::string fifo = dir + "/input.fifo";
-    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-    const pid_t child = fork();
+    const pid_t child = StartPredictOnFifo(dir, model);
     ASSERT_GE(child, 0);
-    if (child == 0) {
-      freopen("/dev/null", "w", stderr);
-      // A shell's background job ignores SIGINT; the app must still react.
-      signal(SIGINT, SIG_DFL);
-      execl(NULLSPACE_APP, NULLSPACE_APP, "predict", "--model", model.c_str(),
-            "--input", fifo.c_str(), "--output", (dir + "/out.csv").c_str(),
-            static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    const sighandler_t previous = signal(SIGPIPE, SIG_IGN);
-    const int fd = open(fifo.c_str(), O_WRONLY);
-    ASSERT_GE(fd, 0);
-    const std::string rows = "x1,x2\n0.1,0.2\n0.3,0.4\n";
-    const ssize_t written = write(fd, rows.data(), rows.size());
-    signal(SIGPIPE, previous);
-    EXPECT_EQ(written, static_cast<ssize_t>(rows.size()));
+    const int fd = WritePointsToFifo(dir);
+    EXPECT_GE(fd, 0);
     // Wait (at most 10 s) for the temporary output to exist: predict is
     // then writing and blocked on the rest of the input.
     bool temporary = false;
@@ -506,7 +522,7 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryFile) {
     kill(child, signal_number);
     int status = 0;
     ASSERT_EQ(waitpid(child, &status, 0), child);
-    close(fd);
+    if (fd >= 0) close(fd);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal_number)
         << "status " << status;
     EXPECT_EQ(ListDir(dir),
@@ -514,34 +530,19 @@ TEST(OutputSafety, SignalsRemoveTheTemporaryFile) {
   }
 }
 
-// A FIFO input (a shell's `--input <(zcat data.csv.gz)`) is opened once:
-// predict used to open it to look for the HDF5 signature first, which took
-// the writer's data and left the real reader waiting for ever.
-TEST(OutputSafety, PredictReadsAFifoInputOnce) {
+// A FIFO input (a shell's `--input <(zcat data.csv.gz)`) is read whole:
+// predict used to open it first to look for the HDF5 signature, which could
+// take the writer's data and leave the CSV reader waiting for ever
+// (Hdf5Reader.DoesNotOpenAFifoToLookForTheSignature tests the cause).
+TEST(OutputSafety, PredictReadsAFifoInput) {
   const std::string dir = FreshDir("fifo_input");
   const std::string model = WriteSmallModel(dir + "/model.json", 2);
-  const std::string fifo = dir + "/input.fifo";
-  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  const pid_t child = fork();
+  const pid_t child = StartPredictOnFifo(dir, model);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    freopen("/dev/null", "w", stderr);
-    execl(NULLSPACE_APP, NULLSPACE_APP, "predict", "--model", model.c_str(),
-          "--input", fifo.c_str(), "--output", (dir + "/out.csv").c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // A reader that closes early must fail this test, not kill it.
-  const sighandler_t previous = signal(SIGPIPE, SIG_IGN);
-  const int fd = open(fifo.c_str(), O_WRONLY);
-  ASSERT_GE(fd, 0);
-  const std::string rows = "x1,x2\n0.1,0.2\n0.3,0.4\n";
-  const ssize_t written = write(fd, rows.data(), rows.size());
-  close(fd);
-  signal(SIGPIPE, previous);
-  EXPECT_EQ(written, static_cast<ssize_t>(rows.size()));
-  // At most 20 s for predict to finish; a predict waiting for a second
-  // writer is killed and the test fails.
+  const int fd = WritePointsToFifo(dir);
+  EXPECT_GE(fd, 0);
+  if (fd >= 0) close(fd);
+  // At most 20 s for predict to finish; one still waiting is killed.
   int status = 0;
   pid_t done = 0;
   for (int i = 0; i < 2000 && done == 0; ++i) {
