@@ -360,15 +360,9 @@ RowMatrix NormalisedFeatureMatrix(const GaussianRbf& basis,
 }
 
 nlohmann::json ComponentFit::Hyperparameters() const {
-  nlohmann::json out = {{"type", "rbf_policy"},
-                        {"normalised", true},
-                        {"centres", centres},
-                        {"width", width},
-                        {"regularization", regularization},
-                        {"centres_auto", centres_auto},
-                        {"width_auto", width_auto},
-                        {"regularization_auto", regularization_auto},
-                        {"length_scale", length_scale}};
+  nlohmann::json out = SettingsJson();
+  out["type"] = "rbf_policy";
+  out["normalised"] = true;
   // No held-out error when the width and λ were both given (nothing searched).
   if (std::isfinite(validation_error)) {
     out["validation_error"] = validation_error;

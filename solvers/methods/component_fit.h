@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "solvers/methods/rbf_hyperparameters.h"
 #include <nullspace/datasets/dataset.h>
 #include <nullspace/models/rbf_policy.h>
 #include <nullspace/problems/problem_file.h>
@@ -50,11 +51,8 @@ struct ComponentFitOptions {
   std::optional<RowMatrix> centres;
 };
 
-struct ComponentFit {
+struct ComponentFit : RbfSettings {
   std::shared_ptr<const RbfPolicy> model;
-  int centres = 0;
-  double width = 0.0, regularization = 0.0, length_scale = 0.0;
-  bool width_auto = false, regularization_auto = false, centres_auto = false;
   double validation_error = 0.0;  // cross-validated Σr²/Σ‖u‖² of the choice
   double training_error = 0.0;  // Σr²/Σ‖u‖² over every sample
   double initial_error = 0.0;   // the same for the ridge-regression start

@@ -344,17 +344,9 @@ PolicyFitOptions PolicyFitOptionsFromSpec(const ProblemSpec& spec) {
 }
 
 nlohmann::json PolicyFit::Hyperparameters() const {
-  nlohmann::json h = {
-      {"type", ToString(type)},
-      {"centres", centres},
-      {"width", width},
-      {"regularization", regularization},
-      {"centres_auto", centres_auto},
-      {"width_auto", width_auto},
-      {"regularization_auto", regularization_auto},
-      {"length_scale", length_scale},
-      {"loss", ToString(loss)},
-  };
+  nlohmann::json h = SettingsJson();
+  h["type"] = ToString(type);
+  h["loss"] = ToString(loss);
   if (type == ModelType::kRbf) h["normalised"] = normalised;
   if (validated) h["validation_error"] = validation_error;
   return h;

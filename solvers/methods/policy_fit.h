@@ -40,6 +40,7 @@
 
 #include "problems/rows/kronecker_rows.h"
 #include "solvers/methods/policy_residuals.h"
+#include "solvers/methods/rbf_hyperparameters.h"
 #include "solvers/selection/hyperparameter_search.h"
 #include <nullspace/models/policy_model.h>
 #include <nullspace/problems/problem_file.h>
@@ -60,16 +61,12 @@ struct PolicyFitOptions {
 // Reads model/solver/seed from a problem file.
 PolicyFitOptions PolicyFitOptionsFromSpec(const ProblemSpec& spec);
 
-struct PolicyFit {
+// RbfSettings: the centre count, width and λ (of the objective above).
+struct PolicyFit : RbfSettings {
   std::shared_ptr<const PolicyModel> model;
   ModelType type = ModelType::kRbf;
   bool normalised = true;
   LossKind loss = LossKind::kNone;
-  int centres = 0;
-  double width = 0.0;
-  double regularization = 0.0;  // λ of the objective above
-  double length_scale = 0.0;    // mean nearest-centre distance
-  bool centres_auto = false, width_auto = false, regularization_auto = false;
   bool validated = false;         // a held-out search ran
   double validation_error = 0.0;  // held-out Σ‖r‖² / Σ‖y‖² of the choice
   double training_rms = 0.0;  // RMS residual over the training rows

@@ -19,4 +19,14 @@ nlohmann::json RbfHyperparameters(const ProblemSpec& spec,
   return hyper;
 }
 
+nlohmann::json RbfSettings::SettingsJson() const {
+  return {{"centres", centres},
+          {"width", width},
+          {"regularization", regularization},
+          {"length_scale", length_scale},
+          {"centres_auto", centres_auto},
+          {"width_auto", width_auto},
+          {"regularization_auto", regularization_auto}};
+}
+
 }  // namespace nullspace::internal
