@@ -320,7 +320,6 @@ bool CsvReader::NextLine(std::string_view* line) {
   // Reads in blocks and never holds more than one line (at most
   // kMaxLineBytes) plus one block, whatever the file (no line breaks at all,
   // /dev/zero, a pipe).
-  constexpr size_t kBlock = kReadBlock;
   size_t searched = begin_;
   while (true) {
     const void* found =
@@ -360,8 +359,8 @@ bool CsvReader::NextLine(std::string_view* line) {
       if (keep_from_ != static_cast<size_t>(-1)) keep_from_ -= drop;
     }
     searched = end_;
-    if (capacity_ - end_ < kBlock) {
-      const size_t wanted = std::max(capacity_ * 2, end_ + kBlock);
+    if (capacity_ - end_ < kReadBlock) {
+      const size_t wanted = std::max(capacity_ * 2, end_ + kReadBlock);
       char* grown = static_cast<char*>(std::realloc(buffer_, wanted));
       if (grown == nullptr) ThrowInputError(path_, "out of memory");
       buffer_ = grown;
