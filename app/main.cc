@@ -4,7 +4,6 @@
 // input ends here as one line "error: ..." on stderr and exit status 1.
 #include <gflags/gflags.h>
 #include <glog/logging.h>
-#include <malloc.h>
 
 #include <cctype>
 #include <cerrno>
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/heap.h"
 #include "app/processes.h"
 #include "solvers/linalg/blas.h"
 #include <nullspace/base/error.h>
@@ -264,14 +264,7 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   nullspace::internal::LimitBlasIdleSpinning();
-  // The fits allocate and free many matrices of P² doubles (4 MB at 700
-  // weights: every fold's normal equations, every width). glibc gives
-  // such blocks back to the system and takes fresh pages for the next,
-  // each page a fault (costly in a VM): with `method: policy`, N = 10⁴,
-  // 700 weights, the faults and the copies into fresh pages were 40 % of
-  // the search. Keep blocks up to 1 GiB in the heap for reuse.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  nullspace::ConfigureHeap();
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 1;  // warnings and errors only, unless -v / GLOG_v
   google::InitGoogleLogging(argv[0]);
