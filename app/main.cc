@@ -266,7 +266,8 @@ int main(int argc, char** argv) {
   nullspace::internal::LimitBlasIdleSpinning();
   nullspace::ConfigureHeap();
   FLAGS_logtostderr = true;
-  FLAGS_minloglevel = 1;  // warnings and errors only, unless -v / GLOG_v
+  // Warnings and errors only, unless GLOG_v asks for detail.
+  FLAGS_minloglevel = FLAGS_v > 0 ? 0 : 1;
   google::InitGoogleLogging(argv[0]);
   // Under mpirun, one of P processes (app/processes.h).
   nullspace::Processes processes(&argc, &argv);

@@ -228,15 +228,20 @@ HyperparameterChoice SearchHyperparameters(
   double best_error = std::numeric_limits<double>::infinity();
   bool found = false;
   std::string last_failure;
-  int widths_without_gain = 0;
   int wider_left = fixed_width ? 0 : options.wider_widths;
   std::map<int, std::vector<int>> plans;  // folds by fold count
   // On a terminal only (base/progress.h); the count grows when wider widths
   // are added.
   Progress progress("solve: hyper-parameter search", 0, "widths");
-  for (size_t i = 0; i < widths.size(); ++i) {
-    progress.Set(static_cast<int64_t>(i));
-    double width = widths[i];
+  // One width's candidates, added to `choice`: whether the samples could
+  // validate it (when not, the search ends), the best held-out error at
+  // this width, and the best before it.
+  struct WidthScore {
+    bool validated = false;
+    double best = 0.0;
+    double best_before = 0.0;
+  };
+  auto evaluate = [&](double width) -> WidthScore {
     const double best_before = best_error;
     std::unique_ptr<LinearRows> rows = rows_for_width(width);
     CHECK(rows != nullptr);
@@ -404,43 +409,152 @@ HyperparameterChoice SearchHyperparameters(
       }
       if (!can_validate) break;  // nothing to compare against
     }
-    if (!can_validate) break;
-    // Validation error is close to unimodal in the width: stop once it has
-    // stopped improving.
-    // (Nothing counts before the first candidate that could be fitted.)
-    // A width within `width_plateau` of the best neither gains nor
-    // counts: on a flat stretch of wide, smooth models the order of nearly
-    // equal errors is noise, and the narrower widths past it can be far
-    // better (the 7-link arm's unknown projection: 4.64e-3, 4.66e-3,
-    // 4.68e-3, then 3e-5 four widths later).
-    if (found) {
-      const bool on_plateau =
-          options.width_plateau > 0.0 &&
-          width_best <= best_error * (1.0 + options.width_plateau);
-      if (best_error < best_before) {
-        widths_without_gain = 0;
-      } else if (!on_plateau) {
-        ++widths_without_gain;
+    return {can_validate, width_best, best_before};
+  };
+  // Each width is evaluated once; a second pass over it reuses its score.
+  std::map<double, WidthScore> tried;
+  auto try_width = [&](double width) {
+    const auto known = tried.find(width);
+    if (known != tried.end()) return known->second;
+    progress.Set(static_cast<int64_t>(tried.size()));
+    const WidthScore score = evaluate(width);
+    tried.emplace(width, score);
+    if (score.validated) {
+      VLOG(1) << "hyper-parameter search: width " << width << " ("
+              << width / length_scale << " × the length scale): best "
+              << "held-out error " << score.best;
+    }
+    return score;
+  };
+  // Validation error is close to unimodal in the width: a pass over the
+  // widths stops once it has stopped improving: `width_patience` widths
+  // without a gain on the best of the pass.
+  // (Nothing counts before the first candidate that could be fitted.)
+  // A width within `width_plateau` of the best neither gains nor
+  // counts: on a flat stretch of wide, smooth models the order of nearly
+  // equal errors is noise, and the narrower widths past it can be far
+  // better (the 7-link arm's unknown projection: 4.64e-3, 4.66e-3,
+  // 4.68e-3, then 3e-5 four widths later).
+  struct Pass {
+    double best = std::numeric_limits<double>::infinity();
+    double best_width = 0.0;
+    int without_gain = 0;
+  };
+  // Counts one width; true when the pass is to stop.
+  auto count = [&](double width, const WidthScore& score, Pass* pass) {
+    const bool gain = score.best < pass->best * (1.0 - 1e-9) ||
+                      (std::isinf(pass->best) && std::isfinite(score.best));
+    if (gain) {
+      pass->best = score.best;
+      pass->best_width = width;
+    }
+    if (std::isinf(pass->best)) return false;
+    const bool on_plateau =
+        options.width_plateau > 0.0 &&
+        score.best <= pass->best * (1.0 + options.width_plateau);
+    if (gain) {
+      pass->without_gain = 0;
+    } else if (!on_plateau) {
+      ++pass->without_gain;
+    }
+    return options.width_patience > 0 &&
+           pass->without_gain >= options.width_patience;
+  };
+  // The widest width tried is the best of the pass: the grid (relative to
+  // the centre spacing, which says little when centres crowd along
+  // trajectories) may end too early, so go on doubling while that
+  // improves.
+  auto go_wider = [&](double widest, const Pass& pass) {
+    return std::isfinite(pass.best) && pass.best_width == widest &&
+           wider_left > 0 && usable(2.0 * widest);
+  };
+  // From the widest down (and past the widest while it is the best).
+  auto widest_first = [&]() {
+    Pass pass;
+    for (size_t i = 0; i < widths.size(); ++i) {
+      const WidthScore score = try_width(widths[i]);
+      if (!score.validated) return;
+      const bool stop =
+          count(widths[i], score, &pass) || i + 1 == widths.size();
+      if (!stop) continue;
+      const double widest =
+          *std::max_element(widths.begin(), widths.begin() + i + 1);
+      if (go_wider(widest, pass)) {
+        widths.resize(i + 1);
+        widths.push_back(2.0 * widest);
+        --wider_left;
+        pass.without_gain = 0;
+        continue;
+      }
+      return;
+    }
+  };
+  // From the grid's width nearest start_width_factor × the length scale,
+  // wider until the patience runs out (past the grid's widest while that
+  // is the best), then narrower from the start until it runs out again:
+  // each side is searched as far past the best as the widest-first order
+  // searches past it, without the widths far from it on the other.
+  // False when the samples could not validate.
+  auto middle_out = [&]() {
+    const double wanted = std::log(options.start_width_factor * length_scale);
+    size_t start = 0;
+    for (size_t i = 1; i < widths.size(); ++i) {
+      if (std::abs(std::log(widths[i]) - wanted) <
+          std::abs(std::log(widths[start]) - wanted)) {
+        start = i;
       }
     }
-    const bool stop = i + 1 == widths.size() ||
-                      (options.width_patience > 0 &&
-                       widths_without_gain >= options.width_patience);
-    if (!stop) continue;
-    // The widest width tried is the best: the grid (relative to the centre
-    // spacing, which says little when centres crowd along trajectories)
-    // may end too early, so go on doubling while that improves.
-    const double widest =
-        *std::max_element(widths.begin(), widths.begin() + i + 1);
-    if (found && choice.width == widest && wider_left > 0 &&
-        usable(2.0 * widest)) {
-      widths.resize(i + 1);
-      widths.push_back(2.0 * widest);
-      --wider_left;
-      widths_without_gain = 0;
-      continue;
+    Pass wider;
+    double widest = 0.0;
+    // Wider is a smaller index (widths are sorted widest first).
+    for (ptrdiff_t i = static_cast<ptrdiff_t>(start);; --i) {
+      double width = 0.0;
+      if (i >= 0) {
+        width = widths[static_cast<size_t>(i)];
+      } else {
+        if (!go_wider(widest, wider)) break;
+        width = 2.0 * widest;
+        --wider_left;
+        wider.without_gain = 0;
+      }
+      widest = std::max(widest, width);
+      const WidthScore score = try_width(width);
+      if (!score.validated) return false;
+      if (count(width, score, &wider)) break;
     }
-    break;
+    // The widths from the best down to the start were worse than the best:
+    // they count on the narrow side, as they would from the widest down.
+    // (A best past the grid's widest is wider than index 0.)
+    const auto best_in_grid =
+        std::find(widths.begin(), widths.end(), wider.best_width);
+    const ptrdiff_t best_index =
+        best_in_grid == widths.end() ? -1 : best_in_grid - widths.begin();
+    Pass narrower = wider;
+    narrower.without_gain =
+        std::isinf(wider.best) ? 0
+                               : static_cast<int>(std::clamp<ptrdiff_t>(
+                                     static_cast<ptrdiff_t>(start) - best_index,
+                                     0, options.width_patience));
+    for (size_t i = start + 1; i < widths.size(); ++i) {
+      const WidthScore score = try_width(widths[i]);
+      if (!score.validated) return false;
+      if (count(widths[i], score, &narrower)) break;
+    }
+    return true;
+  };
+  // A middle-out search is trusted when its best fit explains at least
+  // half of the held-out targets; otherwise (every width near the start
+  // fits nothing, say, because the length scale misjudges the data: the
+  // errors on the way to the good widths need not fall) the widths are
+  // searched from the widest down as well.
+  constexpr double kTrustedError = 0.5;
+  if (options.start_width_factor > 0.0 && !fixed_width &&
+      options.width_patience > 0 && widths.size() > 2) {
+    if (middle_out() && !(found && best_error <= kTrustedError)) {
+      widest_first();
+    }
+  } else {
+    widest_first();
   }
   if (!found) {
     ThrowInputError(

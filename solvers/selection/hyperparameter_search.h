@@ -52,6 +52,12 @@ struct HyperparameterSearchOptions {
   // (A finer grid of either was measured to choose worse on new data.)
   std::vector<double> ridge_factors = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
   int width_patience = 2;
+  // > 0 (with a patience): the search starts at the grid's width nearest
+  // this multiple of the length scale and goes wider, then narrower, each
+  // way until the patience runs out, instead of from the widest down. The
+  // same choice where the held-out error has one minimum, in fewer widths
+  // when that minimum is far from the grid's wide end.
+  double start_width_factor = 0.0;
   // A width whose best held-out error is within this fraction of the best
   // so far (a plateau) does not count against the patience; 0: every
   // width without a gain counts.

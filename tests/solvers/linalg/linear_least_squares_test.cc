@@ -370,6 +370,81 @@ TEST(HyperparameterSearchTest, GoesPastTheGridWhenTheWidestIsBest) {
   }
 }
 
+// Starting in the middle of the grid (start_width_factor) and going wider,
+// then narrower, finds what trying every width finds — from any start, on
+// this fixture's unimodal error — and from a start at the best, in fewer
+// widths than from the widest down.
+TEST(HyperparameterSearchTest, MiddleOutFindsTheChoiceOfEveryWidth) {
+  SearchFixture search;
+  const Fixture& f = search.f;
+  const RowsForWidth& rows_for_width = search.rows_for_width;
+  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
+  HyperparameterSearchOptions every;
+  every.width_patience = 0;
+  const HyperparameterChoice all = SearchHyperparameters(
+      rows_for_width, scale, std::nullopt, std::nullopt, every, "test");
+  const HyperparameterChoice widest_first =
+      SearchHyperparameters(rows_for_width, scale, std::nullopt, std::nullopt,
+                            HyperparameterSearchOptions(), "test");
+  const size_t per_width = every.ridge_factors.size();
+  for (const double start :
+       {0.5, 1.0, 2.0, 4.0, 8.0, 16.0, all.width / scale}) {
+    HyperparameterSearchOptions middle_out;
+    middle_out.start_width_factor = start;
+    const HyperparameterChoice choice = SearchHyperparameters(
+        rows_for_width, scale, std::nullopt, std::nullopt, middle_out, "test");
+    SCOPED_TRACE(start);
+    EXPECT_EQ(choice.width, all.width);
+    EXPECT_EQ(choice.ridge, all.ridge);
+    ASSERT_EQ(choice.candidates.size() % per_width, 0u);
+    // The first width tried is the grid's nearest to the start.
+    double nearest = every.width_factors[0];
+    for (double w : every.width_factors) {
+      if (std::abs(std::log(w / start)) < std::abs(std::log(nearest / start))) {
+        nearest = w;
+      }
+    }
+    EXPECT_DOUBLE_EQ(choice.candidates[0].width, nearest * scale);
+    if (start == all.width / scale) {
+      EXPECT_LT(choice.candidates.size(), widest_first.candidates.size());
+      // The best, two wider, two narrower.
+      EXPECT_LE(choice.candidates.size(), 5 * per_width);
+    }
+  }
+}
+
+// With a length scale far too small, every width near the start fits
+// nothing (held-out errors ≈ 1, and not falling on the way to the widths
+// that fit): the middle-out search does not trust its best and searches
+// from the widest down as well, past the grid, as that order alone does.
+TEST(HyperparameterSearchTest, MiddleOutFallsBackWhenNothingNearTheStartFits) {
+  SearchFixture search;
+  const Fixture& f = search.f;
+  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
+  const double small = scale / 64.0;
+  const HyperparameterChoice widest_first = SearchHyperparameters(
+      search.rows_for_width, small, std::nullopt, std::nullopt,
+      HyperparameterSearchOptions(), "test");
+  HyperparameterSearchOptions middle_out;
+  middle_out.start_width_factor = 2.0;
+  const HyperparameterChoice choice =
+      SearchHyperparameters(search.rows_for_width, small, std::nullopt,
+                            std::nullopt, middle_out, "test");
+  EXPECT_GT(choice.width, 16.0 * small);
+  EXPECT_LT(choice.validation_error, 0.5);
+  EXPECT_EQ(choice.width, widest_first.width);
+  EXPECT_EQ(choice.ridge, widest_first.ridge);
+  // The start was tried first, and no width twice.
+  EXPECT_DOUBLE_EQ(choice.candidates[0].width, 2.0 * small);
+  std::vector<double> tried;
+  for (const HyperparameterCandidate& c : choice.candidates) {
+    tried.push_back(c.width);
+  }
+  tried.erase(std::unique(tried.begin(), tried.end()), tried.end());
+  std::sort(tried.begin(), tried.end());
+  EXPECT_EQ(std::adjacent_find(tried.begin(), tried.end()), tried.end());
+}
+
 // Every width above 4× the length scale gives the same (too wide) basis:
 // a plateau of equal held-out errors at the wide end of the grid. Counting
 // those widths against the patience stops the search there; with a plateau
