@@ -2,7 +2,12 @@
 // residual N_n a(x_n) − u_n or, with unknown projections, the inconsistency
 // residual û_nᵀa(x_n) − ‖u_n‖ (solvers/methods/policy_residuals.h,
 // solvers/methods/policy_fit.h).
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <numeric>
 #include <string>
+#include <vector>
 
 #include "solvers/methods/euclid_reconstruction.h"
 #include "solvers/methods/method_solvers.h"
@@ -16,14 +21,52 @@
 namespace nullspace::internal {
 namespace {
 
-// Rows that repeat another row exactly (same x and u).
+// A hash of a row's values (+0 and −0 alike, as == compares them).
+uint64_t HashRow(const double* values, Eigen::Index count, uint64_t h) {
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const double v = values[i] == 0.0 ? 0.0 : values[i];
+    uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof(bits));
+    h = (h ^ bits) * 0x100000001b3ULL;
+    h ^= h >> 29;
+  }
+  return h;
+}
+
+// Rows that repeat another row exactly (same x and u): the rows sorted by
+// a hash of their values and then the values, equal neighbours counted.
+// (Grouping the states first built a group per state: 7 % of a 10⁵-sample
+// solve.)
 int64_t CountDuplicateSamples(const Dataset& data) {
-  const StateIndex index(data.x);
+  const int64_t n = data.size();
+  const Eigen::Index dim = data.x.cols();
+  std::vector<uint64_t> hash(static_cast<size_t>(n));
+  for (int64_t r = 0; r < n; ++r) {
+    hash[r] =
+        HashRow(data.u.row(r).data(), dim,
+                HashRow(data.x.row(r).data(), dim, 0xcbf29ce484222325ULL));
+  }
+  auto compare = [&](int64_t a, int64_t b) {
+    for (const DataMatrix* m : {&data.x, &data.u}) {
+      for (Eigen::Index c = 0; c < dim; ++c) {
+        const double va = (*m)(a, c), vb = (*m)(b, c);
+        if (va != vb) return va < vb ? -1 : 1;
+      }
+    }
+    return 0;
+  };
+  std::vector<int64_t> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), int64_t{0});
+  std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
+    if (hash[a] != hash[b]) return hash[a] < hash[b];
+    return compare(a, b) < 0;
+  });
   int64_t duplicates = 0;
-  for (const StateGroup& g : GroupStates(index, 0.0)) {
-    if (g.rows.size() < 2) continue;
-    std::vector<Eigen::Index> rows(g.rows.begin(), g.rows.end());
-    duplicates += CountRepeatedRows(data.u, rows);
+  for (int64_t i = 1; i < n; ++i) {
+    if (hash[order[i]] == hash[order[i - 1]] &&
+        compare(order[i], order[i - 1]) == 0) {
+      ++duplicates;
+    }
   }
   return duplicates;
 }

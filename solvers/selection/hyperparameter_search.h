@@ -56,7 +56,9 @@ struct HyperparameterSearchOptions {
   // this multiple of the length scale and goes wider, then narrower, each
   // way until the patience runs out, instead of from the widest down. The
   // same choice where the held-out error has one minimum, in fewer widths
-  // when that minimum is far from the grid's wide end.
+  // when that minimum is far from the grid's wide end. When the best it
+  // finds explains less than half of the held-out targets, the widths are
+  // searched from the widest down as well.
   double start_width_factor = 0.0;
   // A width whose best held-out error is within this fraction of the best
   // so far (a plateau) does not count against the patience; 0: every

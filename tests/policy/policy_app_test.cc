@@ -170,5 +170,36 @@ TEST(PolicyApp, ZeroActionsAreLeftOutAndCounted) {
             2);
 }
 
+// Rows that repeat another exactly (x and u) are counted; a state seen
+// again with another action is not a duplicate, and −0 equals +0.
+TEST(PolicyApp, ExactlyRepeatedSamplesAreCounted) {
+  const std::string dir = TempDir();
+  const Dataset seen = RepeatedStates(100, 2, 0.0, 5);  // each x twice
+  Dataset data = seen;
+  // Rows 3 (twice), 50 and 199 copied, and row 10 with −0 where it has +0.
+  const std::vector<int> copied = {3, 3, 50, 199, 10};
+  data.x.resize(seen.size() + static_cast<int64_t>(copied.size()), 3);
+  data.u.resize(data.x.rows(), 3);
+  data.a.resize(data.x.rows(), 3);
+  data.x.topRows(seen.size()) = seen.x;
+  data.u.topRows(seen.size()) = seen.u;
+  data.a.topRows(seen.size()) = seen.a;
+  data.x(10, 0) = 0.0;
+  for (size_t i = 0; i < copied.size(); ++i) {
+    const int64_t row = seen.size() + static_cast<int64_t>(i);
+    data.x.row(row) = data.x.row(copied[i]);
+    data.u.row(row) = data.u.row(copied[i]);
+    data.a.row(row) = data.a.row(copied[i]);
+  }
+  data.x(data.x.rows() - 1, 0) = -0.0;
+  WriteDataset(dir + "/train.csv", data);
+  WriteTempFile("d.yaml",
+                "data: train.csv\nmethod: policy\nprojection: unknown\n"
+                "output: d.json\n");
+  const auto r = RunApp("solve " + dir + "/d.yaml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(ReadModelFile(dir + "/d.json").training["duplicate_samples"], 5);
+}
+
 }  // namespace
 }  // namespace nullspace
