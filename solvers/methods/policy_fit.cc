@@ -413,6 +413,8 @@ RbfPolicyChoice ChooseRbfPolicy(const PolicyResiduals& r,
   // arm, N = 10⁵, unknown projection: the search 0.76 → 0.60 CPU-s, the
   // same choice).
   search.score_held_out_rows = true;
+  // And only the ridges around the last width's best are solved.
+  search.local_ridge_search = true;
   search.validation_fraction = options.validation_fraction;
   search.seed = options.seed;
   search.threads = options.solver.threads;

@@ -101,6 +101,7 @@ std::vector<int> PlanFolds(int64_t samples, int fold_count,
 
 // The held-out squared error of one fold's fit at one ridge.
 struct HeldOutScore {
+  bool scored = true;  // false: not solved (a local ridge search skipped it)
   bool ok = false;
   double squared = 0.0;
   std::string failure;  // SolveRidge's message when !ok
@@ -187,6 +188,56 @@ std::vector<std::vector<HeldOutScore>> ScoreHeldOutRows(
   return scores;
 }
 
+// ScoreHeldOutRows for the ridges around the best only: `start` and its
+// neighbours, then one ridge at a time towards a lower held-out error until
+// the best has both neighbours scored (a local minimum of the grid). The
+// others are returned unscored.
+std::vector<std::vector<HeldOutScore>> ScoreHeldOutRowsAround(
+    const NormalEquations& train, const LinearRows& rows,
+    const std::vector<int64_t>& held_out, const std::vector<double>& ridges,
+    size_t start, int threads) {
+  const size_t count = ridges.size();
+  std::vector<std::vector<HeldOutScore>> scores(
+      1, std::vector<HeldOutScore>(count));
+  for (HeldOutScore& score : scores[0]) score.scored = false;
+  auto score = [&](const std::vector<size_t>& which) {
+    std::vector<double> subset;
+    for (size_t r : which) subset.push_back(ridges[r]);
+    std::vector<HeldOutScore> got =
+        ScoreHeldOutRows(train, rows, held_out, subset, threads)[0];
+    for (size_t i = 0; i < which.size(); ++i) {
+      scores[0][which[i]] = std::move(got[i]);
+    }
+  };
+  start = std::min(start, count - 1);
+  std::vector<size_t> first;
+  for (size_t r = start > 0 ? start - 1 : 0;
+       r <= std::min(start + 1, count - 1); ++r) {
+    first.push_back(r);
+  }
+  score(first);
+  auto error = [&](size_t r) {
+    const HeldOutScore& s = scores[0][r];
+    return s.ok ? s.squared : std::numeric_limits<double>::infinity();
+  };
+  while (true) {
+    size_t best = count;
+    for (size_t r = 0; r < count; ++r) {
+      if (scores[0][r].scored && (best == count || error(r) < error(best))) {
+        best = r;
+      }
+    }
+    if (best > 0 && !scores[0][best - 1].scored) {
+      score({best - 1});
+    } else if (best + 1 < count && !scores[0][best + 1].scored) {
+      score({best + 1});
+    } else {
+      break;
+    }
+  }
+  return scores;
+}
+
 }  // namespace
 
 HyperparameterChoice SearchHyperparameters(
@@ -241,6 +292,7 @@ HyperparameterChoice SearchHyperparameters(
     double best = 0.0;
     double best_before = 0.0;
   };
+  int last_best_ridge = -1;  // index of the last width's best ridge
   auto evaluate = [&](double width) -> WidthScore {
     const double best_before = best_error;
     std::unique_ptr<LinearRows> rows = rows_for_width(width);
@@ -357,10 +409,20 @@ HyperparameterChoice SearchHyperparameters(
     } else {
       for (double f : options.ridge_factors) ridges.push_back(f * scale);
     }
+    // Around the last width's best ridge (the error is close to unimodal
+    // in the ridge too, and its best moves little from one width to the
+    // next), or every ridge.
+    const bool around = rows_scored && options.local_ridge_search &&
+                        !fixed_ridge && last_best_ridge >= 0 &&
+                        ridges.size() > 3;
     const std::vector<std::vector<HeldOutScore>> scores =
-        rows_scored ? ScoreHeldOutRows(train[0], *rows, held_samples, ridges,
-                                       options.threads)
-                    : ScoreFolds(train, parts, ridges, options.threads);
+        around ? ScoreHeldOutRowsAround(train[0], *rows, held_samples, ridges,
+                                        static_cast<size_t>(last_best_ridge),
+                                        options.threads)
+        : rows_scored ? ScoreHeldOutRows(train[0], *rows, held_samples, ridges,
+                                         options.threads)
+                      : ScoreFolds(train, parts, ridges, options.threads);
+    int width_best_ridge = -1;
     double width_best = std::numeric_limits<double>::infinity();  // this σ's
     for (size_t r = 0; r < ridges.size(); ++r) {
       const double ridge = ridges[r];
@@ -373,6 +435,7 @@ HyperparameterChoice SearchHyperparameters(
         candidate.ok = solution.ok;
         if (!solution.ok) last_failure = solution.message;
       }
+      if (evaluated > 0 && !scores[0][r].scored) continue;
       double squared = 0.0, denominator = 0.0;
       for (int f = 0; f < evaluated && candidate.ok; ++f) {
         const HeldOutScore& score = scores[f][r];
@@ -397,7 +460,10 @@ HyperparameterChoice SearchHyperparameters(
       choice.candidates.push_back(candidate);
       if (!candidate.ok) continue;
       const double error = can_validate ? candidate.validation_error : 0.0;
-      width_best = std::min(width_best, error);
+      if (error < width_best) {
+        width_best = error;
+        width_best_ridge = static_cast<int>(r);
+      }
       // Strictly better only: ties keep the earlier (larger) ridge.
       if (!found || error < best_error * (1.0 - 1e-9)) {
         found = true;
@@ -409,6 +475,7 @@ HyperparameterChoice SearchHyperparameters(
       }
       if (!can_validate) break;  // nothing to compare against
     }
+    if (width_best_ridge >= 0) last_best_ridge = width_best_ridge;
     return {can_validate, width_best, best_before};
   };
   // Each width is evaluated once; a second pass over it reuses its score.

@@ -79,6 +79,12 @@ struct HyperparameterSearchOptions {
   // to rounding (the direct sums have no cancellation), at 1/F less
   // accumulation and one P×P sum per width instead of F.
   bool score_held_out_rows = false;
+  // With score_held_out_rows: after the first width, solve only the
+  // ridges around the last width's best (it and its neighbours, then
+  // towards a lower error until the best has both neighbours), not all of
+  // them. The same choice where the held-out error has one minimum in the
+  // ridge, at 2–3 solves a width instead of ridge_factors.size().
+  bool local_ridge_search = false;
   // Fraction of the samples held out when only one fold is evaluated.
   double validation_fraction = 0.2;
   // Seed of the held-out split.

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include "solvers/linalg/linear_least_squares.h"
@@ -34,15 +36,18 @@ namespace {
 // y = sin(3x₁) + x₂² sampled at random 2-D points, one or two rows per
 // sample (the second of weight ½), with Gaussian features of width σ at a
 // grid of centres, an equation count unlike the rows and a residual offset
-// (both must be passed through), and some samples without rows.
+// (both must be passed through), and some samples without rows; with
+// Gaussian noise of std `noise` on y.
 class GaussianRows : public LinearRows {
  public:
-  GaussianRows(int64_t samples, int grid, double width, unsigned seed)
+  GaussianRows(int64_t samples, int grid, double width, unsigned seed,
+               double noise = 0.0)
       : width_(width) {
     Random rng(seed);
     for (int64_t n = 0; n < samples; ++n) {
       const double a = rng.Uniform(-1.0, 1.0), b = rng.Uniform(-1.0, 1.0);
       x_.push_back({a, b});
+      noise_.push_back(noise > 0.0 ? noise * rng.Normal() : 0.0);
       counts_.push_back(n % 11 == 0 ? 0 : 1 + static_cast<int>(n % 2));
     }
     for (int i = 0; i < grid; ++i) {
@@ -65,7 +70,7 @@ class GaussianRows : public LinearRows {
   void Rows(int64_t n, double* jacobian, double* target) const override {
     const auto& x = x_[n];
     const int p = num_parameters();
-    const double value = std::sin(3.0 * x[0]) + x[1] * x[1];
+    const double value = std::sin(3.0 * x[0]) + x[1] * x[1] + noise_[n];
     for (int j = 0; j < counts_[n]; ++j) {
       const double scale = j == 0 ? 1.0 : 0.5;
       for (int k = 0; k < p; ++k) {
@@ -80,6 +85,7 @@ class GaussianRows : public LinearRows {
  private:
   double width_;
   std::vector<std::array<double, 2>> x_, centres_;
+  std::vector<double> noise_;
   std::vector<int> counts_;
 };
 
@@ -160,6 +166,69 @@ TEST(HeldOutRows, SearchChoosesAsTheSearchOverEveryFoldsSums) {
   }
   EXPECT_GE(rows.candidates.size(), 16u);
   EXPECT_LT(rows.validation_error, 1e-2);
+}
+
+// The local ridge search solves, after the first width, only the ridges
+// around the last best: every candidate it scores has the error the full
+// grid gives it, the best of each width is among them, and the choice is
+// the same, from fewer solves.
+TEST(HeldOutRows, LocalRidgeSearchChoosesAsEveryRidge) {
+  HyperparameterSearchOptions options;
+  options.width_factors = {0.5, 0.75, 1.0, 1.5, 2.0};
+  options.ridge_factors = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7};
+  options.all_folds_max_parameters = 20;
+  options.width_patience = 0;
+  options.wider_widths = 0;
+  options.score_held_out_rows = true;
+  options.threads = 2;
+  for (const double noise : {0.0, 0.3}) {
+    SCOPED_TRACE(noise);
+    const RowsForWidth rows_for_width =
+        [noise](double width) -> std::unique_ptr<LinearRows> {
+      return std::make_unique<GaussianRows>(1200, 6, width, 4, noise);
+    };
+    const HyperparameterChoice every = SearchHyperparameters(
+        rows_for_width, 0.4, std::nullopt, std::nullopt, options, "test");
+    HyperparameterSearchOptions local = options;
+    local.local_ridge_search = true;
+    const HyperparameterChoice around = SearchHyperparameters(
+        rows_for_width, 0.4, std::nullopt, std::nullopt, local, "test");
+    EXPECT_EQ(around.width, every.width);
+    EXPECT_EQ(around.ridge, every.ridge);
+    // (A solve alone may use both cores in BLAS: the same errors to
+    // rounding.)
+    EXPECT_NEAR(around.validation_error, every.validation_error,
+                1e-9 * every.validation_error);
+    const size_t per_width = options.ridge_factors.size();
+    EXPECT_EQ(every.candidates.size(), 5 * per_width);
+    // The first width every ridge, the others 2 to 5.
+    EXPECT_LE(around.candidates.size(), per_width + 4 * 5);
+    EXPECT_GE(around.candidates.size(), per_width + 4 * 2);
+    std::map<double, double> width_best;
+    for (const HyperparameterCandidate& c : every.candidates) {
+      auto [it, added] = width_best.emplace(c.width, c.validation_error);
+      if (!added) it->second = std::min(it->second, c.validation_error);
+    }
+    for (const HyperparameterCandidate& c : around.candidates) {
+      const auto same =
+          std::find_if(every.candidates.begin(), every.candidates.end(),
+                       [&](const HyperparameterCandidate& e) {
+                         return e.width == c.width && e.ridge == c.ridge;
+                       });
+      ASSERT_NE(same, every.candidates.end());
+      EXPECT_NEAR(c.validation_error, same->validation_error,
+                  1e-9 * same->validation_error);
+    }
+    for (const auto& [width, best] : width_best) {
+      EXPECT_TRUE(std::any_of(
+          around.candidates.begin(), around.candidates.end(),
+          [&](const HyperparameterCandidate& c) {
+            return c.width == width &&
+                   std::abs(c.validation_error - best) <= 1e-9 * best;
+          }))
+          << "width " << width;
+    }
+  }
 }
 
 }  // namespace
