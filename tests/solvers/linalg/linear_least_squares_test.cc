@@ -306,6 +306,16 @@ struct SearchFixture {
     return std::unique_ptr<LinearRows>(
         std::make_unique<KnownProjectionRows>(bases.back().get(), &f.data));
   };
+  double LengthScale() const {
+    return MeanNearestCentreDistance(f.basis.centres(), f.data.x);
+  }
+  // The search over every width of the default grid.
+  HyperparameterChoice EveryWidth(double length_scale) const {
+    HyperparameterSearchOptions every;
+    every.width_patience = 0;
+    return SearchHyperparameters(rows_for_width, length_scale, std::nullopt,
+                                 std::nullopt, every, "test");
+  }
 };
 
 TEST(HyperparameterSearchTest, PicksTheCandidateWithTheLowestHeldOutError) {
@@ -376,13 +386,10 @@ TEST(HyperparameterSearchTest, GoesPastTheGridWhenTheWidestIsBest) {
 // widths than from the widest down.
 TEST(HyperparameterSearchTest, MiddleOutFindsTheChoiceOfEveryWidth) {
   SearchFixture search;
-  const Fixture& f = search.f;
   const RowsForWidth& rows_for_width = search.rows_for_width;
-  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
-  HyperparameterSearchOptions every;
-  every.width_patience = 0;
-  const HyperparameterChoice all = SearchHyperparameters(
-      rows_for_width, scale, std::nullopt, std::nullopt, every, "test");
+  const double scale = search.LengthScale();
+  const HyperparameterChoice all = search.EveryWidth(scale);
+  const HyperparameterSearchOptions every;
   const HyperparameterChoice widest_first =
       SearchHyperparameters(rows_for_width, scale, std::nullopt, std::nullopt,
                             HyperparameterSearchOptions(), "test");
@@ -478,13 +485,9 @@ TEST(HyperparameterSearchTest, PlateauOfWideWidthsDoesNotStopTheSearch) {
 
 TEST(HyperparameterSearchTest, StopsWhenWiderWidthsNoLongerImprove) {
   SearchFixture search;
-  const Fixture& f = search.f;
   const RowsForWidth& rows_for_width = search.rows_for_width;
-  const double scale = MeanNearestCentreDistance(f.basis.centres(), f.data.x);
-  HyperparameterSearchOptions every;
-  every.width_patience = 0;
-  const HyperparameterChoice all = SearchHyperparameters(
-      rows_for_width, scale, std::nullopt, std::nullopt, every, "test");
+  const double scale = search.LengthScale();
+  const HyperparameterChoice all = search.EveryWidth(scale);
   HyperparameterSearchOptions early;
   early.width_patience = 2;
   const HyperparameterChoice stopped = SearchHyperparameters(
