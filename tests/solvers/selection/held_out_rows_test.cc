@@ -219,7 +219,9 @@ TEST(HeldOutRows, LocalRidgeSearchChoosesAsEveryRidge) {
       EXPECT_NEAR(c.validation_error, same->validation_error,
                   1e-9 * same->validation_error);
     }
-    for (const auto& [width, best] : width_best) {
+    for (const auto& entry : width_best) {
+      // (Not a structured binding: C++17 lambdas cannot capture one.)
+      const double width = entry.first, best = entry.second;
       EXPECT_TRUE(std::any_of(
           around.candidates.begin(), around.candidates.end(),
           [&](const HyperparameterCandidate& c) {
