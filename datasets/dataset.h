@@ -46,10 +46,6 @@ struct Dataset {
   RowMatrix task_jacobian;
   int task_rows = 0;           // m (0 when absent)
   std::vector<int64_t> lines;  // file line of each sample (may be empty)
-  // With DatasetRequirements::projection_unused: the N columns of the
-  // file's first rows (up to 1000), read only to check
-  // that they are orthogonal projections; `projection` stays empty.
-  RowMatrix projection_sample;
 
   int64_t size() const { return x.rows(); }
   bool has_u() const { return u.rows() > 0; }
@@ -94,9 +90,6 @@ struct DatasetRequirements {
   bool traj = false;
   bool a = false;
   bool constraint = false;  // projection: robot
-  // The solve does not use N (projection: unknown): a CSV file's N columns
-  // are parsed for its first rows only (Dataset::projection_sample).
-  bool projection_unused = false;
   // Not a column: the threads that parse and gather them (solver.threads,
   // base/parallel_for.h; 0: every core).
   int threads = 0;

@@ -74,13 +74,6 @@ DatasetRequirements RequirementsFor(const ProblemSpec& spec) {
       spec.projection == ProjectionMode::kKnown && !UsesLearntProjection(spec);
   required.constraint = spec.projection == ProjectionMode::kRobot;
   required.traj = spec.method == Method::kIntegrate;
-  // These methods' unknown-projection residuals never read N: the file's
-  // N columns are not parsed (49 of the 72 columns of a generated 7-D file)
-  // beyond the rows that check they are orthogonal projections.
-  required.projection_unused =
-      spec.projection == ProjectionMode::kUnknown &&
-      (spec.method == Method::kPolicy || spec.method == Method::kPotential ||
-       spec.method == Method::kIntegrate);
   required.threads = spec.solver.threads;
   return required;
 }

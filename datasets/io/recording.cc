@@ -1,7 +1,5 @@
 #include "datasets/io/recording.h"
 
-#include <sys/stat.h>
-
 #include <nullspace/base/error.h>
 #include <nullspace/datasets/io/hdf5_reader.h>
 #include <nullspace/datasets/io/velocity_estimate.h>
@@ -16,68 +14,6 @@ void MapCsvReader(CsvReader* reader, const ColumnMapping& mapping,
   *columns = header.columns;
 }
 
-namespace {
-
-// Rows whose N columns are read when the solve does not use them.
-constexpr int64_t kProjectionSampleRows = 1000;
-
-// N{row}_{col}, indices from 1.
-bool IsProjectionColumn(const std::string& name) {
-  const size_t underscore = name.find('_');
-  auto digits = [&](size_t from, size_t to) {
-    return to > from && name.find_first_not_of("0123456789", from) >= to;
-  };
-  return name.size() >= 4 && name[0] == 'N' &&
-         underscore != std::string::npos && digits(1, underscore) &&
-         digits(underscore + 1, name.size());
-}
-
-// A regular file can be opened again (a FIFO's data would be gone).
-bool IsRegularFile(const std::string& path) {
-  struct stat info;
-  return stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
-}
-
-// A CSV file's table. With `projection_unused` its N columns are skipped
-// and renamed "" (the data set has no N), and `sample` gets the table of
-// its first rows with them, where there are N columns and the file can be
-// read twice (a regular file).
-CsvTable ReadCsvRecording(const std::string& path, const ColumnMapping& mapping,
-                          int threads, bool projection_unused,
-                          CsvTable* sample) {
-  CsvReader reader(path);
-  reader.set_threads(threads);
-  MappedHeader header = MapCsvHeader(reader.columns(), mapping, path);
-  bool skipped = false;
-  if (projection_unused) {
-    for (size_t c = 0; c < header.columns.size(); ++c) {
-      if (!IsProjectionColumn(header.columns[c])) continue;
-      header.skip[c] = true;
-      header.columns[c].clear();
-      skipped = true;
-    }
-  }
-  reader.SkipColumns(header.skip);
-  CsvTable read = ReadCsv(&reader);
-  read.columns = std::move(header.columns);
-  if (skipped && IsRegularFile(path)) {
-    CsvReader first(path);
-    std::vector<std::string> columns;
-    MapCsvReader(&first, mapping, &columns);
-    sample->path = path;
-    sample->header_line = first.header_line();
-    try {
-      first.Read(kProjectionSampleRows, &sample->values, &sample->lines);
-      sample->columns = std::move(columns);
-    } catch (const InputError&) {
-      *sample = CsvTable();
-    }
-  }
-  return read;
-}
-
-}  // namespace
-
 Dataset ReadRecording(const std::string& path,
                       const DatasetRequirements& required,
                       const ColumnMapping& mapping) {
@@ -88,20 +24,19 @@ Dataset ReadRecording(const std::string& path,
     data = ReadHdf5Dataset(path, mapping, reading);
   } else {
     // The reader (and its buffer) goes before the data set is built.
-    CsvTable sample;
-    const CsvTable table = ReadCsvRecording(
-        path, mapping, required.threads, required.projection_unused, &sample);
+    const CsvTable table = [&] {
+      CsvReader reader(path);
+      reader.set_threads(required.threads);
+      std::vector<std::string> columns;
+      MapCsvReader(&reader, mapping, &columns);
+      CsvTable read = ReadCsv(&reader);
+      read.columns = std::move(columns);
+      return read;
+    }();
     data = DatasetFromCsv(table, reading);
     if (data.size() == 0) {
       ThrowInputError(path,
                       "no samples: the file has a header but no data rows");
-    }
-    // Unreadable N columns only lose the check: the solve does not use them.
-    if (sample.values.rows() > 0) {
-      try {
-        data.projection_sample = DatasetFromCsv(sample, reading).projection;
-      } catch (const InputError&) {
-      }
     }
     if (mapping.dt) {
       const MappingOrigin& where = mapping.dt_origin;

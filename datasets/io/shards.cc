@@ -36,7 +36,6 @@ Dataset Concatenate(std::vector<Dataset> parts) {
   if (first.has_t()) out.t.resize(total);
   if (first.has_a()) out.a.resize(total, first.a.cols());
   if (first.has_phi()) out.phi.resize(total);
-  out.projection_sample = first.projection_sample;
   int64_t at = 0;
   for (const Dataset& part : parts) {
     const int64_t n = part.size();

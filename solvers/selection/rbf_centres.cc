@@ -60,16 +60,10 @@ std::string RbfCentres::Describe() const {
 
 std::string OrthogonalProjectionNote(const Dataset& data) {
   std::string note = "assumes orthogonal projections (N symmetric, W = I)\n";
-  // The N columns, or when the solve does not read them, the first rows'.
-  const ConstRowMatrixRef projections =
-      data.has_projection() ? ConstRowMatrixRef(data.projection)
-                            : ConstRowMatrixRef(data.projection_sample);
-  if (projections.rows() == 0) return note;
-  const int dim = data.dim;
+  if (!data.has_projection()) return note;
   double worst = 0.0;
-  for (int64_t n = 0; n < projections.rows(); ++n) {
-    const Eigen::Map<const RowMatrix> projection(projections.row(n).data(), dim,
-                                                 dim);
+  for (int64_t n = 0; n < data.size(); ++n) {
+    const auto projection = data.Projection(n);
     worst = std::max(
         worst, (projection - projection.transpose()).cwiseAbs().maxCoeff());
   }

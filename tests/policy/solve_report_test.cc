@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <sstream>
 #include <string>
 
 #include "tests/reliability/reliability_util.h"
@@ -70,58 +69,6 @@ TEST(SolveReport, ObliqueProjectionsWarnForEveryUnknownProjectionMethod) {
               std::string::npos)
         << run.result.err;
   }
-}
-
-// With projection: unknown, policy, potential and integrate do not read
-// the N columns (beyond the first rows, for the warning above): a
-// non-number in one of them far down the file changes nothing, while the
-// known projection names its line.
-TEST(SolveReport, UnknownProjectionDoesNotParseTheNColumns) {
-  const std::string dir = FreshDir("unused_projection");
-  ASSERT_EQ(RunApp("generate arm --trajectories 30 --steps 50 --output '" +
-                   dir + "/train.csv'")
-                .status,
-            0);
-  std::istringstream in(test::ReadFile(dir + "/train.csv"));
-  std::string text, line;
-  // traj, t, x1…x3, u1…u3: N1_1 is the 9th field.
-  const std::regex first_n("^((?:[^,]*,){8})[^,]*");
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (number == 1) {
-      ASSERT_EQ(std::regex_replace(line, first_n, "$1#"),
-                std::regex_replace(line, std::regex(",N1_1,"), ",#,"));
-    }
-    if (number == 1400) line = std::regex_replace(line, first_n, "$1oops");
-    text += line + "\n";
-  }
-  ASSERT_NE(text.find("oops"), std::string::npos);
-  test::WriteTempFile("unused_projection/bad.csv", text);
-  for (const char* method : {"policy", "potential", "integrate"}) {
-    SCOPED_TRACE(method);
-    std::string models[2];
-    for (int bad = 0; bad < 2; ++bad) {
-      models[bad] = dir + "/" + method + std::to_string(bad) + ".json";
-      const std::string spec = test::WriteTempFile(
-          "unused_projection/" + std::string(method) + std::to_string(bad) +
-              ".yaml",
-          std::string("data: ") + (bad ? "bad.csv" : "train.csv") +
-              "\nmethod: " + method +
-              "\nprojection: unknown\nsolver:\n  threads: 1\noutput: " +
-              models[bad] + "\n");
-      const test::AppResult r = RunApp("solve '" + spec + "'");
-      ASSERT_EQ(r.status, 0) << r.err;
-    }
-    const nlohmann::json good =
-        nlohmann::json::parse(test::ReadFile(models[0]));
-    const nlohmann::json bad = nlohmann::json::parse(test::ReadFile(models[1]));
-    EXPECT_EQ(good["model"], bad["model"]);
-  }
-  const std::string known = test::WriteTempFile(
-      "unused_projection/known.yaml",
-      "data: bad.csv\nmethod: policy\nprojection: known\noutput: k.json\n");
-  const test::AppResult r = RunApp("solve '" + known + "'");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("bad.csv:1400"), std::string::npos) << r.err;
 }
 
 TEST(SolveReport, OrthogonalProjectionsDoNotWarn) {
