@@ -404,9 +404,9 @@ RbfPolicyChoice ChooseRbfPolicy(const PolicyResiduals& r,
   // From 4× the length scale outwards, not from the widest down: on 40
   // data sets of the 7-link arm (5 policies, 2·10⁴ and 10⁵ samples,
   // noise 0 and 0.01, projection known and unknown) 293 widths instead of
-  // 343, the same choices but one (sinusoidal, 10⁵, unknown: 5.7× instead
-  // of 22.6×, test nUPE 2.4 instead of 3.5); the target case of issue 21
-  // (limit cycle, 10⁵, unknown) 6 widths instead of 10.
+  // 343, the same choices on 38 (the other two, sinusoidal, 10⁵, unknown:
+  // 5.7× instead of 22.6×, test nUPE 2.4 instead of 3.5); the target case
+  // of issue 21 (limit cycle, 10⁵, unknown) 6 widths instead of 10.
   search.start_width_factor = 4.0;
   // One fold held out (700 weights > all_folds_max_parameters): its rows
   // are scored directly, only the training part is accumulated (the 7-link

@@ -9,11 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "solvers/methods/euclid_reconstruction.h"
 #include "solvers/methods/method_solvers.h"
 #include "solvers/methods/policy_fit.h"
 #include "solvers/methods/policy_residuals.h"
-#include "solvers/methods/state_index.h"
 #include "solvers/selection/rbf_centres.h"
 #include <nullspace/base/error.h>
 #include <nullspace/solvers/selection/model_size_check.h>

@@ -285,16 +285,14 @@ HyperparameterChoice SearchHyperparameters(
   // are added.
   Progress progress("solve: hyper-parameter search", 0, "widths");
   // One width's candidates, added to `choice`: whether the samples could
-  // validate it (when not, the search ends), the best held-out error at
-  // this width, and the best before it.
+  // validate it (when not, the search ends) and the best held-out error at
+  // this width.
   struct WidthScore {
     bool validated = false;
     double best = 0.0;
-    double best_before = 0.0;
   };
   int last_best_ridge = -1;  // index of the last width's best ridge
   auto evaluate = [&](double width) -> WidthScore {
-    const double best_before = best_error;
     std::unique_ptr<LinearRows> rows = rows_for_width(width);
     CHECK(rows != nullptr);
     const int64_t samples = rows->num_samples();
@@ -425,6 +423,7 @@ HyperparameterChoice SearchHyperparameters(
     int width_best_ridge = -1;
     double width_best = std::numeric_limits<double>::infinity();  // this σ's
     for (size_t r = 0; r < ridges.size(); ++r) {
+      if (evaluated > 0 && !scores[0][r].scored) continue;  // skipped
       const double ridge = ridges[r];
       HyperparameterCandidate candidate;
       candidate.width = width;
@@ -435,7 +434,6 @@ HyperparameterChoice SearchHyperparameters(
         candidate.ok = solution.ok;
         if (!solution.ok) last_failure = solution.message;
       }
-      if (evaluated > 0 && !scores[0][r].scored) continue;
       double squared = 0.0, denominator = 0.0;
       for (int f = 0; f < evaluated && candidate.ok; ++f) {
         const HeldOutScore& score = scores[f][r];
@@ -476,7 +474,7 @@ HyperparameterChoice SearchHyperparameters(
       if (!can_validate) break;  // nothing to compare against
     }
     if (width_best_ridge >= 0) last_best_ridge = width_best_ridge;
-    return {can_validate, width_best, best_before};
+    return {can_validate, width_best};
   };
   // Each width is evaluated once; a second pass over it reuses its score.
   std::map<double, WidthScore> tried;
